@@ -1,0 +1,27 @@
+# pipe_sdk: what plugins link (value types, codecs' file helpers, stage contract).
+file(GLOB PIPE_SDK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/sdk/*.cpp)
+add_library(pipe_sdk SHARED ${PIPE_SDK_SOURCES})
+add_library(pipe::sdk ALIAS pipe_sdk)
+target_include_directories(pipe_sdk PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pipe_sdk PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog)
+set_target_properties(pipe_sdk PROPERTIES OUTPUT_NAME pipe-sdk EXPORT_NAME sdk)
+
+add_subdirectory(vocab)
+
+# pipe_engine: the host — plugin loading, graph files, validation, scheduling, cache, runs.
+file(GLOB PIPE_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
+add_library(pipe_engine STATIC ${PIPE_ENGINE_SOURCES})
+add_library(pipe::engine ALIAS pipe_engine)
+target_include_directories(pipe_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pipe_engine PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::XXHASH Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(pipe_engine PRIVATE
+  PIPE_BUILD_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}"
+  PIPE_PLUGIN_SUBDIR="${PIPE_PLUGIN_SUBDIR}"
+  PIPE_VERSION="${PROJECT_VERSION}")
+
+file(GLOB PIPE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(pipe_cli ${PIPE_CLI_SOURCES})
+target_link_libraries(pipe_cli PRIVATE pipe::engine CLI11::CLI11)
+set_target_properties(pipe_cli PROPERTIES OUTPUT_NAME pipe)

@@ -1,0 +1,112 @@
+// NumPy .npy reader and writer (format version 1.0 and 2.0 headers).
+#include <pipe/error.h>
+#include <pipe/io.h>
+
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace pipe {
+inline namespace v0 {
+namespace io {
+namespace {
+
+std::string npy_bytes(const double* data, size_t rows, size_t cols, bool one_dimensional) {
+  std::string shape = one_dimensional ? fmt::format("({},)", rows) : fmt::format("({}, {})", rows, cols);
+  std::string header = fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': {}, }}", shape);
+  // Magic (6) + version (2) + header length (2) + header + '\n' is padded to 64 bytes.
+  size_t unpadded = 10 + header.size() + 1;
+  header.append((64 - unpadded % 64) % 64, ' ');
+  header.push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  uint16_t len = static_cast<uint16_t>(header.size());
+  out.push_back(static_cast<char>(len & 0xff));
+  out.push_back(static_cast<char>(len >> 8));
+  out += header;
+  out.append(reinterpret_cast<const char*>(data), rows * cols * sizeof(double));
+  return out;
+}
+
+template <class T>
+void copy_as_double(const char* bytes, size_t count, std::vector<double>& out) {
+  out.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    T value;
+    std::memcpy(&value, bytes + i * sizeof(T), sizeof(T));
+    out[i] = static_cast<double>(value);
+  }
+}
+
+}  // namespace
+
+void write_npy(const std::filesystem::path& path, const Eigen::MatrixXd& m) {
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = m;
+  write_file_atomic(path, npy_bytes(row_major.data(), static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols()), false));
+}
+
+void write_npy_vector(const std::filesystem::path& path, const Eigen::VectorXd& v) {
+  write_file_atomic(path, npy_bytes(v.data(), static_cast<size_t>(v.size()), 1, true));
+}
+
+Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
+  const std::string bytes = read_file(path);
+  auto fail = [&](const std::string& why) { return Error(fmt::format("{}: not a readable .npy file: {}", path.string(), why)); };
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) throw fail("missing the \\x93NUMPY magic");
+  const int major = static_cast<unsigned char>(bytes[6]);
+  size_t header_len = 0, offset = 0;
+  if (major == 1) {
+    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<size_t>(static_cast<unsigned char>(bytes[9])) << 8);
+    offset = 10;
+  } else if (major == 2 || major == 3) {
+    if (bytes.size() < 12) throw fail("truncated header");
+    header_len = 0;
+    for (int i = 0; i < 4; ++i) header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+    offset = 12;
+  } else {
+    throw fail(fmt::format("format version {} is not supported (1, 2 and 3 are)", major));
+  }
+  if (bytes.size() < offset + header_len) throw fail("truncated header");
+  const std::string header = bytes.substr(offset, header_len);
+  std::smatch m;
+  if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([<>|=]?)([a-z])(\\d+)'"))) throw fail("no 'descr' in header");
+  const std::string endian = m[1], kind = m[2];
+  const int width = std::stoi(m[3]);
+  if (endian == ">") throw fail("big-endian data is not supported");
+  const bool fortran = std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True"));
+  if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)"))) throw fail("no 'shape' in header");
+  std::vector<size_t> shape;
+  std::stringstream dims(m[1].str());
+  for (std::string dim; std::getline(dims, dim, ',');) {
+    dim.erase(0, dim.find_first_not_of(" \t"));
+    if (!dim.empty()) shape.push_back(std::stoull(dim));
+  }
+  if (shape.size() > 2) throw fail(fmt::format("{} dimensions; only 1-D and 2-D arrays are supported", shape.size()));
+  const size_t rows = shape.empty() ? 1 : shape[0];
+  const size_t cols = shape.size() == 2 ? shape[1] : 1;
+  const size_t count = rows * cols;
+  const char* data = bytes.data() + offset + header_len;
+  const size_t available = bytes.size() - offset - header_len;
+  if (available < count * static_cast<size_t>(width))
+    throw fail(fmt::format("truncated data: {} bytes for {} elements of {} bytes", available, count, width));
+  std::vector<double> values;
+  if (kind == "f" && width == 8) copy_as_double<double>(data, count, values);
+  else if (kind == "f" && width == 4) copy_as_double<float>(data, count, values);
+  else if (kind == "i" && width == 8) copy_as_double<int64_t>(data, count, values);
+  else if (kind == "i" && width == 4) copy_as_double<int32_t>(data, count, values);
+  else if (kind == "u" && width == 1) copy_as_double<uint8_t>(data, count, values);
+  else if (kind == "b" && width == 1) copy_as_double<uint8_t>(data, count, values);
+  else throw fail(fmt::format("dtype {}{} is not supported (f8, f4, i8, i4, u1, b1 are)", kind, width));
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  for (size_t r = 0; r < rows; ++r)
+    for (size_t c = 0; c < cols; ++c)
+      out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = fortran ? values[c * rows + r] : values[r * cols + c];
+  return out;
+}
+
+}  // namespace io
+}  // namespace v0
+}  // namespace pipe

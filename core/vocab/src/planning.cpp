@@ -1,0 +1,10 @@
+#include <pipe/vocab/planning.h>
+
+namespace pipe {
+inline namespace v0 {
+
+TopDownTerm::~TopDownTerm() = default;
+BottomUpTerm::~BottomUpTerm() = default;
+
+}  // namespace v0
+}  // namespace pipe

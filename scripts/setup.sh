@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages pipe needs, calling apt-get only for those that are missing,
+# so running it again costs a second. The core's list is below; each plugin lists its own in
+# plugins/<name>/packages.txt (one package a line, '#' starts a comment).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+core_packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libxxhash-dev libcli11-dev googletest libgtest-dev libgmock-dev libbenchmark-dev
+  # Debian's default BLAS is the slow reference one.
+  libopenblas0-pthread
+)
+
+wanted=()
+for p in "${core_packages[@]}"; do wanted+=("$p"); done
+for list in plugins/*/packages.txt; do
+  [ -f "$list" ] || continue
+  while read -r line; do
+    line="${line%%#*}"
+    for p in $line; do wanted+=("$p"); done
+  done < "$list"
+done
+
+missing=()
+for p in "${wanted[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [ "$status" = "install ok installed" ] || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#wanted[@]} packages present"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
