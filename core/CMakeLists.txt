@@ -16,12 +16,16 @@ add_library(pipe_engine STATIC ${PIPE_ENGINE_SOURCES})
 add_library(pipe::engine ALIAS pipe_engine)
 target_include_directories(pipe_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_engine PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::XXHASH Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(pipe_engine PRIVATE
-  PIPE_BUILD_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}"
-  PIPE_PLUGIN_SUBDIR="${PIPE_PLUGIN_SUBDIR}"
-  PIPE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(pipe_engine
+  PRIVATE PIPE_BUILD_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}" PIPE_PLUGIN_SUBDIR="${PIPE_PLUGIN_SUBDIR}"
+  PUBLIC PIPE_VERSION="${PROJECT_VERSION}")
 
 file(GLOB PIPE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(pipe_cli ${PIPE_CLI_SOURCES})
 target_link_libraries(pipe_cli PRIVATE pipe::engine CLI11::CLI11)
 set_target_properties(pipe_cli PROPERTIES OUTPUT_NAME pipe)
+
+# pipe_testing: run a stage in-process in unit tests, as the engine would.
+add_library(pipe_testing STATIC src/testing/testing.cpp)
+add_library(pipe::testing ALIAS pipe_testing)
+target_link_libraries(pipe_testing PUBLIC pipe::engine)

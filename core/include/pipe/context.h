@@ -17,14 +17,14 @@
 #include <string_view>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 class PIPE_API Context {
  public:
   virtual ~Context() = default;
 
-  // The value connected to a required input; throws pipe::Error naming the port otherwise.
+  // The value connected to a required input; throws pipeline::Error naming the port otherwise.
   template <class T>
   std::shared_ptr<const T> get(const Input<T>& in) const {
     return cast<T>(input_value(in.index, 0), in.index);
@@ -101,4 +101,4 @@ class PIPE_API Context {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

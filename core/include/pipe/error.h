@@ -1,11 +1,11 @@
-// Errors a stage or the engine raises. A stage reports bad input by throwing pipe::Error with a
+// Errors a stage or the engine raises. A stage reports bad input by throwing pipeline::Error with a
 // message that names the file, row, field or port at fault; the engine adds the stage id.
 #pragma once
 
 #include <stdexcept>
 #include <string>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // A failure the user can fix: bad input data, an unreachable pose, a solver that did not
@@ -22,4 +22,4 @@ class __attribute__((visibility("default"))) Cancelled : public Error {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

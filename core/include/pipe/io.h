@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 namespace io {
 
@@ -35,4 +35,4 @@ nlohmann::json read_json(const std::filesystem::path& path);
 
 }  // namespace io
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

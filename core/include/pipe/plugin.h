@@ -4,7 +4,7 @@
 // objects built with different compilers, standard libraries or Eigen alignment settings
 // corrupt each other's memory. Write one line per plugin:
 //
-//   PIPE_PLUGIN("example", "1.0.0", [](pipe::Registry& r) { r.stage<Scale>(); })
+//   PIPE_PLUGIN("example", "1.0.0", [](pipeline::Registry& r) { r.stage<Scale>(); })
 #pragma once
 
 #include <pipe/registry.h>
@@ -40,7 +40,7 @@ struct pipe_plugin_descriptor {
   const char* name;
   const char* version;
   const char* sdk_build_id;
-  void (*register_all)(pipe::Registry& registry);
+  void (*register_all)(pipeline::Registry& registry);
 };
 }
 
@@ -52,6 +52,6 @@ struct pipe_plugin_descriptor {
     static const pipe_plugin_descriptor descriptor{                                           \
         PIPE_ABI_VERSION, sizeof(pipe_plugin_descriptor), alignof(pipe_plugin_descriptor),    \
         NAME,             VERSION,                        PIPE_SDK_BUILD_ID,                  \
-        [](pipe::Registry& registry) { (REGISTER)(registry); }};                             \
+        [](pipeline::Registry& registry) { (REGISTER)(registry); }};                             \
     return &descriptor;                                                                       \
   }

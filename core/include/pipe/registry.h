@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 using StageFactory = std::function<std::unique_ptr<Stage>()>;
@@ -40,4 +40,4 @@ class PIPE_API Registry {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct PortSpec {
@@ -46,4 +46,4 @@ struct StageSpec {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

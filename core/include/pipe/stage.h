@@ -1,13 +1,13 @@
 // Stage: one step of a pipeline. A stage declares its name, documentation, typed ports and
 // parameters as members, and implements run():
 //
-//   struct Scale : pipe::Stage {
+//   struct Scale : pipeline::Stage {
 //     Scale() : Stage("example.scale", "Multiplies a matrix by a factor.") {}
-//     pipe::Input<pipe::Matrix> x = input<pipe::Matrix>("x", "Matrix to scale.");
-//     pipe::Output<pipe::Matrix> y = output<pipe::Matrix>("y", "The scaled matrix.");
-//     pipe::Param<double> factor = param("factor", 2.0, "Multiplier.").range(-10, 10);
-//     void run(pipe::Context& ctx) const override {
-//       ctx.set(y, pipe::Matrix{ctx.get(x)->data * ctx.param(factor)});
+//     pipeline::Input<pipeline::Matrix> x = input<pipeline::Matrix>("x", "Matrix to scale.");
+//     pipeline::Output<pipeline::Matrix> y = output<pipeline::Matrix>("y", "The scaled matrix.");
+//     pipeline::Param<double> factor = param("factor", 2.0, "Multiplier.").range(-10, 10);
+//     void run(pipeline::Context& ctx) const override {
+//       ctx.set(y, pipeline::Matrix{ctx.get(x)->data * ctx.param(factor)});
 //     }
 //   };
 //
@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 class Context;
@@ -186,4 +186,4 @@ class PIPE_API Stage {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

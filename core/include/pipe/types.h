@@ -13,7 +13,7 @@
 #include <variant>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // A dense double matrix; stored as NumPy .npy (np.load reads it).
@@ -42,7 +42,7 @@ struct PIPE_API Table : Value {
   Table& add(std::string name, std::vector<double> values);
   Table& add(std::string name, std::vector<std::string> values);
   size_t rows() const;
-  // Throws pipe::Error naming the column when it is missing or of the other kind.
+  // Throws pipeline::Error naming the column when it is missing or of the other kind.
   const std::vector<double>& numbers(const std::string& name) const;
   const std::vector<std::string>& strings(const std::string& name) const;
   bool has(const std::string& name) const;
@@ -81,4 +81,4 @@ struct PIPE_API Distribution : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,6 +1,6 @@
 // Values: the immutable data that flows between stages.
 //
-// A value type is a C++ class deriving from pipe::Value that names itself with
+// A value type is a C++ class deriving from pipeline::Value that names itself with
 // PIPE_VALUE_TYPE("Name"). Ports are type-checked by that name when a graph is validated, so
 // two plugins that produce the same type are interchangeable. Values are shared between stages
 // as std::shared_ptr<const T> and never modified after a stage sets them.
@@ -20,7 +20,7 @@
 // (typeinfo, vtables) is one across the host and every plugin.
 #define PIPE_API __attribute__((visibility("default")))
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 class PIPE_API Value {
@@ -33,8 +33,8 @@ class PIPE_API Value {
 
 using ValuePtr = std::shared_ptr<const Value>;
 
-// Declares the type name inside a class deriving from pipe::Value:
-//   struct Mesh : pipe::Value { PIPE_VALUE_TYPE("TriangleMesh"); ... };
+// Declares the type name inside a class deriving from pipeline::Value:
+//   struct Mesh : pipeline::Value { PIPE_VALUE_TYPE("TriangleMesh"); ... };
 #define PIPE_VALUE_TYPE(NAME)                     \
   static constexpr const char* kTypeName = NAME; \
   const char* type_name() const override { return kTypeName; }
@@ -61,4 +61,4 @@ struct ValueTypeInfo {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct StageType {
@@ -52,8 +52,8 @@ class HostRegistry : public Registry {
   std::map<std::string, StageType> stages_;
   std::map<std::string, ValueType> value_types_;
   std::vector<std::string> errors_;
-  std::string plugin_ = "core", version_ = "0.1.0", file_ = "(built in)";
+  std::string plugin_ = "core", version_ = PIPE_VERSION, file_ = "(built in)";
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

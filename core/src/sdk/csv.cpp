@@ -6,7 +6,7 @@
 #include <charconv>
 #include <sstream>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 namespace io {
 namespace {
@@ -117,4 +117,4 @@ Table read_csv(const std::filesystem::path& path) {
 
 }  // namespace io
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

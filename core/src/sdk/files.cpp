@@ -11,7 +11,7 @@
 #include <thread>
 #include <unistd.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 namespace io {
 
@@ -56,4 +56,4 @@ nlohmann::json read_json(const std::filesystem::path& path) {
 
 }  // namespace io
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

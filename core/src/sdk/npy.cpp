@@ -10,7 +10,7 @@
 #include <regex>
 #include <sstream>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 namespace io {
 namespace {
@@ -109,4 +109,4 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
 
 }  // namespace io
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

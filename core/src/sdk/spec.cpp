@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 const char* to_string(ParamType type) {
@@ -32,4 +32,4 @@ const PortSpec* StageSpec::output(const std::string& port) const { return find_n
 const ParamSpec* StageSpec::param(const std::string& name) const { return find_named(params, name); }
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 Table& Table::add(std::string name, std::vector<double> values) {
@@ -54,4 +54,4 @@ const std::string& Distribution::argmax() const {
 }
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,9 +1,9 @@
 #include <pipe/vocab/force_types.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 ForceTypes::~ForceTypes() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,9 +1,9 @@
 #include <pipe/vocab/forces.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 VertexForces::~VertexForces() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 std::string HoiUnit::symbol() const { return fmt::format("s{}_f{}_s{}", pre_state, force_type, post_state); }
@@ -10,4 +10,4 @@ std::string HoiUnit::symbol() const { return fmt::format("s{}_f{}_s{}", pre_stat
 HoiSequences::~HoiSequences() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,9 +1,9 @@
 #include <pipe/vocab/mesh.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 TriangleMesh::~TriangleMesh() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

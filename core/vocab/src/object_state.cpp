@@ -1,9 +1,9 @@
 #include <pipe/vocab/object_state.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 ObjectStates::~ObjectStates() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,10 +1,10 @@
 #include <pipe/vocab/planning.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 TopDownTerm::~TopDownTerm() = default;
 BottomUpTerm::~BottomUpTerm() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,9 +1,9 @@
 #include <pipe/vocab/primitive_forces.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 PrimitiveForces::~PrimitiveForces() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

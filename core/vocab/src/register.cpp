@@ -2,7 +2,7 @@
 
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 namespace vocab {
 namespace {
@@ -22,4 +22,4 @@ void register_all(Registry& registry) {
 
 }  // namespace vocab
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

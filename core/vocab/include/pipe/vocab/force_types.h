@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct ForceSegment {
@@ -34,4 +34,4 @@ struct PIPE_VOCAB_API ForceTypes : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct VertexForceSeries {
@@ -28,4 +28,4 @@ struct PIPE_VOCAB_API VertexForces : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

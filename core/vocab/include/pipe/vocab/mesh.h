@@ -8,7 +8,7 @@
 
 #include <string>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct PIPE_VOCAB_API TriangleMesh : Value {
@@ -20,4 +20,4 @@ struct PIPE_VOCAB_API TriangleMesh : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

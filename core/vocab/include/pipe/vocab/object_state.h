@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct ObjectStateSeries {
@@ -29,4 +29,4 @@ struct PIPE_VOCAB_API ObjectStates : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

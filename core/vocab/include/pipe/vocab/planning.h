@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // p(next action | actions so far), from the grammar's prefix probabilities. The distribution
-// covers the vocabulary plus "end". A prefix the grammar cannot produce throws pipe::Error.
+// covers the vocabulary plus "end". A prefix the grammar cannot produce throws pipeline::Error.
 struct PIPE_VOCAB_API TopDownTerm : Value {
   PIPE_VALUE_TYPE("TopDownTerm");
   ~TopDownTerm() override;
@@ -34,4 +34,4 @@ struct PIPE_VOCAB_API BottomUpTerm : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct PrimitiveForce {
@@ -32,4 +32,4 @@ struct PIPE_VOCAB_API PrimitiveForces : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

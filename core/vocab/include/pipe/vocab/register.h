@@ -7,7 +7,7 @@
 
 #define PIPE_VOCAB_API __attribute__((visibility("default")))
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 namespace vocab {
 
@@ -21,7 +21,7 @@ PIPE_VOCAB_API void register_all(Registry& registry);
 
 }  // namespace vocab
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline
 
 // In a vocabulary .cpp file: PIPE_VOCAB_TYPES(register_mesh_types)
-#define PIPE_VOCAB_TYPES(FN) static ::pipe::vocab::AutoRegister pipe_vocab_registration_##FN(FN);
+#define PIPE_VOCAB_TYPES(FN) static ::pipeline::vocab::AutoRegister pipe_vocab_registration_##FN(FN);

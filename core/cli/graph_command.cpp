@@ -1,0 +1,59 @@
+// `pipe graph FILE --format dot|mermaid`: the pipeline as a picture.
+#include "load_graph.h"
+#include "session.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+
+namespace pipeline {
+inline namespace v0 {
+namespace {
+
+std::string to_dot(const Graph& g) {
+  std::string out = fmt::format("digraph \"{}\" {{\n  rankdir=LR;\n  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n", g.name);
+  for (const auto& n : g.nodes) out += fmt::format("  \"{}\" [label=\"{}\\n{}\"];\n", n.id, n.id, n.type->spec.name);
+  for (const auto& n : g.nodes)
+    for (size_t p = 0; p < n.inputs.size(); ++p)
+      for (const Edge& e : n.inputs[p]) {
+        const Node& from = g.nodes[e.node];
+        out += fmt::format("  \"{}\" -> \"{}\" [label=\"{}→{}\"];\n", from.id, n.id, from.type->spec.outputs[e.port].name,
+                           n.type->spec.inputs[p].name);
+      }
+  return out + "}\n";
+}
+
+std::string to_mermaid(const Graph& g) {
+  std::string out = "flowchart LR\n";
+  for (const auto& n : g.nodes) out += fmt::format("  {}[\"{}<br/>{}\"]\n", n.id, n.id, n.type->spec.name);
+  for (const auto& n : g.nodes)
+    for (size_t p = 0; p < n.inputs.size(); ++p)
+      for (const Edge& e : n.inputs[p]) {
+        const Node& from = g.nodes[e.node];
+        out += fmt::format("  {} -->|{}| {}\n", from.id, from.type->spec.outputs[e.port].name, n.id);
+      }
+  return out;
+}
+
+}  // namespace
+
+void add_graph_command(CLI::App& app, Session& session, int& exit_code) {
+  auto file = std::make_shared<std::string>();
+  auto format = std::make_shared<std::string>("dot");
+  auto overrides = std::make_shared<std::vector<std::string>>();
+  CLI::App* graph = app.add_subcommand("graph", "Print the pipeline graph as Graphviz DOT or Mermaid");
+  graph->add_option("file", *file, "The graph file (YAML)")->required()->check(CLI::ExistingFile);
+  graph->add_option("--format", *format, "dot or mermaid")->check(CLI::IsMember({"dot", "mermaid"}))->capture_default_str();
+  graph->add_option("--set", *overrides, "Override a parameter: stage.param=value");
+  graph->callback([&session, &exit_code, file, format, overrides] {
+    auto g = load_graph(session, *file, *overrides);
+    if (!g) {
+      exit_code = kExitConfig;
+      return;
+    }
+    std::fputs((*format == "dot" ? to_dot(*g) : to_mermaid(*g)).c_str(), stdout);
+  });
+}
+
+}  // namespace v0
+}  // namespace pipeline

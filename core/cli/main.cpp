@@ -1,0 +1,33 @@
+// `pipe`: run, validate, inspect and test dataflow graphs of plugin stages.
+#include "session.h"
+
+#include <pipe/plugin.h>
+
+#include <spdlog/spdlog.h>
+
+int main(int argc, char** argv) {
+  pipeline::Session session;
+  int exit_code = pipeline::kExitOk;
+  CLI::App app{"pipe: plugin dataflow pipelines from human demonstrations to robot manipulation"};
+  app.set_version_flag("--version", std::string("pipe " PIPE_VERSION " (") + PIPE_SDK_BUILD_ID + ")");
+  app.add_option("--plugin-path", session.plugin_dirs, "Directory to load plugins from, before PIPE_PLUGIN_PATH and the built-in ones")
+      ->type_name("DIR");
+  app.add_flag("-v,--verbose", session.verbose, "More log output (repeat for debug)");
+  app.add_flag("-q,--quiet", session.quiet, "Only warnings and errors");
+  app.require_subcommand(1);
+  app.fallthrough();
+
+  pipeline::add_run_commands(app, session, exit_code);
+  pipeline::add_inspect_commands(app, session, exit_code);
+  pipeline::add_graph_command(app, session, exit_code);
+  pipeline::add_exec_command(app, session, exit_code);
+  pipeline::add_cache_command(app, session, exit_code);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : pipeline::kExitConfig;
+  }
+  return exit_code;
+}

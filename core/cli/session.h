@@ -1,0 +1,47 @@
+// What every `pipe` verb shares: global options and the registry with the plugins loaded.
+#pragma once
+
+#include "engine/host_registry.h"
+#include "engine/plugin_loader.h"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pipeline {
+inline namespace v0 {
+
+// Exit codes: configuration errors are 2, runtime failures 1.
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitConfig = 2;
+
+struct Session {
+  std::vector<std::string> plugin_dirs;
+  int verbose = 0;
+  bool quiet = false;
+
+  // Loads the plugins once and reports refused plugins on stderr.
+  HostRegistry& registry();
+  const PluginSet& plugins();
+  // plugins() as recorded in run.json.
+  nlohmann::json plugins_json();
+
+ private:
+  void load();
+  std::unique_ptr<HostRegistry> registry_;
+  PluginSet plugins_;
+};
+
+// Each verb adds its subcommand; the callback stores the exit code in `exit_code`.
+void add_run_commands(CLI::App& app, Session& session, int& exit_code);       // run, validate
+void add_inspect_commands(CLI::App& app, Session& session, int& exit_code);   // plugins, describe
+void add_graph_command(CLI::App& app, Session& session, int& exit_code);      // graph
+void add_exec_command(CLI::App& app, Session& session, int& exit_code);       // exec
+void add_cache_command(CLI::App& app, Session& session, int& exit_code);      // cache
+
+}  // namespace v0
+}  // namespace pipeline

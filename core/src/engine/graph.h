@@ -1,0 +1,54 @@
+// A validated graph: every stage type resolved, parameters converted and defaulted, every
+// input connected to a producer of the right type, nodes in a topological order. Building it
+// collects all errors of the graph file before anything runs.
+#pragma once
+
+#include "diagnostics.h"
+#include "host_registry.h"
+#include "pipeline_file.h"
+
+#include <pipe/stage.h>
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pipeline {
+inline namespace v0 {
+
+struct Edge {
+  size_t node = 0;  // producer, an index into Graph::nodes
+  size_t port = 0;  // its output port
+};
+
+struct Node {
+  std::string id;
+  Mark mark;
+  const StageType* type = nullptr;
+  std::unique_ptr<Stage> stage;
+  nlohmann::json params;                   // every parameter, defaults filled in
+  std::vector<std::vector<Edge>> inputs;   // per input port of the spec, its producers
+  uint64_t seed = 0;                       // derived from the graph seed and the id
+};
+
+struct Graph {
+  std::string name;
+  uint64_t seed = 0;
+  std::vector<std::string> files;
+  std::vector<Node> nodes;  // topological order; ties keep declaration order
+
+  const Node* find(const std::string& id) const;
+  // The fully resolved configuration, as written into run.json.
+  nlohmann::json resolved() const;
+};
+
+// Throws ConfigError with every problem found.
+Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry);
+
+// The seed a stage gets from the graph seed and its id.
+uint64_t stage_seed(uint64_t graph_seed, const std::string& stage_id);
+
+}  // namespace v0
+}  // namespace pipeline

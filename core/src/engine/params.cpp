@@ -1,0 +1,153 @@
+#include "params.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pipeline {
+inline namespace v0 {
+namespace {
+
+std::string describe(const YAML::Node& node) {
+  if (node.IsScalar()) return fmt::format("'{}'", node.Scalar());
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a map";
+  return "nothing";
+}
+
+nlohmann::json untyped(const YAML::Node& node) {
+  if (node.IsMap()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& kv : node) j[kv.first.as<std::string>()] = untyped(kv.second);
+    return j;
+  }
+  if (node.IsSequence()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& item : node) j.push_back(untyped(item));
+    return j;
+  }
+  if (!node.IsScalar()) return nullptr;
+  if (node.Tag() == "!") return node.Scalar();  // quoted: always a string
+  int64_t i;
+  double d;
+  bool b;
+  if (YAML::convert<int64_t>::decode(node, i)) return i;
+  if (YAML::convert<double>::decode(node, d)) return d;
+  if (YAML::convert<bool>::decode(node, b)) return b;
+  return node.Scalar();
+}
+
+// Converts one scalar or collection to `type`; returns an error text, or "" on success.
+std::string convert(ParamType type, const ParamSpec& spec, const YAML::Node& node, const std::filesystem::path& base_dir,
+                    nlohmann::json& out) {
+  auto in_range = [&](double v) -> std::string {
+    if (std::isnan(v)) return "is NaN";
+    if (spec.min && v < *spec.min) return fmt::format("{} is below the minimum {}", v, *spec.min);
+    if (spec.max && v > *spec.max) return fmt::format("{} is above the maximum {}", v, *spec.max);
+    return "";
+  };
+  switch (type) {
+    case ParamType::Int: {
+      int64_t v;
+      if (!node.IsScalar() || !YAML::convert<int64_t>::decode(node, v)) return fmt::format("expected an integer, got {}", describe(node));
+      if (auto e = in_range(static_cast<double>(v)); !e.empty()) return e;
+      out = v;
+      return "";
+    }
+    case ParamType::Float: {
+      double v;
+      if (!node.IsScalar() || !YAML::convert<double>::decode(node, v)) return fmt::format("expected a number, got {}", describe(node));
+      if (auto e = in_range(v); !e.empty()) return e;
+      out = v;
+      return "";
+    }
+    case ParamType::Bool: {
+      bool v;
+      if (!node.IsScalar() || !YAML::convert<bool>::decode(node, v)) return fmt::format("expected true or false, got {}", describe(node));
+      out = v;
+      return "";
+    }
+    case ParamType::String:
+      if (!node.IsScalar()) return fmt::format("expected a string, got {}", describe(node));
+      out = node.Scalar();
+      return "";
+    case ParamType::Path: {
+      if (!node.IsScalar()) return fmt::format("expected a path, got {}", describe(node));
+      std::filesystem::path p = node.Scalar();
+      if (!p.empty() && p.is_relative() && !base_dir.empty()) p = base_dir / p;
+      out = p.empty() ? std::string() : p.lexically_normal().string();
+      return "";
+    }
+    case ParamType::Enum: {
+      if (!node.IsScalar()) return fmt::format("expected one of {}, got {}", fmt::join(spec.choices, ", "), describe(node));
+      const std::string v = node.Scalar();
+      if (std::find(spec.choices.begin(), spec.choices.end(), v) == spec.choices.end())
+        return fmt::format("'{}' is not one of {}{}", v, fmt::join(spec.choices, ", "), did_you_mean(v, spec.choices));
+      out = v;
+      return "";
+    }
+    case ParamType::List: {
+      if (!node.IsSequence()) return fmt::format("expected a list, got {}", describe(node));
+      nlohmann::json list = nlohmann::json::array();
+      size_t index = 0;
+      for (const auto& item : node) {
+        nlohmann::json element;
+        if (auto e = convert(spec.element, spec, item, base_dir, element); !e.empty()) return fmt::format("element {}: {}", index, e);
+        list.push_back(std::move(element));
+        ++index;
+      }
+      out = std::move(list);
+      return "";
+    }
+    case ParamType::Map:
+      if (!node.IsMap()) return fmt::format("expected a map, got {}", describe(node));
+      out = untyped(node);
+      return "";
+  }
+  return "unknown parameter type";
+}
+
+}  // namespace
+
+nlohmann::json resolve_params(const StageSpec& spec, const std::map<std::string, ParamInput>& given, const Mark& stage_mark,
+                              Diagnostics& diagnostics) {
+  std::vector<std::string> names;
+  for (const auto& p : spec.params) names.push_back(p.name);
+  for (const auto& [name, input] : given)
+    if (!spec.param(name))
+      diagnostics.error(input.mark, fmt::format("stage type '{}' has no parameter '{}'{}", spec.name, name, did_you_mean(name, names)));
+
+  nlohmann::json resolved = nlohmann::json::object();
+  for (const auto& p : spec.params) {
+    auto it = given.find(p.name);
+    if (it == given.end()) {
+      if (p.default_value.is_null())
+        diagnostics.error(stage_mark, fmt::format("parameter '{}' of '{}' is required ({})", p.name, spec.name, p.doc));
+      resolved[p.name] = p.default_value;
+      continue;
+    }
+    nlohmann::json value;
+    const std::string problem = convert(p.type, p, it->second.value, it->second.base_dir, value);
+    if (!problem.empty()) {
+      diagnostics.error(it->second.mark, fmt::format("parameter '{}' ({}): {}", p.name, to_string(p.type), problem));
+      resolved[p.name] = p.default_value;
+    } else {
+      resolved[p.name] = std::move(value);
+    }
+  }
+  return resolved;
+}
+
+YAML::Node parse_cli_value(const std::string& text) {
+  try {
+    YAML::Node node = YAML::Load(text);
+    if (node.IsNull()) return YAML::Node(text);
+    return node;
+  } catch (const YAML::Exception&) {
+    return YAML::Node(text);
+  }
+}
+
+}  // namespace v0
+}  // namespace pipeline

@@ -1,0 +1,238 @@
+#include "pipeline_file.h"
+
+#include <pipe/io.h>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <set>
+
+namespace pipeline {
+inline namespace v0 {
+namespace {
+
+Mark mark_of(const YAML::Node& node, const std::string& file) {
+  const YAML::Mark m = node.Mark();
+  return Mark{file, m.line + 1, m.column + 1};
+}
+
+// Keys of a YAML map in order, reporting duplicates (yaml-cpp keeps both silently).
+std::vector<std::pair<YAML::Node, YAML::Node>> entries(const YAML::Node& map, const std::string& file, const char* what,
+                                                       Diagnostics& d) {
+  std::vector<std::pair<YAML::Node, YAML::Node>> out;
+  std::map<std::string, Mark> seen;
+  for (const auto& kv : map) {
+    const std::string key = kv.first.Scalar();
+    const Mark here = mark_of(kv.first, file);
+    if (auto it = seen.find(key); it != seen.end()) {
+      d.error(here, fmt::format("duplicate {} '{}' (first defined at {})", what, key, it->second.str()));
+      continue;
+    }
+    seen.emplace(key, here);
+    out.emplace_back(kv.first, kv.second);
+  }
+  return out;
+}
+
+void parse_input_refs(const YAML::Node& value, const std::string& file, std::vector<InputRef>& refs, Diagnostics& d) {
+  auto one = [&](const YAML::Node& node) {
+    const Mark m = mark_of(node, file);
+    if (!node.IsScalar()) {
+      d.error(m, "an input is written 'stage.port'");
+      return;
+    }
+    const std::string text = node.Scalar();
+    const auto dot = text.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
+      d.error(m, fmt::format("input '{}' is not of the form 'stage.port'", text));
+      return;
+    }
+    refs.push_back({text.substr(0, dot), text.substr(dot + 1), m});
+  };
+  if (value.IsSequence())
+    for (const auto& item : value) one(item);
+  else
+    one(value);
+}
+
+StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::Node& body, const std::string& file,
+                      const std::filesystem::path& base_dir, Diagnostics& d) {
+  StageDecl s;
+  s.id = id;
+  s.mark = id_mark;
+  if (!body.IsMap()) {
+    d.error(id_mark, fmt::format("stage '{}' must be a map with 'use:' and optional 'with:' and 'in:'", id));
+    return s;
+  }
+  static const std::vector<std::string> keys = {"use", "with", "in", "doc"};
+  for (const auto& [k, v] : entries(body, file, "key", d)) {
+    const std::string key = k.Scalar();
+    const Mark km = mark_of(k, file);
+    if (key == "use") {
+      if (!v.IsScalar()) d.error(mark_of(v, file), "'use' takes a stage type name such as 'glove.simulate'");
+      else s.use = v.Scalar(), s.use_mark = mark_of(v, file);
+    } else if (key == "with") {
+      if (v.IsNull()) continue;
+      if (!v.IsMap()) {
+        d.error(mark_of(v, file), "'with' takes a map of parameter values");
+        continue;
+      }
+      for (const auto& [pk, pv] : entries(v, file, "parameter", d)) s.with[pk.Scalar()] = ParamInput{pv, mark_of(pk, file), base_dir};
+    } else if (key == "in") {
+      if (v.IsNull()) continue;
+      if (!v.IsMap()) {
+        d.error(mark_of(v, file), "'in' takes a map of input port: stage.port");
+        continue;
+      }
+      for (const auto& [ik, iv] : entries(v, file, "input", d)) {
+        std::vector<InputRef> refs;
+        parse_input_refs(iv, file, refs, d);
+        s.in[ik.Scalar()] = std::move(refs);
+        s.in_marks[ik.Scalar()] = mark_of(ik, file);
+      }
+    } else if (key != "doc") {
+      d.error(km, fmt::format("unknown key '{}' in stage '{}'{}; a stage has use, with, in, doc", key, id, did_you_mean(key, keys)));
+    }
+  }
+  if (s.use.empty() && !body["use"]) s.use_mark = id_mark;
+  return s;
+}
+
+void merge_stage(StageDecl& base, StageDecl&& over) {
+  if (!over.use.empty() && over.use != base.use) {
+    base.use = over.use;
+    base.use_mark = over.use_mark;
+    base.with.clear();
+  }
+  base.mark = over.mark;
+  for (auto& [k, v] : over.with) base.with[k] = std::move(v);
+  for (auto& [k, v] : over.in) base.in[k] = std::move(v);
+  for (auto& [k, v] : over.in_marks) base.in_marks[k] = v;
+}
+
+PipelineDecl parse_document(const YAML::Node& root, const std::string& file, const std::filesystem::path& base_dir,
+                            std::vector<std::string> chain, Diagnostics& d);
+
+PipelineDecl load_file(const std::filesystem::path& path, std::vector<std::string> chain, Diagnostics& d, const Mark& from) {
+  const std::string file = path.lexically_normal().string();
+  if (std::find(chain.begin(), chain.end(), file) != chain.end()) {
+    d.error(from, fmt::format("'extends' loops back to {}", file));
+    return {};
+  }
+  if (!std::filesystem::exists(path)) {
+    d.error(from.file.empty() ? Mark{file} : from, fmt::format("graph file {} does not exist", file));
+    return {};
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    d.error(Mark{file, e.mark.line + 1, e.mark.column + 1}, fmt::format("YAML syntax: {}", e.msg));
+    return {};
+  }
+  chain.push_back(file);
+  return parse_document(root, file, std::filesystem::absolute(path).parent_path(), std::move(chain), d);
+}
+
+PipelineDecl parse_document(const YAML::Node& root, const std::string& file, const std::filesystem::path& base_dir,
+                            std::vector<std::string> chain, Diagnostics& d) {
+  PipelineDecl p;
+  if (!root.IsMap()) {
+    d.error(Mark{file, 1, 1}, "a graph file is a map with 'pipeline', 'seed' and 'stages'");
+    return p;
+  }
+  if (const YAML::Node ext = root["extends"]) {
+    if (!ext.IsScalar()) d.error(mark_of(ext, file), "'extends' takes the path of another graph file");
+    else p = load_file(base_dir / ext.Scalar(), chain, d, mark_of(ext, file));
+  }
+  p.files.insert(p.files.begin(), file);
+  static const std::vector<std::string> keys = {"pipeline", "seed", "extends", "stages", "description"};
+  bool has_stages = false;
+  for (const auto& [k, v] : entries(root, file, "key", d)) {
+    const std::string key = k.Scalar();
+    if (key == "pipeline") {
+      if (!v.IsScalar()) d.error(mark_of(v, file), "'pipeline' takes a name");
+      else p.name = v.Scalar();
+    } else if (key == "seed") {
+      uint64_t seed;
+      if (!v.IsScalar() || !YAML::convert<uint64_t>::decode(v, seed)) d.error(mark_of(v, file), "'seed' takes a non-negative integer");
+      else p.seed = seed;
+    } else if (key == "stages") {
+      has_stages = true;
+      if (v.IsNull()) continue;
+      if (!v.IsMap()) {
+        d.error(mark_of(v, file), "'stages' takes a map of stage id: {use: ..., with: ..., in: ...}");
+        continue;
+      }
+      for (const auto& [sk, sv] : entries(v, file, "stage id", d)) {
+        const std::string id = sk.Scalar();
+        const Mark sm = mark_of(sk, file);
+        auto existing = std::find_if(p.stages.begin(), p.stages.end(), [&](const StageDecl& s) { return s.id == id; });
+        if (sv.IsNull()) {
+          if (existing != p.stages.end()) p.stages.erase(existing);
+          else d.error(sm, fmt::format("stage '{}' is removed (~) but no parent graph defines it", id));
+          continue;
+        }
+        StageDecl decl = parse_stage(id, sm, sv, file, base_dir, d);
+        if (existing != p.stages.end()) merge_stage(*existing, std::move(decl));
+        else {
+          if (decl.use.empty()) d.error(sm, fmt::format("stage '{}' has no 'use:' naming its stage type", id));
+          p.stages.push_back(std::move(decl));
+        }
+      }
+    } else if (key != "extends" && key != "description") {
+      d.error(mark_of(k, file), fmt::format("unknown top-level key '{}'{}", key, did_you_mean(key, keys)));
+    }
+  }
+  if (!has_stages && !root["extends"]) d.error(Mark{file, 1, 1}, "graph file has no 'stages'");
+  if (p.name.empty()) p.name = std::filesystem::path(file).stem().string();
+  return p;
+}
+
+}  // namespace
+
+StageDecl* PipelineDecl::find(const std::string& id) {
+  auto it = std::find_if(stages.begin(), stages.end(), [&](const StageDecl& s) { return s.id == id; });
+  return it == stages.end() ? nullptr : &*it;
+}
+
+PipelineDecl load_pipeline(const std::filesystem::path& file, Diagnostics& diagnostics) {
+  return load_file(file, {}, diagnostics, Mark{});
+}
+
+PipelineDecl parse_pipeline(const std::string& text, const std::string& origin, const std::filesystem::path& base_dir,
+                            Diagnostics& diagnostics) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    diagnostics.error(Mark{origin, e.mark.line + 1, e.mark.column + 1}, fmt::format("YAML syntax: {}", e.msg));
+    return {};
+  }
+  return parse_document(root, origin, base_dir, {origin}, diagnostics);
+}
+
+void apply_overrides(PipelineDecl& pipeline, const std::vector<std::string>& assignments, Diagnostics& d) {
+  for (const auto& a : assignments) {
+    const Mark m{"--set " + a};
+    const auto eq = a.find('=');
+    const auto dot = a.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+      d.error(m, "expected stage.param=value");
+      continue;
+    }
+    const std::string stage = a.substr(0, dot), param = a.substr(dot + 1, eq - dot - 1);
+    StageDecl* s = pipeline.find(stage);
+    if (!s) {
+      std::vector<std::string> ids;
+      for (const auto& st : pipeline.stages) ids.push_back(st.id);
+      d.error(m, fmt::format("no stage '{}' in pipeline '{}'{}", stage, pipeline.name, did_you_mean(stage, ids)));
+      continue;
+    }
+    s->with[param] = ParamInput{parse_cli_value(a.substr(eq + 1)), m, std::filesystem::current_path()};
+  }
+}
+
+}  // namespace v0
+}  // namespace pipeline

@@ -1,0 +1,60 @@
+// Graph files: YAML pipelines as the user wrote them, with `extends:` inheritance and
+// command-line overrides applied, every node keeping its file:line:column.
+//
+//   pipeline: mirroring
+//   seed: 7
+//   extends: base.yaml            # optional; this file's stages override the parent's
+//   stages:
+//     demos:  {use: glove.simulate, with: {count: 10}}
+//     forces: {use: glove.project_forces, in: {demos: demos.demonstrations}}
+//
+// Overriding a stage merges `with` and `in` key by key; a new `use` replaces the stage type and
+// drops the parent's `with` (its parameters belonged to the old type); `name: ~` removes a stage.
+#pragma once
+
+#include "diagnostics.h"
+#include "params.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pipeline {
+inline namespace v0 {
+
+struct InputRef {
+  std::string stage;
+  std::string port;
+  Mark mark;
+};
+
+struct StageDecl {
+  std::string id;
+  Mark mark;
+  std::string use;
+  Mark use_mark;
+  std::map<std::string, ParamInput> with;
+  std::map<std::string, std::vector<InputRef>> in;
+  std::map<std::string, Mark> in_marks;
+};
+
+struct PipelineDecl {
+  std::string name;
+  uint64_t seed = 0;
+  std::vector<std::string> files;  // the file and every file it extends
+  std::vector<StageDecl> stages;   // in order of first declaration
+  StageDecl* find(const std::string& id);
+};
+
+// Reads a graph file and everything it extends. Errors go to `diagnostics`.
+PipelineDecl load_pipeline(const std::filesystem::path& file, Diagnostics& diagnostics);
+// The same from text; `origin` names it in messages, `base_dir` resolves relative paths.
+PipelineDecl parse_pipeline(const std::string& text, const std::string& origin, const std::filesystem::path& base_dir,
+                            Diagnostics& diagnostics);
+// Applies "stage.param=value" overrides (--set).
+void apply_overrides(PipelineDecl& pipeline, const std::vector<std::string>& assignments, Diagnostics& diagnostics);
+
+}  // namespace v0
+}  // namespace pipeline

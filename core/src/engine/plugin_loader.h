@@ -1,0 +1,39 @@
+// Finding and loading plugins: --plugin-path directories, then PIPE_PLUGIN_PATH, then the plugin
+// directory of this build (found relative to the executable, so no environment is needed).
+// A plugin is refused, with one line naming the file, when dlopen fails, the entry symbol is
+// missing, or its ABI version or SDK build id differs from the host's. Loaded plugins stay
+// resident: their code registered types that live as long as the process.
+#pragma once
+
+#include "host_registry.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pipeline {
+inline namespace v0 {
+
+struct PluginInfo {
+  std::string name;
+  std::string version;
+  std::string file;
+  std::vector<std::string> stages;
+};
+
+struct PluginSet {
+  std::vector<PluginInfo> loaded;
+  std::vector<std::string> errors;  // one line each: refused files, duplicate registrations
+  std::vector<std::string> notes;   // shadowed plugins
+};
+
+std::vector<std::filesystem::path> plugin_search_path(const std::vector<std::filesystem::path>& extra_dirs);
+
+// Loads every `*.so` in the directories, in order; a plugin name seen before is skipped.
+PluginSet load_plugins(HostRegistry& registry, const std::vector<std::filesystem::path>& dirs);
+
+// Loads one file into `set`; returns whether it was accepted.
+bool load_plugin_file(HostRegistry& registry, const std::filesystem::path& file, PluginSet& set);
+
+}  // namespace v0
+}  // namespace pipeline

@@ -1,0 +1,372 @@
+#include "runner.h"
+
+#include "cache.h"
+#include "execute.h"
+#include "hash.h"
+#include "value_files.h"
+
+#include <pipe/error.h>
+#include <pipe/io.h>
+
+#include <fmt/format.h>
+#include <spdlog/logger.h>
+#include <spdlog/sinks/basic_file_sink.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <ctime>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+namespace pipeline {
+inline namespace v0 {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const char* to_string(StageStatus status) {
+  switch (status) {
+    case StageStatus::NotRun: return "not run";
+    case StageStatus::Ran: return "ran";
+    case StageStatus::Cached: return "cached";
+    case StageStatus::Failed: return "FAILED";
+    case StageStatus::Cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string timestamp() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y%m%d-%H%M%S", &tm);
+  return buffer;
+}
+
+fs::path make_run_dir(const Graph& graph, const RunOptions& options) {
+  if (!options.out_dir.empty()) {
+    fs::create_directories(options.out_dir);
+    return options.out_dir;
+  }
+  const fs::path base = options.runs_root / graph.name / timestamp();
+  fs::path dir = base;
+  for (int n = 2; fs::exists(dir); ++n) dir = base.string() + "-" + std::to_string(n);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Path parameters enter the key by the content they name, so editing a recording reruns.
+nlohmann::json params_for_key(const StageSpec& spec, const nlohmann::json& params) {
+  nlohmann::json out = params;
+  auto content = [](const nlohmann::json& p) -> nlohmann::json {
+    const std::string path = p.get<std::string>();
+    if (path.empty()) return p;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return {{"path", path}, {"content", "missing"}};
+    return {{"path", path}, {"content", hash_path(path)}};
+  };
+  for (const auto& p : spec.params) {
+    if (p.type == ParamType::Path) out[p.name] = content(params.at(p.name));
+    if (p.type == ParamType::List && p.element == ParamType::Path)
+      for (auto& item : out[p.name]) item = content(item);
+  }
+  return out;
+}
+
+bool cacheable(const StageSpec& spec, const HostRegistry& registry) {
+  for (const auto& out : spec.outputs) {
+    const ValueType* t = registry.value_type(out.type);
+    if (!t || !t->info.codec) return false;
+  }
+  return true;
+}
+
+class Pool {
+ public:
+  explicit Pool(unsigned n) {
+    for (unsigned i = 0; i < n; ++i) workers_.emplace_back([this] { work(); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  void submit(std::function<void()> task) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      tasks_.push_back(std::move(task));
+    }
+    cv_.notify_one();
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      std::function<void()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [&] { return stop_ || !tasks_.empty(); });
+        if (tasks_.empty()) return;
+        task = std::move(tasks_.front());
+        tasks_.pop_front();
+      }
+      task();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::function<void()>> tasks_;
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace
+
+RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunOptions& options) {
+  const auto started = Clock::now();
+  const unsigned jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  RunReport report;
+  report.run_dir = make_run_dir(graph, options);
+  const size_t n = graph.nodes.size();
+  report.stages.resize(n);
+  report.outputs.resize(n);
+  report.hashes.resize(n);
+  for (size_t i = 0; i < n; ++i) report.stages[i].id = graph.nodes[i].id, report.stages[i].use = graph.nodes[i].type->spec.name;
+
+  auto board = std::make_shared<ProgressBoard>(options.interactive, std::chrono::seconds(10));
+  std::vector<spdlog::sink_ptr> sinks;
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((report.run_dir / "log.txt").string(), true);
+  file_sink->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%n] [%l] %v");
+  sinks.push_back(file_sink);
+  if (options.console) {
+    auto console = std::make_shared<ConsoleSink>(board);
+    console->set_pattern("[%n] %^%l%$: %v");
+    sinks.push_back(console);
+  }
+  spdlog::logger log("pipe", sinks.begin(), sinks.end());
+  log.set_level(options.level);
+
+  Cache cache(options.cache_dir);
+  const unsigned stage_threads = std::max(1u, jobs);
+
+  // Runs node i on a worker; everything it touches besides its own report slot is read-only
+  // until it signals completion under `mutex`.
+  auto run_node = [&](size_t i) {
+    const Node& node = graph.nodes[i];
+    const StageSpec& spec = node.type->spec;
+    StageReport& r = report.stages[i];
+    const auto t0 = Clock::now();
+    try {
+      StageInvocation inv;
+      inv.stage = node.stage.get();
+      inv.id = node.id;
+      inv.params = &node.params;
+      inv.seed = node.seed;
+      inv.threads = stage_threads;
+      inv.sinks = sinks;
+      inv.level = options.level;
+      inv.artifacts = report.run_dir / "artifacts" / node.id;
+      inv.cancel = options.cancel;
+      inv.progress = board.get();
+      inv.inputs.resize(spec.inputs.size());
+      nlohmann::json input_hashes = nlohmann::json::object();
+      for (size_t p = 0; p < spec.inputs.size(); ++p)
+        for (const Edge& e : node.inputs[p]) {
+          inv.inputs[p].push_back(report.outputs[e.node][e.port]);
+          input_hashes[spec.inputs[p].name].push_back(report.hashes[e.node][e.port]);
+        }
+
+      const bool can_cache = options.use_cache && cacheable(spec, registry);
+      nlohmann::json components;
+      if (options.use_cache) {
+        nlohmann::json codecs = nlohmann::json::object();
+        for (const auto& out : spec.outputs) {
+          const auto* t = registry.value_type(out.type);
+          codecs[out.name] = fmt::format("{}@{}", out.type, t && t->info.codec ? t->info.codec->version : 0);
+        }
+        components = {{"stage", spec.name},   {"plugin", node.type->plugin}, {"version", node.type->version},
+                      {"params", params_for_key(spec, node.params)}, {"inputs", input_hashes}, {"seed", node.seed},
+                      {"outputs", codecs}};
+        r.key = Cache::key_of(components);
+        if (options.explain) {
+          auto before = cache.previous(graph.name, node.id);
+          r.explanation = before ? explain_difference(before->at("components"), components) : "first run of this stage";
+        }
+      }
+
+      if (can_cache && !options.rerun.count(node.id)) {
+        std::string why;
+        if (auto hit = cache.load(r.key, spec, registry, why)) {
+          report.outputs[i] = std::move(hit->values);
+          report.hashes[i] = std::move(hit->hashes);
+          if (fs::exists(hit->artifacts)) link_or_copy_tree(hit->artifacts, inv.artifacts);
+          if (options.save_outputs)
+            for (size_t o = 0; o < spec.outputs.size(); ++o) {
+              const auto* t = registry.value_type(report.outputs[i][o]->type_name());
+              const std::string file = payload_name(spec.outputs[o].name, *t->info.codec);
+              const fs::path to = report.run_dir / "outputs" / node.id;
+              link_or_copy(hit->entry / file, to / file);
+              link_or_copy(hit->entry / (file + ".meta.json"), to / (file + ".meta.json"));
+            }
+          r.status = StageStatus::Cached;
+          r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+          cache.remember(graph.name, node.id, r.key, components);
+          log.info("{}: cached ({})", node.id, options.explain ? r.explanation : "unchanged");
+          return;
+        }
+        if (why != "no cache entry") log.warn("{}: {}", node.id, why);
+        if (options.explain) r.explanation += why == "no cache entry" ? "" : "; " + why;
+      } else if (options.explain) {
+        r.explanation = !options.use_cache ? "cache disabled (--no-cache)"
+                        : options.rerun.count(node.id) ? "--rerun " + node.id
+                                                       : "outputs of an in-memory type are never cached";
+      }
+
+      board->start(node.id);
+      log.info("{}: running {}{}", node.id, spec.name, options.explain && !r.explanation.empty() ? " (" + r.explanation + ")" : "");
+      StageOutcome outcome;
+      try {
+        outcome = execute_stage(inv);
+      } catch (...) {
+        board->finish(node.id);
+        throw;
+      }
+      board->finish(node.id);
+      r.warnings = std::move(outcome.warnings);
+      if (can_cache) {
+        report.hashes[i] = cache.store(r.key, components, spec, outcome.outputs, registry, inv.artifacts);
+        cache.remember(graph.name, node.id, r.key, components);
+      } else {
+        // In-memory values are identified by what produced them.
+        const std::string recipe = options.use_cache ? r.key : hash_hex(fmt::format("{}#{}", node.id, node.seed));
+        for (const auto& out : spec.outputs) report.hashes[i].push_back(hash_hex(recipe + "." + out.name));
+      }
+      if (options.save_outputs)
+        for (size_t o = 0; o < spec.outputs.size(); ++o) {
+          const ValueType* t = registry.value_type(outcome.outputs[o]->type_name());
+          if (!t || !t->info.codec) continue;
+          write_value(*outcome.outputs[o], *t, report.run_dir / "outputs" / node.id / payload_name(spec.outputs[o].name, *t->info.codec));
+        }
+      report.outputs[i] = std::move(outcome.outputs);
+      r.status = StageStatus::Ran;
+    } catch (const Cancelled&) {
+      r.status = StageStatus::Cancelled;
+      r.error = "cancelled";
+    } catch (const std::exception& e) {
+      r.status = StageStatus::Failed;
+      r.error = e.what();
+      log.error("stage '{}' ({}) failed: {}", node.id, node.type->spec.name, e.what());
+    }
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+
+  // Scheduling: a node is ready when all its producers finished; after a failure or Ctrl-C no
+  // new node starts, the running ones finish, and the finished ones keep their outputs.
+  std::vector<size_t> waiting(n, 0);
+  std::vector<std::vector<size_t>> consumers(n);
+  for (size_t i = 0; i < n; ++i) {
+    std::set<size_t> producers;
+    for (const auto& port : graph.nodes[i].inputs)
+      for (const Edge& e : port) producers.insert(e.node);
+    waiting[i] = producers.size();
+    for (size_t p : producers) consumers[p].push_back(i);
+  }
+  std::mutex mutex;
+  std::condition_variable done_cv;
+  std::deque<size_t> done;
+  std::set<size_t> ready;
+  for (size_t i = 0; i < n; ++i)
+    if (waiting[i] == 0) ready.insert(i);
+  size_t running = 0, finished = 0;
+  bool stop = false;
+  {
+    Pool pool(jobs);
+    std::unique_lock<std::mutex> lock(mutex);
+    while (finished < n) {
+      const bool cancelled = options.cancel && options.cancel->load();
+      if (cancelled && !stop) {
+        log.warn("cancelling: waiting for {} running stage(s) to finish", running);
+        stop = true;
+      }
+      while (!stop && !ready.empty() && running < jobs) {
+        const size_t i = *ready.begin();  // lowest index first: a deterministic order
+        ready.erase(ready.begin());
+        ++running;
+        pool.submit([&, i] {
+          run_node(i);
+          std::lock_guard<std::mutex> g(mutex);
+          done.push_back(i);
+          done_cv.notify_one();
+        });
+      }
+      if (running == 0) break;
+      done_cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return !done.empty(); });
+      while (!done.empty()) {
+        const size_t i = done.front();
+        done.pop_front();
+        --running;
+        ++finished;
+        const StageStatus s = report.stages[i].status;
+        if (s == StageStatus::Failed || s == StageStatus::Cancelled) {
+          stop = true;
+          continue;
+        }
+        for (size_t c : consumers[i])
+          if (--waiting[c] == 0) ready.insert(c);
+      }
+    }
+  }
+
+  bool failed = false, cancelled = options.cancel && options.cancel->load();
+  for (auto& s : report.stages) {
+    failed |= s.status == StageStatus::Failed;
+    cancelled |= s.status == StageStatus::Cancelled;
+    if (s.status == StageStatus::NotRun && cancelled) s.status = StageStatus::Cancelled;
+  }
+  report.exit_code = failed ? 1 : cancelled ? 130 : 0;
+  report.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+
+  nlohmann::json stages = nlohmann::json::array();
+  for (size_t i = 0; i < n; ++i) {
+    const auto& s = report.stages[i];
+    nlohmann::json j = {{"id", s.id},     {"use", s.use},         {"status", to_string(s.status)},
+                        {"seconds", s.seconds}, {"cached", s.status == StageStatus::Cached}, {"key", s.key},
+                        {"warnings", s.warnings}};
+    if (!s.error.empty()) j["error"] = s.error;
+    if (!s.explanation.empty()) j["explanation"] = s.explanation;
+    stages.push_back(std::move(j));
+  }
+  nlohmann::json record = {{"pipeline", graph.name},
+                           {"pipe_version", PIPE_VERSION},
+                           {"exit_status", report.exit_code},
+                           {"seconds", report.seconds},
+                           {"jobs", jobs},
+                           {"cache", options.use_cache ? fs::absolute(options.cache_dir).string() : "disabled"},
+                           {"plugins", options.plugins},
+                           {"config", graph.resolved()},
+                           {"stages", stages}};
+  io::write_json(report.run_dir / "run.json", record);
+  log.flush();
+  return report;
+}
+
+std::string summary_table(const RunReport& report) {
+  size_t width = 5;
+  for (const auto& s : report.stages) width = std::max(width, s.id.size());
+  std::string out = fmt::format("{:<{}}  {:<9}  {:>9}  {}\n", "stage", width, "status", "time", "cached");
+  for (const auto& s : report.stages)
+    out += fmt::format("{:<{}}  {:<9}  {:>8.3f}s  {}\n", s.id, width, to_string(s.status), s.seconds,
+                       s.status == StageStatus::Cached ? "yes" : "no");
+  return out;
+}
+
+}  // namespace v0
+}  // namespace pipeline

@@ -1,0 +1,66 @@
+#include "value_files.h"
+
+#include <pipe/error.h>
+#include <pipe/io.h>
+
+#include <fmt/format.h>
+
+namespace pipeline {
+inline namespace v0 {
+
+namespace fs = std::filesystem;
+
+std::string payload_name(const std::string& port, const Codec& codec) {
+  return codec.extension.empty() ? port : port + "." + codec.extension;
+}
+
+static fs::path sidecar(const fs::path& payload) { return payload.string() + ".meta.json"; }
+
+void write_value(const Value& value, const ValueType& type, const fs::path& payload) {
+  if (!type.info.codec) throw Error(fmt::format("value type '{}' has no codec and cannot be written to a file", type.info.name));
+  const Codec& codec = *type.info.codec;
+  if (payload.has_parent_path()) fs::create_directories(payload.parent_path());
+  if (codec.extension.empty()) {
+    // Directory codecs write into a fresh directory, renamed into place when complete.
+    const fs::path tmp = payload.string() + ".partial";
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    codec.write(value, tmp);
+    fs::remove_all(payload);
+    fs::rename(tmp, payload);
+  } else {
+    codec.write(value, payload);
+  }
+  io::write_json(sidecar(payload), {{"type", type.info.name}, {"format_version", codec.version}, {"writer", "pipe " PIPE_VERSION}});
+}
+
+ValuePtr read_value(const fs::path& payload, const std::string& expected, const HostRegistry& registry) {
+  if (!fs::exists(payload)) throw Error(fmt::format("{}: no such file", payload.string()));
+  std::string type_name = expected;
+  int version = 0;
+  if (fs::exists(sidecar(payload))) {
+    const auto meta = io::read_json(sidecar(payload));
+    if (!meta.contains("type") || !meta.contains("format_version"))
+      throw Error(fmt::format("{}: sidecar lacks 'type' or 'format_version'", sidecar(payload).string()));
+    type_name = meta["type"].get<std::string>();
+    version = meta["format_version"].get<int>();
+    if (expected != Value::kTypeName && type_name != expected)
+      throw Error(fmt::format("{} holds a {}, expected a {}", payload.string(), type_name, expected));
+  } else if (expected == Value::kTypeName) {
+    throw Error(fmt::format("{}: no {} sidecar says which type it holds", payload.string(), sidecar(payload).filename().string()));
+  }
+  const ValueType* type = registry.value_type(type_name);
+  if (!type) throw Error(fmt::format("{} holds type '{}', which no loaded plugin registers", payload.string(), type_name));
+  if (!type->info.codec) throw Error(fmt::format("value type '{}' has no codec and cannot be read from a file", type_name));
+  const Codec& codec = *type->info.codec;
+  if (version == 0) version = codec.version;
+  if (version < codec.min_version || version > codec.version)
+    throw Error(fmt::format("{} was written in {} format version {}; this pipe reads versions {} to {}", payload.string(), type_name,
+                            version, codec.min_version, codec.version));
+  ValuePtr value = codec.read(payload, version);
+  if (!value) throw Error(fmt::format("{}: the {} codec returned nothing", payload.string(), type_name));
+  return value;
+}
+
+}  // namespace v0
+}  // namespace pipeline

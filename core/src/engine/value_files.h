@@ -1,0 +1,26 @@
+// Values on disk: the codec's payload plus a small sidecar `<payload>.meta.json` carrying the
+// type name and format version, so a newer pipe never silently misreads an older file.
+#pragma once
+
+#include "host_registry.h"
+
+#include <pipe/value.h>
+
+#include <filesystem>
+#include <string>
+
+namespace pipeline {
+inline namespace v0 {
+
+// "port.npy", or "port" for directory codecs.
+std::string payload_name(const std::string& port, const Codec& codec);
+
+// Writes payload and sidecar; throws pipeline::Error when the type has no codec.
+void write_value(const Value& value, const ValueType& type, const std::filesystem::path& payload);
+
+// Reads a value the port of type `expected` accepts ("Value" accepts any). Without a sidecar the
+// payload is taken to be `expected` in its current format (files made by other tools, e.g. NumPy).
+ValuePtr read_value(const std::filesystem::path& payload, const std::string& expected, const HostRegistry& registry);
+
+}  // namespace v0
+}  // namespace pipeline

@@ -1,0 +1,64 @@
+#include <pipe/testing.h>
+
+#include "engine/execute.h"
+#include "engine/params.h"
+
+#include <spdlog/sinks/stdout_sinks.h>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <random>
+
+namespace pipeline {
+inline namespace v0 {
+namespace testing {
+
+StageResult run_stage(const Stage& stage, const Inputs& inputs, const nlohmann::json& params, uint64_t seed,
+                      const std::filesystem::path& artifacts) {
+  const StageSpec& spec = stage.spec();
+  Diagnostics diagnostics;
+  std::map<std::string, ParamInput> given;
+  if (!params.is_object()) throw Error("parameters must be a JSON object");
+  for (auto it = params.begin(); it != params.end(); ++it)
+    given[it.key()] = ParamInput{YAML::Load(it.value().dump()), Mark{"params." + it.key()}, std::filesystem::current_path()};
+  const nlohmann::json resolved = resolve_params(spec, given, Mark{spec.name}, diagnostics);
+
+  StageInvocation inv;
+  inv.stage = &stage;
+  inv.id = spec.name;
+  inv.params = &resolved;
+  inv.seed = seed;
+  inv.threads = 1;
+  inv.inputs.resize(spec.inputs.size());
+  for (const auto& [port, values] : inputs) {
+    const PortSpec* in = spec.input(port);
+    if (!in) {
+      diagnostics.error(Mark{"inputs"}, fmt::format("'{}' has no input '{}'", spec.name, port));
+      continue;
+    }
+    if (values.size() > 1 && !in->multiple) diagnostics.error(Mark{"inputs"}, fmt::format("input '{}' takes one value", port));
+    for (const auto& v : values)
+      if (v && in->type != Value::kTypeName && in->type != v->type_name())
+        diagnostics.error(Mark{"inputs"}, fmt::format("input '{}' takes a {}, got a {}", port, in->type, v->type_name()));
+    inv.inputs[static_cast<size_t>(in - spec.inputs.data())] = values;
+  }
+  for (size_t p = 0; p < spec.inputs.size(); ++p)
+    if (spec.inputs[p].required && inv.inputs[p].empty())
+      diagnostics.error(Mark{"inputs"}, fmt::format("required input '{}' is missing", spec.inputs[p].name));
+  if (!diagnostics.empty()) throw Error(diagnostics.str());
+
+  inv.sinks.push_back(std::make_shared<spdlog::sinks::stderr_sink_mt>());
+  inv.level = spdlog::level::warn;
+  inv.artifacts = artifacts.empty() ? std::filesystem::temp_directory_path() /
+                                          fmt::format("pipe-artifacts-{}", std::random_device()())
+                                    : artifacts;
+  StageOutcome outcome = execute_stage(inv);
+  StageResult result;
+  for (size_t o = 0; o < spec.outputs.size(); ++o) result.outputs[spec.outputs[o].name] = outcome.outputs[o];
+  result.warnings = std::move(outcome.warnings);
+  return result;
+}
+
+}  // namespace testing
+}  // namespace v0
+}  // namespace pipeline

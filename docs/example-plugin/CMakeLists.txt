@@ -1,0 +1,8 @@
+# Builds the example plugin inside the pipe build, or on its own against an installed pipe:
+#   cmake -S docs/example-plugin -B build-example -DCMAKE_PREFIX_PATH=/path/to/install
+cmake_minimum_required(VERSION 3.22)
+if(NOT TARGET pipe::sdk)
+  project(pipe_example_plugin LANGUAGES CXX)
+  find_package(pipe 0.1 REQUIRED)
+endif()
+pipe_add_plugin(example SOURCES example_plugin.cpp NO_INSTALL)
