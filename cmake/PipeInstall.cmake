@@ -9,6 +9,7 @@ install(TARGETS pipe_sdk pipe_vocab EXPORT pipeTargets
         LIBRARY DESTINATION lib
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS pipe_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY DESTINATION ${PIPE_PLUGIN_SUBDIR})
 set_target_properties(pipe_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 set_target_properties(pipe_vocab PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(EXPORT pipeTargets NAMESPACE pipe:: DESTINATION lib/cmake/pipe)

@@ -2,7 +2,8 @@
 #
 # A GoogleTest executable registered with ctest. Tests find the real data through
 # PIPE_SHARED_DIR (the `shared` folder beside the checkout), the built `pipe` through
-# PIPE_BINARY, and the repository through PIPE_SOURCE_DIR; see tests/support/test_env.h.
+# PIPE_BINARY, and the repository through PIPE_SOURCE_DIR: environment variables of those
+# names, or the values this build was configured with; see tests/support/test_env.h.
 set(PIPE_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared CACHE PATH "The shared data folder beside the checkout")
 function(pipe_add_test NAME)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
@@ -12,5 +13,5 @@ function(pipe_add_test NAME)
   gtest_discover_tests(${NAME}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "PIPE_SHARED_DIR=${PIPE_SHARED_DIR};PIPE_SOURCE_DIR=${PROJECT_SOURCE_DIR};PIPE_BINARY=$<TARGET_FILE:pipe_cli>")
+    PROPERTIES TIMEOUT 900)
 endfunction()

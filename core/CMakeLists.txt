@@ -17,7 +17,7 @@ add_library(pipe::engine ALIAS pipe_engine)
 target_include_directories(pipe_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_engine PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::XXHASH Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(pipe_engine
-  PRIVATE PIPE_BUILD_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}" PIPE_PLUGIN_SUBDIR="${PIPE_PLUGIN_SUBDIR}"
+  PRIVATE PIPE_PLUGIN_SUBDIR="${PIPE_PLUGIN_SUBDIR}"
   PUBLIC PIPE_VERSION="${PROJECT_VERSION}")
 
 file(GLOB PIPE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

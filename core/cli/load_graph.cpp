@@ -10,12 +10,12 @@ std::optional<Graph> load_graph(Session& session, const std::string& file, const
   PipelineDecl decl = load_pipeline(file, diagnostics);
   apply_overrides(decl, overrides, diagnostics);
   HostRegistry& registry = session.registry();
-  if (diagnostics.empty()) {
-    try {
-      return build_graph(decl, registry);
-    } catch (const ConfigError& e) {
-      diagnostics.append(e.diagnostics());
-    }
+  // Build even after file errors, so that one pass reports every problem.
+  try {
+    Graph graph = build_graph(decl, registry);
+    if (diagnostics.empty()) return graph;
+  } catch (const ConfigError& e) {
+    diagnostics.append(e.diagnostics());
   }
   std::fputs(diagnostics.str().c_str(), stderr);
   if (!session.plugins().errors.empty())

@@ -15,8 +15,6 @@ void Session::load() {
   for (const auto& e : registry_->errors())
     if (std::find(plugins_.errors.begin(), plugins_.errors.end(), e) == plugins_.errors.end()) plugins_.errors.push_back(e);
   for (const auto& e : plugins_.errors) std::fprintf(stderr, "pipe: error: %s\n", e.c_str());
-  if (verbose > 0)
-    for (const auto& n : plugins_.notes) std::fprintf(stderr, "pipe: note: %s\n", n.c_str());
 }
 
 HostRegistry& Session::registry() {

@@ -12,18 +12,22 @@
 namespace pipe_test {
 namespace {
 
-std::filesystem::path from_env(const char* name) {
+std::filesystem::path from_env(const char* name, const char* configured) {
   const char* value = std::getenv(name);
-  if (!value || !*value) throw std::runtime_error(std::string(name) + " is not set; run the tests through ctest");
-  return std::filesystem::path(value);
+  return std::filesystem::path(value && *value ? value : configured).lexically_normal();
 }
 
 }  // namespace
 
-std::filesystem::path shared_dir() { return from_env("PIPE_SHARED_DIR"); }
+std::filesystem::path shared_dir() {
+  const auto dir = from_env("PIPE_SHARED_DIR", PIPE_DEFAULT_SHARED_DIR);
+  if (!std::filesystem::is_directory(dir))
+    throw std::runtime_error("the shared data folder " + dir.string() + " does not exist; set PIPE_SHARED_DIR");
+  return dir;
+}
 std::filesystem::path openbottle_dir() { return shared_dir() / "data" / "openbottle"; }
-std::filesystem::path source_dir() { return from_env("PIPE_SOURCE_DIR"); }
-std::filesystem::path pipe_binary() { return from_env("PIPE_BINARY"); }
+std::filesystem::path source_dir() { return from_env("PIPE_SOURCE_DIR", PIPE_DEFAULT_SOURCE_DIR); }
+std::filesystem::path pipe_binary() { return from_env("PIPE_BINARY", PIPE_DEFAULT_BINARY); }
 
 TempDir::TempDir() {
   std::random_device device;

@@ -6,7 +6,8 @@
 
 namespace pipe_test {
 
-// The shared data folder (PIPE_SHARED_DIR); skips nothing: a missing folder fails the test.
+// The shared data folder (PIPE_SHARED_DIR, default ../shared beside the checkout); a missing
+// folder fails the test rather than skipping it.
 std::filesystem::path shared_dir();
 // shared_dir()/data/openbottle
 std::filesystem::path openbottle_dir();

@@ -31,6 +31,8 @@ class HostRegistry : public Registry {
   // Built-in value types (core and shared vocabulary) are registered on construction.
   HostRegistry();
 
+  using Registry::stage;
+  using Registry::value_type;
   void add_stage(StageFactory factory) override;
   void add_value_type(ValueTypeInfo info) override;
 

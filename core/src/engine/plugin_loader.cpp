@@ -30,10 +30,8 @@ std::vector<fs::path> plugin_search_path(const std::vector<fs::path>& extra_dirs
     for (std::string dir; std::getline(list, dir, ':');)
       if (!dir.empty()) dirs.emplace_back(dir);
   }
-  const fs::path beside = executable_dir() / ".." / PIPE_PLUGIN_SUBDIR;
-  std::error_code ec;
-  if (fs::is_directory(beside, ec)) dirs.push_back(fs::canonical(beside));
-  else dirs.emplace_back(PIPE_BUILD_PLUGIN_DIR);
+  // The build tree and the install tree share one layout: bin/pipe and lib/pipe/plugins/.
+  dirs.push_back((executable_dir() / ".." / PIPE_PLUGIN_SUBDIR).lexically_normal());
   return dirs;
 }
 
@@ -75,7 +73,7 @@ bool load_plugin_file(HostRegistry& registry, const fs::path& file, PluginSet& s
   }
   for (const auto& p : set.loaded)
     if (p.name == d->name) {
-      set.notes.push_back(fmt::format("{}: plugin '{}' already loaded from {}; skipped", path, d->name, p.file));
+      set.errors.push_back(fmt::format("plugin '{}' is in both {} and {}; the second is ignored", d->name, p.file, path));
       return false;
     }
   const auto before = registry.stage_names();

@@ -23,13 +23,13 @@ struct PluginInfo {
 
 struct PluginSet {
   std::vector<PluginInfo> loaded;
-  std::vector<std::string> errors;  // one line each: refused files, duplicate registrations
-  std::vector<std::string> notes;   // shadowed plugins
+  std::vector<std::string> errors;  // one line each: refused files, duplicate plugins or stages
 };
 
 std::vector<std::filesystem::path> plugin_search_path(const std::vector<std::filesystem::path>& extra_dirs);
 
-// Loads every `*.so` in the directories, in order; a plugin name seen before is skipped.
+// Loads every `*.so` in the directories, in order; a plugin name seen before is refused (the
+// first found wins, so a PIPE_PLUGIN_PATH copy replaces a built-in one, with an error line).
 PluginSet load_plugins(HostRegistry& registry, const std::vector<std::filesystem::path>& dirs);
 
 // Loads one file into `set`; returns whether it was accepted.

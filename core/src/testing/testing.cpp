@@ -18,9 +18,10 @@ StageResult run_stage(const Stage& stage, const Inputs& inputs, const nlohmann::
   const StageSpec& spec = stage.spec();
   Diagnostics diagnostics;
   std::map<std::string, ParamInput> given;
-  if (!params.is_object()) throw Error("parameters must be a JSON object");
-  for (auto it = params.begin(); it != params.end(); ++it)
-    given[it.key()] = ParamInput{YAML::Load(it.value().dump()), Mark{"params." + it.key()}, std::filesystem::current_path()};
+  if (!params.is_object() && !params.is_null()) throw Error("parameters must be a JSON object");
+  if (params.is_object())
+    for (auto it = params.begin(); it != params.end(); ++it)
+      given[it.key()] = ParamInput{YAML::Load(it.value().dump()), Mark{"params." + it.key()}, std::filesystem::current_path()};
   const nlohmann::json resolved = resolve_params(spec, given, Mark{spec.name}, diagnostics);
 
   StageInvocation inv;

@@ -1,0 +1,25 @@
+# Core engine tests. Plugin tests live beside each plugin, in plugins/<name>/tests/.
+add_subdirectory(plugins)
+
+pipe_add_test(test_core
+  SOURCES
+    core/test_stages.cpp
+    core/validation_test.cpp
+    core/plugin_loading_test.cpp
+    core/scheduling_test.cpp
+    core/cache_test.cpp
+    core/values_test.cpp
+    core/cli_test.cpp
+    core/harness_test.cpp
+  LIBRARIES pipe::engine pipe::testing)
+target_compile_definitions(test_core PRIVATE
+  PIPE_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
+  PIPE_BUILT_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}")
+add_dependencies(test_core pipe_cli pipe_plugin_example test_plugin_bad_abi test_plugin_no_symbol test_plugin_bad_build_id
+                 test_plugin_dup_a test_plugin_dup_b)
+
+# Installs pipe into a temporary prefix, builds docs/example-plugin against it with
+# find_package(pipe), and runs it through PIPE_PLUGIN_PATH.
+add_test(NAME out_of_tree_plugin
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600)

@@ -1,0 +1,108 @@
+// The `pipe` command end to end.
+#include "test_env.h"
+
+#include <pipe/io.h>
+
+#include <gtest/gtest.h>
+
+using pipe_test::run_pipe;
+namespace fs = std::filesystem;
+
+namespace {
+std::string hello() { return (pipe_test::source_dir() / "pipelines" / "hello.yaml").string(); }
+}  // namespace
+
+TEST(Cli, RunThenRerunFromCacheWithIdenticalOutputs) {
+  pipe_test::TempDir dir;
+  auto first = run_pipe("run " + hello() + " --out first -j 1", dir.path());
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("halve   ran"), std::string::npos) << first.output;
+  auto second = run_pipe("run " + hello() + " --out second -j 4 --explain", dir.path());
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("halve   cached"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("draw: cached (nothing changed)"), std::string::npos) << second.output;
+  EXPECT_EQ(pipeline::io::read_file(dir / "first/outputs/halve/y.npy"), pipeline::io::read_file(dir / "second/outputs/halve/y.npy"));
+  const auto record = pipeline::io::read_json(dir / "second" / "run.json");
+  EXPECT_EQ(record["stages"][0]["cached"], true);
+  EXPECT_EQ(record["plugins"].size() >= 1, true);
+}
+
+TEST(Cli, ConfigErrorsExitTwoAndListEveryError) {
+  pipe_test::TempDir dir;
+  pipeline::io::write_file_atomic(dir / "bad.yaml", R"(pipeline: bad
+stages:
+  draw: {use: example.random_matrx}
+  double: {use: example.scale, with: {factr: 3}, in: {x: draw.matrix}}
+)");
+  auto r = run_pipe("validate bad.yaml", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("bad.yaml:3:15: error: unknown stage type 'example.random_matrx' (did you mean 'example.random_matrix'?)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:4:39: error: stage type 'example.scale' has no parameter 'factr' (did you mean 'factor'?)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("2 error(s)"), std::string::npos) << r.output;
+  EXPECT_EQ(run_pipe("run bad.yaml", dir.path()).exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir / "runs"));  // nothing ran
+}
+
+TEST(Cli, ExecRoundTripThroughFiles) {
+  pipe_test::TempDir dir;
+  auto draw = run_pipe("exec example.random_matrix -p rows=2 -p cols=5 --seed 4 -o matrix=m.npy", dir.path());
+  ASSERT_EQ(draw.exit_code, 0) << draw.output;
+  auto scale = run_pipe("exec example.scale -i x=m.npy -p factor=-3 -o y=y.npy", dir.path());
+  ASSERT_EQ(scale.exit_code, 0) << scale.output;
+  const Eigen::MatrixXd m = pipeline::io::read_npy(dir / "m.npy");
+  const Eigen::MatrixXd y = pipeline::io::read_npy(dir / "y.npy");
+  EXPECT_EQ(m.rows(), 2);
+  EXPECT_EQ(m.cols(), 5);
+  EXPECT_EQ(y, -3 * m);
+  EXPECT_EQ(pipeline::io::read_json(dir / "y.npy.meta.json")["type"], "Matrix");
+  auto missing = run_pipe("exec example.scale -o y=z.npy", dir.path());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("required input 'x' (Matrix) is missing"), std::string::npos) << missing.output;
+  auto bad = run_pipe("exec example.scale -i x=y.npy.meta.json -o y=z.npy", dir.path());
+  EXPECT_EQ(bad.exit_code, 1);
+}
+
+TEST(Cli, DescribePluginsAndGraph) {
+  auto d = run_pipe("describe example.scale");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_NE(d.output.find("factor"), std::string::npos);
+  EXPECT_NE(d.output.find("range [-1000000, 1000000]"), std::string::npos) << d.output;
+  EXPECT_EQ(run_pipe("describe example.scal").exit_code, 2);
+  auto p = run_pipe("plugins");
+  EXPECT_NE(p.output.find("example 1.0.0"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find("Distribution"), std::string::npos);
+  auto g = run_pipe("graph " + hello() + " --format dot");
+  ASSERT_EQ(g.exit_code, 0) << g.output;
+  EXPECT_NE(g.output.find("\"draw\" -> \"double\""), std::string::npos) << g.output;
+  auto mm = run_pipe("graph " + hello() + " --format mermaid");
+  EXPECT_NE(mm.output.find("double -->|y| halve"), std::string::npos) << mm.output;
+  EXPECT_EQ(run_pipe("--version").exit_code, 0);
+  EXPECT_EQ(run_pipe("run --help").exit_code, 0);
+}
+
+TEST(Cli, SetOverridesFromTheCommandLine) {
+  pipe_test::TempDir dir;
+  auto r = run_pipe("run " + hello() + " --set draw.rows=6 --out o --no-cache -q", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(pipeline::io::read_npy(dir / "o/outputs/draw/matrix.npy").rows(), 6);
+}
+
+TEST(Cli, CacheVerbs) {
+  pipe_test::TempDir dir;
+  ASSERT_EQ(run_pipe("run " + hello() + " -q", dir.path()).exit_code, 0);
+  auto ls = run_pipe("cache ls", dir.path());
+  EXPECT_NE(ls.output.find("3 entries"), std::string::npos) << ls.output;
+  EXPECT_NE(run_pipe("cache gc", dir.path()).output.find("removed 0 entries"), std::string::npos);
+  EXPECT_NE(run_pipe("cache clear", dir.path()).output.find("removed 3 entries"), std::string::npos);
+}
+
+TEST(Docs, WritingAPluginShowsTheCompiledExampleVerbatim) {
+  const std::string guide = pipeline::io::read_file(pipe_test::source_dir() / "docs" / "writing-a-plugin.md");
+  const std::string source = pipeline::io::read_file(pipe_test::source_dir() / "docs" / "example-plugin" / "example_plugin.cpp");
+  EXPECT_NE(guide.find("```cpp\n" + source + "```"), std::string::npos)
+      << "docs/writing-a-plugin.md must contain docs/example-plugin/example_plugin.cpp verbatim in a ```cpp block";
+}

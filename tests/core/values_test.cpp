@@ -1,0 +1,93 @@
+// Codecs: NumPy, CSV and JSON forms, version checks, sidecars.
+#include "engine/host_registry.h"
+#include "engine/value_files.h"
+#include "test_env.h"
+
+#include <pipe/error.h>
+#include <pipe/io.h>
+#include <pipe/types.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace pipeline;
+
+TEST(Values, NpyRoundTripKeepsShapeOrderAndBits) {
+  pipe_test::TempDir dir;
+  Eigen::MatrixXd m(2, 3);
+  m << 1, 2, 3, 4, 5, std::nextafter(6.0, 7.0);
+  io::write_npy(dir / "m.npy", m);
+  EXPECT_EQ(io::read_npy(dir / "m.npy"), m);
+  const std::string bytes = io::read_file(dir / "m.npy");
+  EXPECT_EQ(bytes.substr(0, 6), "\x93NUMPY");
+  EXPECT_NE(bytes.find("'shape': (2, 3)"), std::string::npos);
+  EXPECT_EQ((bytes.size() - 2 * 3 * 8) % 64, 0u);  // header padded to 64 bytes
+}
+
+TEST(Values, NpyReaderRejectsTruncatedFiles) {
+  pipe_test::TempDir dir;
+  io::write_npy(dir / "m.npy", Eigen::MatrixXd::Ones(4, 4));
+  std::string bytes = io::read_file(dir / "m.npy");
+  io::write_file_atomic(dir / "cut.npy", bytes.substr(0, bytes.size() - 9));
+  try {
+    io::read_npy(dir / "cut.npy");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.npy: not a readable .npy file: truncated data"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Values, CsvRoundTripWithTextAndNumbers) {
+  pipe_test::TempDir dir;
+  Table t;
+  t.add("stage", std::vector<std::string>{"a", "b,c", "say \"hi\""}).add("seconds", std::vector<double>{0.1, 1e-300, -2});
+  io::write_csv(dir / "t.csv", t);
+  Table back = io::read_csv(dir / "t.csv");
+  EXPECT_EQ(back.strings("stage"), t.strings("stage"));
+  EXPECT_EQ(back.numbers("seconds"), t.numbers("seconds"));
+  io::write_file_atomic(dir / "bad.csv", "a,b\n1,2\n3\n");
+  try {
+    io::read_csv(dir / "bad.csv");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: 1 fields, the header has 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Values, DistributionIsAPlainJsonObject) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  Distribution d({{"grasp", 0.75}, {"push", 0.25}});
+  write_value(d, *registry.value_type("Distribution"), dir / "n.json");
+  EXPECT_EQ(io::read_json(dir / "n.json"), nlohmann::json::parse(R"({"grasp": 0.75, "push": 0.25})"));
+  auto back = std::dynamic_pointer_cast<const Distribution>(read_value(dir / "n.json", "Distribution", registry));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->probabilities, d.probabilities);
+  EXPECT_EQ(back->argmax(), "grasp");
+}
+
+TEST(Values, ReaderRefusesUnknownFormatVersionsNamingBoth) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  write_value(Matrix(Eigen::MatrixXd::Zero(1, 1)), *registry.value_type("Matrix"), dir / "m.npy");
+  io::write_json(dir / "m.npy.meta.json", {{"type", "Matrix"}, {"format_version", 7}});
+  try {
+    read_value(dir / "m.npy", "Matrix", registry);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("written in Matrix format version 7; this pipe reads versions 1 to 1"), std::string::npos)
+        << e.what();
+  }
+  io::write_json(dir / "m.npy.meta.json", {{"type", "Table"}, {"format_version", 1}});
+  EXPECT_THROW(read_value(dir / "m.npy", "Matrix", registry), Error);
+}
+
+TEST(Values, FilesFromOtherToolsReadWithoutSidecar) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  io::write_npy(dir / "from_numpy.npy", Eigen::MatrixXd::Identity(2, 2));
+  auto m = std::dynamic_pointer_cast<const Matrix>(read_value(dir / "from_numpy.npy", "Matrix", registry));
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->data, Eigen::MatrixXd::Identity(2, 2));
+}

@@ -1,0 +1,11 @@
+# Deliberately broken plugins for the loader's tests; they live outside the plugin directory.
+function(test_plugin NAME SOURCE)
+  add_library(${NAME} MODULE ${SOURCE})
+  target_link_libraries(${NAME} PRIVATE pipe::sdk)
+  set_target_properties(${NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME} LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+test_plugin(test_plugin_bad_abi bad_abi.cpp)
+test_plugin(test_plugin_bad_build_id bad_build_id.cpp)
+test_plugin(test_plugin_no_symbol no_symbol.cpp)
+test_plugin(test_plugin_dup_a duplicate.cpp)
+test_plugin(test_plugin_dup_b duplicate.cpp)
