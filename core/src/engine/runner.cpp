@@ -15,7 +15,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <ctime>
-#include <deque>
 #include <mutex>
 #include <thread>
 
@@ -85,48 +84,6 @@ bool cacheable(const StageSpec& spec, const HostRegistry& registry) {
   }
   return true;
 }
-
-class Pool {
- public:
-  explicit Pool(unsigned n) {
-    for (unsigned i = 0; i < n; ++i) workers_.emplace_back([this] { work(); });
-  }
-  ~Pool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    for (auto& w : workers_) w.join();
-  }
-  void submit(std::function<void()> task) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      tasks_.push_back(std::move(task));
-    }
-    cv_.notify_one();
-  }
-
- private:
-  void work() {
-    for (;;) {
-      std::function<void()> task;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait(lock, [&] { return stop_ || !tasks_.empty(); });
-        if (tasks_.empty()) return;
-        task = std::move(tasks_.front());
-        tasks_.pop_front();
-      }
-      task();
-    }
-  }
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<std::function<void()>> tasks_;
-  bool stop_ = false;
-  std::vector<std::thread> workers_;
-};
 
 }  // namespace
 
@@ -268,8 +225,10 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
     r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   };
 
-  // Scheduling: a node is ready when all its producers finished; after a failure or Ctrl-C no
-  // new node starts, the running ones finish, and the finished ones keep their outputs.
+  // Scheduling: a node is ready when all its producers finished. Each worker takes the
+  // lowest-numbered ready node, runs it, and releases its consumers itself, so no thread hand-off
+  // sits between two stages. After a failure or Ctrl-C no new node starts, the running ones
+  // finish, and the finished ones keep their outputs.
   std::vector<size_t> waiting(n, 0);
   std::vector<std::vector<size_t>> consumers(n);
   for (size_t i = 0; i < n; ++i) {
@@ -280,49 +239,43 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
     for (size_t p : producers) consumers[p].push_back(i);
   }
   std::mutex mutex;
-  std::condition_variable done_cv;
-  std::deque<size_t> done;
+  std::condition_variable changed;
   std::set<size_t> ready;
   for (size_t i = 0; i < n; ++i)
     if (waiting[i] == 0) ready.insert(i);
-  size_t running = 0, finished = 0;
-  bool stop = false;
-  {
-    Pool pool(jobs);
+  size_t running = 0;
+  bool halted = false;
+  auto halt = [&] { return halted || (options.cancel && options.cancel->load()); };
+  auto all_done = [&] { return running == 0 && (ready.empty() || halt()); };
+  auto worker = [&] {
     std::unique_lock<std::mutex> lock(mutex);
-    while (finished < n) {
-      const bool cancelled = options.cancel && options.cancel->load();
-      if (cancelled && !stop) {
-        log.warn("cancelling: waiting for {} running stage(s) to finish", running);
-        stop = true;
-      }
-      while (!stop && !ready.empty() && running < jobs) {
-        const size_t i = *ready.begin();  // lowest index first: a deterministic order
-        ready.erase(ready.begin());
-        ++running;
-        pool.submit([&, i] {
-          run_node(i);
-          std::lock_guard<std::mutex> g(mutex);
-          done.push_back(i);
-          done_cv.notify_one();
-        });
-      }
-      if (running == 0) break;
-      done_cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return !done.empty(); });
-      while (!done.empty()) {
-        const size_t i = done.front();
-        done.pop_front();
-        --running;
-        ++finished;
-        const StageStatus s = report.stages[i].status;
-        if (s == StageStatus::Failed || s == StageStatus::Cancelled) {
-          stop = true;
-          continue;
-        }
+    for (;;) {
+      changed.wait(lock, [&] { return all_done() || (!halt() && !ready.empty()); });
+      if (all_done()) break;
+      const size_t i = *ready.begin();
+      ready.erase(ready.begin());
+      ++running;
+      lock.unlock();
+      run_node(i);
+      lock.lock();
+      --running;
+      const StageStatus s = report.stages[i].status;
+      if (s == StageStatus::Failed || s == StageStatus::Cancelled) {
+        if (!halted && running > 0) log.warn("stopping: waiting for {} running stage(s) to finish", running);
+        halted = true;
+      } else {
         for (size_t c : consumers[i])
           if (--waiting[c] == 0) ready.insert(c);
       }
+      changed.notify_all();
     }
+    changed.notify_all();
+  };
+  {
+    std::vector<std::thread> workers;
+    for (unsigned w = 1; w < std::min<size_t>(jobs, std::max<size_t>(n, 1)); ++w) workers.emplace_back(worker);
+    worker();
+    for (auto& t : workers) t.join();
   }
 
   bool failed = false, cancelled = options.cancel && options.cancel->load();

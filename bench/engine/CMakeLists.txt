@@ -1,0 +1,1 @@
+pipe_add_benchmark(bench_engine SOURCES engine_bench.cpp LIBRARIES pipe::engine)
