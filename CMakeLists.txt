@@ -12,6 +12,7 @@ endif()
 option(PIPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PIPE_BUILD_TESTS "Build the test suite" ON)
 option(PIPE_BUILD_BENCH "Build the benchmarks" ON)
+option(PIPE_BUILD_PLUGINS "Build the plugins under plugins/ (OFF: the core and its tests only)" ON)
 
 # One output layout for the build tree and the install tree, so `pipe` finds its plugins
 # relative to its own executable in both.
@@ -44,12 +45,14 @@ if(PIPE_BUILD_TESTS)
 endif()
 
 # Every folder under plugins/ with a CMakeLists.txt is a plugin; adding one needs no edit here.
-file(GLOB _plugin_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/plugins/*)
-foreach(_dir IN LISTS _plugin_dirs)
-  if(EXISTS ${_dir}/CMakeLists.txt)
-    add_subdirectory(${_dir})
-  endif()
-endforeach()
+if(PIPE_BUILD_PLUGINS)
+  file(GLOB _plugin_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/plugins/*)
+  foreach(_dir IN LISTS _plugin_dirs)
+    if(EXISTS ${_dir}/CMakeLists.txt)
+      add_subdirectory(${_dir})
+    endif()
+  endforeach()
+endif()
 
 if(PIPE_BUILD_TESTS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
