@@ -1,5 +1,9 @@
 #include "earley.h"
 
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 
@@ -212,6 +216,28 @@ double EarleyChart::log_sentence_probability() const {
   const double end = end_probability();
   if (!(end > 0) || words_.empty()) return -std::numeric_limits<double>::infinity();
   return log_prefix_ + std::log(end);
+}
+
+}  // namespace pipeline::grammar
+
+namespace pipeline::grammar {
+
+NextSymbols predict_next(const EarleyParser& parser, const std::vector<std::string>& prefix) {
+  const std::vector<int> words = parser.rules().encode(prefix);
+  // The chart keeps a shared_ptr to its parser; this one outlives the call.
+  EarleyChart chart(std::shared_ptr<const EarleyParser>(&parser, [](const EarleyParser*) {}));
+  for (size_t i = 0; i < words.size(); ++i)
+    if (chart.scan(words[i]) == 0) {
+      std::string so_far;
+      for (size_t k = 0; k < i; ++k) so_far += (k ? " " : "") + prefix[k];
+      throw Error(fmt::format("the prefix has probability zero: '{}' cannot follow '{}' in this grammar", prefix[i],
+                              so_far.empty() ? "the start" : so_far));
+    }
+  NextSymbols out;
+  out.symbols = parser.rules().terminal_names();
+  chart.next(out.probability, out.end);
+  out.log_prefix_probability = chart.log_prefix_probability();
+  return out;
 }
 
 }  // namespace pipeline::grammar

@@ -12,6 +12,8 @@
 
 #include "rules.h"
 
+#include <string>
+
 #include <memory>
 #include <vector>
 
@@ -91,5 +93,22 @@ class EarleyChart {
   size_t stride_ = 0;
   std::vector<std::vector<int>> buckets_;  // completers by origin
 };
+
+}  // namespace pipeline::grammar
+
+namespace pipeline::grammar {
+
+// What may follow a prefix: p(t | prefix) per terminal (in the grammar's terminal order),
+// p(end | prefix), and log p(prefix ...).
+struct NextSymbols {
+  std::vector<std::string> symbols;
+  std::vector<double> probability;
+  double end = 0;
+  double log_prefix_probability = 0;
+};
+
+// Parses `prefix` once. Throws pipeline::Error listing the vocabulary for an unknown symbol, and
+// naming the first word that cannot follow when the prefix has probability zero.
+NextSymbols predict_next(const EarleyParser& parser, const std::vector<std::string>& prefix);
 
 }  // namespace pipeline::grammar
