@@ -1,0 +1,5 @@
+if(NOT DEFINED PIPE_SHARED_DIR)
+  set(PIPE_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
+endif()
+pipe_add_benchmark(bench_grammar SOURCES bench_grammar.cpp LIBRARIES pipe_grammar_lib)
+target_compile_definitions(bench_grammar PRIVATE PIPE_GRAMMAR_DATA_DIR="${PIPE_SHARED_DIR}/data/openbottle/grammar")
