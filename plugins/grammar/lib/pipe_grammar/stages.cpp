@@ -1,0 +1,424 @@
+#include "stages.h"
+
+#include "dot_format.h"
+#include "earley.h"
+#include "jaog_format.h"
+#include "pcfg_format.h"
+#include "rules.h"
+#include "sample_update.h"
+#include "scores.h"
+#include "span_chart.h"
+#include "text_lines.h"
+#include "tu_learner.h"
+
+#include <pipe/context.h>
+#include <pipe/io.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+
+namespace pipeline::grammar {
+namespace {
+
+std::vector<std::string> words_of(const std::string& text) { return split_words(text); }
+
+Corpus parse_text_corpus(const std::string& text, const std::string& source) {
+  TextLines in(source, text);
+  Corpus c;
+  while (!in.done()) {
+    const std::vector<std::string> words = split_words(in.take("a sentence"));
+    if (words.empty()) continue;
+    std::vector<int> s;
+    for (const std::string& w : words) {
+      int id = c.symbol(w);
+      if (id < 0) {
+        id = static_cast<int>(c.symbols.size());
+        c.symbols.push_back(w);
+      }
+      s.push_back(id);
+    }
+    c.sentences.push_back(std::move(s));
+  }
+  if (c.sentences.empty()) throw Error(fmt::format("{}: no sentences", source));
+  return c;
+}
+
+// Terminal symbols named like hoi units carry them.
+void attach_hoi(AndOrGrammar& g) {
+  for (GrammarNode& n : g.nodes) {
+    if (!n.is_terminal()) continue;
+    int pre = 0, type = 0, post = 0;
+    char tail = 0;
+    if (std::sscanf(n.name.c_str(), "s%d_f%d_s%d%c", &pre, &type, &post, &tail) == 3) n.hoi = HoiUnit{pre, type, post};
+  }
+}
+
+TuLearnerOptions tu_options(const Context& ctx, const InduceStage& s) {
+  TuLearnerOptions o;
+  o.alpha = ctx.param(s.alpha);
+  o.dl1 = ctx.param(s.dl1);
+  o.dl2 = ctx.param(s.dl2);
+  o.dl3 = ctx.param(s.dl3);
+  o.context_range = static_cast<int>(ctx.param(s.context_range));
+  o.beam_size = static_cast<int>(ctx.param(s.beam_size));
+  o.charge_and_node = ctx.param(s.charge_and_node);
+  return o;
+}
+
+// Copies the corpus' hoi units onto the grammar's terminals of the same symbol.
+void carry_hoi(const Corpus& corpus, AndOrGrammar& g) {
+  attach_hoi(g);
+  if (corpus.hoi.empty()) return;
+  for (GrammarNode& n : g.nodes) {
+    const int s = n.is_terminal() ? corpus.symbol(n.name) : -1;
+    if (s >= 0 && corpus.hoi[static_cast<size_t>(s)]) n.hoi = corpus.hoi[static_cast<size_t>(s)];
+  }
+}
+
+nlohmann::json scores_json(const GrammarScores& s) {
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"sentences", s.sentences},
+          {"unparsed", s.unparsed},
+          {"coverage", s.sentences ? 1.0 - static_cast<double>(s.unparsed) / static_cast<double>(s.sentences) : 0.0},
+          {"log_likelihood", s.log_likelihood},
+          {"viterbi_log_likelihood", s.viterbi_log_likelihood},
+          {"size_a", s.size_a},
+          {"score_a", finite(s.score_a)},
+          {"recount_log_likelihood", s.recount_log_likelihood},
+          {"size_b", s.size_b},
+          {"score_b", finite(s.score_b)}};
+}
+
+// Implements the planner's top-down term with an Earley parser over one grammar.
+class EarleyTopDownTerm final : public TopDownTerm {
+ public:
+  explicit EarleyTopDownTerm(const AndOrGrammar& g)
+      : parser_(std::make_shared<EarleyParser>(std::make_shared<GrammarRules>(g))) {}
+  Distribution next(const std::vector<std::string>& prefix) const override {
+    const NextSymbols n = predict_next(*parser_, prefix);
+    Distribution d;
+    for (size_t t = 0; t < n.symbols.size(); ++t) d.probabilities[n.symbols[t]] = n.probability[t];
+    d.probabilities["end"] = n.end;
+    return d;
+  }
+  std::vector<std::string> vocabulary() const override { return parser_->rules().terminal_names(); }
+
+ private:
+  std::shared_ptr<const EarleyParser> parser_;
+};
+
+}  // namespace
+
+ReadCorpusStage::ReadCorpusStage()
+    : Stage("grammar.read_corpus",
+            "Reads a corpus of action sequences: jAOG's sentences.txt or plain text (one sentence a line). Numeric "
+            "terminals can be renamed through an annotation mapping such as OpenBottle's annotation_mapping.txt.") {}
+
+void ReadCorpusStage::run(Context& ctx) const {
+  const std::filesystem::path file = ctx.param(path);
+  const std::string text = io::read_file(file);
+  Corpus c = ctx.param(format) == "jaog" ? parse_jaog_corpus(text, file.string()) : parse_text_corpus(text, file.string());
+  const std::filesystem::path map = ctx.param(mapping);
+  if (!map.empty()) rename_symbols(c, read_symbol_mapping(map), ctx.param(mapping_offset), file.string());
+  ctx.log().info("{}: {} sentences over {} symbols", file.string(), c.sentences.size(), c.symbols.size());
+  ctx.set(corpus, std::move(c));
+}
+
+CorpusFromHoiStage::CorpusFromHoiStage()
+    : Stage("grammar.corpus_from_hoi",
+            "Turns hoi-unit sequences (mirroring paper, section 3.1) into a corpus whose terminals are the hoi units, "
+            "so that the T-AOG induced from it carries pre-state, force type and post-state on every terminal.") {}
+
+void CorpusFromHoiStage::run(Context& ctx) const {
+  const auto h = ctx.get(hoi);
+  Corpus c;
+  for (const std::vector<HoiUnit>& seq : h->sequences) {
+    std::vector<int> s;
+    for (const HoiUnit& u : seq) {
+      int id = c.symbol(u.symbol());
+      if (id < 0) {
+        id = static_cast<int>(c.symbols.size());
+        c.symbols.push_back(u.symbol());
+        c.hoi.push_back(u);
+      }
+      s.push_back(id);
+    }
+    if (s.empty()) throw Error(fmt::format("input 'hoi': demonstration {} has no hoi units", c.sentences.size() + 1));
+    c.sentences.push_back(std::move(s));
+  }
+  if (c.sentences.empty()) throw Error("input 'hoi': no sequences");
+  ctx.set(corpus, std::move(c));
+}
+
+LoadStage::LoadStage()
+    : Stage("grammar.load",
+            "Loads a stochastic And-Or grammar from jAOG's grammar.txt or from a probabilistic CFG in the "
+            "'lhs -> rhs ... [p]' format of earley_parser_input.txt (Or counts become the normalised rule probabilities).") {}
+
+void LoadStage::run(Context& ctx) const {
+  const std::filesystem::path file = ctx.param(path);
+  AndOrGrammar g = ctx.param(format) == "jaog" ? read_jaog_grammar(file) : read_pcfg(file);
+  const std::filesystem::path map = ctx.param(mapping);
+  if (!map.empty()) rename_symbols(g, read_symbol_mapping(map), ctx.param(mapping_offset), file.string());
+  attach_hoi(g);
+  GrammarRules check(g);  // refuses grammars without finite derivations
+  ctx.log().info("{}: {} terminals, {} And nodes, {} Or nodes", file.string(), g.count(GrammarNodeKind::Terminal),
+                 g.count(GrammarNodeKind::And), g.count(GrammarNodeKind::Or));
+  ctx.set(grammar, std::move(g));
+}
+
+InduceStage::InduceStage()
+    : Stage("grammar.induce",
+            "Induces a T-AOG from a corpus with the learner of Tu et al. (NIPS 2013) that both papers use "
+            "(feeling-the-force eq. 6, mirroring eq. 6), as the learning notes specify it: greedy And-Or fragments from "
+            "biclusters of the bigram matrix, corpus rewriting, attachment to earlier Or nodes, deterministic tie rules, "
+            "both orders scored, and jAOG's learner beam. Reports Score_A and Score_B.") {}
+
+void InduceStage::run(Context& ctx) const {
+  const auto c = ctx.get(corpus);
+  const TuLearnerOptions o = tu_options(ctx, *this);
+  TuLearnerResult r = learn_tu(*c, o);
+  carry_hoi(*c, r.grammar);
+  const ScoreWeights w{o.alpha, o.dl1, o.dl2};
+  const GrammarScores learned = score_grammar(r.grammar, *c, w);
+  const GrammarScores memo = score_grammar(memorising_grammar(*c), *c, w);
+  ctx.log().info("{} fragments, {} attachments, total gain {:.4f}; Score_B {:.3f} (memorising {:.3f}), Score_A {:.3f} (memorising {:.3f})",
+                 r.fragments, r.attachments, r.total_gain, learned.score_b, memo.score_b, learned.score_a, memo.score_a);
+  ctx.set(report, Json(nlohmann::json{{"learner", ctx.param(learner)},
+                                      {"fragments", r.fragments},
+                                      {"attachments", r.attachments},
+                                      {"total_gain", r.total_gain},
+                                      {"trace", r.trace},
+                                      {"scores", scores_json(learned)},
+                                      {"memorising_scores", scores_json(memo)}}));
+  ctx.set(grammar, std::move(r.grammar));
+}
+
+EvaluateStage::EvaluateStage()
+    : Stage("grammar.evaluate",
+            "Scores a grammar on a corpus: coverage, marginal (inside) and Viterbi log-likelihood, and the learning notes' "
+            "Score_A (canonical posterior) and Score_B (jAOG's objective, by Viterbi recount), with the same alpha, dl1, dl2.") {}
+
+void EvaluateStage::run(Context& ctx) const {
+  const auto g = ctx.get(grammar);
+  const auto c = ctx.get(corpus);
+  const GrammarScores s = score_grammar(*g, *c, ScoreWeights{ctx.param(alpha), ctx.param(dl1), ctx.param(dl2)});
+  const GrammarRules rules(*g);
+  std::vector<std::string> text;
+  std::vector<double> lp, vp;
+  for (size_t i = 0; i < c->sentences.size(); ++i) {
+    const std::vector<std::string> w = c->words(i);
+    std::string t;
+    for (const std::string& x : w) t += (t.empty() ? "" : " ") + x;
+    text.push_back(t);
+    const std::vector<int> enc = rules.encode(w);
+    lp.push_back(inside_log_probability(rules, enc));
+    const auto tree = viterbi_parse(rules, enc);
+    vp.push_back(tree ? tree->log_probability : -std::numeric_limits<double>::infinity());
+  }
+  Table t;
+  t.add("sentence", text).add("log_probability", lp).add("viterbi_log_probability", vp);
+  ctx.log().info("coverage {}/{}, ln L {:.3f}, Score_A {:.3f}, Score_B {:.3f}", s.sentences - s.unparsed, s.sentences,
+                 s.log_likelihood, s.score_a, s.score_b);
+  ctx.set(report, Json(scores_json(s)));
+  ctx.set(sentences, std::move(t));
+}
+
+SampleStage::SampleStage()
+    : Stage("grammar.sample",
+            "Samples parse trees from a T-AOG (mirroring paper, section 3.2): every And node decomposed in order, one "
+            "branch drawn at every Or node by its probability, with the stage RNG. A length guard redraws derivations of "
+            "recursive grammars that grow past max_length.") {}
+
+void SampleStage::run(Context& ctx) const {
+  const auto g = ctx.get(grammar);
+  ParseTrees out;
+  Corpus sentences_out;
+  sentences_out.symbols = g->terminal_symbols();
+  const size_t n = static_cast<size_t>(ctx.param(count));
+  for (size_t i = 0; i < n; ++i) {
+    ctx.check_cancelled();
+    std::optional<ParseTree> tree;
+    for (int64_t attempt = 0; attempt < ctx.param(max_attempts) && !tree; ++attempt)
+      tree = sample_tree(*g, ctx.rng(), static_cast<size_t>(ctx.param(max_length)));
+    if (!tree)
+      throw Error(fmt::format("no derivation of at most {} terminals in {} draws; raise max_length or max_attempts",
+                              ctx.param(max_length), ctx.param(max_attempts)));
+    std::vector<int> s;
+    for (const std::string& w : tree_words(*g, *tree)) s.push_back(sentences_out.symbol(w));
+    sentences_out.sentences.push_back(std::move(s));
+    out.trees.push_back(std::move(*tree));
+    ctx.progress(static_cast<double>(i + 1) / static_cast<double>(n));
+  }
+  ctx.set(trees, std::move(out));
+  ctx.set(sentences, std::move(sentences_out));
+}
+
+PredictNextStage::PredictNextStage()
+    : Stage("grammar.predict_next",
+            "The next-action distribution after a prefix, p(a | prefix) = p(prefix a ...) / p(prefix ...), from Stolcke's "
+            "probabilistic Earley parser (feeling-the-force paper, eq. 7), including the probability that the sentence ends.") {}
+
+void PredictNextStage::run(Context& ctx) const {
+  const auto g = ctx.get(grammar);
+  const EarleyTopDownTerm term(*g);
+  ctx.set(next, term.next(words_of(ctx.param(prefix))));
+}
+
+TopDownStage::TopDownStage()
+    : Stage("grammar.top_down",
+            "Makes the compatibility planner's top-down term p(pg_k+1 | pg_k) (feeling-the-force paper, eq. 4 and 7) from a "
+            "grammar: an incremental-free Earley parser answering next-action distributions for any prefix.") {}
+
+void TopDownStage::run(Context& ctx) const {
+  const auto g = ctx.get(grammar);
+  ctx.set(term, std::shared_ptr<const TopDownTerm>(std::make_shared<EarleyTopDownTerm>(*g)));
+}
+
+UpdateStage::UpdateStage()
+    : Stage("grammar.update",
+            "Online update after successful robot executions (thesis, section 6.2): Viterbi-parse each executed sequence and "
+            "add its Or branches to the counts, or re-induce the grammar from the training corpus plus the executed sequences.") {}
+
+void UpdateStage::run(Context& ctx) const {
+  const auto g = ctx.get(grammar);
+  const auto e = ctx.get(executed);
+  if (!ctx.param(reinduce)) {
+    std::vector<std::vector<std::string>> seqs;
+    for (size_t i = 0; i < e->sentences.size(); ++i) seqs.push_back(e->words(i));
+    UpdateResult r = update_counts(*g, seqs, ctx.param(weight));
+    ctx.log().info("{} sequences, {} Or-branch counts added", seqs.size(), r.branches_counted);
+    ctx.set(updated, std::move(r.grammar));
+    return;
+  }
+  if (!ctx.has(training)) throw Error("reinduce=true needs the 'training' input (the corpus the grammar came from)");
+  Corpus all = *ctx.get(training);
+  for (size_t i = 0; i < e->sentences.size(); ++i) {
+    std::vector<int> s;
+    for (const std::string& w : e->words(i)) {
+      int id = all.symbol(w);
+      if (id < 0) {
+        id = static_cast<int>(all.symbols.size());
+        all.symbols.push_back(w);
+        if (!all.hoi.empty()) all.hoi.push_back(e->hoi.empty() ? std::nullopt : e->hoi[static_cast<size_t>(e->symbol(w))]);
+      }
+      s.push_back(id);
+    }
+    all.sentences.push_back(std::move(s));
+  }
+  TuLearnerOptions o;
+  o.beam_size = static_cast<int>(ctx.param(beam_size));
+  TuLearnerResult r = learn_tu(all, o);
+  carry_hoi(all, r.grammar);
+  ctx.set(updated, std::move(r.grammar));
+}
+
+ExportStage::ExportStage()
+    : Stage("grammar.export",
+            "Writes a grammar as Graphviz DOT (And children left to right in temporal order, Or edges with probabilities), "
+            "as SVG rendered by Graphviz, as PCFG rules, or as jAOG's grammar.txt.") {}
+
+void ExportStage::run(Context& ctx) const {
+  const auto g = ctx.get(grammar);
+  const std::string f = ctx.param(format);
+  std::filesystem::path out = ctx.param(path);
+  if (out.empty()) out = ctx.artifacts() / ("grammar." + (f == "jaog" ? std::string("txt") : f));
+  if (f == "pcfg") {
+    io::write_file_atomic(out, format_pcfg(*g) + "\n");
+  } else if (f == "jaog") {
+    io::write_file_atomic(out, format_jaog_grammar(*g));
+  } else if (f == "dot") {
+    io::write_file_atomic(out, format_dot(*g));
+  } else {
+    const std::filesystem::path dot = out.string() + ".dot";
+    io::write_file_atomic(dot, format_dot(*g));
+    const std::string cmd = fmt::format("dot -Tsvg '{}' -o '{}' 2>&1", dot.string(), out.string());
+    const int rc = std::system(cmd.c_str());
+    std::filesystem::remove(dot);
+    if (rc != 0)
+      throw Error(fmt::format("Graphviz failed ({}) rendering {}; is the 'graphviz' package installed?", rc, out.string()));
+  }
+  ctx.log().info("wrote {}", out.string());
+  ctx.set(file, Path(out));
+}
+
+LearningCurveStage::LearningCurveStage()
+    : Stage("grammar.learning_curve",
+            "The papers' grammars from 1, 5, 36 and 65 demonstrations (feeling-the-force Fig. 6, thesis Fig. 5.1) as numbers: "
+            "for each training size, the induced grammar's size and its log-likelihood on the training sentences and on "
+            "left-out sentences (random subsets drawn with the stage RNG; for the whole corpus, leave-one-out).") {}
+
+void LearningCurveStage::run(Context& ctx) const {
+  const auto c = ctx.get(corpus);
+  const size_t total = c->sentences.size();
+  std::vector<double> col_n, col_and, col_or, col_size, col_train, col_cov, col_held, col_held_n;
+  TuLearnerOptions o;
+  o.beam_size = static_cast<int>(ctx.param(beam_size));
+  const std::vector<int64_t> wanted = ctx.param(sizes);
+  for (size_t k = 0; k < wanted.size(); ++k) {
+    const size_t n = std::min(static_cast<size_t>(wanted[k]), total);
+    double and_nodes = 0, or_nodes = 0, size_a = 0, train_ll = 0, covered = 0, held_ll = 0, held = 0;
+    const size_t reps = static_cast<size_t>(ctx.param(repeats));
+    for (size_t rep = 0; rep < reps; ++rep) {
+      ctx.check_cancelled();
+      std::vector<size_t> order(total);
+      std::iota(order.begin(), order.end(), 0);
+      std::shuffle(order.begin(), order.end(), ctx.rng());
+      // The whole corpus leaves one sentence out; smaller sizes leave out everything not drawn.
+      const size_t train_n = n < total ? n : total - 1;
+      Corpus train, test;
+      train.symbols = test.symbols = c->symbols;
+      for (size_t i = 0; i < total; ++i)
+        (i < train_n ? train : test).sentences.push_back(c->sentences[order[i]]);
+      const AndOrGrammar g = learn_tu(train, o).grammar;
+      const GrammarScores tr = score_grammar(g, train);
+      and_nodes += static_cast<double>(g.count(GrammarNodeKind::And));
+      or_nodes += static_cast<double>(g.count(GrammarNodeKind::Or));
+      size_a += tr.size_a;
+      train_ll += tr.log_likelihood / static_cast<double>(train.sentences.size());
+      const GrammarRules rules(g);
+      for (const std::vector<int>& s : test.sentences) {
+        std::vector<std::string> w;
+        for (int x : s) w.push_back(c->symbols[static_cast<size_t>(x)]);
+        held += 1;
+        // Symbols never seen in training cannot be parsed.
+        bool known = true;
+        for (const std::string& x : w) known = known && rules.terminal_index(x) >= 0;
+        const double lp = known ? inside_log_probability(rules, rules.encode(w)) : -INFINITY;
+        if (std::isfinite(lp)) {
+          covered += 1;
+          held_ll += lp;
+        }
+      }
+      ctx.progress((static_cast<double>(k) + static_cast<double>(rep + 1) / static_cast<double>(reps)) / static_cast<double>(wanted.size()));
+    }
+    const double r = static_cast<double>(reps);
+    col_n.push_back(static_cast<double>(n));
+    col_and.push_back(and_nodes / r);
+    col_or.push_back(or_nodes / r);
+    col_size.push_back(size_a / r);
+    col_train.push_back(train_ll / r);
+    col_cov.push_back(held > 0 ? covered / held : 0.0);
+    col_held.push_back(covered > 0 ? held_ll / covered : std::nan(""));
+    col_held_n.push_back(held / r);
+    ctx.log().info("{} sentences: {:.1f} And, {:.1f} Or nodes; held-out coverage {:.2f}, ln p per covered sentence {:.3f}", n,
+                   col_and.back(), col_or.back(), col_cov.back(), col_held.back());
+  }
+  Table t;
+  t.add("training_sentences", col_n)
+      .add("and_nodes", col_and)
+      .add("or_nodes", col_or)
+      .add("size_a", col_size)
+      .add("train_log_likelihood_per_sentence", col_train)
+      .add("held_out_sentences", col_held_n)
+      .add("held_out_coverage", col_cov)
+      .add("held_out_log_likelihood_per_covered_sentence", col_held);
+  ctx.set(curve, std::move(t));
+}
+
+}  // namespace pipeline::grammar

@@ -1,0 +1,142 @@
+// The grammar plugin's stages. Each is a thin shell over the library: it reads its ports and
+// parameters, calls the algorithm, and reports what it did.
+#pragma once
+
+#include <pipe/stage.h>
+#include <pipe/types.h>
+#include <pipe/vocab/grammar.h>
+#include <pipe/vocab/hoi.h>
+#include <pipe/vocab/planning.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pipeline::grammar {
+
+struct ReadCorpusStage : Stage {
+  ReadCorpusStage();
+  Output<Corpus> corpus = output<Corpus>("corpus", "The sentences, with their vocabulary in file order.");
+  Param<std::filesystem::path> path =
+      param("path", std::filesystem::path(), "The corpus file.").required();
+  Param<std::string> format = param("format", "jaog",
+                                    "jaog: jAOG's sentences.txt (counts, terminal list, 'index [start end]' tokens); "
+                                    "text: one sentence a line, words separated by spaces.")
+                                  .choices({"jaog", "text"});
+  Param<std::filesystem::path> mapping = param(
+      "mapping", std::filesystem::path(),
+      "Optional 'name,id' file (annotation_mapping.txt) renaming numeric terminals: terminal k becomes the name of id k + mapping_offset.");
+  Param<int64_t> mapping_offset = param<int64_t>("mapping_offset", 1, "Added to a numeric terminal to find its id in the mapping.").range(-1000, 1000);
+  void run(Context& ctx) const override;
+};
+
+struct CorpusFromHoiStage : Stage {
+  CorpusFromHoiStage();
+  Input<HoiSequences> hoi = input<HoiSequences>("hoi", "Hoi-unit sequences, one per demonstration.");
+  Output<Corpus> corpus = output<Corpus>("corpus", "One sentence per demonstration; terminals are the hoi units (s<pre>_f<type>_s<post>).");
+  void run(Context& ctx) const override;
+};
+
+struct LoadStage : Stage {
+  LoadStage();
+  Output<AndOrGrammar> grammar = output<AndOrGrammar>("grammar", "The grammar as a T-AOG.");
+  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "The grammar file.").required();
+  Param<std::string> format = param("format", "jaog",
+                                    "jaog: jAOG's grammar.txt; pcfg: 'lhs -> rhs ... [p]' rules (earley_parser_input.txt).")
+                                  .choices({"jaog", "pcfg"});
+  Param<std::filesystem::path> mapping = param("mapping", std::filesystem::path(),
+                                               "Optional 'name,id' file renaming numeric terminals (as in grammar.read_corpus).");
+  Param<int64_t> mapping_offset = param<int64_t>("mapping_offset", 1, "Added to a numeric terminal to find its id in the mapping.").range(-1000, 1000);
+  void run(Context& ctx) const override;
+};
+
+struct InduceStage : Stage {
+  InduceStage();
+  Input<Corpus> corpus = input<Corpus>("corpus", "Training sentences.");
+  Output<AndOrGrammar> grammar = output<AndOrGrammar>("grammar", "The induced T-AOG.");
+  Output<Json> report = output<Json>("report", "Learner trace, total gain, and Score_A / Score_B of the result and of the memorising grammar.");
+  Param<std::string> learner = param("learner", "tu", "tu: Tu et al. (NIPS 2013) bicluster learner as jAOG runs it.")
+                                   .choices({"tu"});
+  Param<double> alpha = param("alpha", 0.5, "Prior weight alpha in p(G|X) ~ exp(-alpha ||G||) prod p(x|G).").range(0, 100);
+  Param<double> dl1 = param("dl1", 2.0, "Description length of one Or-node child.").range(0, 100);
+  Param<double> dl2 = param("dl2", 3.0, "Description length of one And-node child.").range(0, 100);
+  Param<double> dl3 = param("dl3", 0.0, "tu: weight of the bicluster area |R||C| (0 in jAOG).").range(0, 100);
+  Param<int64_t> context_range = param<int64_t>("context_range", 5, "tu: symbols on each side that form a context (K).").range(0, 100);
+  Param<int64_t> beam_size = param<int64_t>("beam_size", 8, "tu: learners kept in the learner beam; 1 is jAOG's default greedy search.").range(1, 64);
+  Param<bool> charge_and_node = param("charge_and_node", false, "tu: charge the new And node's own two child slots in the prior (jAOG does not).");
+  void run(Context& ctx) const override;
+};
+
+struct EvaluateStage : Stage {
+  EvaluateStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar to score.");
+  Input<Corpus> corpus = input<Corpus>("corpus", "Sentences to score it on.");
+  Output<Json> report = output<Json>("report", "Coverage, marginal and Viterbi log-likelihood, Score_A and Score_B.");
+  Output<Table> sentences = output<Table>("sentences", "Per sentence: its words, ln p(x|G) (-inf if unparsed), Viterbi ln p.");
+  Param<double> alpha = param("alpha", 0.5, "Prior weight alpha of the scores.").range(0, 100);
+  Param<double> dl1 = param("dl1", 2.0, "Description length of one Or-node child.").range(0, 100);
+  Param<double> dl2 = param("dl2", 3.0, "Description length of one And-node child.").range(0, 100);
+  void run(Context& ctx) const override;
+};
+
+struct SampleStage : Stage {
+  SampleStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar to sample.");
+  Output<ParseTrees> trees = output<ParseTrees>("trees", "The sampled parse trees.");
+  Output<Corpus> sentences = output<Corpus>("sentences", "Their sentences (the trees' leaves).");
+  Param<int64_t> count = param<int64_t>("count", 10, "Number of parse trees.").range(1, 1000000);
+  Param<int64_t> max_length = param<int64_t>("max_length", 100, "Length guard: draws longer than this are redrawn.").range(1, 1000000);
+  Param<int64_t> max_attempts = param<int64_t>("max_attempts", 1000, "Draws allowed per tree before giving up.").range(1, 1000000000);
+  void run(Context& ctx) const override;
+};
+
+struct PredictNextStage : Stage {
+  PredictNextStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar.");
+  Output<Distribution> next = output<Distribution>("next", "p(next action | prefix) over the vocabulary and 'end'.");
+  Param<std::string> prefix = param("prefix", "", "The actions so far, space separated (empty: the first action).");
+  void run(Context& ctx) const override;
+};
+
+struct TopDownStage : Stage {
+  TopDownStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar.");
+  Output<TopDownTerm> term = output<TopDownTerm>("term", "p(pg_k+1 | pg_k) from Earley prefix probabilities.");
+  void run(Context& ctx) const override;
+};
+
+struct UpdateStage : Stage {
+  UpdateStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The current grammar.");
+  Input<Corpus> executed = input<Corpus>("executed", "Successfully executed action sequences.");
+  Input<Corpus> training = optional_input<Corpus>("training", "The corpus the grammar was induced from (needed to re-induce).");
+  Output<AndOrGrammar> updated = output<AndOrGrammar>("grammar", "The grammar with updated Or counts (or re-induced).");
+  Param<double> weight = param("weight", 1.0, "Count added to each Or branch a sequence's Viterbi parse uses.").range(1e-12, 1e12);
+  Param<bool> reinduce = param("reinduce", false, "Re-induce from training + executed sequences instead of updating counts.");
+  Param<int64_t> beam_size = param<int64_t>("beam_size", 8, "Learner beam when re-inducing.").range(1, 64);
+  void run(Context& ctx) const override;
+};
+
+struct ExportStage : Stage {
+  ExportStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar to write.");
+  Output<Path> file = output<Path>("file", "The file written.");
+  Param<std::string> format = param("format", "dot",
+                                    "dot: Graphviz; svg: Graphviz rendered with `dot -Tsvg`; pcfg: 'lhs -> rhs [p]' rules; jaog: jAOG grammar.txt.")
+                                  .choices({"dot", "svg", "pcfg", "jaog"});
+  Param<std::filesystem::path> path = param("path", std::filesystem::path(),
+                                            "Where to write; empty: grammar.<format> in the stage's artifact directory.");
+  void run(Context& ctx) const override;
+};
+
+struct LearningCurveStage : Stage {
+  LearningCurveStage();
+  Input<Corpus> corpus = input<Corpus>("corpus", "All demonstrations.");
+  Output<Table> curve = output<Table>("curve", "Per training size: grammar size, training and held-out log-likelihood, held-out coverage.");
+  Param<std::vector<int64_t>> sizes = param<std::vector<int64_t>>("sizes", {1, 5, 36, 65}, "Numbers of training sentences (the papers' Fig. 6 uses 1, 5, 36, 65).").range(1, 1000000);
+  Param<int64_t> repeats = param<int64_t>("repeats", 5, "Random training subsets (or left-out sentences, for the full corpus) per size.").range(1, 1000);
+  Param<int64_t> beam_size = param<int64_t>("beam_size", 1, "Learner beam.").range(1, 64);
+  void run(Context& ctx) const override;
+};
+
+}  // namespace pipeline::grammar

@@ -1,0 +1,48 @@
+// The And-Or grammar learner of Tu, Pavlovskaia and Zhu (NIPS 2013), as jAOG runs it and as the
+// project's learning notes specify it (shared/notes/aog-learning.md, sections 2-6 and 10-11):
+// start from the corpus, repeatedly add the And-Or fragment (a bicluster of the bigram matrix)
+// with the largest gain in log posterior, rewrite the corpus, attach the new And node to earlier
+// Or nodes where that gains, re-reduce upward, and stop when no fragment gains.
+//
+// Unlike jAOG it is deterministic (no random seed order, no hash order), breaks every tie by
+// the rules of notes section 10, and scores "x then y" and "y then x" as different fragments.
+#pragma once
+
+#include <pipe/vocab/grammar.h>
+
+#include <string>
+#include <vector>
+
+namespace pipeline::grammar {
+
+struct TuLearnerOptions {
+  double alpha = 0.5;          // prior weight
+  double dl1 = 2;              // description length of one Or-node child
+  double dl2 = 3;              // description length of one And-node child (saved per reduction)
+  double dl3 = 0;              // weight of the bicluster area |R||C| (off in jAOG)
+  int context_range = 5;       // K: symbols on each side that make a context
+  double min_gain = 0;         // fragments and attachments are accepted at gain >= min_gain
+  // jAOG leaves the new And node's own two child slots out of the prior gain; true charges them.
+  bool charge_and_node = false;
+  // Hill-climb from every cell, not only from cells no earlier bicluster of the round covers.
+  bool climb_from_every_cell = false;
+  // Learners kept in jAOG's learner beam (notes, section 7); 1 is plain greedy search.
+  int beam_size = 1;
+  int max_rounds = 10000;
+  int max_climb_steps = 10000;
+};
+
+struct TuLearnerResult {
+  AndOrGrammar grammar;
+  double total_gain = 0;                 // jAOG's "total posterior gain"
+  int fragments = 0, attachments = 0;
+  std::vector<std::string> trace;        // one line per accepted step
+};
+
+TuLearnerResult learn_tu(const Corpus& corpus, const TuLearnerOptions& options = {});
+
+// The grammar that memorises the corpus: the start Or over one And node per distinct sentence
+// (a terminal for one-word sentences), weighted by sentence counts. The learner's starting point.
+AndOrGrammar memorising_grammar(const Corpus& corpus);
+
+}  // namespace pipeline::grammar

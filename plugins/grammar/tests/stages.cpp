@@ -1,0 +1,168 @@
+// The stages through the test harness (parameters checked and defaulted as the engine does), and
+// end to end through `pipe exec`.
+#include <pipe_grammar/jaog_format.h>
+#include <pipe_grammar/stages.h>
+
+#include <pipe/testing.h>
+#include <pipe/types.h>
+
+#include <gtest/gtest.h>
+#include <test_env.h>
+
+#include <cmath>
+
+namespace pg = pipeline::grammar;
+using nlohmann::json;
+
+namespace {
+
+std::string grammar_file(const std::string& name) { return (pipe_test::openbottle_dir() / "grammar" / name).string(); }
+
+std::shared_ptr<const pipeline::Corpus> shared_corpus() {
+  pg::ReadCorpusStage read;
+  return pipeline::testing::run_stage(read, {}, json{{"path", grammar_file("sentences.txt")}, {"mapping", grammar_file("annotation_mapping.txt")}})
+      .get<pipeline::Corpus>("corpus");
+}
+
+std::shared_ptr<const pipeline::AndOrGrammar> earley_grammar() {
+  pg::LoadStage load;
+  return pipeline::testing::run_stage(load, {}, json{{"path", grammar_file("earley_parser_input.txt")}, {"format", "pcfg"}})
+      .get<pipeline::AndOrGrammar>("grammar");
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const pipeline::Error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST(GrammarStages, PredictNextGivesANormalisedDistributionWithEnd) {
+  pg::PredictNextStage predict;
+  auto next = pipeline::testing::run_stage(predict, {{"grammar", {earley_grammar()}}}, json{{"prefix", "approach grasp_right"}})
+                  .get<pipeline::Distribution>("next");
+  double total = 0;
+  for (const auto& [a, p] : next->probabilities) total += p;
+  EXPECT_NEAR(total, 1.0, 1e-9);
+  EXPECT_TRUE(next->probabilities.count("end"));
+  EXPECT_GT(next->probabilities.at("twist"), 0.5);
+  const std::string bad = error_of([&] {
+    pipeline::testing::run_stage(predict, {{"grammar", {earley_grammar()}}}, json{{"prefix", "approach fly"}});
+  });
+  EXPECT_NE(bad.find("unknown symbol 'fly'"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("approach"), std::string::npos) << bad;
+  const std::string zero = error_of([&] {
+    pipeline::testing::run_stage(predict, {{"grammar", {earley_grammar()}}}, json{{"prefix", "pull pull"}});
+  });
+  EXPECT_NE(zero.find("probability zero"), std::string::npos) << zero;
+}
+
+TEST(GrammarStages, TopDownTermMatchesPredictNext) {
+  pg::TopDownStage top;
+  auto term = pipeline::testing::run_stage(top, {{"grammar", {earley_grammar()}}}).get<pipeline::TopDownTerm>("term");
+  const pipeline::Distribution d = term->next({"approach"});
+  double total = 0;
+  for (const auto& [a, p] : d.probabilities) total += p;
+  EXPECT_NEAR(total, 1.0, 1e-9);
+  EXPECT_EQ(term->vocabulary().size(), 10u);
+}
+
+TEST(GrammarStages, InduceIsDeterministicAndParsesEverySentence) {
+  pg::InduceStage induce;
+  const auto corpus = shared_corpus();
+  auto a = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json::object(), 1);
+  auto b = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json::object(), 2);
+  EXPECT_EQ(pg::format_jaog_grammar(*a.get<pipeline::AndOrGrammar>("grammar")),
+            pg::format_jaog_grammar(*b.get<pipeline::AndOrGrammar>("grammar")));
+  const json report = a.get<pipeline::Json>("report")->json;
+  EXPECT_EQ(report["scores"]["unparsed"], 0);
+  EXPECT_GT(report["scores"]["score_b"].get<double>(), report["memorising_scores"]["score_b"].get<double>());
+}
+
+TEST(GrammarStages, UpdateShiftsTheUsedOrBranchCounts) {
+  const auto g = earley_grammar();
+  pg::ReadCorpusStage read;
+  pg::UpdateStage update;
+  const pipe_test::TempDir dir;
+  {
+    std::ofstream out(dir / "executed.txt");
+    out << "approach grasp_right twist ungrasp_right grasp_right pull\n";
+  }
+  auto executed = pipeline::testing::run_stage(read, {}, json{{"path", (dir / "executed.txt").string()}, {"format", "text"}})
+                      .get<pipeline::Corpus>("corpus");
+  pg::PredictNextStage predict;
+  auto before = pipeline::testing::run_stage(predict, {{"grammar", {g}}}, json{{"prefix", "approach grasp_right twist ungrasp_right"}})
+                    .get<pipeline::Distribution>("next");
+  auto updated = pipeline::testing::run_stage(update, {{"grammar", {g}}, {"executed", {executed}}}, json{{"weight", 20.0}})
+                     .get<pipeline::AndOrGrammar>("grammar");
+  auto after = pipeline::testing::run_stage(predict, {{"grammar", {updated}}}, json{{"prefix", "approach grasp_right twist ungrasp_right"}})
+                   .get<pipeline::Distribution>("next");
+  EXPECT_GT(after->probabilities.at("grasp_right"), before->probabilities.at("grasp_right"));
+  // Exactly the branches of the Viterbi parse moved: total counts grew by weight per Or node used.
+  double grown = 0;
+  for (size_t i = 0; i < g->nodes.size(); ++i)
+    for (size_t b = 0; b < g->nodes[i].counts.size(); ++b) grown += updated->nodes[i].counts[b] - g->nodes[i].counts[b];
+  EXPECT_GT(grown, 0);
+  EXPECT_NEAR(std::fmod(grown, 20.0), 0.0, 1e-9);
+  // A sequence the grammar cannot parse is an error naming it.
+  {
+    std::ofstream out(dir / "bad.txt");
+    out << "pull approach\n";
+  }
+  auto bad = pipeline::testing::run_stage(read, {}, json{{"path", (dir / "bad.txt").string()}, {"format", "text"}})
+                 .get<pipeline::Corpus>("corpus");
+  const std::string message =
+      error_of([&] { pipeline::testing::run_stage(update, {{"grammar", {g}}, {"executed", {bad}}}); });
+  EXPECT_NE(message.find("cannot parse sequence 1 ('pull approach')"), std::string::npos) << message;
+}
+
+TEST(GrammarStages, SampleIsSeededAndParsable) {
+  pg::SampleStage sample;
+  auto a = pipeline::testing::run_stage(sample, {{"grammar", {earley_grammar()}}}, json{{"count", 20}}, 5);
+  auto b = pipeline::testing::run_stage(sample, {{"grammar", {earley_grammar()}}}, json{{"count", 20}}, 5);
+  EXPECT_EQ(a.get<pipeline::Corpus>("sentences")->sentences, b.get<pipeline::Corpus>("sentences")->sentences);
+  pg::EvaluateStage evaluate;
+  auto report = pipeline::testing::run_stage(evaluate, {{"grammar", {earley_grammar()}}, {"corpus", {a.get<pipeline::Corpus>("sentences")}}})
+                    .get<pipeline::Json>("report");
+  EXPECT_EQ(report->json["unparsed"], 0);
+  EXPECT_EQ(a.get<pipeline::ParseTrees>("trees")->trees.size(), 20u);
+}
+
+TEST(GrammarStages, ExportWritesDotAndPcfg) {
+  const pipe_test::TempDir dir;
+  pg::ExportStage exporter;
+  auto dot = pipeline::testing::run_stage(exporter, {{"grammar", {earley_grammar()}}},
+                                          json{{"format", "dot"}, {"path", (dir / "g.dot").string()}})
+                 .get<pipeline::Path>("file");
+  EXPECT_NE(pipeline::io::read_file(dot->path).find("digraph"), std::string::npos);
+  auto pcfg = pipeline::testing::run_stage(exporter, {{"grammar", {earley_grammar()}}},
+                                           json{{"format", "pcfg"}, {"path", (dir / "g.txt").string()}})
+                  .get<pipeline::Path>("file");
+  EXPECT_EQ(pipeline::io::read_file(pcfg->path), pipeline::io::read_file(grammar_file("earley_parser_input.txt")) + "\n");
+}
+
+TEST(GrammarStages, LearningCurveGrowsWithData) {
+  pg::LearningCurveStage curve;
+  auto t = pipeline::testing::run_stage(curve, {{"corpus", {shared_corpus()}}}, json{{"sizes", {1, 36}}, {"repeats", 2}}, 3)
+               .get<pipeline::Table>("curve");
+  const auto& coverage = t->numbers("held_out_coverage");
+  ASSERT_EQ(coverage.size(), 2u);
+  EXPECT_LT(coverage[0], coverage[1]);
+  EXPECT_LE(t->numbers("and_nodes")[0], t->numbers("and_nodes")[1]);
+}
+
+TEST(GrammarStages, PipeExecFromAShell) {
+  const pipe_test::TempDir dir;
+  auto load = pipe_test::run_pipe("exec grammar.load -p path=" + grammar_file("earley_parser_input.txt") +
+                                  " -p format=pcfg -o grammar=" + (dir / "g").string());
+  ASSERT_EQ(load.exit_code, 0) << load.output;
+  auto next = pipe_test::run_pipe("exec grammar.predict_next -i grammar=" + (dir / "g").string() +
+                                  " -p prefix=\"approach grasp_right\" -o next=" + (dir / "n.json").string());
+  ASSERT_EQ(next.exit_code, 0) << next.output;
+  const json n = pipeline::io::read_json(dir / "n.json");
+  EXPECT_GT(n.at("twist").get<double>(), 0.5);
+}
