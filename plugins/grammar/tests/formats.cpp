@@ -30,7 +30,7 @@ void expect_error(F&& parse, std::initializer_list<const char*> fragments) {
 
 }  // namespace
 
-TEST(JaogGrammar, SharedFileRoundTripsExactly) {
+TEST(GrammarJaogFile, SharedFileRoundTripsExactly) {
   const std::string text = pipeline::io::read_file(grammar_dir() / "grammar.txt");
   const pipeline::AndOrGrammar g = pg::parse_jaog_grammar(text, "grammar.txt");
   EXPECT_EQ(g.count(pipeline::GrammarNodeKind::Terminal), 12u);
@@ -42,7 +42,7 @@ TEST(JaogGrammar, SharedFileRoundTripsExactly) {
   EXPECT_EQ(pg::format_jaog_grammar(g), text);
 }
 
-TEST(JaogGrammar, SentenceLevelNodesKeepTemporalOrder) {
+TEST(GrammarJaogFile, SentenceLevelNodesKeepTemporalOrder) {
   // Children listed by id (4 5 4) with relations giving the order 5 4 4? No: <1,0> then <0,2>.
   const std::string text =
       "Terminal# 2\nAndNode# 2\nOrNode# 2\nStartSymbol 5\naog.app.sequence.FollowingRelation\n"
@@ -54,7 +54,7 @@ TEST(JaogGrammar, SentenceLevelNodesKeepTemporalOrder) {
   EXPECT_EQ(pg::parse_jaog_grammar(pg::format_jaog_grammar(g), "t2").nodes[2].children, g.nodes[2].children);
 }
 
-TEST(JaogGrammar, JavaDoubles) {
+TEST(GrammarJaogFile, JavaDoubles) {
   EXPECT_EQ(pg::java_double(64), "64.0");
   EXPECT_EQ(pg::java_double(0.5), "0.5");
   EXPECT_EQ(pg::java_double(1e-4), "1.0E-4");
@@ -62,7 +62,7 @@ TEST(JaogGrammar, JavaDoubles) {
   EXPECT_EQ(pg::java_double(0.1 + 0.2), "0.30000000000000004");
 }
 
-TEST(JaogGrammar, MalformedFilesNameLineAndExpectation) {
+TEST(GrammarJaogFile, MalformedFilesNameLineAndExpectation) {
   const std::string good = pipeline::io::read_file(grammar_dir() / "grammar.txt");
   auto with = [&](const std::string& from, const std::string& to) {
     std::string t = good;
@@ -85,7 +85,7 @@ TEST(JaogGrammar, MalformedFilesNameLineAndExpectation) {
                {"g.txt", "line 64", "the file ends, expected Or node 54"});
 }
 
-TEST(JaogCorpus, SharedCorpusReadsAndRoundTrips) {
+TEST(GrammarJaogCorpus, SharedCorpusReadsAndRoundTrips) {
   const std::string text = pipeline::io::read_file(grammar_dir() / "sentences.txt");
   const pipeline::Corpus c = pg::parse_jaog_corpus(text, "sentences.txt");
   ASSERT_EQ(c.symbols.size(), 12u);
@@ -99,14 +99,14 @@ TEST(JaogCorpus, SharedCorpusReadsAndRoundTrips) {
   EXPECT_EQ(written, text + " \n");
 }
 
-TEST(JaogCorpus, MappingGivesActionNames) {
+TEST(GrammarJaogCorpus, MappingGivesActionNames) {
   pipeline::Corpus c = pg::read_jaog_corpus(grammar_dir() / "sentences.txt");
   pg::rename_symbols(c, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
   EXPECT_EQ(c.words(0).front(), "approach");
   EXPECT_EQ(c.symbols[11], "unpinch");
 }
 
-TEST(JaogCorpus, MalformedCorpusNamesLine) {
+TEST(GrammarJaogCorpus, MalformedCorpusNamesLine) {
   const std::string head = "3\na\nb\nc\n\n2\n";
   expect_error([&] { pg::parse_jaog_corpus(head + "0 [0 0] 1 [1 1]\n0 [0 0] 5 [1 1]\n", "s.txt"); },
                {"s.txt", "line 8", "index 5 is not in 0..2"});
@@ -118,7 +118,7 @@ TEST(JaogCorpus, MalformedCorpusNamesLine) {
                {"line 7", "index [start end]"});
 }
 
-TEST(Pcfg, SharedFileRoundTripsExactly) {
+TEST(GrammarPcfg, SharedFileRoundTripsExactly) {
   const std::string text = pipeline::io::read_file(grammar_dir() / "earley_parser_input.txt");
   const pipeline::AndOrGrammar g = pg::parse_pcfg(text, "earley_parser_input.txt");
   EXPECT_EQ(g.count(pipeline::GrammarNodeKind::And), 12u);
@@ -129,7 +129,7 @@ TEST(Pcfg, SharedFileRoundTripsExactly) {
   EXPECT_EQ(pg::format_pcfg(g), text);
 }
 
-TEST(Pcfg, JaogGrammarConvertsAndBack) {
+TEST(GrammarPcfg, JaogGrammarConvertsAndBack) {
   const pipeline::AndOrGrammar g = pg::read_jaog_grammar(grammar_dir() / "grammar.txt");
   const pipeline::AndOrGrammar back = pg::parse_pcfg(pg::format_pcfg(g), "converted");
   ASSERT_EQ(back.count(pipeline::GrammarNodeKind::And), 14u);
@@ -156,7 +156,7 @@ TEST(Pcfg, JaogGrammarConvertsAndBack) {
   }
 }
 
-TEST(Pcfg, MalformedRulesNameLine) {
+TEST(GrammarPcfg, MalformedRulesNameLine) {
   expect_error([&] { pg::parse_pcfg("S -> A 'b' [1.0]\nA -> 'a' [0.5\n", "p.txt"); }, {"p.txt", "line 2", "[p]"});
   expect_error([&] { pg::parse_pcfg("S -> A 'b' [1.0]\n", "p.txt"); }, {"line 1", "'A' is used but has no rule"});
   expect_error([&] { pg::parse_pcfg("S => 'a' [1.0]\n", "p.txt"); }, {"line 1", "lhs -> rhs"});
@@ -164,7 +164,7 @@ TEST(Pcfg, MalformedRulesNameLine) {
   expect_error([&] { pg::parse_pcfg("", "p.txt"); }, {"p.txt", "no rules"});
 }
 
-TEST(Dot, AndChildrenInOrderAndOrProbabilities) {
+TEST(GrammarDot, AndChildrenInOrderAndOrProbabilities) {
   const pipeline::AndOrGrammar g = pg::parse_pcfg("S -> A 'c' [1.0]\nA -> 'a' [0.25]\nA -> 'b' [0.75]\n", "p");
   const std::string dot = pg::format_dot(g);
   // The And node S lists A (label 1) before c (label 2).

@@ -44,7 +44,7 @@ pipeline::Corpus shared_corpus() { return pg::read_jaog_corpus(grammar_dir() / "
 
 }  // namespace
 
-TEST(TuLearner, WorkedExampleOfTheNotes) {
+TEST(GrammarTuLearner, WorkedExampleOfTheNotes) {
   // Notes, section 12: total gain 6, X = A B with A = a | Y, B = b | c, Y = d d.
   const pipeline::Corpus c = corpus_of({"a b", "a c", "a b", "a c", "d d b", "d d c"});
   const pg::TuLearnerResult r = pg::learn_tu(c);
@@ -64,7 +64,7 @@ TEST(TuLearner, WorkedExampleOfTheNotes) {
   EXPECT_NEAR(learned.score_b - trivial.score_b, r.total_gain, 1e-9);
 }
 
-TEST(TuLearner, GainsAddUpToScoreB) {
+TEST(GrammarTuLearner, GainsAddUpToScoreB) {
   // Notes, section 9.2: corpora where jAOG's total equals Score_B(G) - Score_B(G0).
   for (const auto& [sentences, total] :
        std::vector<std::pair<std::vector<std::string>, double>>{{{"a b d", "a c d", "a b d", "a c d", "d a b", "d a c"}, 11.0},
@@ -76,7 +76,7 @@ TEST(TuLearner, GainsAddUpToScoreB) {
   }
 }
 
-TEST(TuLearner, RecursionFromAttachmentParses) {
+TEST(GrammarTuLearner, RecursionFromAttachmentParses) {
   // Notes, section 11: N -> (a | N) b arises from these sentences.
   const pipeline::Corpus c = corpus_of({"a b", "a b b", "a b b b", "a b", "a b b", "c a b b"});
   const pg::TuLearnerResult r = pg::learn_tu(c);
@@ -87,7 +87,7 @@ TEST(TuLearner, RecursionFromAttachmentParses) {
   EXPECT_GT(pg::inside_log_probability(rules, rules.encode({"a", "b", "b", "b", "b"})), -INFINITY);
 }
 
-TEST(TuLearner, ScoresBothOrders) {
+TEST(GrammarTuLearner, ScoresBothOrders) {
   // After X = a (b | c), "X d" (gain 4) and "d X" (gain 1) are different fragments; jAOG
   // conflates them and often learns "d X" first. We learn the better one first.
   const pipeline::Corpus c = corpus_of({"a b d", "a c d", "a b d", "a c d", "d a b", "d a c"});
@@ -98,14 +98,14 @@ TEST(TuLearner, ScoresBothOrders) {
   EXPECT_NEAR(r.total_gain, 11.0, 1e-9);
 }
 
-TEST(TuLearner, DeterministicOnTheSharedCorpus) {
+TEST(GrammarTuLearner, DeterministicOnTheSharedCorpus) {
   const pipeline::Corpus c = shared_corpus();
   const std::string first = pg::format_jaog_grammar(pg::learn_tu(c).grammar);
   const std::string second = pg::format_jaog_grammar(pg::learn_tu(c).grammar);
   EXPECT_EQ(first, second);
 }
 
-TEST(TuLearner, SharedCorpusAcceptance) {
+TEST(GrammarTuLearner, SharedCorpusAcceptance) {
   pipeline::Corpus c = shared_corpus();
   pg::rename_symbols(c, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
   pg::TuLearnerOptions options;

@@ -146,14 +146,14 @@ void check_against_enumeration(const char* grammar_text, size_t max_len, double 
 
 }  // namespace
 
-TEST(Earley, MatchesEnumerationOnRightRecursiveGrammar) { check_against_enumeration(kRecursive, 4, 1e-14, 1e-9); }
+TEST(GrammarEarley, MatchesEnumerationOnRightRecursiveGrammar) { check_against_enumeration(kRecursive, 4, 1e-14, 1e-9); }
 
-TEST(Earley, MatchesEnumerationWithLeftRecursionAndUnitCycle) {
+TEST(GrammarEarley, MatchesEnumerationWithLeftRecursionAndUnitCycle) {
   // Unit cycles give every sentence infinitely many derivations: the enumeration is truncated.
   check_against_enumeration(kLeftUnitCycle, 3, 1e-10, 2e-6);
 }
 
-TEST(Earley, ViterbiTreeRecordsOrBranches) {
+TEST(GrammarEarley, ViterbiTreeRecordsOrBranches) {
   const pipeline::AndOrGrammar g = pg::parse_pcfg(kRecursive, "test");
   const pg::GrammarRules rules(g);
   const auto tree = pg::viterbi_parse(rules, rules.encode({"a", "c"}));
@@ -165,7 +165,7 @@ TEST(Earley, ViterbiTreeRecordsOrBranches) {
   EXPECT_NEAR(tree->log_probability, std::log(0.25 * 0.5 * 0.6), 1e-12);
 }
 
-TEST(Earley, SharedRecursiveGrammarDistributionsSumToOne) {
+TEST(GrammarEarley, SharedRecursiveGrammarDistributionsSumToOne) {
   const pipeline::AndOrGrammar g = pg::read_pcfg(grammar_dir() / "earley_parser_input.txt");
   pipeline::Corpus corpus = pg::read_jaog_corpus(grammar_dir() / "sentences.txt");
   pg::rename_symbols(corpus, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
@@ -197,7 +197,7 @@ TEST(Earley, SharedRecursiveGrammarDistributionsSumToOne) {
   EXPECT_GT(prefixes, 65u * 5);
 }
 
-TEST(Earley, SharedJaogGrammarParsesAllSentences) {
+TEST(GrammarEarley, SharedJaogGrammarParsesAllSentences) {
   const pipeline::AndOrGrammar g = pg::read_jaog_grammar(grammar_dir() / "grammar.txt");
   const pipeline::Corpus corpus = pg::read_jaog_corpus(grammar_dir() / "sentences.txt");
   auto parser = parser_for(g);
@@ -210,7 +210,7 @@ TEST(Earley, SharedJaogGrammarParsesAllSentences) {
   }
 }
 
-TEST(Earley, LongSentencesDoNotUnderflow) {
+TEST(GrammarEarley, LongSentencesDoNotUnderflow) {
   const pipeline::AndOrGrammar g = pg::parse_pcfg("S -> 'a' S [0.5]\nS -> 'a' [0.5]\n", "t");
   auto parser = parser_for(g);
   pg::EarleyChart chart(parser);
@@ -225,7 +225,7 @@ TEST(Earley, LongSentencesDoNotUnderflow) {
   EXPECT_NEAR(next[0] + end, 1.0, 1e-12);
 }
 
-TEST(Earley, ImpossiblePrefixAndUnknownSymbolAreErrors) {
+TEST(GrammarEarley, ImpossiblePrefixAndUnknownSymbolAreErrors) {
   const pipeline::AndOrGrammar g = pg::parse_pcfg(kRecursive, "test");
   auto parser = parser_for(g);
   pg::EarleyChart chart(parser);
@@ -250,7 +250,7 @@ TEST(Earley, ImpossiblePrefixAndUnknownSymbolAreErrors) {
   EXPECT_NE(message.find("vocabulary is: b, a, c"), std::string::npos) << message;
 }
 
-TEST(Earley, InconsistentUnitCycleIsRejected) {
+TEST(GrammarEarley, InconsistentUnitCycleIsRejected) {
   const pipeline::AndOrGrammar g = pg::parse_pcfg("S -> T [1.0]\nT -> S [1.0]\n", "t");
   EXPECT_THROW(pg::GrammarRules{g}, pipeline::Error);
 }

@@ -3,6 +3,7 @@
 #include <pipe_grammar/jaog_format.h>
 #include <pipe_grammar/stages.h>
 
+#include <pipe/io.h>
 #include <pipe/testing.h>
 #include <pipe/types.h>
 
@@ -10,6 +11,10 @@
 #include <test_env.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 
 namespace pg = pipeline::grammar;
 using nlohmann::json;
@@ -28,6 +33,15 @@ std::shared_ptr<const pipeline::AndOrGrammar> earley_grammar() {
   pg::LoadStage load;
   return pipeline::testing::run_stage(load, {}, json{{"path", grammar_file("earley_parser_input.txt")}, {"format", "pcfg"}})
       .get<pipeline::AndOrGrammar>("grammar");
+}
+
+// The built `pipe`: PIPE_BINARY, or bin/pipe beside this test's own build directory (ctest does
+// not always pass PIPE_BINARY through).
+pipe_test::CommandResult run_pipe(const std::string& arguments) {
+  const char* env = std::getenv("PIPE_BINARY");
+  const std::filesystem::path binary =
+      env && *env ? std::filesystem::path(env) : std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path() / "bin" / "pipe";
+  return pipe_test::run_command("'" + binary.string() + "' " + arguments);
 }
 
 std::string error_of(const std::function<void()>& f) {
@@ -90,18 +104,18 @@ TEST(GrammarStages, UpdateShiftsTheUsedOrBranchCounts) {
   const pipe_test::TempDir dir;
   {
     std::ofstream out(dir / "executed.txt");
-    out << "approach grasp_right twist ungrasp_right grasp_right pull\n";
+    out << "approach push twist neutral move push twist neutral grasp_right pull\n";
   }
   auto executed = pipeline::testing::run_stage(read, {}, json{{"path", (dir / "executed.txt").string()}, {"format", "text"}})
                       .get<pipeline::Corpus>("corpus");
   pg::PredictNextStage predict;
-  auto before = pipeline::testing::run_stage(predict, {{"grammar", {g}}}, json{{"prefix", "approach grasp_right twist ungrasp_right"}})
+  auto before = pipeline::testing::run_stage(predict, {{"grammar", {g}}}, json{{"prefix", "approach"}})
                     .get<pipeline::Distribution>("next");
   auto updated = pipeline::testing::run_stage(update, {{"grammar", {g}}, {"executed", {executed}}}, json{{"weight", 20.0}})
                      .get<pipeline::AndOrGrammar>("grammar");
-  auto after = pipeline::testing::run_stage(predict, {{"grammar", {updated}}}, json{{"prefix", "approach grasp_right twist ungrasp_right"}})
+  auto after = pipeline::testing::run_stage(predict, {{"grammar", {updated}}}, json{{"prefix", "approach"}})
                    .get<pipeline::Distribution>("next");
-  EXPECT_GT(after->probabilities.at("grasp_right"), before->probabilities.at("grasp_right"));
+  EXPECT_GT(after->probabilities.at("push"), before->probabilities.at("push"));
   // Exactly the branches of the Viterbi parse moved: total counts grew by weight per Or node used.
   double grown = 0;
   for (size_t i = 0; i < g->nodes.size(); ++i)
@@ -157,10 +171,10 @@ TEST(GrammarStages, LearningCurveGrowsWithData) {
 
 TEST(GrammarStages, PipeExecFromAShell) {
   const pipe_test::TempDir dir;
-  auto load = pipe_test::run_pipe("exec grammar.load -p path=" + grammar_file("earley_parser_input.txt") +
+  auto load = run_pipe("exec grammar.load -p path=" + grammar_file("earley_parser_input.txt") +
                                   " -p format=pcfg -o grammar=" + (dir / "g").string());
   ASSERT_EQ(load.exit_code, 0) << load.output;
-  auto next = pipe_test::run_pipe("exec grammar.predict_next -i grammar=" + (dir / "g").string() +
+  auto next = run_pipe("exec grammar.predict_next -i grammar=" + (dir / "g").string() +
                                   " -p prefix=\"approach grasp_right\" -o next=" + (dir / "n.json").string());
   ASSERT_EQ(next.exit_code, 0) << next.output;
   const json n = pipeline::io::read_json(dir / "n.json");

@@ -267,7 +267,15 @@ PredictNextStage::PredictNextStage()
 void PredictNextStage::run(Context& ctx) const {
   const auto g = ctx.get(grammar);
   const EarleyTopDownTerm term(*g);
-  ctx.set(next, term.next(words_of(ctx.param(prefix))));
+  Distribution d = term.next(words_of(ctx.param(prefix)));
+  std::vector<std::pair<double, std::string>> ranked;
+  for (const auto& [a, p] : d.probabilities)
+    if (p > 0) ranked.emplace_back(-p, a);
+  std::sort(ranked.begin(), ranked.end());
+  std::string line;
+  for (const auto& [p, a] : ranked) line += fmt::format("{}{} {:.4f}", line.empty() ? "" : ", ", a, -p);
+  ctx.log().info("after '{}': {}", ctx.param(prefix), line);
+  ctx.set(next, std::move(d));
 }
 
 TopDownStage::TopDownStage()
