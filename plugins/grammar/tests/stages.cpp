@@ -6,6 +6,7 @@
 #include <pipe/io.h>
 #include <pipe/testing.h>
 #include <pipe/types.h>
+#include <pipe/vocab/hoi.h>
 
 #include <gtest/gtest.h>
 #include <test_env.h>
@@ -179,4 +180,45 @@ TEST(GrammarStages, PipeExecFromAShell) {
   ASSERT_EQ(next.exit_code, 0) << next.output;
   const json n = pipeline::io::read_json(dir / "n.json");
   EXPECT_GT(n.at("twist").get<double>(), 0.5);
+}
+
+TEST(GrammarStages, HoiSequencesBecomeTerminalsCarryingTheirUnits) {
+  auto hoi = std::make_shared<pipeline::HoiSequences>();
+  const pipeline::HoiUnit a{0, 3, 1}, b{1, 5, 2}, c{1, 7, 2};
+  hoi->sequences = {{a, b}, {a, c}, {a, b}, {a, c}};
+  pg::CorpusFromHoiStage to_corpus;
+  auto corpus = pipeline::testing::run_stage(to_corpus, {{"hoi", {hoi}}}).get<pipeline::Corpus>("corpus");
+  EXPECT_EQ(corpus->symbols, (std::vector<std::string>{"s0_f3_s1", "s1_f5_s2", "s1_f7_s2"}));
+  pg::InduceStage induce;
+  auto g = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}).get<pipeline::AndOrGrammar>("grammar");
+  const int t = g->terminal("s1_f7_s2");
+  ASSERT_GE(t, 0);
+  ASSERT_TRUE(g->nodes[static_cast<size_t>(t)].hoi.has_value());
+  EXPECT_EQ(g->nodes[static_cast<size_t>(t)].hoi->force_type, 7);
+  // The learned grammar is a (b | c), not a list of sentences.
+  EXPECT_EQ(g->count(pipeline::GrammarNodeKind::And), 1u);
+}
+
+TEST(GrammarStages, ReinduceAddsNewSequencesAndNeedsTheTrainingCorpus) {
+  const auto g = earley_grammar();
+  const pipe_test::TempDir dir;
+  {
+    std::ofstream out(dir / "new.txt");
+    out << "approach pinch twist unpinch pull\n";
+  }
+  pg::ReadCorpusStage read;
+  auto executed = pipeline::testing::run_stage(read, {}, json{{"path", (dir / "new.txt").string()}, {"format", "text"}})
+                      .get<pipeline::Corpus>("corpus");
+  pg::UpdateStage update;
+  const std::string missing = error_of([&] {
+    pipeline::testing::run_stage(update, {{"grammar", {g}}, {"executed", {executed}}}, json{{"reinduce", true}});
+  });
+  EXPECT_NE(missing.find("'training'"), std::string::npos) << missing;
+  auto regrown = pipeline::testing::run_stage(update, {{"grammar", {g}}, {"executed", {executed}}, {"training", {shared_corpus()}}},
+                                              json{{"reinduce", true}, {"beam_size", 1}})
+                     .get<pipeline::AndOrGrammar>("grammar");
+  pg::PredictNextStage predict;
+  auto next = pipeline::testing::run_stage(predict, {{"grammar", {regrown}}}, json{{"prefix", "approach pinch twist unpinch pull"}})
+                  .get<pipeline::Distribution>("next");
+  EXPECT_GT(next->probabilities.at("end"), 0);
 }
