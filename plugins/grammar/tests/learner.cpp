@@ -6,6 +6,7 @@
 #include <pipe_grammar/scores.h>
 #include <pipe_grammar/span_chart.h>
 #include <pipe_grammar/tu_learner.h>
+#include <pipe_grammar/adios_learner.h>
 
 #include <gtest/gtest.h>
 #include <test_env.h>
@@ -136,4 +137,24 @@ TEST(GrammarTuLearner, SharedCorpusAcceptance) {
            {"ours", ours}, {"grammar.txt", shared}, {"earley_parser_input.txt", robot}, {"memorising", memo}})
     std::printf("%-24s Score_B %9.3f  Score_A %9.3f  lnL %9.3f  Viterbi lnL %9.3f  |G|_A %6.0f  |G|_B %6.0f\n", name.c_str(),
                 s.score_b, s.score_a, s.log_likelihood, s.viterbi_log_likelihood, s.size_a, s.size_b);
+}
+
+TEST(GrammarAdios, LearnsPatternsAndClassesThatParseTheCorpus) {
+  pipeline::Corpus c = shared_corpus();
+  const pg::AdiosResult r = pg::learn_adios(c);
+  EXPECT_GT(r.patterns + r.classes, 3);
+  const pg::GrammarScores s = pg::score_grammar(r.grammar, c);
+  EXPECT_EQ(s.unparsed, 0u);
+  EXPECT_GT(s.score_b, pg::score_grammar(pg::memorising_grammar(c), c).score_b);
+  std::printf("adios: %d patterns, %d classes, Score_B %.3f, Score_A %.3f\n", r.patterns, r.classes, s.score_b, s.score_a);
+  // Deterministic.
+  EXPECT_EQ(pg::format_jaog_grammar(pg::learn_adios(c).grammar), pg::format_jaog_grammar(r.grammar));
+}
+
+TEST(GrammarAdios, EquivalenceClassGeneralises) {
+  const pipeline::Corpus c = corpus_of({"a b d", "a c d", "a b d", "a c d"});
+  const pg::AdiosResult r = pg::learn_adios(c);
+  EXPECT_EQ(r.classes, 1);
+  const pg::GrammarRules rules(r.grammar);
+  EXPECT_GT(pg::inside_log_probability(rules, rules.encode({"a", "c", "d"})), -INFINITY);
 }

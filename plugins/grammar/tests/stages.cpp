@@ -222,3 +222,14 @@ TEST(GrammarStages, ReinduceAddsNewSequencesAndNeedsTheTrainingCorpus) {
                   .get<pipeline::Distribution>("next");
   EXPECT_GT(next->probabilities.at("end"), 0);
 }
+
+TEST(GrammarStages, LearnersSwapInTheInduceStage) {
+  pg::InduceStage induce;
+  const auto corpus = shared_corpus();
+  auto tu = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json{{"learner", "tu"}, {"beam_size", 1}});
+  auto adios = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json{{"learner", "adios"}});
+  for (const auto* r : {&tu, &adios}) EXPECT_EQ(r->get<pipeline::Json>("report")->json["scores"]["unparsed"], 0);
+  EXPECT_NE(pg::format_jaog_grammar(*tu.get<pipeline::AndOrGrammar>("grammar")),
+            pg::format_jaog_grammar(*adios.get<pipeline::AndOrGrammar>("grammar")));
+  EXPECT_THROW(pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json{{"learner", "sequitur"}}), pipeline::Error);
+}

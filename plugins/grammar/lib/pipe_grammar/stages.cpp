@@ -1,5 +1,6 @@
 #include "stages.h"
 
+#include "adios_learner.h"
 #include "dot_format.h"
 #include "earley.h"
 #include "jaog_format.h"
@@ -177,12 +178,29 @@ InduceStage::InduceStage()
             "Induces a T-AOG from a corpus with the learner of Tu et al. (NIPS 2013) that both papers use "
             "(feeling-the-force eq. 6, mirroring eq. 6), as the learning notes specify it: greedy And-Or fragments from "
             "biclusters of the bigram matrix, corpus rewriting, attachment to earlier Or nodes, deterministic tie rules, "
-            "both orders scored, and jAOG's learner beam. Reports Score_A and Score_B.") {}
+            "both orders scored, and jAOG's learner beam; or with an ADIOS-style learner (learner: adios). Reports "
+            "Score_A and Score_B of the result and of the memorising grammar.") {}
 
 void InduceStage::run(Context& ctx) const {
   const auto c = ctx.get(corpus);
   const TuLearnerOptions o = tu_options(ctx, *this);
-  TuLearnerResult r = learn_tu(*c, o);
+  TuLearnerResult r;
+  if (ctx.param(learner) == "tu") {
+    r = learn_tu(*c, o);
+  } else {
+    AdiosOptions a;
+    a.alpha = o.alpha;
+    a.dl1 = o.dl1;
+    a.dl2 = o.dl2;
+    a.eta = ctx.param(adios_eta);
+    a.min_count = static_cast<int>(ctx.param(adios_min_count));
+    a.max_length = static_cast<int>(ctx.param(adios_max_length));
+    AdiosResult ar = learn_adios(*c, a);
+    r.grammar = std::move(ar.grammar);
+    r.total_gain = ar.total_gain;
+    r.fragments = ar.patterns + ar.classes;
+    r.trace.push_back(fmt::format("{} patterns, {} equivalence classes", ar.patterns, ar.classes));
+  }
   carry_hoi(*c, r.grammar);
   const ScoreWeights w{o.alpha, o.dl1, o.dl2};
   const GrammarScores learned = score_grammar(r.grammar, *c, w);

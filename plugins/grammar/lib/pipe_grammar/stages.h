@@ -55,8 +55,10 @@ struct InduceStage : Stage {
   Input<Corpus> corpus = input<Corpus>("corpus", "Training sentences.");
   Output<AndOrGrammar> grammar = output<AndOrGrammar>("grammar", "The induced T-AOG.");
   Output<Json> report = output<Json>("report", "Learner trace, total gain, and Score_A / Score_B of the result and of the memorising grammar.");
-  Param<std::string> learner = param("learner", "tu", "tu: Tu et al. (NIPS 2013) bicluster learner as jAOG runs it.")
-                                   .choices({"tu"});
+  Param<std::string> learner = param("learner", "tu",
+                                     "tu: Tu et al. (NIPS 2013) bicluster learner as jAOG runs it; "
+                                     "adios: ADIOS-style motif extraction and equivalence classes (Qi et al., ICCV 2017).")
+                                   .choices({"tu", "adios"});
   Param<double> alpha = param("alpha", 0.5, "Prior weight alpha in p(G|X) ~ exp(-alpha ||G||) prod p(x|G).").range(0, 100);
   Param<double> dl1 = param("dl1", 2.0, "Description length of one Or-node child.").range(0, 100);
   Param<double> dl2 = param("dl2", 3.0, "Description length of one And-node child.").range(0, 100);
@@ -64,6 +66,9 @@ struct InduceStage : Stage {
   Param<int64_t> context_range = param<int64_t>("context_range", 5, "tu: symbols on each side that form a context (K).").range(0, 100);
   Param<int64_t> beam_size = param<int64_t>("beam_size", 8, "tu: learners kept in the learner beam; 1 is jAOG's default greedy search.").range(1, 64);
   Param<bool> charge_and_node = param("charge_and_node", false, "tu: charge the new And node's own two child slots in the prior (jAOG does not).");
+  Param<double> adios_eta = param("adios_eta", 0.65, "adios: minimum P_R and P_L inside a pattern; maximum continuation ratio at its ends.").range(0, 1);
+  Param<int64_t> adios_min_count = param<int64_t>("adios_min_count", 2, "adios: occurrences a pattern or window needs.").range(1, 1000000);
+  Param<int64_t> adios_max_length = param<int64_t>("adios_max_length", 4, "adios: longest pattern or generalisation window.").range(2, 50);
   void run(Context& ctx) const override;
 };
 
