@@ -15,8 +15,10 @@ inline namespace v0 {
 
 struct VertexForceSeries {
   std::string demo_id;
-  Eigen::VectorXd time;       // seconds, one per frame
-  Eigen::MatrixXd magnitude;  // frames x vertices, newtons
+  Eigen::VectorXd time;          // seconds, one per frame
+  Eigen::MatrixXd magnitude;     // frames x vertices, newtons
+  Eigen::VectorXd contact_total; // per frame, newtons: the sensed force of the contacts that were
+                                 // projected; each row of magnitude sums to it
 };
 
 struct PIPE_VOCAB_API VertexForces : Value {
@@ -25,6 +27,9 @@ struct PIPE_VOCAB_API VertexForces : Value {
   std::string mesh_name;      // the vertex set the magnitudes live on
   Eigen::MatrixX3d vertices;  // that mesh's vertices, object frame, metres
   std::vector<VertexForceSeries> demos;
+
+  // The paper's 4-D view of one frame: per vertex (x, y, z, magnitude), vertices x 4.
+  Eigen::MatrixXd points(size_t demo, Eigen::Index frame) const;
 };
 
 }  // namespace v0

@@ -18,6 +18,9 @@ struct ObjectStateSeries {
   Eigen::VectorXd time;      // seconds; per segment: the segment's mid time
   Eigen::VectorXd distance;  // metres, or [0, 1] when normalised
   Eigen::VectorXd angle;     // radians unwrapped across turns, or [0, 1] when normalised
+  // Per segment only (empty per frame): the frames averaged, inclusive, and the force type of
+  // the segment, in the order of ForceTypes::segments for this demonstration.
+  Eigen::VectorXi first_frame, last_frame, force_type;
 };
 
 struct PIPE_VOCAB_API ObjectStates : Value {
@@ -25,6 +28,10 @@ struct PIPE_VOCAB_API ObjectStates : Value {
   ~ObjectStates() override;
   bool per_segment = false;  // one entry per force segment instead of per frame
   bool normalised = false;   // distance and angle scaled to [0, 1]
+  // The raw ranges mapped to [0, 1] when normalised (value = min + s * (max - min)):
+  // metres and radians, over all demonstrations of the set.
+  double distance_min = 0, distance_max = 0;
+  double angle_min = 0, angle_max = 0;
   std::vector<ObjectStateSeries> demos;
 };
 

@@ -1,0 +1,37 @@
+// Motion-capture recordings: rigid-body poses (wrist, bottle, lid, ...) tracked by Vicon.
+#pragma once
+
+#include <pipe/value.h>
+#include <pipe/vocab/register.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace pipe {
+inline namespace v0 {
+
+struct RigidBodyTrack {
+  std::string name;
+  Eigen::MatrixX3d position;     // frames x 3, metres, world (capture volume) frame
+  Eigen::MatrixX4d orientation;  // frames x 4, unit quaternion w x y z, body-to-world
+  std::vector<bool> valid;       // per frame: false where the body was occluded and not filled
+};
+
+struct MocapRecording {
+  std::string id;
+  Eigen::VectorXd time;                // seconds, strictly increasing
+  std::vector<RigidBodyTrack> bodies;
+  // The track called `name`; throws pipe::Error naming the recording and the body otherwise.
+  PIPE_VOCAB_API const RigidBodyTrack& body(const std::string& name) const;
+};
+
+struct PIPE_VOCAB_API MocapRecordings : Value {
+  PIPE_VALUE_TYPE("MocapRecordings");
+  ~MocapRecordings() override;
+  std::vector<MocapRecording> recordings;
+};
+
+}  // namespace v0
+}  // namespace pipe

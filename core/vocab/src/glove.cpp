@@ -1,0 +1,11 @@
+#include <pipe/vocab/glove.h>
+
+namespace pipe {
+inline namespace v0 {
+
+GloveStreams::~GloveStreams() = default;
+HandForces::~HandForces() = default;
+HandPoses::~HandPoses() = default;
+
+}  // namespace v0
+}  // namespace pipe
