@@ -19,18 +19,19 @@
 namespace pipe {
 inline namespace v0 {
 
-namespace glove {
-inline constexpr int kImus = 15;
-inline constexpr int kForceSensors = 26;
-inline constexpr int kJoints = 19;  // 4 fingers x (beta, theta1, theta2, theta3) + thumb x 3
-// IMU / hand link order: the palm, the thumb's two phalanges, then each finger's three.
-inline constexpr std::array<const char*, kImus> kLinks = {
+// The glove's fixed layout.
+struct GloveLayout {
+  static constexpr int kImus = 15;
+  static constexpr int kForceSensors = 26;
+  static constexpr int kJoints = 19;  // 4 fingers x (beta, theta1, theta2, theta3) + thumb x 3
+  // IMU / hand link order: the palm, the thumb's two phalanges, then each finger's three.
+  static constexpr std::array<const char*, kImus> kLinks = {
     "palm",          "thumb_proximal", "thumb_distal",  "index_proximal", "index_middle",
     "index_distal",  "middle_proximal", "middle_middle", "middle_distal", "ring_proximal",
     "ring_middle",   "ring_distal",    "pinky_proximal", "pinky_middle",  "pinky_distal"};
-// Joint order of HandPoseSeries::joint_angles: thumb (beta, theta1, theta2), then per finger
-// index, middle, ring, pinky: (beta, theta1, theta2, theta3).
-}  // namespace glove
+  // Joint order of HandPoseSeries::joint_angles: thumb (beta, theta1, theta2), then per finger
+  // index, middle, ring, pinky: (beta, theta1, theta2, theta3).
+};
 
 // One action of a ground-truth segmentation, on the recording's clock.
 struct ActionSegment {
@@ -73,7 +74,7 @@ struct HandPoseSeries {
   std::string id;
   Eigen::VectorXd time;              // seconds
   Eigen::MatrixXd joint_angles;      // frames x 19, radians, clamped to the joint limits
-  Eigen::MatrixXd link_poses;        // frames x 15*7: per link (kLinks) x y z qw qx qy qz, wrist frame
+  Eigen::MatrixXd link_poses;        // frames x 15*7: per link (GloveLayout::kLinks) x y z qw qx qy qz, wrist frame
   Eigen::MatrixXd sensor_positions;  // frames x 26*3: each force sensor's centre, wrist frame, metres
   Eigen::MatrixXd sensor_normals;    // frames x 26*3: unit palmar normal (the direction the sensor pushes)
 };

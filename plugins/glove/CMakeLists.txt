@@ -1,0 +1,15 @@
+# The glove plugin: tactile-glove recordings to calibrated hand forces on object meshes, and a
+# simulated demonstrator.
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_package(assimp REQUIRED)
+
+add_library(pipe_glove_lib STATIC
+  src/mat_windows.cpp
+  src/calibration.cpp)
+target_include_directories(pipe_glove_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pipe_glove_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::MATIO assimp::assimp)
+
+if(PIPE_BUILD_TESTS)
+  pipe_add_test(test_glove_windows SOURCES tests/test_windows.cpp LIBRARIES pipe_glove_lib)
+  pipe_add_test(test_glove_calibration SOURCES tests/test_calibration.cpp LIBRARIES pipe_glove_lib)
+endif()
