@@ -6,7 +6,9 @@ find_package(assimp REQUIRED)
 add_library(pipe_glove_lib STATIC
   src/mat_windows.cpp
   src/calibration.cpp
-  src/hand_model.cpp)
+  src/hand_model.cpp
+  src/mesh_tools.cpp
+  src/projection.cpp)
 target_include_directories(pipe_glove_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_glove_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::MATIO assimp::assimp)
 
@@ -14,4 +16,5 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_glove_windows SOURCES tests/test_windows.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_calibration SOURCES tests/test_calibration.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_hand_model SOURCES tests/test_hand_model.cpp LIBRARIES pipe_glove_lib)
+  pipe_add_test(test_glove_mesh SOURCES tests/test_mesh.cpp LIBRARIES pipe_glove_lib)
 endif()

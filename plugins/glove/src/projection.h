@@ -1,0 +1,44 @@
+// Projection of the hand's contact forces onto an object mesh (mirroring paper, eq. 1):
+// F^o_t = g(a^h_t(F^h_t, p^h_t)). Each sensed force, placed by the hand pose and the wrist and
+// object poses from motion capture, is moved into the object's frame; when its sensor lies on
+// the object's surface (within contact_distance of it) its magnitude is spread over the surface
+// vertices near the contact point with Gaussian weights that sum to one, so the projected
+// total of every frame equals the sensed total of the contacts.
+#pragma once
+
+#include <pipe/vocab/mesh.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace pipe::glove {
+
+struct ProjectionOptions {
+  double contact_distance = 0.015;  // metres: a sensor farther from the surface is not touching it
+  double spread_sigma = 0.005;      // metres: Gaussian width of the spread over the surface
+  double spread_radius = 0.015;     // metres: vertices farther from the contact get nothing
+  double min_force = 0.05;          // newtons: smaller readings are noise and are not projected
+};
+
+// The closest point on the mesh surface to p, and its distance.
+struct SurfacePoint {
+  Eigen::Vector3d point;
+  double distance = 0;
+};
+SurfacePoint closest_surface_point(const TriangleMesh& mesh, const Eigen::Vector3d& p);
+
+struct FrameProjection {
+  Eigen::VectorXd magnitude;  // per vertex, newtons
+  double contact_total = 0;   // sum of the sensed forces that were projected
+  int contacts = 0;
+};
+
+// One frame. forces: 26 magnitudes; sensor_positions: 26 x 3 in the wrist frame; object_from_wrist
+// maps wrist coordinates into the object's frame.
+FrameProjection project_frame(const TriangleMesh& mesh, const Eigen::VectorXd& forces,
+                              const Eigen::MatrixX3d& sensor_positions, const Eigen::Isometry3d& object_from_wrist,
+                              const ProjectionOptions& options);
+
+}  // namespace pipe::glove

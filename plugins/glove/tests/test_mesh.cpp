@@ -1,0 +1,171 @@
+#include "gtest_compat.h"
+
+#include "mesh_tools.h"
+#include "projection.h"
+
+#include <pipe/error.h>
+
+#include <test_env.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+using namespace pipe::glove;
+using pipe::TriangleMesh;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const pipe::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+BottleGeometry bottle(const std::string& name) {
+  return bottle_geometry(name, pipe_test::openbottle_dir() / "bottles.yaml");
+}
+
+void write_obj(const std::filesystem::path& p, const TriangleMesh& m) {
+  std::ofstream out(p);
+  for (Eigen::Index v = 0; v < m.vertices.rows(); ++v)
+    out << "v " << m.vertices(v, 0) * 1000 << " " << m.vertices(v, 1) * 1000 << " " << m.vertices(v, 2) * 1000 << "\n";
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+    out << "f " << m.faces(f, 0) + 1 << " " << m.faces(f, 1) + 1 << " " << m.faces(f, 2) + 1 << "\n";
+}
+
+void write_stl(const std::filesystem::path& p, const TriangleMesh& m) {
+  std::ofstream out(p);
+  out.precision(17);
+  out << "solid lid\n";
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
+    out << " facet normal 0 0 0\n  outer loop\n";
+    for (int k = 0; k < 3; ++k)
+      out << "   vertex " << m.vertices(m.faces(f, k), 0) << " " << m.vertices(m.faces(f, k), 1) << " "
+          << m.vertices(m.faces(f, k), 2) << "\n";
+    out << "  endloop\n endfacet\n";
+  }
+  out << "endsolid lid\n";
+}
+
+void write_ply(const std::filesystem::path& p, const TriangleMesh& m) {
+  std::ofstream out(p);
+  out.precision(17);
+  out << "ply\nformat ascii 1.0\nelement vertex " << m.vertices.rows()
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << m.faces.rows()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (Eigen::Index v = 0; v < m.vertices.rows(); ++v)
+    out << m.vertices(v, 0) << " " << m.vertices(v, 1) << " " << m.vertices(v, 2) << "\n";
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) out << "3 " << m.faces(f, 0) << " " << m.faces(f, 1) << " " << m.faces(f, 2) << "\n";
+}
+
+}  // namespace
+
+TEST(GloveMesh, ParametricLidsAreClosedOutwardCylindersOfTheCapSize) {
+  for (const char* name : {"bottle1", "bottle2", "bottle3", "bottle4", "bottle5", "bottle76"}) {
+    const BottleGeometry g = bottle(name);
+    const TriangleMesh lid = lid_mesh(g, 32);
+    EXPECT_NO_THROW(check_closed_mesh(lid, name));
+    const TriangleMesh body = bottle_body_mesh(g, 32);
+    EXPECT_NO_THROW(check_closed_mesh(body, name));
+    // A 32-gon prism: area factor (n / 2pi) sin(2pi / n).
+    const double polygon = 32 / (2 * kPi) * std::sin(2 * kPi / 32);
+    EXPECT_NEAR(signed_volume(lid), polygon * kPi * g.cap_radius * g.cap_radius * g.cap_height, 1e-12) << name;
+    EXPECT_NEAR(lid.vertices.col(2).maxCoeff(), g.cap_height, 1e-15);
+  }
+  // bottle1 is the robot's bottle64: cap 6.3 cm, grasped at 13.8 cm, so the body is 10.65 cm.
+  EXPECT_DOUBLE_EQ(bottle("bottle1").cap_height, 0.063);
+  EXPECT_NEAR(bottle("bottle1").body_height, 0.138 - 0.0315, 1e-12);
+  EXPECT_NE(error_of([] { bottle("bottle9"); }).find("bottle9"), std::string::npos);
+}
+
+TEST(GloveMesh, ReadsObjStlAndPlyIntoTheSameClosedSurface) {
+  pipe_test::TempDir dir;
+  const TriangleMesh lid = lid_mesh(bottle("bottle2"), 24);
+  write_obj(dir / "lid.obj", lid);
+  write_stl(dir / "lid.stl", lid);
+  write_ply(dir / "lid.ply", lid);
+  const double volume = signed_volume(lid);
+  const TriangleMesh obj = load_mesh(dir / "lid.obj", 0.001);  // millimetres
+  EXPECT_EQ(obj.vertices.rows(), lid.vertices.rows());
+  EXPECT_EQ(obj.faces.rows(), lid.faces.rows());
+  EXPECT_NEAR(signed_volume(obj), volume, 1e-9);
+  for (const char* f : {"lid.stl", "lid.ply"}) {
+    const TriangleMesh m = load_mesh(dir / f);
+    EXPECT_EQ(m.vertices.rows(), lid.vertices.rows()) << f;  // STL's per-face corners welded
+    EXPECT_NEAR(signed_volume(m), volume, 1e-9) << f;
+    EXPECT_NEAR(surface_area(m), surface_area(lid), 1e-9) << f;
+  }
+}
+
+TEST(GloveMesh, OpenFlippedAndInvertedMeshesAreErrors) {
+  pipe_test::TempDir dir;
+  const TriangleMesh lid = lid_mesh(bottle("bottle1"), 16);
+  TriangleMesh open = lid;
+  open.faces.conservativeResize(lid.faces.rows() - 1, 3);
+  EXPECT_NE(error_of([&] { check_closed_mesh(open, "open.obj"); }).find("not closed"), std::string::npos);
+  write_obj(dir / "open.obj", open);
+  const std::string msg = error_of([&] { load_mesh(dir / "open.obj"); });
+  EXPECT_NE(msg.find("open.obj"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not closed"), std::string::npos) << msg;
+  TriangleMesh flipped = lid;
+  std::swap(flipped.faces(5, 1), flipped.faces(5, 2));
+  EXPECT_NE(error_of([&] { check_closed_mesh(flipped, "m"); }).find("consistently oriented"), std::string::npos);
+  TriangleMesh inverted = lid;
+  inverted.faces.col(1).swap(inverted.faces.col(2));
+  EXPECT_NE(error_of([&] { check_closed_mesh(inverted, "m"); }).find("counter-clockwise"), std::string::npos);
+  TriangleMesh nan = lid;
+  nan.vertices(3, 1) = std::nan("");
+  EXPECT_NE(error_of([&] { check_closed_mesh(nan, "m"); }).find("vertex 3"), std::string::npos);
+  TriangleMesh range = lid;
+  range.faces(2, 0) = 100000;
+  EXPECT_NE(error_of([&] { check_closed_mesh(range, "m"); }).find("face 2"), std::string::npos);
+  std::ofstream(dir / "junk.stl") << "this is not a mesh";
+  EXPECT_NE(error_of([&] { load_mesh(dir / "junk.stl"); }).find("junk.stl"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_mesh(dir / "none.ply"); }).find("no such file"), std::string::npos);
+}
+
+TEST(GloveProjection, SpreadsEachContactNearItAndConservesTheTotal) {
+  const BottleGeometry g = bottle("bottle1");
+  const TriangleMesh lid = lid_mesh(g, 32);
+  // Three sensors: one pressing on the lid's top, one on its side, one 5 cm away in the air.
+  Eigen::MatrixX3d sensors(3, 3);
+  sensors << 0.01, 0.0, g.cap_height + 0.002,  //
+      g.cap_radius + 0.003, 0.0, 0.03,          //
+      0.0, 0.0, g.cap_height + 0.05;
+  Eigen::VectorXd f(3);
+  f << 12.5, 4.0, 30.0;
+  const FrameProjection p = project_frame(lid, f, sensors, Eigen::Isometry3d::Identity(), {});
+  EXPECT_EQ(p.contacts, 2);
+  EXPECT_NEAR(p.contact_total, 16.5, 1e-12);
+  EXPECT_NEAR(p.magnitude.sum(), 16.5, 1e-9);
+  EXPECT_TRUE((p.magnitude.array() >= 0).all());
+  // Mass lands near each contact: the top contact's share within 1.5 cm of it.
+  double near_top = 0;
+  for (Eigen::Index v = 0; v < lid.vertices.rows(); ++v)
+    if ((lid.vertices.row(v) - Eigen::RowVector3d(0.01, 0, g.cap_height)).norm() <= 0.0150001) near_top += p.magnitude(v);
+  EXPECT_NEAR(near_top, 12.5, 1e-9);
+}
+
+TEST(GloveProjection, UsesTheObjectPose) {
+  const TriangleMesh lid = lid_mesh(bottle("bottle1"), 32);
+  // The lid sits 1 m along x and turned 90 degrees; a sensor at its top centre in the world.
+  Eigen::Isometry3d object = Eigen::Isometry3d::Identity();
+  object.translate(Eigen::Vector3d(1, 0, 0));
+  object.rotate(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));
+  Eigen::Isometry3d wrist = Eigen::Isometry3d::Identity();
+  wrist.translate(Eigen::Vector3d(1, 0, 0.5));
+  Eigen::MatrixX3d sensors(1, 3);
+  sensors << 0, 0, -0.5 + 0.063 + 0.001;
+  const FrameProjection p = project_frame(lid, Eigen::VectorXd::Constant(1, 9.0), sensors, object.inverse() * wrist, {});
+  ASSERT_EQ(p.contacts, 1);
+  Eigen::Index top = 0;
+  p.magnitude.maxCoeff(&top);
+  EXPECT_NEAR(lid.vertices(top, 2), 0.063, 1e-12);
+  EXPECT_LT(lid.vertices.row(top).head<2>().norm(), 0.006);
+}
