@@ -8,7 +8,8 @@ add_library(pipe_glove_lib STATIC
   src/calibration.cpp
   src/hand_model.cpp
   src/mesh_tools.cpp
-  src/projection.cpp)
+  src/projection.cpp
+  src/stream_format.cpp)
 target_include_directories(pipe_glove_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_glove_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::MATIO assimp::assimp)
 

@@ -29,16 +29,18 @@ const char* to_string(Law law) {
 }
 
 double SensorLaw::force(double v) const {
+  double raw = 0.0;
   switch (law) {
-    case Law::Exponential: return v > bias ? c1 * std::exp(c2 * (v - bias)) : 0.0;
-    case Law::Logarithmic: return b * v > 1.0 ? a * std::log(b * v) : 0.0;
-    case Law::Power: return v > 0 ? std::max(0.0, pa * std::pow(v, p) + pc) : 0.0;
+    case Law::Exponential: raw = v > bias ? c1 * std::exp(c2 * (v - bias)) : 0.0; break;
+    case Law::Logarithmic: raw = b * v > 1.0 ? a * std::log(b * v) : 0.0; break;
+    case Law::Power: raw = v > 0 ? std::max(0.0, pa * std::pow(v, p) + pc) : 0.0; break;
   }
-  return 0.0;
+  return newtons_per_unit * raw;
 }
 
-double SensorLaw::voltage(double f) const {
-  if (!std::isfinite(f)) throw Error(fmt::format("cannot invert a calibration law at force {}", f));
+double SensorLaw::voltage(double newtons) const {
+  if (!std::isfinite(newtons)) throw Error(fmt::format("cannot invert a calibration law at force {}", newtons));
+  const double f = newtons / newtons_per_unit;
   switch (law) {
     case Law::Exponential:
       // Just above the bias the law jumps from 0 to c1: forces in between are the sensor's dead
@@ -51,7 +53,7 @@ double SensorLaw::voltage(double f) const {
     case Law::Power: {
       const double ratio = (std::max(f, 0.0) - pc) / pa;
       if (!(ratio > 0))
-        throw Error(fmt::format("the power law F = {} v^{} + {} cannot read {} N", pa, p, pc, f));
+        throw Error(fmt::format("the power law W = {} v^{} + {} cannot read {} N", pa, p, pc, newtons));
       return std::pow(ratio, 1.0 / p);
     }
   }
@@ -69,6 +71,8 @@ SensorLaw GloveCalibration::sensor_law(size_t sensor, Law law) const {
 }
 
 namespace {
+
+constexpr double kStandardGravity = 9.80665;  // N per kilogram-force
 
 double number(const YAML::Node& node, const char* key, const std::string& where) {
   const YAML::Node value = node[key];
@@ -129,6 +133,7 @@ GloveCalibration load_calibration(const std::filesystem::path& file) {
   cal.power.pa = number(alt["power"], "a", name + ": alternative_laws.power");
   cal.power.p = number(alt["power"], "p", name + ": alternative_laws.power");
   cal.power.pc = number(alt["power"], "c", name + ": alternative_laws.power");
+  cal.logarithmic.newtons_per_unit = cal.power.newtons_per_unit = kStandardGravity;
   return cal;
 }
 

@@ -2,8 +2,10 @@
 //
 // Three laws map a sensor's divider voltage v (volts) to force F (newtons):
 //   exponential (the glove firmware): F = c1 * exp(c2 * (v - bias)) when v > bias, else 0
-//   logarithmic (thesis, R^2 0.9902):  F = a * ln(b * v)           (clamped at 0 below v = 1/b)
-//   power       (thesis, R^2 0.9704):  F = a * v^p + c             (clamped at 0)
+//   logarithmic (thesis, R^2 0.9902):  W = a * ln(b * v)           (clamped at 0 below v = 1/b)
+//   power       (thesis, R^2 0.9704):  W = a * v^p + c             (clamped at 0)
+// The thesis fits the applied weight W in kilograms (0.1-2.0 kg loads; the power law saturates
+// at 3.2), so those two laws carry a unit factor: F = g W newtons.
 // Each law has an inverse (force to voltage), which the simulated demonstrator uses to write the
 // voltages a real glove would log.
 #pragma once
@@ -27,6 +29,7 @@ struct SensorLaw {
   double bias = 0, c1 = 0, c2 = 0;  // exponential
   double a = 0, b = 0;              // logarithmic
   double pa = 0, p = 0, pc = 0;     // power: F = pa * v^p + pc
+  double newtons_per_unit = 1.0;    // 9.80665 for laws fitted in kilograms
 
   double force(double volts) const;
   // The voltage that reads `newtons`; for a force of 0, the voltage at which the law starts to

@@ -40,23 +40,23 @@ TEST(GloveCalibration, FirmwareLawAtKnownVoltages) {
 
 TEST(GloveCalibration, ThesisLawsAtKnownVoltages) {
   const GloveCalibration cal = real();
-  // Logarithmic: F = 0.569 ln(44.98 V); at V = 1 V, 0.569 * 3.8062 = 2.1657 N.
-  EXPECT_NEAR(cal.logarithmic.force(1.0), 0.569 * std::log(44.98), 1e-12);
-  EXPECT_NEAR(cal.logarithmic.force(1.0), 2.1657, 1e-4);
+  // Logarithmic: W = 0.569 ln(44.98 V) kg; at V = 1 V, 0.569 * 3.8062 = 2.1657 kg = 21.238 N.
+  EXPECT_NEAR(cal.logarithmic.force(1.0), 9.80665 * 0.569 * std::log(44.98), 1e-12);
+  EXPECT_NEAR(cal.logarithmic.force(1.0), 21.238, 1e-3);
   EXPECT_EQ(cal.logarithmic.force(0.01), 0.0);  // below 1/b the law would go negative
-  // Power: F = -1.067 V^-0.4798 + 3.244; at V = 1 V, 2.177 N.
-  EXPECT_NEAR(cal.power.force(1.0), 2.177, 1e-12);
+  // Power: W = -1.067 V^-0.4798 + 3.244; at V = 1 V, 2.177 kg.
+  EXPECT_NEAR(cal.power.force(1.0), 9.80665 * 2.177, 1e-12);
 }
 
 TEST(GloveCalibration, InversesReadBack) {
   const GloveCalibration cal = real();
-  for (double f : {3.0, 7.5, 25.0}) {
+  for (double f : {3.0, 7.5, 25.0}) {  // newtons
     const SensorLaw s = cal.sensors[5].firmware;
     EXPECT_NEAR(s.force(s.voltage(f)), f, 1e-9);
     EXPECT_NEAR(cal.logarithmic.force(cal.logarithmic.voltage(f)), f, 1e-9);
   }
-  EXPECT_NEAR(cal.power.force(cal.power.voltage(2.0)), 2.0, 1e-9);
-  EXPECT_THROW(cal.power.voltage(5.0), pipe::Error);  // the power law saturates at 3.244 N
+  EXPECT_NEAR(cal.power.force(cal.power.voltage(20.0)), 20.0, 1e-9);
+  EXPECT_THROW(cal.power.voltage(40.0), pipe::Error);  // the power law saturates at 3.244 kg
   // Dead band of the exponential law between 0 and c1.
   const SensorLaw palm = cal.sensors[10].firmware;  // c1 17.03 N
   EXPECT_EQ(palm.force(palm.voltage(3.0)), 0.0);
@@ -89,7 +89,7 @@ TEST(GloveCalibration, RefitsRecoverTheThesisLawsWithTheirR2) {
   }
   const Eigen::VectorXd quarter = 0.25 * f;
   const LawFit log_fit = fit_law(Law::Logarithmic, v, quarter);
-  EXPECT_NEAR(log_fit.law.a, 0.569, 1e-9);
+  EXPECT_NEAR(log_fit.law.a, 0.569 * 9.80665, 1e-9);  // fitted in newtons
   EXPECT_NEAR(log_fit.law.b, 44.98, 1e-6);
   EXPECT_NEAR(log_fit.r_squared, 1.0, 1e-12);
 
@@ -119,14 +119,14 @@ TEST(GloveCalibration, RefitsRecoverTheThesisLawsWithTheirR2) {
     vp(i) = 0.2 + 0.3 * i;
     fp(i) = cal.power.force(vp(i));
   }
-  const LawFit pow_fit = fit_law(Law::Power, vp, fp);
+  const LawFit pow_fit = fit_law(Law::Power, vp, fp / 9.80665);  // in kilograms, as the thesis
   EXPECT_NEAR(pow_fit.law.p, -0.4798, 1e-5);
   EXPECT_NEAR(pow_fit.law.pa, -1.067, 1e-4);
   EXPECT_NEAR(pow_fit.law.pc, 3.244, 1e-4);
   EXPECT_GT(pow_fit.r_squared, 0.999999);
 
   // A logarithmic law fitted to power-law data is worse than the power law itself.
-  EXPECT_LT(fit_law(Law::Logarithmic, vp, fp).r_squared, pow_fit.r_squared);
+  EXPECT_LT(fit_law(Law::Logarithmic, vp, fp / 9.80665).r_squared, pow_fit.r_squared);
 }
 
 TEST(GloveCalibration, FitRejectsBadData) {
