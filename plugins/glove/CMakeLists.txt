@@ -9,7 +9,9 @@ add_library(pipe_glove_lib STATIC
   src/hand_model.cpp
   src/mesh_tools.cpp
   src/projection.cpp
-  src/stream_format.cpp)
+  src/stream_format.cpp
+  src/vicon_writer.cpp
+  src/simulator.cpp)
 target_include_directories(pipe_glove_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_glove_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::MATIO assimp::assimp)
 
@@ -18,4 +20,5 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_glove_calibration SOURCES tests/test_calibration.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_hand_model SOURCES tests/test_hand_model.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_mesh SOURCES tests/test_mesh.cpp LIBRARIES pipe_glove_lib)
+  pipe_add_test(test_glove_simulator SOURCES tests/test_simulator.cpp LIBRARIES pipe_glove_lib)
 endif()
