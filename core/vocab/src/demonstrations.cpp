@@ -1,9 +1,9 @@
 #include <pipe/vocab/demonstrations.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 Demonstrations::~Demonstrations() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

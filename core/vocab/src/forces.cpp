@@ -3,7 +3,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 VertexForces::~VertexForces() = default;
@@ -20,4 +20,4 @@ Eigen::MatrixXd VertexForces::points(size_t demo, Eigen::Index frame) const {
 }
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

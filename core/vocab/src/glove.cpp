@@ -1,6 +1,6 @@
 #include <pipe/vocab/glove.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 GloveStreams::~GloveStreams() = default;
@@ -8,4 +8,4 @@ HandForces::~HandForces() = default;
 HandPoses::~HandPoses() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

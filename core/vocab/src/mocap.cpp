@@ -3,7 +3,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 const RigidBodyTrack& MocapRecording::body(const std::string& name) const {
@@ -17,4 +17,4 @@ const RigidBodyTrack& MocapRecording::body(const std::string& name) const {
 MocapRecordings::~MocapRecordings() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,6 +1,6 @@
 #include <pipe/vocab/windows.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 int human_action_index(const std::string& name) {
@@ -12,4 +12,4 @@ int human_action_index(const std::string& name) {
 HumanWindows::~HumanWindows() = default;
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

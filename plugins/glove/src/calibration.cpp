@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 Law parse_law(const std::string& name) {
   if (name == "exponential") return Law::Exponential;
@@ -283,4 +283,4 @@ LawFit fit_law(Law law, const Eigen::VectorXd& volts, const Eigen::VectorXd& new
   return fit;
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

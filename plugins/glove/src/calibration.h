@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 enum class Law { Exponential, Logarithmic, Power };
 Law parse_law(const std::string& name);  // "exponential", "logarithmic", "power"
@@ -33,7 +33,7 @@ struct SensorLaw {
 
   double force(double volts) const;
   // The voltage that reads `newtons`; for a force of 0, the voltage at which the law starts to
-  // read force (exponential: the bias). Throws pipe::Error when the law cannot produce it.
+  // read force (exponential: the bias). Throws pipeline::Error when the law cannot produce it.
   double voltage(double newtons) const;
 };
 
@@ -70,8 +70,8 @@ struct LawFit {
 };
 // Logarithmic: linear in (a, a ln b) -> closed form. Exponential: log-linear start, then
 // Gauss-Newton on the forces with a fixed bias. Power: Gauss-Newton on (pa, p, pc) from a
-// grid-searched start. Throws pipe::Error with fewer points than coefficients or bad data.
+// grid-searched start. Throws pipeline::Error with fewer points than coefficients or bad data.
 LawFit fit_law(Law law, const Eigen::VectorXd& volts, const Eigen::VectorXd& newtons, double bias = 0,
                int max_iterations = 200);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

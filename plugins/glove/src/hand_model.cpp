@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -239,9 +239,9 @@ HandPose forward_kinematics(const HandModel& model, const Eigen::VectorXd& q) {
   return pose;
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 Eigen::VectorXd imu_quaternions(const HandModel& model, const Eigen::VectorXd& q, const Eigen::Quaterniond& palm,
                                 const std::array<Eigen::Quaterniond, GloveLayout::kImus>& mounts) {
@@ -256,4 +256,4 @@ Eigen::VectorXd imu_quaternions(const HandModel& model, const Eigen::VectorXd& q
   return out;
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

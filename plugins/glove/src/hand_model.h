@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 struct DhRow {
   double alpha = 0;   // alpha_{i-1}, radians
@@ -92,9 +92,9 @@ struct HandPose {
 // flat hand has identity rotations), sensor centres and palmar normals, in the palm frame.
 HandPose forward_kinematics(const HandModel& model, const Eigen::VectorXd& q);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 // The inverse of relative_orientations, for the simulated glove: global IMU quaternions (w x y
 // z, 60 values) of a hand in joint configuration q whose palm has world orientation `palm`,
@@ -103,4 +103,4 @@ namespace pipe::glove {
 Eigen::VectorXd imu_quaternions(const HandModel& model, const Eigen::VectorXd& q, const Eigen::Quaterniond& palm,
                                 const std::array<Eigen::Quaterniond, GloveLayout::kImus>& mounts);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

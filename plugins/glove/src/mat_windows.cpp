@@ -10,7 +10,7 @@
 #include <cmath>
 #include <memory>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 namespace {
 
 constexpr int kColumns = 163;
@@ -187,4 +187,4 @@ std::vector<std::filesystem::path> list_window_files(const std::filesystem::path
   return files;
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

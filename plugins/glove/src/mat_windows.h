@@ -10,14 +10,14 @@
 #include <string>
 #include <vector>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 struct WindowFileOptions {
   // The action the file holds; empty takes it from the file name `<action>_windows.mat`.
   std::string action;
 };
 
-// Reads one file. Throws pipe::Error naming the file and the variable, row or column at fault
+// Reads one file. Throws pipeline::Error naming the file and the variable, row or column at fault
 // (missing variable, wrong class or column count, odd row count, non-finite value, next action
 // outside the vocabulary) and returns nothing partial.
 HumanWindows read_window_file(const std::filesystem::path& file, const WindowFileOptions& options = {});
@@ -28,4 +28,4 @@ HumanWindows read_window_files(const std::vector<std::filesystem::path>& files);
 // The `*_windows.mat` files of a directory, sorted by name; throws when there are none.
 std::vector<std::filesystem::path> list_window_files(const std::filesystem::path& directory);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -227,4 +227,4 @@ TriangleMesh bottle_body_mesh(const BottleGeometry& g, int segments) {
   return closed_cylinder(g.name + "_bottle", g.body_radius, 0.0, g.body_height, segments, rings, 3);
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

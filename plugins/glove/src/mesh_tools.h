@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <string>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
-// Throws pipe::Error naming `source` and the face, vertex or edge at fault unless the mesh has
+// Throws pipeline::Error naming `source` and the face, vertex or edge at fault unless the mesh has
 // finite vertices, valid non-degenerate faces, every edge shared by exactly two faces in
 // opposite directions (closed and consistently oriented) and a positive enclosed volume (faces
 // counter-clockwise seen from outside).
@@ -47,4 +47,4 @@ TriangleMesh closed_cylinder(const std::string& name, double radius, double z0, 
 TriangleMesh lid_mesh(const BottleGeometry& bottle, int segments = 32);
 TriangleMesh bottle_body_mesh(const BottleGeometry& bottle, int segments = 32);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

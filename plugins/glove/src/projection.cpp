@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 namespace {
 
 // Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
@@ -85,4 +85,4 @@ FrameProjection project_frame(const TriangleMesh& mesh, const Eigen::VectorXd& f
   return out;
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

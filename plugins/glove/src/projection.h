@@ -13,7 +13,7 @@
 
 #include <vector>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 struct ProjectionOptions {
   double contact_distance = 0.015;  // metres: a sensor farther from the surface is not touching it
@@ -41,4 +41,4 @@ FrameProjection project_frame(const TriangleMesh& mesh, const Eigen::VectorXd& f
                               const Eigen::MatrixX3d& sensor_positions, const Eigen::Isometry3d& object_from_wrist,
                               const ProjectionOptions& options);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <random>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -418,4 +418,4 @@ SimulatedDemo simulate_demo(const std::string& id, const BottleGeometry& g, cons
   return demo;
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 enum class Lock { None, PushTwist, PinchTwist };
 enum class Strategy { Twist, PushTwist, PinchTwist };
@@ -72,4 +72,4 @@ SimulatedDemo simulate_demo(const std::string& id, const BottleGeometry& bottle,
                             Strategy strategy, const HandModel& hand, const GloveCalibration& calibration,
                             const SimulationOptions& options, uint64_t seed);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 namespace {
 
 constexpr const char* kFormat = "pipe-glove-stream";
@@ -189,4 +189,4 @@ std::vector<std::filesystem::path> list_glove_streams(const std::filesystem::pat
   return files;
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 // The 26 sensor names in firmware order, as calibration.yaml lists them.
 const std::vector<std::string>& sensor_names();
@@ -25,7 +25,7 @@ std::vector<std::string> stream_columns();
 
 void write_glove_stream(const std::filesystem::path& directory, const GloveRecording& recording);
 
-// Reads <id>.glove.csv and, when present, its .glove.json and .segments.csv. Throws pipe::Error
+// Reads <id>.glove.csv and, when present, its .glove.json and .segments.csv. Throws pipeline::Error
 // naming the file and the row or column at fault (missing or extra columns, text or non-finite
 // values, time not strictly increasing, a zero quaternion, unknown actions, bad segments).
 GloveRecording read_glove_stream(const std::filesystem::path& csv_file);
@@ -36,4 +36,4 @@ std::vector<std::filesystem::path> list_glove_streams(const std::filesystem::pat
 void write_segments(const std::filesystem::path& file, const std::vector<ActionSegment>& segments);
 std::vector<ActionSegment> read_segments(const std::filesystem::path& file);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

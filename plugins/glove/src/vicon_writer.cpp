@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 void write_vicon_csv(const std::filesystem::path& file, const MocapRecording& rec, double rate_hz) {
   constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
@@ -41,4 +41,4 @@ void write_vicon_csv(const std::filesystem::path& file, const MocapRecording& re
   io::write_json(meta, {{"start_time", rec.time.size() ? rec.time(0) : 0.0}, {"rate_hz", rate_hz}});
 }
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

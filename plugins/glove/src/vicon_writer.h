@@ -15,8 +15,8 @@
 
 #include <filesystem>
 
-namespace pipe::glove {
+namespace pipeline::glove {
 
 void write_vicon_csv(const std::filesystem::path& file, const MocapRecording& recording, double rate_hz);
 
-}  // namespace pipe::glove
+}  // namespace pipeline::glove

@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "calibration.h"
 
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <random>
 
-using namespace pipe::glove;
+using namespace pipeline::glove;
 
 namespace {
 GloveCalibration real() { return load_calibration(pipe_test::openbottle_dir() / "glove" / "calibration.yaml"); }
@@ -56,7 +56,7 @@ TEST(GloveCalibration, InversesReadBack) {
     EXPECT_NEAR(cal.logarithmic.force(cal.logarithmic.voltage(f)), f, 1e-9);
   }
   EXPECT_NEAR(cal.power.force(cal.power.voltage(20.0)), 20.0, 1e-9);
-  EXPECT_THROW(cal.power.voltage(40.0), pipe::Error);  // the power law saturates at 3.244 kg
+  EXPECT_THROW(cal.power.voltage(40.0), pipeline::Error);  // the power law saturates at 3.244 kg
   // Dead band of the exponential law between 0 and c1.
   const SensorLaw palm = cal.sensors[10].firmware;  // c1 17.03 N
   EXPECT_EQ(palm.force(palm.voltage(3.0)), 0.0);
@@ -73,7 +73,7 @@ TEST(GloveCalibration, CalibrateAppliesEachSensorAndTheWiringQuirk) {
   const Eigen::MatrixXd q = calibrate(v, cal, Law::Exponential, true);
   EXPECT_EQ(q(1, 24), q(1, 20));
   EXPECT_EQ(q(1, 25), q(1, 21));
-  EXPECT_THROW(calibrate(Eigen::MatrixXd::Zero(2, 25), cal, Law::Exponential, false), pipe::Error);
+  EXPECT_THROW(calibrate(Eigen::MatrixXd::Zero(2, 25), cal, Law::Exponential, false), pipeline::Error);
 }
 
 TEST(GloveCalibration, RefitsRecoverTheThesisLawsWithTheirR2) {
@@ -133,7 +133,7 @@ TEST(GloveCalibration, FitRejectsBadData) {
   Eigen::VectorXd v(3), f(3);
   v << 1, 2, std::nan("");
   f << 1, 2, 3;
-  EXPECT_THROW(fit_law(Law::Logarithmic, v, f), pipe::Error);
-  EXPECT_THROW(fit_law(Law::Logarithmic, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1)), pipe::Error);
-  EXPECT_THROW(fit_law(Law::Power, Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(3)), pipe::Error);
+  EXPECT_THROW(fit_law(Law::Logarithmic, v, f), pipeline::Error);
+  EXPECT_THROW(fit_law(Law::Logarithmic, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1)), pipeline::Error);
+  EXPECT_THROW(fit_law(Law::Power, Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(3)), pipeline::Error);
 }

@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "hand_model.h"
 
@@ -10,8 +10,8 @@
 #include <fstream>
 #include <random>
 
-using namespace pipe::glove;
-using pipe::GloveLayout;
+using namespace pipeline::glove;
+using pipeline::GloveLayout;
 
 namespace {
 
@@ -117,8 +117,8 @@ TEST(GloveHandModel, BadFilesAreErrors) {
   try {
     load_hand_model(dir / "hand.yaml");
     FAIL();
-  } catch (const pipe::Error& e) {
+  } catch (const pipeline::Error& e) {
     EXPECT_NE(std::string(e.what()).find("length"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(load_hand_model(dir / "missing.yaml"), pipe::Error);
+  EXPECT_THROW(load_hand_model(dir / "missing.yaml"), pipeline::Error);
 }

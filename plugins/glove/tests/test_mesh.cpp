@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "mesh_tools.h"
 #include "projection.h"
@@ -11,8 +11,8 @@
 #include <fstream>
 #include <functional>
 
-using namespace pipe::glove;
-using pipe::TriangleMesh;
+using namespace pipeline::glove;
+using pipeline::TriangleMesh;
 
 namespace {
 
@@ -21,7 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const pipe::Error& e) {
+  } catch (const pipeline::Error& e) {
     return e.what();
   }
   return "";

@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "simulator.h"
 #include "stream_format.h"
@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-using namespace pipe::glove;
+using namespace pipeline::glove;
 
 namespace {
 
@@ -108,7 +108,7 @@ TEST(GloveSimulator, StreamFilesRoundTrip) {
   SimulatedDemo d = f.run("bottle5", "twist", 8);
   d.glove.id = "b5_twist_0";
   write_glove_stream(dir.path(), d.glove);
-  const pipe::GloveRecording back = read_glove_stream(dir / "b5_twist_0.glove.csv");
+  const pipeline::GloveRecording back = read_glove_stream(dir / "b5_twist_0.glove.csv");
   EXPECT_EQ(back.id, "b5_twist_0");
   EXPECT_EQ(back.time, d.glove.time);
   EXPECT_EQ(back.quaternions, d.glove.quaternions);

@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "mat_windows.h"
 
@@ -12,8 +12,8 @@
 
 #include <matio.h>
 
-using pipe::HumanWindows;
-using pipe::glove::read_window_file;
+using pipeline::HumanWindows;
+using pipeline::glove::read_window_file;
 
 namespace {
 
@@ -33,7 +33,7 @@ template <class F>
 std::string error_of(F&& f) {
   try {
     f();
-  } catch (const pipe::Error& e) {
+  } catch (const pipeline::Error& e) {
     return e.what();
   }
   return "";
@@ -47,8 +47,8 @@ TEST(GloveWindows, PushFileHolds48PairsFollowedByTwist) {
   EXPECT_EQ(w.pre.cols(), 159);
   EXPECT_EQ(w.post.cols(), 159);
   for (Eigen::Index i = 0; i < w.pairs(); ++i) {
-    EXPECT_EQ(w.action(i), pipe::human_action_index("push"));
-    EXPECT_EQ(w.next_action(i), pipe::human_action_index("twist"));
+    EXPECT_EQ(w.action(i), pipeline::human_action_index("push"));
+    EXPECT_EQ(w.next_action(i), pipeline::human_action_index("twist"));
     EXPECT_EQ(w.source[static_cast<size_t>(i)], "push_windows.mat");
   }
   // First pair as stored: frame 33 then 35; the pose starts 0.189793, the 11th force is 143.056.
@@ -60,9 +60,9 @@ TEST(GloveWindows, PushFileHolds48PairsFollowedByTwist) {
 }
 
 TEST(GloveWindows, EveryRealFileReadsWithLabelsInTheVocabulary) {
-  const auto files = pipe::glove::list_window_files(pipe_test::openbottle_dir() / "human");
+  const auto files = pipeline::glove::list_window_files(pipe_test::openbottle_dir() / "human");
   ASSERT_EQ(files.size(), 10u);
-  const HumanWindows all = pipe::glove::read_window_files(files);
+  const HumanWindows all = pipeline::glove::read_window_files(files);
   EXPECT_EQ(all.pairs(), (126 + 200 + 142 + 96 + 24 + 130 + 96 + 248 + 70 + 24) / 2);
   EXPECT_TRUE((all.next_action.array() >= 0).all() && (all.next_action.array() < 13).all());
   EXPECT_TRUE((all.action.array() > 0).all());

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // The glove's fixed layout.
@@ -88,4 +88,4 @@ struct PIPE_VOCAB_API HandPoses : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct RigidBodyTrack {
@@ -23,7 +23,7 @@ struct MocapRecording {
   std::string id;
   Eigen::VectorXd time;                // seconds, strictly increasing
   std::vector<RigidBodyTrack> bodies;
-  // The track called `name`; throws pipe::Error naming the recording and the body otherwise.
+  // The track called `name`; throws pipeline::Error naming the recording and the body otherwise.
   PIPE_VOCAB_API const RigidBodyTrack& body(const std::string& name) const;
 };
 
@@ -34,4 +34,4 @@ struct PIPE_VOCAB_API MocapRecordings : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // The 13-entry action index of the human and robot learning data; 0 means "end" (no next
@@ -46,4 +46,4 @@ struct PIPE_VOCAB_API HumanWindows : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline
