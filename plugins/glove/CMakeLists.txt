@@ -11,9 +11,13 @@ add_library(pipe_glove_lib STATIC
   src/projection.cpp
   src/stream_format.cpp
   src/vicon_writer.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/svg_plot.cpp
+  src/stages/glove_stages.cpp)
 target_include_directories(pipe_glove_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_glove_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::MATIO assimp::assimp)
+
+pipe_add_plugin(glove SOURCES src/stages/plugin.cpp LIBRARIES pipe_glove_lib)
 
 if(PIPE_BUILD_TESTS)
   pipe_add_test(test_glove_windows SOURCES tests/test_windows.cpp LIBRARIES pipe_glove_lib)

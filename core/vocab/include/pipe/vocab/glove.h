@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,14 @@ struct PIPE_VOCAB_API HandPoses : Value {
   ~HandPoses() override;
   std::vector<HandPoseSeries> recordings;
 };
+
+// Codec building blocks, shared with the Demonstrations codec: a recording as .npy files named
+// <prefix>_*.npy in `dir`, described by the returned JSON entry.
+namespace vocab_io {
+PIPE_VOCAB_API nlohmann::json write_glove_recording(const std::filesystem::path& dir, const std::string& prefix,
+                                                    const GloveRecording& recording);
+PIPE_VOCAB_API GloveRecording read_glove_recording(const std::filesystem::path& dir, const nlohmann::json& entry);
+}  // namespace vocab_io
 
 }  // namespace v0
 }  // namespace pipeline

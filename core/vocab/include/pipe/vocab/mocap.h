@@ -5,7 +5,9 @@
 #include <pipe/vocab/register.h>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,12 @@ struct PIPE_VOCAB_API MocapRecordings : Value {
   ~MocapRecordings() override;
   std::vector<MocapRecording> recordings;
 };
+
+namespace vocab_io {
+PIPE_VOCAB_API nlohmann::json write_mocap_recording(const std::filesystem::path& dir, const std::string& prefix,
+                                                    const MocapRecording& recording);
+PIPE_VOCAB_API MocapRecording read_mocap_recording(const std::filesystem::path& dir, const nlohmann::json& entry);
+}  // namespace vocab_io
 
 }  // namespace v0
 }  // namespace pipeline

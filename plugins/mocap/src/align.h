@@ -1,0 +1,17 @@
+// Puts glove and motion-capture recordings of the same trials on one clock: each glove
+// recording is paired with the mocap recording of the same id, both are cut to the time both
+// were running, and every rigid body is resampled at the glove's timestamps.
+#pragma once
+
+#include <pipe/vocab/demonstrations.h>
+#include <pipe/vocab/glove.h>
+#include <pipe/vocab/mocap.h>
+
+namespace pipeline::mocap {
+
+// Throws pipeline::Error naming the recording when a glove recording has no mocap partner or the
+// two do not overlap in time by at least two glove frames. Segments are clipped to the overlap.
+Demonstration align_recording(const GloveRecording& glove, const MocapRecording& mocap);
+Demonstrations align_all(const GloveStreams& glove, const MocapRecordings& mocap);
+
+}  // namespace pipeline::mocap

@@ -1,0 +1,65 @@
+// The mocap plugin's stages.
+#pragma once
+
+#include <pipe/sdk.h>
+#include <pipe/vocab/demonstrations.h>
+#include <pipe/vocab/force_types.h>
+#include <pipe/vocab/glove.h>
+#include <pipe/vocab/mocap.h>
+#include <pipe/vocab/object_state.h>
+#include <pipe/vocab/windows.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pipeline::mocap {
+
+struct ReadVicon : Stage {
+  ReadVicon()
+      : Stage("mocap.read_vicon",
+              "Reads Vicon Tracker/Nexus 'Objects' CSV exports (<id>.vicon.csv: per rigid body a helical rotation "
+              "vector or quaternion and a translation in mm) for the named rigid bodies, and fills occlusion gaps up to "
+              "max_gap by linear interpolation and slerp; longer gaps stay marked invalid.") {}
+  Input<Path> directory = optional_input<Path>("directory", "A directory of recordings (overrides `path`).");
+  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .vicon.csv file or a directory of them.");
+  Param<std::vector<std::string>> bodies = param("bodies", std::vector<std::string>{"wrist", "bottle", "lid"},
+                                                 "Rigid bodies to read; each must be in every file.");
+  Param<double> max_gap = param("max_gap", 0.1, "Longest occlusion filled (0: none).").range(0, 10).unit("s");
+  Output<MocapRecordings> recordings = output<MocapRecordings>("recordings", "Poses in metres, world frame.");
+  void run(Context& ctx) const override;
+};
+
+struct Align : Stage {
+  Align()
+      : Stage("mocap.align",
+              "Puts each glove recording and the mocap recording of the same id on the glove's clock: both cut to the "
+              "time both ran, every rigid body interpolated at the glove's timestamps (valid only between two valid "
+              "frames), the ground-truth segmentation clipped.") {}
+  Input<GloveStreams> glove = input<GloveStreams>("glove", "Glove recordings (glove.read_stream).");
+  Input<MocapRecordings> mocap = input<MocapRecordings>("mocap", "Mocap recordings (mocap.read_vicon).");
+  Output<Demonstrations> demonstrations = output<Demonstrations>("demonstrations", "One per glove recording.");
+  void run(Context& ctx) const override;
+};
+
+struct ObjectState : Stage {
+  ObjectState()
+      : Stage("mocap.object_state",
+              "The bottle's state (mirroring paper, eq. 4): distance d between lid and bottle and the lid's rotation "
+              "angle theta about the bottle axis, unwrapped across turns; per frame, or averaged per segment (the "
+              "force segments of a ForceTypes input, or the ground-truth actions) and normalised to [0, 1] over the "
+              "whole set.") {}
+  Input<Demonstrations> demonstrations = input<Demonstrations>("demonstrations", "Aligned demonstrations (mocap.align).");
+  Input<ForceTypes> force_types = optional_input<ForceTypes>("force_types", "Force segments to average over.");
+  Param<std::string> bottle = param("bottle", "bottle", "Rigid body of the bottle.");
+  Param<std::string> lid = param("lid", "lid", "Rigid body of the lid.");
+  Param<std::string> segments = param("segments", "auto",
+                                      "auto: force segments when force_types is connected, else the ground-truth actions; "
+                                      "or force, action, frame.")
+                                    .choices({"auto", "force", "action", "frame"});
+  Param<bool> normalise = param("normalise", true, "Scale d and theta to [0, 1] by the set's range.");
+  Output<ObjectStates> states = output<ObjectStates>("states", "Per demonstration, the state series.");
+  void run(Context& ctx) const override;
+};
+
+}  // namespace pipeline::mocap
