@@ -169,7 +169,7 @@ MocapRecording read_vicon_csv(const std::filesystem::path& path, const std::vect
     for (size_t bi = 0; bi < chosen.size(); ++bi) {
       const Block& b = chosen[bi];
       const size_t width = static_cast<size_t>(b.rotation_columns) + 3;
-      double v[7];
+      double v[7] = {};
       size_t empty = 0;
       for (size_t k = 0; k < width; ++k) {
         const std::string& cell = cells[b.first + k];

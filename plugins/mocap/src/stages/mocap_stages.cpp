@@ -90,7 +90,7 @@ void ObjectState::run(Context& ctx) const {
     }
     out.demos.push_back(std::move(series));
   }
-  if (ctx.param(normalise)) normalise(out);
+  if (ctx.param(normalise)) mocap::normalise(out);
   ctx.set(states, std::move(out));
 }
 
