@@ -154,6 +154,11 @@ Eigen::VectorXd segment_means(const Eigen::VectorXd& values, const Eigen::Vector
   return out;
 }
 
+Eigen::VectorXd segment_mid_times(const Eigen::VectorXd& time, const Eigen::VectorXi& first, const Eigen::VectorXi& last) {
+  const Eigen::VectorXd begin = segment_means(time, first, first), end = segment_means(time, last, last);
+  return 0.5 * (begin + end);
+}
+
 void normalise(ObjectStates& states) {
   double dmin = std::numeric_limits<double>::infinity(), dmax = -dmin, amin = dmin, amax = -dmin;
   for (const ObjectStateSeries& s : states.demos) {

@@ -36,6 +36,9 @@ struct LidState {
 };
 LidState lid_state(const MocapRecording& rec, const std::string& bottle, const std::string& lid);
 
+// The mid times of inclusive frame ranges.
+Eigen::VectorXd segment_mid_times(const Eigen::VectorXd& time, const Eigen::VectorXi& first, const Eigen::VectorXi& last);
+
 // Averages per-frame values over inclusive frame ranges.
 Eigen::VectorXd segment_means(const Eigen::VectorXd& values, const Eigen::VectorXi& first, const Eigen::VectorXi& last);
 

@@ -127,3 +127,25 @@ TEST(MocapTracks, ObjectStatePerActionSegmentNormalised) {
                                                     {{"segments", "frame"}, {"normalise", false}});
   EXPECT_NEAR(frames.get<pipeline::ObjectStates>("states")->demos[0].angle(99), 2 * kPi * 0.99, 1e-9);
 }
+
+TEST(MocapTracks, SegmentStatesAverageOverForceSegments) {
+  auto frames = std::make_shared<pipeline::ObjectStates>();
+  pipeline::ObjectStateSeries f;
+  f.demo_id = "demo";
+  f.time = Eigen::VectorXd::LinSpaced(10, 0.0, 0.9);
+  f.distance = Eigen::VectorXd::Constant(10, 0.1);
+  f.angle = Eigen::VectorXd::LinSpaced(10, 0.0, 9.0);
+  frames->demos.push_back(f);
+  auto types = std::make_shared<pipeline::ForceTypes>();
+  types->demo_ids = {"demo"};
+  types->segments = {{0, 0, 3, 2, 0.0, 0.3}, {0, 4, 9, 5, 0.4, 0.9}};
+  SegmentStates stage;
+  const auto r = pipeline::testing::run_stage(stage, {{"states", {frames}}, {"force_types", {types}}});
+  const auto s = r.get<pipeline::ObjectStates>("segment_states");
+  ASSERT_EQ(s->demos[0].angle.size(), 2);
+  EXPECT_NEAR(s->angle_min, 1.5, 1e-12);  // mean of 0..3
+  EXPECT_NEAR(s->angle_max, 6.5, 1e-12);  // mean of 4..9
+  EXPECT_EQ(s->demos[0].force_type(1), 5);
+  EXPECT_NEAR(s->demos[0].time(1), 0.65, 1e-12);
+  EXPECT_DOUBLE_EQ(s->demos[0].distance(0), 0.0);  // constant distance maps to 0
+}

@@ -34,64 +34,77 @@ void Align::run(Context& ctx) const { ctx.set(demonstrations, align_all(*ctx.get
 
 void ObjectState::run(Context& ctx) const {
   const auto demos = ctx.get(demonstrations);
-  std::string mode = ctx.param(segments);
-  if (mode == "auto") mode = ctx.has(force_types) ? "force" : "action";
-  std::shared_ptr<const ForceTypes> types;
-  if (mode == "force") {
-    if (!ctx.has(force_types)) throw Error("segments: force needs the input 'force_types'");
-    types = ctx.get(force_types);
-  }
+  const bool per_frame = ctx.param(segments) == "frame";
   ObjectStates out;
-  out.per_segment = mode != "frame";
-  for (size_t di = 0; di < demos->demos.size(); ++di) {
-    const Demonstration& d = demos->demos[di];
+  out.per_segment = !per_frame;
+  for (const Demonstration& d : demos->demos) {
     const LidState s = lid_state(d.mocap, ctx.param(bottle), ctx.param(lid));
-    if (s.invalid)
-      ctx.log().warn("{}: {} frames without both bottle and lid poses, interpolated", d.id, s.invalid);
+    if (s.invalid) ctx.log().warn("{}: {} frames without both bottle and lid poses, interpolated", d.id, s.invalid);
     ObjectStateSeries series;
     series.demo_id = d.id;
-    if (mode == "frame") {
+    if (per_frame) {
       series.time = d.glove.time;
       series.distance = s.distance;
       series.angle = s.angle;
     } else {
+      if (d.segments.empty())
+        throw Error(fmt::format("demonstration '{}' has no ground-truth segmentation (use segments: frame)", d.id));
       std::vector<int> first, last, type;
-      if (mode == "force") {
-        const auto it = std::find(types->demo_ids.begin(), types->demo_ids.end(), d.id);
-        if (it == types->demo_ids.end()) throw Error(fmt::format("input 'force_types' has no demonstration '{}'", d.id));
-        const int index = static_cast<int>(it - types->demo_ids.begin());
-        for (const ForceSegment& seg : types->segments)
-          if (seg.demo == index) {
-            first.push_back(seg.first_frame);
-            last.push_back(seg.last_frame);
-            type.push_back(seg.type);
-          }
-      } else {
-        if (d.segments.empty())
-          throw Error(fmt::format("demonstration '{}' has no ground-truth segmentation (use segments: frame or force)", d.id));
-        for (const ActionSegment& seg : d.segments) {
-          // The frames whose timestamps fall in [t_begin, t_end).
-          const double* b = std::lower_bound(d.glove.time.data(), d.glove.time.data() + d.glove.time.size(), seg.t_begin);
-          const double* e = std::lower_bound(d.glove.time.data(), d.glove.time.data() + d.glove.time.size(), seg.t_end);
-          if (e == b) continue;
-          first.push_back(static_cast<int>(b - d.glove.time.data()));
-          last.push_back(static_cast<int>(e - d.glove.time.data()) - 1);
-          type.push_back(human_action_index(seg.action));  // the action, in the 13-entry index
-        }
+      const double* t = d.glove.time.data();
+      const double* t_end = t + d.glove.time.size();
+      for (const ActionSegment& seg : d.segments) {
+        // The frames whose timestamps fall in [t_begin, t_end).
+        const double* b = std::lower_bound(t, t_end, seg.t_begin);
+        const double* e = std::lower_bound(t, t_end, seg.t_end);
+        if (e == b) continue;
+        first.push_back(static_cast<int>(b - t));
+        last.push_back(static_cast<int>(e - t) - 1);
+        type.push_back(human_action_index(seg.action));  // the action, in the 13-entry index
       }
       series.first_frame = Eigen::Map<const Eigen::VectorXi>(first.data(), static_cast<Eigen::Index>(first.size()));
       series.last_frame = Eigen::Map<const Eigen::VectorXi>(last.data(), static_cast<Eigen::Index>(last.size()));
       series.force_type = Eigen::Map<const Eigen::VectorXi>(type.data(), static_cast<Eigen::Index>(type.size()));
       series.distance = segment_means(s.distance, series.first_frame, series.last_frame);
       series.angle = segment_means(s.angle, series.first_frame, series.last_frame);
-      series.time.resize(series.first_frame.size());
-      for (Eigen::Index i = 0; i < series.time.size(); ++i)
-        series.time(i) = 0.5 * (d.glove.time(series.first_frame(i)) + d.glove.time(series.last_frame(i)));
+      series.time = segment_mid_times(d.glove.time, series.first_frame, series.last_frame);
     }
     out.demos.push_back(std::move(series));
   }
   if (ctx.param(normalise)) mocap::normalise(out);
   ctx.set(states, std::move(out));
+}
+
+void SegmentStates::run(Context& ctx) const {
+  const auto frames = ctx.get(states);
+  const auto types = ctx.get(force_types);
+  if (frames->per_segment || frames->normalised)
+    throw Error("input 'states' must be per frame and not normalised (mocap.object_state with segments: frame, "
+                "normalise: false)");
+  ObjectStates out;
+  out.per_segment = true;
+  for (const ObjectStateSeries& f : frames->demos) {
+    const auto it = std::find(types->demo_ids.begin(), types->demo_ids.end(), f.demo_id);
+    if (it == types->demo_ids.end()) throw Error(fmt::format("input 'force_types' has no demonstration '{}'", f.demo_id));
+    const int index = static_cast<int>(it - types->demo_ids.begin());
+    std::vector<int> first, last, type;
+    for (const ForceSegment& seg : types->segments)
+      if (seg.demo == index) {
+        first.push_back(seg.first_frame);
+        last.push_back(seg.last_frame);
+        type.push_back(seg.type);
+      }
+    ObjectStateSeries s;
+    s.demo_id = f.demo_id;
+    s.first_frame = Eigen::Map<const Eigen::VectorXi>(first.data(), static_cast<Eigen::Index>(first.size()));
+    s.last_frame = Eigen::Map<const Eigen::VectorXi>(last.data(), static_cast<Eigen::Index>(last.size()));
+    s.force_type = Eigen::Map<const Eigen::VectorXi>(type.data(), static_cast<Eigen::Index>(type.size()));
+    s.distance = segment_means(f.distance, s.first_frame, s.last_frame);
+    s.angle = segment_means(f.angle, s.first_frame, s.last_frame);
+    s.time = segment_mid_times(f.time, s.first_frame, s.last_frame);
+    out.demos.push_back(std::move(s));
+  }
+  if (ctx.param(normalise)) mocap::normalise(out);
+  ctx.set(segment_states, std::move(out));
 }
 
 }  // namespace pipeline::mocap

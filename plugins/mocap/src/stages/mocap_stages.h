@@ -46,19 +46,29 @@ struct ObjectState : Stage {
   ObjectState()
       : Stage("mocap.object_state",
               "The bottle's state (mirroring paper, eq. 4): distance d between lid and bottle and the lid's rotation "
-              "angle theta about the bottle axis, unwrapped across turns; per frame, or averaged per segment (the "
-              "force segments of a ForceTypes input, or the ground-truth actions) and normalised to [0, 1] over the "
-              "whole set.") {}
+              "angle theta about the bottle axis, unwrapped across turns; per frame, or averaged per ground-truth "
+              "action segment, normalised to [0, 1] over the whole set. For force segments use mocap.segment_states.") {}
   Input<Demonstrations> demonstrations = input<Demonstrations>("demonstrations", "Aligned demonstrations (mocap.align).");
-  Input<ForceTypes> force_types = optional_input<ForceTypes>("force_types", "Force segments to average over.");
   Param<std::string> bottle = param("bottle", "bottle", "Rigid body of the bottle.");
   Param<std::string> lid = param("lid", "lid", "Rigid body of the lid.");
-  Param<std::string> segments = param("segments", "auto",
-                                      "auto: force segments when force_types is connected, else the ground-truth actions; "
-                                      "or force, action, frame.")
-                                    .choices({"auto", "force", "action", "frame"});
+  Param<std::string> segments =
+      param("segments", "action", "frame: one state per frame; action: averaged per ground-truth action segment.")
+          .choices({"frame", "action"});
   Param<bool> normalise = param("normalise", true, "Scale d and theta to [0, 1] by the set's range.");
   Output<ObjectStates> states = output<ObjectStates>("states", "Per demonstration, the state series.");
+  void run(Context& ctx) const override;
+};
+
+struct SegmentStates : Stage {
+  SegmentStates()
+      : Stage("mocap.segment_states",
+              "Averages per-frame object states over the force segments of a clustering (mirroring paper, eq. 4: "
+              "within each force segment the mean angle and distance), normalised to [0, 1] over the whole set; each "
+              "entry keeps its segment's frames and force type.") {}
+  Input<ObjectStates> states = input<ObjectStates>("states", "Per-frame, not normalised (mocap.object_state, segments: frame).");
+  Input<ForceTypes> force_types = input<ForceTypes>("force_types", "Force segments of the same demonstrations' frames.");
+  Param<bool> normalise = param("normalise", true, "Scale d and theta to [0, 1] by the set's range.");
+  Output<ObjectStates> segment_states = output<ObjectStates>("segment_states", "One state per force segment.");
   void run(Context& ctx) const override;
 };
 

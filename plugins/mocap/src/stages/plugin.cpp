@@ -5,4 +5,5 @@ PIPE_PLUGIN("mocap", "0.1.0", [](pipeline::Registry& r) {
   r.stage<ReadVicon>();
   r.stage<Align>();
   r.stage<ObjectState>();
+  r.stage<SegmentStates>();
 })
