@@ -53,8 +53,8 @@ struct SimulationOptions {
   double imu_noise_deg = 0.2;    // per-sample orientation noise
   double imu_drift_deg_per_s = 0.05;  // standard deviation of each IMU's yaw drift rate
   double mocap_noise_mm = 0.2;
-  double gap_rate = 0.3;         // occlusions per second per body (more on the lid while touched)
-  double max_gap = 0.6;          // s, longest occlusion drawn
+  double gap_rate = 0.2;         // occlusions per second per body (twice that on the lid)
+  double max_gap = 0.3;          // s, longest occlusion drawn
   double mocap_offset = 0.0;     // s, glove clock time of the first Vicon frame minus the glove's
   int max_strokes = 8;           // the demonstrator gives up after this many twists
   double friction = 0.8;         // hand-lid friction coefficient

@@ -48,7 +48,7 @@ TEST(MocapTracks, UnwrapsAcrossFullTurns) {
 }
 
 TEST(MocapTracks, LidAngleFollowsTwoTurnsAndTheDistanceTheLift) {
-  const MocapRecording r = turning_lid(201, 0.01, 2 * 2 * kPi, 0.05);  // two turns in 2 s
+  const MocapRecording r = turning_lid(201, 0.01, 2 * kPi, 0.05);  // two turns in 2 s
   const LidState s = lid_state(r, "bottle", "lid");
   EXPECT_NEAR(s.angle(200), 4 * kPi, 1e-9);
   EXPECT_NEAR(s.angle(50), kPi, 1e-9);

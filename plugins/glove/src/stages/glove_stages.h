@@ -153,8 +153,8 @@ struct Simulate : Stage {
       param("output_dir", std::filesystem::path(), "Where to write the recordings; empty: the stage's artifact directory.");
   Param<double> mocap_offset =
       param("mocap_offset", 0.12, "Glove-clock time of the first Vicon frame.").range(0, 10).unit("s");
-  Param<double> gap_rate = param("gap_rate", 0.3, "Occlusions per second per rigid body.").range(0, 100).unit("1/s");
-  Param<double> max_gap = param("max_gap", 0.6, "Longest occlusion drawn.").range(0.02, 10).unit("s");
+  Param<double> gap_rate = param("gap_rate", 0.2, "Occlusions per second per rigid body.").range(0, 100).unit("1/s");
+  Param<double> max_gap = param("max_gap", 0.3, "Longest occlusion drawn.").range(0.02, 10).unit("s");
   Param<double> voltage_noise = param("voltage_noise", 0.004, "Velostat voltage noise (sd).").range(0, 1).unit("V");
   Param<double> imu_drift = param("imu_drift", 0.05, "Spread of the IMUs' yaw drift rates (sd).").range(0, 10).unit("deg/s");
   Output<Path> directory = output<Path>("directory", "The recordings: <id>.glove.csv/.json, .segments.csv, .vicon.csv/.json.");
