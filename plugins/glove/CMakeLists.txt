@@ -26,8 +26,4 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_glove_mesh SOURCES tests/test_mesh.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_simulator SOURCES tests/test_simulator.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_stages SOURCES tests/test_stages.cpp LIBRARIES pipe_glove_lib pipe::testing)
-  # ctest hands a test only the first variable of pipe_add_test's ENVIRONMENT list, so the
-  # end-to-end test is told the checkout and the binary at build time.
-  target_compile_definitions(test_glove_stages PRIVATE GLOVE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                       GLOVE_TEST_PIPE_BINARY="$<TARGET_FILE:pipe_cli>")
 endif()

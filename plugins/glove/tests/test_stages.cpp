@@ -125,11 +125,9 @@ TEST(GloveStages, BadStreamsAreErrorsNamingLineAndColumn) {
 
 TEST(GloveStages, ExamplePipelineRunsEndToEnd) {
   pipe_test::TempDir dir;
-  const std::filesystem::path source = GLOVE_TEST_SOURCE_DIR;
-  const auto result = pipe_test::run_command(std::string("'") + GLOVE_TEST_PIPE_BINARY + "' run '" +
-                                             (source / "pipelines/examples/demonstrations.yaml").string() +
-                                             "' --no-cache -j 1 --out '" + (dir / "run").string() +
-                                             "' --set simulate.trials=1");
+  const auto result = pipe_test::run_pipe("run '" + (pipe_test::source_dir() / "pipelines/examples/demonstrations.yaml").string() +
+                                          "' --no-cache -j 1 --out '" + (dir / "run").string() +
+                                          "' --set simulate.trials=1");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   bool found = false;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path()))
