@@ -1,0 +1,16 @@
+# Force categorisation for the mirroring paper (section 3.1, eq. 2-3): K-means and mini-batch
+# K-means over per-vertex force frames, segments and per-type mean forces, model selection.
+find_package(BLAS REQUIRED)
+
+add_library(pipe_cluster_lib STATIC
+  src/kmeans.cpp
+  src/kmeans_common.cpp
+  src/kmeans_lloyd.cpp
+  src/kmeans_hamerly.cpp
+  src/kmeans_kdtree.cpp)
+target_include_directories(pipe_cluster_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pipe_cluster_lib PUBLIC pipe::sdk pipe::vocab PRIVATE ${BLAS_LIBRARIES} Threads::Threads)
+
+if(PIPE_BUILD_TESTS)
+  pipe_add_test(test_cluster_kmeans SOURCES tests/test_kmeans.cpp LIBRARIES pipe_cluster_lib)
+endif()

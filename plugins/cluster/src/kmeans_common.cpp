@@ -1,0 +1,155 @@
+#include "kmeans_detail.h"
+#include "parallel.h"
+
+#include <pipe/error.h>
+
+#include <cblas.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace pipe::cluster::detail {
+
+void squared_distances(const RowMatrix& points, const Eigen::VectorXd& point_norms, std::ptrdiff_t begin,
+                       std::ptrdiff_t end, const RowMatrix& centroids, const Eigen::VectorXd& centroid_norms,
+                       RowMatrix& out) {
+  const int rows = static_cast<int>(end - begin), k = static_cast<int>(centroids.rows()),
+            d = static_cast<int>(points.cols());
+  out.resize(rows, k);
+  cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, rows, k, d, -2.0, points.data() + begin * points.cols(), d,
+              centroids.data(), d, 0.0, out.data(), k);
+  out.colwise() += point_norms.segment(begin, rows);
+  out.rowwise() += centroid_norms.transpose();
+  out = out.cwiseMax(0.0);
+}
+
+void assign_all(const RowMatrix& points, const Eigen::VectorXd& point_norms, const RowMatrix& centroids,
+                unsigned threads, Eigen::VectorXi& labels, Eigen::VectorXd& distance_sq) {
+  const std::ptrdiff_t n = points.rows();
+  labels.resize(n);
+  distance_sq.resize(n);
+  const Eigen::VectorXd centroid_norms = centroids.rowwise().squaredNorm();
+  // The product runs on the BLAS library's own threads; the per-row minimum on ours.
+  constexpr std::ptrdiff_t kRowsPerProduct = 8192;
+  RowMatrix d2;
+  for (std::ptrdiff_t begin = 0; begin < n; begin += kRowsPerProduct) {
+    const std::ptrdiff_t end = std::min(n, begin + kRowsPerProduct);
+    squared_distances(points, point_norms, begin, end, centroids, centroid_norms, d2);
+    parallel_blocks(end - begin, kBlock, threads, [&](BlockRange r) {
+      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+        Eigen::Index best;
+        distance_sq[begin + i] = d2.row(i).minCoeff(&best);
+        labels[begin + i] = static_cast<int>(best);
+      }
+    });
+  }
+}
+
+void cluster_sums(const RowMatrix& points, const Eigen::VectorXi& labels, int clusters, unsigned threads,
+                  RowMatrix& sums, Eigen::VectorXd& counts) {
+  // A fixed number of partial sums (independent of the thread count) keeps results identical.
+  constexpr std::size_t kPartials = 16;
+  const std::ptrdiff_t n = points.rows();
+  const std::ptrdiff_t chunk = std::max<std::ptrdiff_t>(1, (n + kPartials - 1) / kPartials);
+  const std::size_t partials = block_count(n, chunk);
+  std::vector<RowMatrix> partial_sums(partials, RowMatrix::Zero(clusters, points.cols()));
+  std::vector<Eigen::VectorXd> partial_counts(partials, Eigen::VectorXd::Zero(clusters));
+  parallel_blocks(n, chunk, threads, [&](BlockRange r) {
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+      partial_sums[r.index].row(labels[i]) += points.row(i);
+      partial_counts[r.index][labels[i]] += 1;
+    }
+  });
+  sums = RowMatrix::Zero(clusters, points.cols());
+  counts = Eigen::VectorXd::Zero(clusters);
+  for (std::size_t p = 0; p < partials; ++p) {
+    sums += partial_sums[p];
+    counts += partial_counts[p];
+  }
+}
+
+int repair_empty_clusters(const RowMatrix& points, Eigen::VectorXi& labels, Eigen::VectorXd& distance_sq,
+                          RowMatrix& sums, Eigen::VectorXd& counts) {
+  std::vector<int> empty;
+  for (int j = 0; j < counts.size(); ++j)
+    if (counts[j] == 0) empty.push_back(j);
+  if (empty.empty()) return 0;
+  std::vector<std::ptrdiff_t> order(static_cast<size_t>(points.rows()));
+  std::iota(order.begin(), order.end(), 0);
+  // Farthest first; index order breaks ties so that the repair is deterministic.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::ptrdiff_t a, std::ptrdiff_t b) { return distance_sq[a] > distance_sq[b]; });
+  size_t next = 0;
+  for (int j : empty) {
+    while (next < order.size() && counts[labels[order[next]]] <= 1) ++next;
+    if (next == order.size()) throw Error("k-means: cannot refill an empty cluster, too few points");
+    const std::ptrdiff_t i = order[next++];
+    const int from = labels[i];
+    sums.row(from) -= points.row(i);
+    counts[from] -= 1;
+    sums.row(j) = points.row(i);
+    counts[j] = 1;
+    labels[i] = j;
+    distance_sq[i] = 0;
+  }
+  return static_cast<int>(empty.size());
+}
+
+RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts) {
+  return counts.cwiseInverse().asDiagonal() * sums;
+}
+
+RowMatrix kmeans_plus_plus(const RowMatrix& points, const Eigen::VectorXd& point_norms, int clusters,
+                           std::mt19937_64& rng) {
+  const std::ptrdiff_t n = points.rows();
+  const int trials = 2 + static_cast<int>(std::log(static_cast<double>(clusters)));
+  RowMatrix centres(clusters, points.cols());
+  std::uniform_int_distribution<std::ptrdiff_t> pick(0, n - 1);
+  centres.row(0) = points.row(pick(rng));
+
+  Eigen::VectorXd closest(n);
+  {
+    RowMatrix first = centres.topRows(1);
+    const Eigen::VectorXd norm = first.rowwise().squaredNorm();
+    RowMatrix d2;
+    squared_distances(points, point_norms, 0, n, first, norm, d2);
+    closest = d2.col(0);
+  }
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd cumulative(n);
+  RowMatrix candidates(trials, points.cols()), d2;
+  for (int c = 1; c < clusters; ++c) {
+    std::partial_sum(closest.data(), closest.data() + n, cumulative.data());
+    const double potential = cumulative[n - 1];
+    if (!(potential > 0))
+      throw Error(fmt::format("k-means: only {} distinct points, fewer than the {} clusters asked for", c, clusters));
+    std::vector<std::ptrdiff_t> chosen(static_cast<size_t>(trials));
+    for (int t = 0; t < trials; ++t) {
+      const double target = unit(rng) * potential;
+      auto it = std::upper_bound(cumulative.data(), cumulative.data() + n, target);
+      std::ptrdiff_t i = std::min<std::ptrdiff_t>(it - cumulative.data(), n - 1);
+      while (i > 0 && closest[i] == 0) --i;  // never pick a point that is already a centre
+      chosen[static_cast<size_t>(t)] = i;
+      candidates.row(t) = points.row(i);
+    }
+    const Eigen::VectorXd candidate_norms = candidates.rowwise().squaredNorm();
+    squared_distances(points, point_norms, 0, n, candidates, candidate_norms, d2);
+    // Keep the candidate that lowers the potential most.
+    std::vector<double> potentials(static_cast<size_t>(trials));
+    for (int t = 0; t < trials; ++t) potentials[static_cast<size_t>(t)] = d2.col(t).cwiseMin(closest).sum();
+    const int best = static_cast<int>(std::min_element(potentials.begin(), potentials.end()) - potentials.begin());
+    centres.row(c) = candidates.row(best);
+    closest = closest.cwiseMin(d2.col(best));
+    closest[chosen[static_cast<size_t>(best)]] = 0;
+  }
+  return centres;
+}
+
+void finish(const RowMatrix& points, const Eigen::VectorXd& point_norms, unsigned threads, RunResult& run) {
+  Eigen::VectorXd distance_sq;
+  assign_all(points, point_norms, run.centroids, threads, run.labels, distance_sq);
+  run.inertia = inertia(points, run.centroids, run.labels, threads);
+}
+
+}  // namespace pipe::cluster::detail

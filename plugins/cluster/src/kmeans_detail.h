@@ -1,0 +1,78 @@
+// Building blocks shared by the K-means iteration schemes; not part of the plugin's interface.
+#pragma once
+
+#include "kmeans.h"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
+#include <random>
+#include <vector>
+
+namespace pipe::cluster::detail {
+
+// Points per block of the parallel loops: large enough to amortise a matrix product, small
+// enough to balance two to sixteen threads.
+constexpr std::ptrdiff_t kBlock = 256;
+
+// Squared distances of rows [begin, end) of `points` to every centroid, through one BLAS
+// product: |x|^2 - 2 x.c + |c|^2, clamped at zero. Result is (end - begin) x k.
+void squared_distances(const RowMatrix& points, const Eigen::VectorXd& point_norms, std::ptrdiff_t begin,
+                       std::ptrdiff_t end, const RowMatrix& centroids, const Eigen::VectorXd& centroid_norms,
+                       RowMatrix& out);
+
+// Assigns every point to its nearest centroid. Fills labels and the squared distance to it.
+void assign_all(const RowMatrix& points, const Eigen::VectorXd& point_norms, const RowMatrix& centroids,
+                unsigned threads, Eigen::VectorXi& labels, Eigen::VectorXd& distance_sq);
+
+// Per-cluster coordinate sums and counts of the labelled points, reduced in block order.
+void cluster_sums(const RowMatrix& points, const Eigen::VectorXi& labels, int clusters, unsigned threads,
+                  RowMatrix& sums, Eigen::VectorXd& counts);
+
+// Gives every empty cluster a point: the ones farthest from their centroid (by `distance_sq`),
+// taken from clusters that keep at least one point. Updates labels, sums and counts, and sets
+// distance_sq of moved points to zero. Returns how many clusters were repaired.
+int repair_empty_clusters(const RowMatrix& points, Eigen::VectorXi& labels, Eigen::VectorXd& distance_sq,
+                          RowMatrix& sums, Eigen::VectorXd& counts);
+
+// Centroids = sums / counts (every count must be positive).
+RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts);
+
+// Greedy k-means++ (Arthur & Vassilvitskii 2007, with 2 + log k local trials per centre as in
+// scikit-learn). Throws pipe::Error when fewer than k distinct points exist.
+RowMatrix kmeans_plus_plus(const RowMatrix& points, const Eigen::VectorXd& point_norms, int clusters,
+                           std::mt19937_64& rng);
+
+// One restart from the given initial centroids.
+struct RunResult {
+  RowMatrix centroids;
+  Eigen::VectorXi labels;
+  double inertia = 0;
+  int iterations = 0;
+  bool converged = false;
+  int repairs = 0;
+};
+
+struct RunSettings {
+  int max_iterations = 300;
+  double shift_tolerance = 0;  // absolute, on the summed squared centroid shift
+  unsigned threads = 1;
+  const std::function<void()>* check_cancelled = nullptr;
+};
+
+RunResult run_lloyd(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
+                    const RunSettings& settings);
+RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
+                      const RunSettings& settings);
+
+class KdTree;
+// The kd-tree is built once per fit and shared by the restarts.
+std::shared_ptr<const KdTree> build_kdtree(const RowMatrix& points);
+RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms, const KdTree& tree,
+                     RowMatrix centroids, const RunSettings& settings);
+
+// Final E-step shared by all schemes: labels consistent with the returned centroids.
+void finish(const RowMatrix& points, const Eigen::VectorXd& point_norms, unsigned threads, RunResult& run);
+
+}  // namespace pipe::cluster::detail

@@ -1,0 +1,138 @@
+// Hamerly's exact accelerated K-means (G. Hamerly, "Making k-means even faster", SDM 2010).
+// Per point an upper bound u on the distance to its centroid and a lower bound l on the distance
+// to every other centroid; a point whose u is below max(l, half the distance from its centroid to
+// the nearest other one) cannot change cluster and costs nothing. When centroids move by p_j, u
+// grows by p_{a(i)} and l shrinks by the largest other movement, so the bounds stay valid.
+// Centroid sums are updated incrementally from the points that changed cluster.
+#include "kmeans_detail.h"
+#include "parallel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pipe::cluster::detail {
+namespace {
+
+struct Move {
+  std::ptrdiff_t point;
+  int from, to;
+};
+
+// Half the distance from every centroid to its nearest other centroid.
+Eigen::VectorXd half_separation(const RowMatrix& centroids) {
+  const int k = static_cast<int>(centroids.rows());
+  Eigen::VectorXd s = Eigen::VectorXd::Constant(k, std::numeric_limits<double>::infinity());
+  for (int a = 0; a < k; ++a)
+    for (int b = a + 1; b < k; ++b) {
+      const double d = 0.5 * (centroids.row(a) - centroids.row(b)).norm();
+      s[a] = std::min(s[a], d);
+      s[b] = std::min(s[b], d);
+    }
+  return s;
+}
+
+}  // namespace
+
+RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
+                      const RunSettings& settings) {
+  RunResult run;
+  const std::ptrdiff_t n = points.rows();
+  const int k = static_cast<int>(centroids.rows());
+  if (k == 1) return run_lloyd(points, point_norms, std::move(centroids), settings);
+
+  // Initial assignment with all distances, through the matrix product.
+  Eigen::VectorXi labels(n);
+  Eigen::VectorXd upper(n), lower(n);
+  {
+    const Eigen::VectorXd centroid_norms = centroids.rowwise().squaredNorm();
+    RowMatrix d2;
+    squared_distances(points, point_norms, 0, n, centroids, centroid_norms, d2);
+    parallel_blocks(n, kBlock, settings.threads, [&](BlockRange r) {
+      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+        Eigen::Index best;
+        d2.row(i).minCoeff(&best);
+        double second = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < k; ++j)
+          if (j != best) second = std::min(second, d2(i, j));
+        labels[i] = static_cast<int>(best);
+        upper[i] = (points.row(i) - centroids.row(best)).norm();
+        // The product loses about eps * (|x|^2 + |c|^2) to cancellation; keep the bound valid.
+        const double slack = 1e-12 * (point_norms[i] + centroid_norms.maxCoeff());
+        lower[i] = std::sqrt(std::max(0.0, second - slack));
+      }
+    });
+  }
+  RowMatrix sums;
+  Eigen::VectorXd counts;
+  cluster_sums(points, labels, k, settings.threads, sums, counts);
+
+  const size_t blocks = block_count(n, kBlock);
+  std::vector<std::vector<Move>> moves(blocks);
+  for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
+    if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
+    if ((counts.array() == 0).any()) {
+      Eigen::VectorXd distance_sq = upper.array().square();
+      run.repairs += repair_empty_clusters(points, labels, distance_sq, sums, counts);
+      for (std::ptrdiff_t i = 0; i < n; ++i)
+        if (distance_sq[i] == 0) upper[i] = lower[i] = 0;  // moved points: recheck next pass
+    }
+    RowMatrix updated = means(sums, counts);
+    const Eigen::VectorXd movement = (updated - centroids).rowwise().norm();
+    centroids = std::move(updated);
+    const double shift = movement.squaredNorm();
+    if (shift <= settings.shift_tolerance) {
+      run.converged = true;
+      break;
+    }
+    Eigen::Index fastest;
+    const double max_move = movement.maxCoeff(&fastest);
+    double second_move = 0;
+    for (int j = 0; j < k; ++j)
+      if (j != fastest) second_move = std::max(second_move, movement[j]);
+    const Eigen::VectorXd separation = half_separation(centroids);
+
+    parallel_blocks(n, kBlock, settings.threads, [&](BlockRange r) {
+      std::vector<Move>& block_moves = moves[r.index];
+      block_moves.clear();
+      Eigen::VectorXd distances(k);
+      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+        const int a = labels[i];
+        upper[i] += movement[a];
+        lower[i] -= (a == fastest) ? second_move : max_move;
+        const double bound = std::max(separation[a], lower[i]);
+        if (upper[i] <= bound) continue;
+        upper[i] = (points.row(i) - centroids.row(a)).norm();
+        if (upper[i] <= bound) continue;
+        distances = (centroids.rowwise() - points.row(i)).rowwise().squaredNorm();
+        Eigen::Index best;
+        const double best_d2 = distances.minCoeff(&best);
+        distances[best] = std::numeric_limits<double>::infinity();
+        upper[i] = std::sqrt(best_d2);
+        lower[i] = std::sqrt(distances.minCoeff());
+        if (best != a) block_moves.push_back({i, a, static_cast<int>(best)});
+      }
+    });
+    // Applied in point order, so the sums do not depend on the thread schedule.
+    size_t changed = 0;
+    for (const auto& block_moves : moves)
+      for (const Move& m : block_moves) {
+        labels[m.point] = m.to;
+        sums.row(m.from) -= points.row(m.point);
+        sums.row(m.to) += points.row(m.point);
+        counts[m.from] -= 1;
+        counts[m.to] += 1;
+        ++changed;
+      }
+    if (changed == 0) {
+      run.converged = true;
+      break;
+    }
+  }
+  run.iterations = std::min(run.iterations, settings.max_iterations);
+  run.centroids = std::move(centroids);
+  finish(points, point_norms, settings.threads, run);
+  return run;
+}
+
+}  // namespace pipe::cluster::detail

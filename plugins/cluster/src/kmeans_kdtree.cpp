@@ -1,0 +1,206 @@
+// The filtering algorithm (Kanungo, Mount, Netanyahu, Piatko, Silverman, Wu: "An efficient
+// k-means clustering algorithm: analysis and implementation", PAMI 24(7), 2002).
+//
+// A kd-tree over the points stores, per node, its bounding box, point count and coordinate
+// sum. Each Lloyd step walks the tree with a candidate set of centroids: at a node, the
+// candidate z* nearest the box centre is kept and every candidate z that is farther than z*
+// from all of the box (tested at the box corner furthest in the direction z - z*) is dropped;
+// once one candidate is left, the whole node goes to it in O(d). In low dimension most nodes
+// are settled high up, so a step costs far less than n * k distances.
+#include "kmeans_detail.h"
+#include "parallel.h"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace pipe::cluster::detail {
+
+class KdTree {
+ public:
+  struct Node {
+    Eigen::VectorXd low, high, sum;
+    double count = 0;
+    std::ptrdiff_t begin = 0, end = 0;  // into order
+    int left = -1, right = -1;
+    bool leaf() const { return left < 0; }
+  };
+
+  explicit KdTree(const RowMatrix& points) : order_(static_cast<size_t>(points.rows())) {
+    std::iota(order_.begin(), order_.end(), 0);
+    nodes_.reserve(static_cast<size_t>(2 * points.rows() / kLeafSize + 2));
+    build(points, 0, points.rows(), 0);
+  }
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<std::ptrdiff_t>& order() const { return order_; }
+
+  // Nodes at a fixed depth (or shallower leaves): the units of parallel work.
+  std::vector<int> frontier(int depth) const {
+    std::vector<int> current{0};
+    for (int level = 0; level < depth; ++level) {
+      std::vector<int> next;
+      for (int id : current) {
+        const Node& node = nodes_[static_cast<size_t>(id)];
+        if (node.leaf()) {
+          next.push_back(id);
+        } else {
+          next.push_back(node.left);
+          next.push_back(node.right);
+        }
+      }
+      current.swap(next);
+    }
+    return current;
+  }
+
+  static constexpr std::ptrdiff_t kLeafSize = 16;
+
+ private:
+  int build(const RowMatrix& points, std::ptrdiff_t begin, std::ptrdiff_t end, int depth) {
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.emplace_back();
+    Node node;
+    node.begin = begin;
+    node.end = end;
+    node.count = static_cast<double>(end - begin);
+    node.low = node.high = points.row(order_[static_cast<size_t>(begin)]).transpose();
+    node.sum = Eigen::VectorXd::Zero(points.cols());
+    for (std::ptrdiff_t i = begin; i < end; ++i) {
+      const auto x = points.row(order_[static_cast<size_t>(i)]).transpose();
+      node.low = node.low.cwiseMin(x);
+      node.high = node.high.cwiseMax(x);
+      node.sum += x;
+    }
+    Eigen::Index axis;
+    const double width = (node.high - node.low).maxCoeff(&axis);
+    if (end - begin > kLeafSize && width > 0 && depth < 64) {
+      // Median split on the widest side keeps the tree balanced whatever the distribution.
+      const std::ptrdiff_t middle = begin + (end - begin) / 2;
+      std::nth_element(order_.begin() + begin, order_.begin() + middle, order_.begin() + end,
+                       [&](std::ptrdiff_t a, std::ptrdiff_t b) { return points(a, axis) < points(b, axis); });
+      node.left = build(points, begin, middle, depth + 1);
+      node.right = build(points, middle, end, depth + 1);
+    }
+    nodes_[static_cast<size_t>(id)] = std::move(node);
+    return id;
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<std::ptrdiff_t> order_;
+};
+
+std::shared_ptr<const KdTree> build_kdtree(const RowMatrix& points) { return std::make_shared<KdTree>(points); }
+
+namespace {
+
+struct Accumulator {
+  RowMatrix sums;
+  Eigen::VectorXd counts;
+};
+
+class Filter {
+ public:
+  Filter(const RowMatrix& points, const KdTree& tree, const RowMatrix& centroids)
+      : points_(points), tree_(tree), centroids_(centroids) {}
+
+  void run(int node_id, std::vector<int>& candidates, Accumulator& acc) const {
+    const KdTree::Node& node = tree_.nodes()[static_cast<size_t>(node_id)];
+    if (node.leaf()) {
+      for (std::ptrdiff_t p = node.begin; p < node.end; ++p) {
+        const auto x = points_.row(tree_.order()[static_cast<size_t>(p)]);
+        int best = candidates.front();
+        double best_d2 = std::numeric_limits<double>::infinity();
+        for (int z : candidates) {
+          const double d2 = (centroids_.row(z) - x).squaredNorm();
+          if (d2 < best_d2) best_d2 = d2, best = z;
+        }
+        acc.sums.row(best) += x;
+        acc.counts[best] += 1;
+      }
+      return;
+    }
+    const Eigen::VectorXd centre = 0.5 * (node.low + node.high);
+    int nearest = candidates.front();
+    double nearest_d2 = std::numeric_limits<double>::infinity();
+    for (int z : candidates) {
+      const double d2 = (centroids_.row(z).transpose() - centre).squaredNorm();
+      if (d2 < nearest_d2) nearest_d2 = d2, nearest = z;
+    }
+    std::vector<int> kept;
+    kept.reserve(candidates.size());
+    for (int z : candidates)
+      if (z == nearest || !farther_everywhere(z, nearest, node)) kept.push_back(z);
+    if (kept.size() == 1) {
+      acc.sums.row(nearest) += node.sum.transpose();
+      acc.counts[nearest] += node.count;
+      return;
+    }
+    run(node.left, kept, acc);
+    run(node.right, kept, acc);
+  }
+
+ private:
+  // Whether z is farther than z_star from every point of the node's box.
+  bool farther_everywhere(int z, int z_star, const KdTree::Node& node) const {
+    const auto cz = centroids_.row(z).transpose();
+    const auto cs = centroids_.row(z_star).transpose();
+    const Eigen::VectorXd direction = cz - cs;
+    const Eigen::VectorXd corner = (direction.array() > 0).select(node.high, node.low);
+    return (cz - corner).squaredNorm() >= (cs - corner).squaredNorm();
+  }
+
+  const RowMatrix& points_;
+  const KdTree& tree_;
+  const RowMatrix& centroids_;
+};
+
+}  // namespace
+
+RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms, const KdTree& tree,
+                     RowMatrix centroids, const RunSettings& settings) {
+  RunResult run;
+  const int k = static_cast<int>(centroids.rows());
+  const std::vector<int> work = tree.frontier(6);  // up to 64 subtrees, whatever the thread count
+  std::vector<Accumulator> partial(work.size());
+  std::vector<int> all(static_cast<size_t>(k));
+  std::iota(all.begin(), all.end(), 0);
+  for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
+    if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
+    const Filter filter(points, tree, centroids);
+    parallel_blocks(static_cast<std::ptrdiff_t>(work.size()), 1, settings.threads, [&](BlockRange r) {
+      Accumulator& acc = partial[r.index];
+      acc.sums = RowMatrix::Zero(k, points.cols());
+      acc.counts = Eigen::VectorXd::Zero(k);
+      std::vector<int> candidates = all;
+      filter.run(work[r.index], candidates, acc);
+    });
+    RowMatrix sums = RowMatrix::Zero(k, points.cols());
+    Eigen::VectorXd counts = Eigen::VectorXd::Zero(k);
+    for (const Accumulator& acc : partial) {
+      sums += acc.sums;
+      counts += acc.counts;
+    }
+    if ((counts.array() == 0).any()) {
+      // Rare: fall back to explicit labels to find the points farthest from their centroid.
+      Eigen::VectorXi labels;
+      Eigen::VectorXd distance_sq;
+      assign_all(points, point_norms, centroids, settings.threads, labels, distance_sq);
+      cluster_sums(points, labels, k, settings.threads, sums, counts);
+      run.repairs += repair_empty_clusters(points, labels, distance_sq, sums, counts);
+    }
+    RowMatrix updated = means(sums, counts);
+    const double shift = (updated - centroids).squaredNorm();
+    centroids = std::move(updated);
+    if (shift <= settings.shift_tolerance) {
+      run.converged = true;
+      break;
+    }
+  }
+  run.iterations = std::min(run.iterations, settings.max_iterations);
+  run.centroids = std::move(centroids);
+  finish(points, point_norms, settings.threads, run);
+  return run;
+}
+
+}  // namespace pipe::cluster::detail
