@@ -69,8 +69,9 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
 
   const Eigen::VectorXd point_norms = points.rowwise().squaredNorm();
   // scikit-learn's convention: the tolerance is relative to the data's mean per-feature variance.
-  const double variance = (points.rowwise() - points.colwise().mean()).colwise().squaredNorm().mean() /
-                          static_cast<double>(points.rows());
+  const Eigen::RowVectorXd mean = points.colwise().mean();  // evaluated once, not per row
+  const double variance =
+      (points.rowwise() - mean).colwise().squaredNorm().mean() / static_cast<double>(points.rows());
   detail::RunSettings settings;
   settings.max_iterations = options.max_iterations;
   settings.shift_tolerance = options.tolerance * variance;
@@ -89,7 +90,7 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
   best.method = method;
   for (int r = 0; r < options.restarts; ++r) {
     std::mt19937_64 rng(seeds[static_cast<size_t>(r)]);
-    RowMatrix initial = detail::kmeans_plus_plus(points, point_norms, options.clusters, rng);
+    RowMatrix initial = detail::kmeans_plus_plus(points, options.clusters, settings.threads, rng);
     detail::RunResult run;
     switch (method) {
       case KMeansMethod::Lloyd: run = detail::run_lloyd(points, point_norms, std::move(initial), settings); break;

@@ -100,48 +100,62 @@ RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts) {
   return counts.cwiseInverse().asDiagonal() * sums;
 }
 
-RowMatrix kmeans_plus_plus(const RowMatrix& points, const Eigen::VectorXd& point_norms, int clusters,
-                           std::mt19937_64& rng) {
+RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng) {
   const std::ptrdiff_t n = points.rows();
   const int trials = 2 + static_cast<int>(std::log(static_cast<double>(clusters)));
   RowMatrix centres(clusters, points.cols());
   std::uniform_int_distribution<std::ptrdiff_t> pick(0, n - 1);
   centres.row(0) = points.row(pick(rng));
 
+  // closest: squared distance of every point to its nearest chosen centre, owner: that centre.
   Eigen::VectorXd closest(n);
-  {
-    RowMatrix first = centres.topRows(1);
-    const Eigen::VectorXd norm = first.rowwise().squaredNorm();
-    RowMatrix d2;
-    squared_distances(points, point_norms, 0, n, first, norm, d2);
-    closest = d2.col(0);
-  }
+  Eigen::VectorXi owner = Eigen::VectorXi::Zero(n);
+  parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) closest[i] = (points.row(i) - centres.row(0)).squaredNorm();
+  });
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Eigen::VectorXd cumulative(n);
-  RowMatrix candidates(trials, points.cols()), d2;
+  RowMatrix candidates(trials, points.cols());
+  RowMatrix improved(n, trials);  // min(closest, distance to candidate t), per point
+  const size_t blocks = block_count(n, kBlock);
+  RowMatrix block_potentials(static_cast<Eigen::Index>(blocks), trials);
   for (int c = 1; c < clusters; ++c) {
     std::partial_sum(closest.data(), closest.data() + n, cumulative.data());
     const double potential = cumulative[n - 1];
     if (!(potential > 0))
       throw Error(fmt::format("k-means: only {} distinct points, fewer than the {} clusters asked for", c, clusters));
-    std::vector<std::ptrdiff_t> chosen(static_cast<size_t>(trials));
     for (int t = 0; t < trials; ++t) {
       const double target = unit(rng) * potential;
-      auto it = std::upper_bound(cumulative.data(), cumulative.data() + n, target);
-      std::ptrdiff_t i = std::min<std::ptrdiff_t>(it - cumulative.data(), n - 1);
-      while (i > 0 && closest[i] == 0) --i;  // never pick a point that is already a centre
-      chosen[static_cast<size_t>(t)] = i;
+      const std::ptrdiff_t i =
+          std::min<std::ptrdiff_t>(std::upper_bound(cumulative.data(), cumulative.data() + n, target) - cumulative.data(), n - 1);
       candidates.row(t) = points.row(i);
     }
-    const Eigen::VectorXd candidate_norms = candidates.rowwise().squaredNorm();
-    squared_distances(points, point_norms, 0, n, candidates, candidate_norms, d2);
-    // Keep the candidate that lowers the potential most.
-    std::vector<double> potentials(static_cast<size_t>(trials));
-    for (int t = 0; t < trials; ++t) potentials[static_cast<size_t>(t)] = d2.col(t).cwiseMin(closest).sum();
-    const int best = static_cast<int>(std::min_element(potentials.begin(), potentials.end()) - potentials.begin());
+    // A candidate at least twice as far from a point's centre as the point itself cannot come
+    // closer to the point (triangle inequality): most distances of a clustered set are skipped,
+    // and the result is the same as computing them all.
+    Eigen::MatrixXd centre_to_candidate(c, trials);
+    for (int j = 0; j < c; ++j)
+      for (int t = 0; t < trials; ++t) centre_to_candidate(j, t) = (centres.row(j) - candidates.row(t)).squaredNorm();
+    parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
+      Eigen::RowVectorXd sums = Eigen::RowVectorXd::Zero(trials);
+      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+        for (int t = 0; t < trials; ++t) {
+          double d2 = closest[i];
+          if (centre_to_candidate(owner[i], t) < 4 * closest[i])
+            d2 = std::min(d2, (points.row(i) - candidates.row(t)).squaredNorm());
+          improved(i, t) = d2;
+        }
+        sums += improved.row(i);
+      }
+      block_potentials.row(static_cast<Eigen::Index>(r.index)) = sums;
+    });
+    Eigen::RowVectorXd potentials = Eigen::RowVectorXd::Zero(trials);
+    for (size_t b = 0; b < blocks; ++b) potentials += block_potentials.row(static_cast<Eigen::Index>(b));
+    Eigen::Index best;
+    potentials.minCoeff(&best);
     centres.row(c) = candidates.row(best);
-    closest = closest.cwiseMin(d2.col(best));
-    closest[chosen[static_cast<size_t>(best)]] = 0;
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (improved(i, best) < closest[i]) closest[i] = improved(i, best), owner[i] = c;
   }
   return centres;
 }

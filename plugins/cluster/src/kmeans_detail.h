@@ -40,9 +40,9 @@ int repair_empty_clusters(const RowMatrix& points, Eigen::VectorXi& labels, Eige
 RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts);
 
 // Greedy k-means++ (Arthur & Vassilvitskii 2007, with 2 + log k local trials per centre as in
-// scikit-learn). Throws pipe::Error when fewer than k distinct points exist.
-RowMatrix kmeans_plus_plus(const RowMatrix& points, const Eigen::VectorXd& point_norms, int clusters,
-                           std::mt19937_64& rng);
+// scikit-learn), with distances the triangle inequality rules out skipped. Throws pipe::Error
+// when fewer than k distinct points exist.
+RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng);
 
 // One restart from the given initial centroids.
 struct RunResult {

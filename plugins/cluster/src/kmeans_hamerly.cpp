@@ -67,8 +67,15 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
   Eigen::VectorXd counts;
   cluster_sums(points, labels, k, settings.threads, sums, counts);
 
+  // Unsettled points are gathered kGather at a time; kGather is a multiple of kBlock, so the move
+  // lists of one gather fill consecutive slots of `moves`.
+  constexpr std::ptrdiff_t kGather = 32 * kBlock;
   const size_t blocks = block_count(n, kBlock);
+  std::vector<std::vector<std::ptrdiff_t>> pending(blocks);
   std::vector<std::vector<Move>> moves(blocks);
+  std::vector<size_t> move_counts(blocks, 0);
+  RowMatrix gathered, d2;
+  Eigen::VectorXd gathered_norms;
   for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
     if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
     if ((counts.array() == 0).any()) {
@@ -92,10 +99,10 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
       if (j != fastest) second_move = std::max(second_move, movement[j]);
     const Eigen::VectorXd separation = half_separation(centroids);
 
+    // Pass 1: update the bounds; points they cannot settle wait for pass 2.
     parallel_blocks(n, kBlock, settings.threads, [&](BlockRange r) {
-      std::vector<Move>& block_moves = moves[r.index];
-      block_moves.clear();
-      Eigen::VectorXd distances(k);
+      std::vector<std::ptrdiff_t>& block_pending = pending[r.index];
+      block_pending.clear();
       for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
         const int a = labels[i];
         upper[i] += movement[a];
@@ -104,19 +111,58 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
         if (upper[i] <= bound) continue;
         upper[i] = (points.row(i) - centroids.row(a)).norm();
         if (upper[i] <= bound) continue;
-        distances = (centroids.rowwise() - points.row(i)).rowwise().squaredNorm();
-        Eigen::Index best;
-        const double best_d2 = distances.minCoeff(&best);
-        distances[best] = std::numeric_limits<double>::infinity();
-        upper[i] = std::sqrt(best_d2);
-        lower[i] = std::sqrt(distances.minCoeff());
-        if (best != a) block_moves.push_back({i, a, static_cast<int>(best)});
+        block_pending.push_back(i);
       }
     });
+    // Pass 2: the unsettled points against all centroids, gathered into one matrix product.
+    std::vector<std::ptrdiff_t> unsettled;
+    for (const auto& block_pending : pending) unsettled.insert(unsettled.end(), block_pending.begin(), block_pending.end());
+    const Eigen::VectorXd centroid_norms = centroids.rowwise().squaredNorm();
+    const double largest_centroid_norm = centroid_norms.maxCoeff();
+    for (size_t& m : move_counts) m = 0;
+    for (std::ptrdiff_t begin = 0; begin < static_cast<std::ptrdiff_t>(unsettled.size()); begin += kGather) {
+      const std::ptrdiff_t end = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(unsettled.size()), begin + kGather);
+      const std::ptrdiff_t first = unsettled[static_cast<size_t>(begin)];
+      const std::ptrdiff_t span = unsettled[static_cast<size_t>(end - 1)] - first + 1;
+      // Mostly unsettled stretches are multiplied in place; copying them would cost more than
+      // the distances to the few settled points among them.
+      const bool in_place = 2 * (end - begin) >= span;
+      if (in_place) {
+        squared_distances(points, point_norms, first, first + span, centroids, centroid_norms, d2);
+      } else {
+        gathered.resize(end - begin, points.cols());
+        gathered_norms.resize(end - begin);
+        parallel_blocks(end - begin, kBlock, settings.threads, [&](BlockRange r) {
+          for (std::ptrdiff_t g = r.begin; g < r.end; ++g) {
+            gathered.row(g) = points.row(unsettled[static_cast<size_t>(begin + g)]);
+            gathered_norms[g] = point_norms[unsettled[static_cast<size_t>(begin + g)]];
+          }
+        });
+        squared_distances(gathered, gathered_norms, 0, end - begin, centroids, centroid_norms, d2);
+      }
+      parallel_blocks(end - begin, kBlock, settings.threads, [&](BlockRange r) {
+        std::vector<Move>& block_moves = moves[static_cast<size_t>(begin / kBlock) + r.index];
+        block_moves.clear();
+        for (std::ptrdiff_t g = r.begin; g < r.end; ++g) {
+          const std::ptrdiff_t i = unsettled[static_cast<size_t>(begin + g)];
+          const std::ptrdiff_t row = in_place ? i - first : g;
+          Eigen::Index best;
+          d2.row(row).minCoeff(&best);
+          double second = std::numeric_limits<double>::infinity();
+          for (int j = 0; j < k; ++j)
+            if (j != best) second = std::min(second, d2(row, j));
+          upper[i] = (points.row(i) - centroids.row(best)).norm();
+          lower[i] = std::sqrt(std::max(0.0, second - 1e-12 * (point_norms[i] + largest_centroid_norm)));
+          if (best != labels[i]) block_moves.push_back({i, labels[i], static_cast<int>(best)});
+        }
+        move_counts[static_cast<size_t>(begin / kBlock) + r.index] = block_moves.size();
+      });
+    }
     // Applied in point order, so the sums do not depend on the thread schedule.
     size_t changed = 0;
-    for (const auto& block_moves : moves)
-      for (const Move& m : block_moves) {
+    for (size_t b = 0; b < moves.size(); ++b)
+      for (size_t c = 0; c < move_counts[b]; ++c) {
+        const Move& m = moves[b][c];
         labels[m.point] = m.to;
         sums.row(m.from) -= points.row(m.point);
         sums.row(m.to) += points.row(m.point);

@@ -7,6 +7,7 @@
 
 
 #include <limits>
+#include <numeric>
 #include <random>
 
 namespace pipe::cluster {
@@ -109,7 +110,7 @@ TEST(KMeans, AcceleratedSchemesReachLloydsFixedPoint) {
     const RowMatrix points = blobs(8, 100, dimension, 4.0, 5, truth, centres);
     std::mt19937_64 rng(1);
     const Eigen::VectorXd norms = points.rowwise().squaredNorm();
-    const RowMatrix initial = detail::kmeans_plus_plus(points, norms, 8, rng);
+    const RowMatrix initial = detail::kmeans_plus_plus(points, 8, 2, rng);
     detail::RunSettings settings;
     settings.max_iterations = 500;
     settings.threads = 2;
@@ -241,6 +242,47 @@ TEST(KMeans, AutomaticChoosesByDimension) {
   options.restarts = 1;
   EXPECT_EQ(kmeans(RowMatrix::Random(50, 3), options).method, KMeansMethod::KdTree);
   EXPECT_EQ(kmeans(RowMatrix::Random(50, 30), options).method, KMeansMethod::Hamerly);
+}
+
+}  // namespace
+}  // namespace pipe::cluster
+
+namespace pipe::cluster {
+namespace {
+
+// Plain greedy k-means++ with every distance computed, drawing random numbers in the same order.
+RowMatrix plain_kmeans_plus_plus(const RowMatrix& points, int clusters, std::mt19937_64& rng) {
+  const std::ptrdiff_t n = points.rows();
+  const int trials = 2 + static_cast<int>(std::log(static_cast<double>(clusters)));
+  RowMatrix centres(clusters, points.cols());
+  centres.row(0) = points.row(std::uniform_int_distribution<std::ptrdiff_t>(0, n - 1)(rng));
+  Eigen::VectorXd closest = (points.rowwise() - centres.row(0)).rowwise().squaredNorm();
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int c = 1; c < clusters; ++c) {
+    Eigen::VectorXd cumulative(n);
+    std::partial_sum(closest.data(), closest.data() + n, cumulative.data());
+    double best_potential = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best_closest;
+    for (int t = 0; t < trials; ++t) {
+      const double target = unit(rng) * cumulative[n - 1];
+      const std::ptrdiff_t i = std::min<std::ptrdiff_t>(
+          std::upper_bound(cumulative.data(), cumulative.data() + n, target) - cumulative.data(), n - 1);
+      const Eigen::VectorXd with = closest.cwiseMin((points.rowwise() - points.row(i)).rowwise().squaredNorm());
+      if (with.sum() < best_potential) best_potential = with.sum(), best_closest = with, centres.row(c) = points.row(i);
+    }
+    closest = best_closest;
+  }
+  return centres;
+}
+
+TEST(KMeansPlusPlus, SkippingDistancesChangesNothing) {
+  Eigen::VectorXi truth;
+  RowMatrix centres;
+  const RowMatrix points = blobs(12, 80, 20, 1.0, 6, truth, centres);
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    std::mt19937_64 a(seed), b(seed);
+    EXPECT_EQ(detail::kmeans_plus_plus(points, 12, 2, a), plain_kmeans_plus_plus(points, 12, b)) << seed;
+  }
 }
 
 }  // namespace

@@ -30,8 +30,9 @@ struct PIPE_VOCAB_API ForceTypes : Value {
   std::vector<std::string> demo_ids;
   Eigen::MatrixXd centroids;           // N x vertices: F_k, the mean force of each type (eq. 3)
   int no_force_type = -1;              // the type whose mean force is (nearly) zero; -1 if none
-  std::vector<Eigen::VectorXi> labels; // per demonstration, one label per frame
-  std::vector<ForceSegment> segments;  // all demonstrations, in time order within each
+  std::vector<Eigen::VectorXi> labels; // per demonstration, the clustering's label of every frame
+  std::vector<ForceSegment> segments;  // all demonstrations, in time order within each; a segment
+                                       // may have absorbed runs shorter than a minimum length
   Eigen::MatrixXd segment_means;       // segments x vertices: the mean force of each segment
   std::vector<int> type_frames;        // per type, how many frames carry it
   double inertia = 0;                  // sum of squared distances to the assigned centroid

@@ -1,0 +1,19 @@
+#include "hoi_units_stage.h"
+
+#include "hoi_extraction.h"
+
+namespace pipe::qlearn {
+
+void HoiUnitsStage::run(Context& ctx) const {
+  HoiOptions options;
+  options.mode = ctx.param(mode) == "greedy" ? HoiMode::GreedyRollout : HoiMode::DemonstratedChanges;
+  options.keep_unchanged = ctx.param(keep_unchanged);
+  HoiResult result = extract_hoi_units(*ctx.get(problem), *ctx.get(q_table), options);
+  for (const std::string& warning : result.warnings) ctx.log().warn("{}", warning);
+  size_t units = 0;
+  for (const auto& s : result.sequences.sequences) units += s.size();
+  ctx.log().info("{} hoi sequences, {} units", result.sequences.sequences.size(), units);
+  ctx.set(hoi, std::move(result.sequences));
+}
+
+}  // namespace pipe::qlearn
