@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <random>
 
-namespace pipe::cluster::bench {
+namespace pipeline::cluster::bench {
 
 RowMatrix synthetic_force_frames(int demos, int frames, int vertices, int types, uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -47,4 +47,4 @@ RowMatrix synthetic_blobs(int points, int dimension, int clusters, uint64_t seed
   return out;
 }
 
-}  // namespace pipe::cluster::bench
+}  // namespace pipeline::cluster::bench

@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-namespace pipe::cluster::bench {
+namespace pipeline::cluster::bench {
 
 // demos x frames rows, `vertices` columns, drawn from `types` patterns (type 0 is no force).
 RowMatrix synthetic_force_frames(int demos, int frames, int vertices, int types, uint64_t seed);
@@ -15,4 +15,4 @@ RowMatrix synthetic_force_frames(int demos, int frames, int vertices, int types,
 // `points` samples of `clusters` overlapping Gaussian blobs in `dimension` dimensions.
 RowMatrix synthetic_blobs(int points, int dimension, int clusters, uint64_t seed);
 
-}  // namespace pipe::cluster::bench
+}  // namespace pipeline::cluster::bench

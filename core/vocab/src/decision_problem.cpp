@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 DecisionProblem::~DecisionProblem() = default;
@@ -123,4 +123,4 @@ void register_decision_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_decision_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

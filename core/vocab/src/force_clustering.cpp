@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 ForceClustering::~ForceClustering() = default;
@@ -65,4 +65,4 @@ void register_force_clustering_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_force_clustering_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

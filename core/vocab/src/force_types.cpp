@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 ForceTypes::~ForceTypes() = default;
@@ -86,4 +86,4 @@ void register_force_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_force_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 std::string HoiUnit::symbol() const { return fmt::format("s{}_f{}_s{}", pre_state, force_type, post_state); }
@@ -79,4 +79,4 @@ void register_hoi_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_hoi_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 namespace {
 
 struct Run {
@@ -123,4 +123,4 @@ Categorization categorize_forces(const VertexForces& forces, const ForceClusteri
   return out;
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct CategorizationOptions {
   // Runs of fewer frames are absorbed by the preceding segment (the following one at the start
@@ -26,9 +26,9 @@ struct Categorization {
   std::vector<std::string> warnings;  // for the run record
 };
 
-// Throws pipe::Error when the clustering does not match the forces (demonstrations, frames,
+// Throws pipeline::Error when the clustering does not match the forces (demonstrations, frames,
 // vertices) or a label is out of range.
 Categorization categorize_forces(const VertexForces& forces, const ForceClustering& clustering,
                                  const CategorizationOptions& options);
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

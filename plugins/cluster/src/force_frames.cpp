@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 RowMatrix stack_frames(const VertexForces& forces) {
   if (forces.demos.empty()) throw Error("forces: no demonstrations");
@@ -49,4 +49,4 @@ std::vector<Eigen::VectorXi> split_labels(const VertexForces& forces, const Eige
   return out;
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

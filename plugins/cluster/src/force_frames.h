@@ -8,9 +8,9 @@
 
 #include <vector>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
-// Rows are the frames of demos[0], then demos[1], ... Throws pipe::Error naming the
+// Rows are the frames of demos[0], then demos[1], ... Throws pipeline::Error naming the
 // demonstration, frame and vertex of a NaN or infinite magnitude, a demonstration whose vertex
 // count or time vector disagrees, no frames at all, or force data that is zero everywhere.
 RowMatrix stack_frames(const VertexForces& forces);
@@ -18,4 +18,4 @@ RowMatrix stack_frames(const VertexForces& forces);
 // Splits one label per stacked row back into one vector per demonstration.
 std::vector<Eigen::VectorXi> split_labels(const VertexForces& forces, const Eigen::VectorXi& labels);
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -9,7 +9,7 @@
 
 #include <random>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 KMeansMethod parse_kmeans_method(const std::string& name) {
   if (name == "auto") return KMeansMethod::Automatic;
@@ -111,4 +111,4 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
   return best;
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

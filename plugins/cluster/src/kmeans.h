@@ -21,7 +21,7 @@
 #include <functional>
 #include <string>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -59,11 +59,11 @@ struct KMeansResult {
   KMeansMethod method = KMeansMethod::Lloyd;  // the scheme actually used
 };
 
-// Throws pipe::Error when the data has NaN or infinite entries, fewer rows than clusters, or
+// Throws pipeline::Error when the data has NaN or infinite entries, fewer rows than clusters, or
 // fewer distinct rows than clusters.
 KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options);
 
 // Sum of squared distances of each point to its labelled centroid.
 double inertia(const RowMatrix& points, const RowMatrix& centroids, const Eigen::VectorXi& labels, unsigned threads);
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

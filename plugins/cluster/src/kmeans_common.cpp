@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <numeric>
 
-namespace pipe::cluster::detail {
+namespace pipeline::cluster::detail {
 
 void squared_distances(const RowMatrix& points, const Eigen::VectorXd& point_norms, std::ptrdiff_t begin,
                        std::ptrdiff_t end, const RowMatrix& centroids, const Eigen::VectorXd& centroid_norms,
@@ -166,4 +166,4 @@ void finish(const RowMatrix& points, const Eigen::VectorXd& point_norms, unsigne
   run.inertia = inertia(points, run.centroids, run.labels, threads);
 }
 
-}  // namespace pipe::cluster::detail
+}  // namespace pipeline::cluster::detail

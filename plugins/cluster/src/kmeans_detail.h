@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-namespace pipe::cluster::detail {
+namespace pipeline::cluster::detail {
 
 // Points per block of the parallel loops: large enough to amortise a matrix product, small
 // enough to balance two to sixteen threads.
@@ -40,7 +40,7 @@ int repair_empty_clusters(const RowMatrix& points, Eigen::VectorXi& labels, Eige
 RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts);
 
 // Greedy k-means++ (Arthur & Vassilvitskii 2007, with 2 + log k local trials per centre as in
-// scikit-learn), with distances the triangle inequality rules out skipped. Throws pipe::Error
+// scikit-learn), with distances the triangle inequality rules out skipped. Throws pipeline::Error
 // when fewer than k distinct points exist.
 RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng);
 
@@ -75,4 +75,4 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
 // Final E-step shared by all schemes: labels consistent with the returned centroids.
 void finish(const RowMatrix& points, const Eigen::VectorXd& point_norms, unsigned threads, RunResult& run);
 
-}  // namespace pipe::cluster::detail
+}  // namespace pipeline::cluster::detail

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::cluster::detail {
+namespace pipeline::cluster::detail {
 namespace {
 
 struct Move {
@@ -181,4 +181,4 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
   return run;
 }
 
-}  // namespace pipe::cluster::detail
+}  // namespace pipeline::cluster::detail

@@ -14,7 +14,7 @@
 #include <limits>
 #include <numeric>
 
-namespace pipe::cluster::detail {
+namespace pipeline::cluster::detail {
 
 class KdTree {
  public:
@@ -203,4 +203,4 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
   return run;
 }
 
-}  // namespace pipe::cluster::detail
+}  // namespace pipeline::cluster::detail

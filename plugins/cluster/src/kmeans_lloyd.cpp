@@ -2,7 +2,7 @@
 // mean of its points.
 #include "kmeans_detail.h"
 
-namespace pipe::cluster::detail {
+namespace pipeline::cluster::detail {
 
 RunResult run_lloyd(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
                     const RunSettings& settings) {
@@ -35,4 +35,4 @@ RunResult run_lloyd(const RowMatrix& points, const Eigen::VectorXd& point_norms,
   return run;
 }
 
-}  // namespace pipe::cluster::detail
+}  // namespace pipeline::cluster::detail

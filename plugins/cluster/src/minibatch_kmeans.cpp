@@ -10,7 +10,7 @@
 #include <numeric>
 #include <random>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 namespace {
 
 RowMatrix rows_of(const RowMatrix& points, const std::vector<std::ptrdiff_t>& rows) {
@@ -107,4 +107,4 @@ MiniBatchResult minibatch_kmeans(const RowMatrix& points, const MiniBatchOptions
   return result;
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

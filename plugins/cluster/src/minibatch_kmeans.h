@@ -5,7 +5,7 @@
 
 #include "kmeans.h"
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct MiniBatchOptions {
   int clusters = 21;
@@ -29,4 +29,4 @@ struct MiniBatchResult {
 
 MiniBatchResult minibatch_kmeans(const RowMatrix& points, const MiniBatchOptions& options);
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct BlockRange {
   std::ptrdiff_t begin = 0, end = 0;
@@ -57,4 +57,4 @@ void parallel_blocks(std::ptrdiff_t items, std::ptrdiff_t block_size, unsigned t
   if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -5,9 +5,9 @@
 
 #include <pipe/plugin.h>
 
-PIPE_PLUGIN("cluster", "0.1.0", [](pipe::Registry& r) {
-  r.stage<pipe::cluster::KMeansStage>();
-  r.stage<pipe::cluster::MiniBatchStage>();
-  r.stage<pipe::cluster::ForceTypesStage>();
-  r.stage<pipe::cluster::SelectKStage>();
+PIPE_PLUGIN("cluster", "0.1.0", [](pipeline::Registry& r) {
+  r.stage<pipeline::cluster::KMeansStage>();
+  r.stage<pipeline::cluster::MiniBatchStage>();
+  r.stage<pipeline::cluster::ForceTypesStage>();
+  r.stage<pipeline::cluster::SelectKStage>();
 })

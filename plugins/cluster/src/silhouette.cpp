@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 SilhouetteSample::SilhouetteSample(const RowMatrix& points, std::vector<std::ptrdiff_t> rows) : rows_(std::move(rows)) {
   const Eigen::Index m = static_cast<Eigen::Index>(rows_.size());
@@ -42,4 +42,4 @@ double SilhouetteSample::score(const Eigen::VectorXi& labels, int clusters) cons
   return total / static_cast<double>(m);
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 // Pairwise Euclidean distances of the sampled rows, computed once and reused for every k.
 class SilhouetteSample {
@@ -22,4 +22,4 @@ class SilhouetteSample {
   Eigen::MatrixXd distances_;
 };
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

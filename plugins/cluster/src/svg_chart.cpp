@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 void write_line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
                       const std::string& y_label, const std::vector<ChartSeries>& series) {
@@ -57,4 +57,4 @@ void write_line_chart(const std::filesystem::path& file, const std::string& titl
   io::write_file_atomic(file, svg);
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct ChartSeries {
   std::string name;
@@ -18,4 +18,4 @@ struct ChartSeries {
 void write_line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
                       const std::string& y_label, const std::vector<ChartSeries>& series);
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "force_categorization.h"
 #include "force_frames.h"
@@ -11,7 +11,7 @@
 #include <limits>
 #include <random>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 namespace {
 
 // Three force patterns on 12 vertices: none, a grip on vertices 0-3, a twist on vertices 6-11.
@@ -190,4 +190,4 @@ TEST(Silhouette, MatchesAHandComputedExample) {
 }
 
 }  // namespace
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

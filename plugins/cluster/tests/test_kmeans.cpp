@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "kmeans.h"
 #include "kmeans_detail.h"
@@ -10,7 +10,7 @@
 #include <numeric>
 #include <random>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 namespace {
 
 const KMeansMethod kAllMethods[] = {KMeansMethod::Lloyd, KMeansMethod::Hamerly, KMeansMethod::KdTree};
@@ -245,9 +245,9 @@ TEST(KMeans, AutomaticChoosesByDimension) {
 }
 
 }  // namespace
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 namespace {
 
 // Plain greedy k-means++ with every distance computed, drawing random numbers in the same order.
@@ -286,4 +286,4 @@ TEST(KMeansPlusPlus, SkippingDistancesChangesNothing) {
 }
 
 }  // namespace
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -1,6 +1,6 @@
 #include "environment.h"
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 Step step(const DecisionProblem& problem, int state, int action) {
   const int next = problem.next_state(state, action);
@@ -58,4 +58,4 @@ void ConvergenceTracker::record(int episode, const DecisionProblem& problem, con
   last_ = std::move(paths);
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct Step {
   int next = -1;      // -1 after a failure
@@ -49,4 +49,4 @@ class ConvergenceTracker {
   int since_ = -1;
 };
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

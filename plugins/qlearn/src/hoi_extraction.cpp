@@ -8,7 +8,7 @@
 
 #include <limits>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 namespace {
 
 std::vector<HoiUnit> demonstrated_changes(const DecisionProblem& problem, const Eigen::MatrixXd& q,
@@ -70,4 +70,4 @@ HoiResult extract_hoi_units(const DecisionProblem& problem, const QTable& table,
   return result;
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

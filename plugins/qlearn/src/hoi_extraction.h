@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 enum class HoiMode {
   // Every state change a successful demonstration shows, labelled with the best force type
@@ -28,8 +28,8 @@ struct HoiResult {
   std::vector<std::string> warnings;
 };
 
-// Throws pipe::Error when the Q-table does not fit the problem or no demonstration reaches the
+// Throws pipeline::Error when the Q-table does not fit the problem or no demonstration reaches the
 // goal.
 HoiResult extract_hoi_units(const DecisionProblem& problem, const QTable& table, const HoiOptions& options);
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

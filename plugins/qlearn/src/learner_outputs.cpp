@@ -2,7 +2,7 @@
 
 #include "svg_chart.h"
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 void write_learner_plots(Context& ctx, const LearnerResult& result, const std::string& training_column,
                          const std::string& training_label) {
@@ -21,4 +21,4 @@ void write_learner_plots(Context& ctx, const LearnerResult& result, const std::s
   write_heatmap(ctx.artifacts() / "q_table.svg", "Q-table", "state", "force type", result.table.q);
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -6,9 +6,9 @@
 
 #include <pipe/context.h>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 void write_learner_plots(Context& ctx, const LearnerResult& result, const std::string& training_column,
                          const std::string& training_label);
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

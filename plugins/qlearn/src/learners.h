@@ -10,7 +10,7 @@
 #include <functional>
 #include <random>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct QLearningOptions {
   int episodes = 2000;
@@ -28,7 +28,7 @@ struct LearnerResult {
   Table evaluation;  // episode, greedy mean return
 };
 
-// Throws pipe::Error for options out of range.
+// Throws pipeline::Error for options out of range.
 LearnerResult q_learning(const DecisionProblem& problem, const QLearningOptions& options, std::mt19937_64& rng);
 
 struct ValueIterationOptions {
@@ -40,4 +40,4 @@ struct ValueIterationOptions {
 // Also reports whether it converged within the sweep cap (`converged`).
 LearnerResult value_iteration(const DecisionProblem& problem, const ValueIterationOptions& options, bool& converged);
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

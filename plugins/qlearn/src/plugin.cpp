@@ -5,9 +5,9 @@
 
 #include <pipe/plugin.h>
 
-PIPE_PLUGIN("qlearn", "0.1.0", [](pipe::Registry& r) {
-  r.stage<pipe::qlearn::BuildProblemStage>();
-  r.stage<pipe::qlearn::QLearningStage>();
-  r.stage<pipe::qlearn::ValueIterationStage>();
-  r.stage<pipe::qlearn::HoiUnitsStage>();
+PIPE_PLUGIN("qlearn", "0.1.0", [](pipeline::Registry& r) {
+  r.stage<pipeline::qlearn::BuildProblemStage>();
+  r.stage<pipeline::qlearn::QLearningStage>();
+  r.stage<pipeline::qlearn::ValueIterationStage>();
+  r.stage<pipeline::qlearn::HoiUnitsStage>();
 })

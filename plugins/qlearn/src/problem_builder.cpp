@@ -9,7 +9,7 @@
 #include <map>
 #include <set>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 namespace {
 
 const ObjectStateSeries& series_of(const ObjectStates& states, const std::string& demo_id) {
@@ -179,4 +179,4 @@ BuiltProblem build_problem(const ForceTypes& forces, const ObjectStates& states,
   return built;
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct ProblemOptions {
   int distance_bins = 5;  // 5 x 5 = 25 states, as in the paper
@@ -27,7 +27,7 @@ struct BuiltProblem {
   std::vector<std::string> warnings;  // for the run record
 };
 
-// Throws pipe::Error when a demonstration has no object states, states are NaN, no
+// Throws pipeline::Error when a demonstration has no object states, states are NaN, no
 // demonstration reaches the goal, or the options are out of range.
 BuiltProblem build_problem(const ForceTypes& forces, const ObjectStates& states, const ProblemOptions& options);
 
@@ -35,4 +35,4 @@ BuiltProblem build_problem(const ForceTypes& forces, const ObjectStates& states,
 // units of `states` (not yet normalised).
 Eigen::MatrixX2d segment_states(const ForceTypes& forces, const ObjectStates& states);
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

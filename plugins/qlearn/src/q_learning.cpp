@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 namespace {
 
 // Greedy with random tie-breaking: at the start every value is 0 and a fixed tie-break would
@@ -87,4 +87,4 @@ LearnerResult q_learning(const DecisionProblem& problem, const QLearningOptions&
   return result;
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

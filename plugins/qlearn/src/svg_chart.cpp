@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 void write_line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
                       const std::string& y_label, const std::vector<ChartSeries>& series) {
@@ -92,4 +92,4 @@ void write_heatmap(const std::filesystem::path& file, const std::string& title, 
   io::write_file_atomic(file, svg);
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct ChartSeries {
   std::string name;
@@ -26,4 +26,4 @@ void write_line_chart(const std::filesystem::path& file, const std::string& titl
 void write_heatmap(const std::filesystem::path& file, const std::string& title, const std::string& row_label,
                    const std::string& column_label, const Eigen::MatrixXd& values);
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

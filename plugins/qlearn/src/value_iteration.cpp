@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 LearnerResult value_iteration(const DecisionProblem& problem, const ValueIterationOptions& o, bool& converged) {
   if (!(o.discount >= 0 && o.discount < 1))
@@ -54,4 +54,4 @@ LearnerResult value_iteration(const DecisionProblem& problem, const ValueIterati
   return result;
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "environment.h"
 #include "learners.h"
@@ -7,7 +7,7 @@
 
 #include <random>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 namespace {
 
 DecisionProblem problem_of(const Eigen::MatrixXi& next, std::vector<int> goals, std::vector<int> starts) {
@@ -167,4 +167,4 @@ TEST(QLearning, RefusesBadOptions) {
 }
 
 }  // namespace
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -1,4 +1,4 @@
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "hoi_extraction.h"
 #include "learners.h"
@@ -8,7 +8,7 @@
 
 #include <limits>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 namespace {
 
 // One demonstration scripted as segments of (force type, frames, lid distance, lid angle): the
@@ -173,4 +173,4 @@ TEST(HoiUnits, ScriptedDemonstrationGivesItsStateChangesInOrder) {
 }
 
 }  // namespace
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -3,7 +3,7 @@
 #include "force_categorization.h"
 #include "force_frames.h"
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 void ForceTypesStage::run(Context& ctx) const {
   const auto in = ctx.get(forces);
@@ -18,4 +18,4 @@ void ForceTypesStage::run(Context& ctx) const {
   ctx.set(force_types, std::move(result.types));
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

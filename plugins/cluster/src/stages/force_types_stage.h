@@ -7,7 +7,7 @@
 #include <pipe/vocab/force_types.h>
 #include <pipe/vocab/forces.h>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct ForceTypesStage : Stage {
   ForceTypesStage()
@@ -31,4 +31,4 @@ struct ForceTypesStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

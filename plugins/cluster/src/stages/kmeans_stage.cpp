@@ -3,7 +3,7 @@
 #include "force_frames.h"
 #include "kmeans.h"
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 void KMeansStage::run(Context& ctx) const {
   const auto in = ctx.get(forces);
@@ -39,4 +39,4 @@ void KMeansStage::run(Context& ctx) const {
   ctx.set(clustering, std::move(out));
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -6,7 +6,7 @@
 #include <pipe/vocab/force_clustering.h>
 #include <pipe/vocab/forces.h>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct KMeansStage : Stage {
   KMeansStage()
@@ -35,4 +35,4 @@ struct KMeansStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

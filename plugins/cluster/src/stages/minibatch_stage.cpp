@@ -3,7 +3,7 @@
 #include "force_frames.h"
 #include "minibatch_kmeans.h"
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 void MiniBatchStage::run(Context& ctx) const {
   const auto in = ctx.get(forces);
@@ -32,4 +32,4 @@ void MiniBatchStage::run(Context& ctx) const {
   ctx.set(clustering, std::move(out));
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -6,7 +6,7 @@
 #include <pipe/vocab/force_clustering.h>
 #include <pipe/vocab/forces.h>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct MiniBatchStage : Stage {
   MiniBatchStage()
@@ -27,4 +27,4 @@ struct MiniBatchStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -12,7 +12,7 @@
 #include <algorithm>
 #include <numeric>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 void SelectKStage::run(Context& ctx) const {
   const int low = ctx.param(k_min), high = ctx.param(k_max);
@@ -56,4 +56,4 @@ void SelectKStage::run(Context& ctx) const {
   ctx.set(scores, std::move(table));
 }
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -6,7 +6,7 @@
 #include <pipe/types.h>
 #include <pipe/vocab/forces.h>
 
-namespace pipe::cluster {
+namespace pipeline::cluster {
 
 struct SelectKStage : Stage {
   SelectKStage()
@@ -27,4 +27,4 @@ struct SelectKStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::cluster
+}  // namespace pipeline::cluster

@@ -2,7 +2,7 @@
 
 #include "problem_builder.h"
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 void BuildProblemStage::run(Context& ctx) const {
   ProblemOptions options;
@@ -24,4 +24,4 @@ void BuildProblemStage::run(Context& ctx) const {
   ctx.set(problem, std::move(built.problem));
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -7,7 +7,7 @@
 #include <pipe/vocab/force_types.h>
 #include <pipe/vocab/object_state.h>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct BuildProblemStage : Stage {
   BuildProblemStage()
@@ -39,4 +39,4 @@ struct BuildProblemStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

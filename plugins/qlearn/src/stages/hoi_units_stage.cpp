@@ -2,7 +2,7 @@
 
 #include "hoi_extraction.h"
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 void HoiUnitsStage::run(Context& ctx) const {
   HoiOptions options;
@@ -16,4 +16,4 @@ void HoiUnitsStage::run(Context& ctx) const {
   ctx.set(hoi, std::move(result.sequences));
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -6,7 +6,7 @@
 #include <pipe/vocab/decision_problem.h>
 #include <pipe/vocab/hoi.h>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct HoiUnitsStage : Stage {
   HoiUnitsStage()
@@ -27,4 +27,4 @@ struct HoiUnitsStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

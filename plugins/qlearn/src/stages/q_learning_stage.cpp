@@ -3,7 +3,7 @@
 #include "learner_outputs.h"
 #include "learners.h"
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 void QLearningStage::run(Context& ctx) const {
   QLearningOptions options;
@@ -28,4 +28,4 @@ void QLearningStage::run(Context& ctx) const {
   ctx.set(evaluation, std::move(result.evaluation));
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -6,7 +6,7 @@
 #include <pipe/types.h>
 #include <pipe/vocab/decision_problem.h>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct QLearningStage : Stage {
   QLearningStage()
@@ -33,4 +33,4 @@ struct QLearningStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

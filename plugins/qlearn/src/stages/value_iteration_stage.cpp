@@ -3,7 +3,7 @@
 #include "learner_outputs.h"
 #include "learners.h"
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 void ValueIterationStage::run(Context& ctx) const {
   ValueIterationOptions options;
@@ -21,4 +21,4 @@ void ValueIterationStage::run(Context& ctx) const {
   ctx.set(evaluation, std::move(result.evaluation));
 }
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

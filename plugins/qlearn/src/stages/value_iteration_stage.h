@@ -6,7 +6,7 @@
 #include <pipe/types.h>
 #include <pipe/vocab/decision_problem.h>
 
-namespace pipe::qlearn {
+namespace pipeline::qlearn {
 
 struct ValueIterationStage : Stage {
   ValueIterationStage()
@@ -28,4 +28,4 @@ struct ValueIterationStage : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::qlearn
+}  // namespace pipeline::qlearn

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // One demonstration as a walk through the problem: segment i is in states[i] and applies
@@ -56,4 +56,4 @@ struct PIPE_VOCAB_API QTable : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // Stored as a directory: index.json, centroids.npy and labels_<demo>.npy.
@@ -28,4 +28,4 @@ struct PIPE_VOCAB_API ForceClustering : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline
