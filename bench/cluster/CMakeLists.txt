@@ -1,1 +1,1 @@
-pipe_add_benchmark(bench_cluster SOURCES bench_cluster.cpp synthetic_forces.cpp LIBRARIES pipe_cluster_lib)
+pipe_add_benchmark(bench_cluster SOURCES bench_cluster.cpp synthetic_forces.cpp LIBRARIES pipe_cluster_kmeans)

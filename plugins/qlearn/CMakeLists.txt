@@ -20,4 +20,5 @@ pipe_add_plugin(qlearn SOURCES src/plugin.cpp LIBRARIES pipe_qlearn_lib)
 
 if(PIPE_BUILD_TESTS)
   pipe_add_test(test_qlearn SOURCES tests/test_problem.cpp tests/test_learners.cpp LIBRARIES pipe_qlearn_lib)
+  pipe_add_test(test_qlearn_stages SOURCES tests/test_stages.cpp LIBRARIES pipe_qlearn_lib pipe::testing)
 endif()

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 namespace pipeline::cluster {
 
 RowMatrix stack_frames(const VertexForces& forces) {

@@ -3,6 +3,7 @@
 #include "kmeans_detail.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace pipeline::cluster {

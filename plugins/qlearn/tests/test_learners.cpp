@@ -5,6 +5,8 @@
 
 #include <pipe/error.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace pipeline::qlearn {

@@ -7,6 +7,8 @@
 #include <pipe/error.h>
 
 #include <limits>
+#include <string>
+#include <tuple>
 
 namespace pipeline::qlearn {
 namespace {

@@ -1,0 +1,101 @@
+// The qlearn stages run as the engine runs them, from scripted force segments and lid states.
+#include <pipe/error.h>
+#include <pipe/testing.h>
+#include <pipe/vocab/decision_problem.h>
+#include <pipe/vocab/hoi.h>
+
+#include <gtest/gtest.h>
+
+#include "stages/build_problem_stage.h"
+#include "stages/hoi_units_stage.h"
+#include "stages/q_learning_stage.h"
+#include "stages/value_iteration_stage.h"
+#include "test_env.h"
+
+namespace pipeline::qlearn {
+namespace {
+
+// Three demonstrations of grip (1), twist (2), pull (3) and release (0); per-segment states
+// (d, theta) already normalised. The third one gives up.
+void scripted(std::shared_ptr<ForceTypes>& forces, std::shared_ptr<ObjectStates>& states) {
+  forces = std::make_shared<ForceTypes>();
+  states = std::make_shared<ObjectStates>();
+  states->per_segment = true;
+  states->normalised = true;
+  forces->centroids = Eigen::MatrixXd::Identity(4, 8);
+  const std::vector<std::vector<std::tuple<int, double, double>>> demos = {
+      {{0, 0, 0}, {1, 0, 0}, {2, 0, 0.5}, {3, 0, 0.9}, {0, 1, 0.9}},
+      {{1, 0, 0}, {2, 0, 0.5}, {3, 0, 0.9}, {0, 1, 0.9}},
+      {{2, 0, 0}, {0, 0, 0.5}}};
+  for (size_t d = 0; d < demos.size(); ++d) {
+    forces->demo_ids.push_back("demo" + std::to_string(d));
+    ObjectStateSeries s;
+    s.demo_id = forces->demo_ids.back();
+    const Eigen::Index n = static_cast<Eigen::Index>(demos[d].size());
+    s.time = Eigen::VectorXd::LinSpaced(n, 0, static_cast<double>(n - 1));
+    s.distance.resize(n);
+    s.angle.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto [type, dist, angle] = demos[d][static_cast<size_t>(i)];
+      forces->segments.push_back({static_cast<int>(d), static_cast<int>(i), static_cast<int>(i), type,
+                                  static_cast<double>(i), static_cast<double>(i)});
+      s.distance[i] = dist;
+      s.angle[i] = angle;
+    }
+    forces->labels.push_back(Eigen::VectorXi::Zero(n));
+    states->demos.push_back(s);
+  }
+}
+
+TEST(QLearnStages, FromSegmentsToHoiSequences) {
+  std::shared_ptr<ForceTypes> forces;
+  std::shared_ptr<ObjectStates> states;
+  scripted(forces, states);
+  BuildProblemStage build;
+  const auto built = testing::run_stage(build, {{"force_types", {forces}}, {"states", {states}}});
+  const auto problem = built.get<DecisionProblem>("problem");
+  EXPECT_EQ(problem->states(), 25);
+  ASSERT_EQ(built.warnings.size(), 1u);  // demo2 never reaches the goal
+  EXPECT_NE(built.warnings[0].find("demo2"), std::string::npos);
+
+  pipe_test::TempDir artifacts;
+  QLearningStage learn;
+  const auto learned = testing::run_stage(learn, {{"problem", {problem}}}, {{"episodes", 1500}}, 3, artifacts.path());
+  const auto q = learned.get<QTable>("q_table");
+  EXPECT_EQ(q->greedy_return, 1.0);
+  EXPECT_GT(q->converged_episode, 0);
+  EXPECT_EQ(learned.get<Table>("training")->rows(), 1500u);
+  EXPECT_EQ(learned.get<Table>("evaluation")->rows(), 150u);
+  EXPECT_TRUE(std::filesystem::exists(artifacts / "rewards.svg"));
+  EXPECT_TRUE(std::filesystem::exists(artifacts / "q_table.svg"));
+
+  ValueIterationStage exact;
+  const auto solved = testing::run_stage(exact, {{"problem", {problem}}});
+  const auto optimal = solved.get<QTable>("q_table");
+  EXPECT_EQ(optimal->learner, "value_iteration");
+  EXPECT_EQ(optimal->greedy_return, 1.0);
+
+  HoiUnitsStage hoi;
+  for (const auto& table : {q, optimal}) {
+    const auto r = testing::run_stage(hoi, {{"problem", {problem}}, {"q_table", {table}}});
+    const auto h = r.get<HoiSequences>("hoi");
+    ASSERT_EQ(h->sequences.size(), 2u);  // the two successful demonstrations
+    // demo0: s0 -grip-> ... states 0 (0,0), 2 (0,0.5), 4 (0,0.9), 24 (1,0.9).
+    ASSERT_EQ(h->sequences[0].size(), 3u);
+    EXPECT_EQ(h->sequences[0][0].symbol(), "s0_f1_s2");
+    EXPECT_EQ(h->sequences[0][1].symbol(), "s2_f2_s4");
+    EXPECT_EQ(h->sequences[0][2].symbol(), "s4_f3_s24");
+  }
+}
+
+TEST(QLearnStages, NoSuccessfulDemonstrationIsAnError) {
+  std::shared_ptr<ForceTypes> forces;
+  std::shared_ptr<ObjectStates> states;
+  scripted(forces, states);
+  for (auto& s : states->demos) s.distance.setZero();
+  BuildProblemStage build;
+  EXPECT_THROW(testing::run_stage(build, {{"force_types", {forces}}, {"states", {states}}}), Error);
+}
+
+}  // namespace
+}  // namespace pipeline::qlearn
