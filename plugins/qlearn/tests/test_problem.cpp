@@ -58,7 +58,7 @@ void scripted(ForceTypes& forces, ObjectStates& states) {
   forces.centroids = Eigen::MatrixXd::Identity(4, 6);
   add({"one", {{0, 3, 0.0, 0.0}, {1, 4, 0.0, 0.0}, {2, 5, 0.0, 3.0}, {3, 4, 0.0, 6.0}, {0, 2, 0.05, 6.0}}}, forces,
       states);
-  add({"two", {{1, 4, 0.0, 0.0}, {2, 6, 0.0, 3.0}, {2, 2, 0.0, 6.0}, {3, 3, 0.05, 6.0}}}, forces, states);
+  add({"two", {{1, 4, 0.0, 0.0}, {2, 6, 0.0, 3.0}, {3, 2, 0.0, 6.0}, {0, 3, 0.05, 6.0}}}, forces, states);
 }
 
 TEST(BuildProblem, QuantizesSegmentsAndRecordsObservedTransitions) {
