@@ -123,11 +123,12 @@ TEST(QLearning, GreedyPolicyIsOptimalOnARandomDemonstratedProblem) {
   ASSERT_TRUE(converged);
   std::mt19937_64 rng(7);
   QLearningOptions options;
-  // Deterministic dynamics: large steps are safe, and the values of paths one step apart differ
-  // by only 1 %, so training has to run until they are resolved.
-  options.episodes = 20000;
-  options.learning_rate = 0.5;
-  options.epsilon_decay = 0.0005;
+  // Deterministic dynamics make alpha = 1 exact (each update a Bellman backup); the values of
+  // paths one step apart differ by only 1 %, so training runs until every path was explored.
+  options.episodes = 40000;
+  options.learning_rate = 1.0;
+  options.epsilon_min = 0.1;
+  options.epsilon_decay = 0.0002;
   const LearnerResult learned = q_learning(p, options, rng);
   EXPECT_DOUBLE_EQ(learned.table.greedy_return, exact.table.greedy_return);
   // Along its greedy paths, Q-learning picks actions that value iteration rates optimal.
