@@ -26,7 +26,7 @@ void scripted(std::shared_ptr<ForceTypes>& forces, std::shared_ptr<ObjectStates>
   const std::vector<std::vector<std::tuple<int, double, double>>> demos = {
       {{0, 0, 0}, {1, 0, 0}, {2, 0, 0.5}, {3, 0, 0.9}, {0, 1, 0.9}},
       {{1, 0, 0}, {2, 0, 0.5}, {3, 0, 0.9}, {0, 1, 0.9}},
-      {{2, 0, 0}, {0, 0, 0.5}}};
+      {{0, 0, 0}, {2, 0, 0}}};
   for (size_t d = 0; d < demos.size(); ++d) {
     forces->demo_ids.push_back("demo" + std::to_string(d));
     ObjectStateSeries s;
