@@ -1,0 +1,1 @@
+pipe_add_benchmark(bench_fem SOURCES bench_clamped_block.cpp LIBRARIES pipe_fem_lib)
