@@ -2,6 +2,10 @@
 # and the robot primitives simulated with it.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Imath REQUIRED)
 
 add_library(pipe_fem_lib STATIC
   src/posix_process.cpp
@@ -15,11 +19,17 @@ add_library(pipe_fem_lib STATIC
   src/sparse_system.cpp
   src/linear_solver.cpp
   src/static_solver.cpp
-  src/boundary.cpp)
+  src/boundary.cpp
+  src/level_set.cpp
+  src/contact.cpp
+  src/contact_simulation.cpp)
 target_include_directories(pipe_fem_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(pipe_fem_lib PUBLIC pipe::sdk pipe::vocab PkgConfig::XXHASH ${CHOLMOD_LIBRARY})
+target_include_directories(pipe_fem_lib SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+target_link_libraries(pipe_fem_lib PUBLIC pipe::sdk pipe::vocab PkgConfig::XXHASH ${CHOLMOD_LIBRARY}
+  PRIVATE ${OPENVDB_LIBRARY} TBB::tbb Imath::Imath)
 
 if(PIPE_BUILD_TESTS)
   pipe_add_test(test_fem_meshing SOURCES tests/test_meshing.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_mechanics SOURCES tests/test_mechanics.cpp LIBRARIES pipe_fem_lib)
+  pipe_add_test(test_fem_contact SOURCES tests/test_contact.cpp LIBRARIES pipe_fem_lib)
 endif()

@@ -1,0 +1,155 @@
+#include "contact_simulation.h"
+
+#include "boundary.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+
+namespace pipe::fem {
+
+RigidPose interpolate(const RigidPose& a, const RigidPose& b, double s) {
+  RigidPose p;
+  const Eigen::Quaterniond qa(a.rotation), qb(b.rotation);
+  p.rotation = qa.slerp(s, qb).toRotationMatrix();
+  p.translation = (1 - s) * a.translation + s * b.translation;
+  return p;
+}
+
+ContactSimulation::ContactSimulation(const TetMesh& mesh, StaticSolver& solver,
+                                     std::vector<const LevelSet*> obstacles, std::vector<RigidPose> poses,
+                                     const ContactOptions& options)
+    : solver_(solver), level_sets_(std::move(obstacles)), poses_(std::move(poses)), options_(options) {
+  if (level_sets_.size() != poses_.size())
+    throw Error(fmt::format("{} obstacles but {} poses", level_sets_.size(), poses_.size()));
+  if (options.friction < 0) throw Error(fmt::format("friction coefficient must be >= 0, got {}", options.friction));
+  if (!(options.slip_threshold > 0)) throw Error("the friction slip threshold must be positive");
+  for (const LevelSet* l : level_sets_)
+    if (l->half_band() <= options.dhat)
+      throw Error(fmt::format("the level set's half band ({} m) must exceed the contact distance dhat ({} m)",
+                              l->half_band(), options.dhat));
+  // kappa_v = E A_v / dhat (see contact.h), E from the Lame parameters.
+  const NeoHookean& m = solver.body().material();
+  const double young = m.mu * (3 * m.lambda + 2 * m.mu) / (m.lambda + m.mu);
+  Eigen::VectorXd area = Eigen::VectorXd::Zero(mesh.vertices.rows());
+  for (Eigen::Index f = 0; f < mesh.boundary_faces.rows(); ++f) {
+    const double a = faces_area(mesh, {f});
+    for (int k = 0; k < 3; ++k) area(mesh.boundary_faces(f, k)) += a / 3;
+  }
+  std::vector<ContactVertex> vertices;
+  for (Eigen::Index v = 0; v < area.size(); ++v)
+    if (area(v) > 0) vertices.push_back({v, young * area(v) / options.dhat});
+  barrier_ = std::make_unique<BarrierContact>(std::move(vertices), options.dhat);
+  friction_ = std::make_unique<LaggedFriction>(options.friction, options.slip_threshold);
+  barrier_->set_obstacles(obstacles_at(poses_));
+  solver_.set_potentials({barrier_.get(), friction_.get()});
+}
+
+std::vector<Obstacle> ContactSimulation::obstacles_at(const std::vector<RigidPose>& poses) const {
+  std::vector<Obstacle> out;
+  for (size_t i = 0; i < level_sets_.size(); ++i) out.push_back({level_sets_[i], poses[i]});
+  return out;
+}
+
+void ContactSimulation::lag_friction(const Eigen::VectorXd& x, const std::vector<RigidPose>& from,
+                                     const std::vector<RigidPose>& to) {
+  std::vector<LaggedFriction::Contact> contacts;
+  if (options_.friction > 0) {
+    const auto& vertices = barrier_->vertices();
+    for (size_t o = 0; o < level_sets_.size(); ++o) {
+      const Obstacle at{level_sets_[o], from[o]};
+      for (const ContactVertex& c : vertices) {
+        Eigen::Vector3d n;
+        const Eigen::Vector3d p = x.segment<3>(3 * c.vertex);
+        const double d = obstacle_distance(at, p, &n);
+        if (!(d > 0 && d < options_.dhat)) continue;
+        const double dhat = options_.dhat;
+        const double lambda =
+            -c.kappa * (-2 * (d - dhat) * std::log(d / dhat) - (d - dhat) * (d - dhat) / d) * n.norm();
+        if (!(lambda > 0)) continue;
+        // The obstacle point touching the vertex now, carried to the obstacle's next pose.
+        contacts.push_back({c.vertex, lambda, tangent_basis(n.normalized()), to[o].apply(from[o].inverse_apply(p))});
+      }
+    }
+  }
+  friction_->set_contacts(std::move(contacts));
+}
+
+void ContactSimulation::solve_lagged(Eigen::VectorXd& x, const std::vector<RigidPose>& from, StepStats& stats) {
+  const Eigen::VectorXd start = x;
+  for (int pass = 0; pass < std::max(1, options_.lagged_updates); ++pass) {
+    // Pass 0 lags the normal forces of the state before the move; later passes those just found,
+    // always measuring slip from the start of the step.
+    if (pass == 0) {
+      lag_friction(start, from, poses_);
+    } else {
+      // Normal forces and normals at the new solution; anchors stay where the start state's
+      // contact points went with the obstacles.
+      std::vector<LaggedFriction::Contact> previous = friction_->contacts();
+      lag_friction(x, poses_, poses_);
+      std::vector<LaggedFriction::Contact> updated = friction_->contacts();
+      for (auto& c : updated) {
+        c.anchor = x.segment<3>(3 * c.vertex);  // a vertex new to contact has not slipped yet
+        for (const auto& p : previous)
+          if (p.vertex == c.vertex) c.anchor = p.anchor;
+      }
+      friction_->set_contacts(std::move(updated));
+    }
+    x = start;
+    NewtonReport r = solver_.solve(x, options_.newton);
+    stats.newton_iterations += r.newton_steps();
+    stats.residual = r.residual;
+    stats.force_scale = r.force_scale;
+    if (options_.friction == 0) break;
+  }
+}
+
+StepStats ContactSimulation::settle(Eigen::VectorXd& x) {
+  StepStats stats;
+  barrier_->set_obstacles(obstacles_at(poses_));
+  solve_lagged(x, poses_, stats);
+  stats.substeps = 1;
+  return stats;
+}
+
+StepStats ContactSimulation::step(Eigen::VectorXd& x, const std::vector<RigidPose>& target) {
+  if (target.size() != poses_.size()) throw Error("step: one target pose per obstacle is needed");
+  StepStats stats;
+  const std::vector<RigidPose> begin = poses_;
+  double s = 0;
+  while (s < 1) {
+    if (stats.substeps >= options_.max_substeps)
+      throw Error(fmt::format("the obstacles advanced only {:.0f}% of the step in {} substeps (a vertex blocks them)",
+                              100 * s, options_.max_substeps));
+    // The furthest advance that keeps every vertex outside the obstacles, by bisection.
+    double next = 1;
+    std::vector<RigidPose> trial;
+    for (int halving = 0;; ++halving) {
+      trial.clear();
+      for (size_t o = 0; o < begin.size(); ++o) trial.push_back(interpolate(begin[o], target[o], next));
+      barrier_->set_obstacles(obstacles_at(trial));
+      if (barrier_->admissible(x)) break;
+      if (halving == 30) throw Error("no admissible obstacle advance: a vertex is inside an obstacle already");
+      next = s + (next - s) / 2;
+    }
+    const std::vector<RigidPose> from = poses_;
+    poses_ = trial;
+    solve_lagged(x, from, stats);
+    ++stats.substeps;
+    s = next;
+  }
+  return stats;
+}
+
+Eigen::VectorXd ContactSimulation::contact_forces(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
+  barrier_->add_gradient(x, g);
+  friction_->add_gradient(x, g);
+  return -g;
+}
+
+}  // namespace pipe::fem
