@@ -22,7 +22,8 @@ add_library(pipe_fem_lib STATIC
   src/boundary.cpp
   src/level_set.cpp
   src/contact.cpp
-  src/contact_simulation.cpp)
+  src/contact_simulation.cpp
+  src/primitives.cpp)
 target_include_directories(pipe_fem_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 target_include_directories(pipe_fem_lib SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
 target_link_libraries(pipe_fem_lib PUBLIC pipe::sdk pipe::vocab PkgConfig::XXHASH ${CHOLMOD_LIBRARY}
@@ -32,4 +33,5 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_fem_meshing SOURCES tests/test_meshing.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_mechanics SOURCES tests/test_mechanics.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_contact SOURCES tests/test_contact.cpp LIBRARIES pipe_fem_lib)
+  pipe_add_test(test_fem_primitives SOURCES tests/test_primitives.cpp LIBRARIES pipe_fem_lib)
 endif()

@@ -16,11 +16,13 @@ inline namespace v0 {
 
 struct PrimitiveForce {
   std::string primitive;   // "a1".."a10" or a descriptive name
-  Eigen::MatrixX3d force;  // per vertex force vector, newtons
-  Eigen::VectorXd magnitude;
-  Eigen::Vector3d total_force = Eigen::Vector3d::Zero();
-  Eigen::Vector3d total_torque = Eigen::Vector3d::Zero();
+  std::string description; // what the robot does, e.g. "move +x 2 mm"
+  Eigen::MatrixX3d force;  // per vertex force the robot exerts on the object, newtons
+  Eigen::VectorXd magnitude;  // row norms of force: F_m^sim of eq. 7-8
+  Eigen::Vector3d total_force = Eigen::Vector3d::Zero();   // N, object frame
+  Eigen::Vector3d total_torque = Eigen::Vector3d::Zero();  // N m, about the object frame's origin
   int iterations = 0;      // solver iterations used
+  double relative_residual = 0;  // of the final solve
 };
 
 struct PIPE_VOCAB_API PrimitiveForces : Value {

@@ -1,0 +1,193 @@
+#include "primitives.h"
+
+#include "boundary.h"
+#include "level_set.h"
+#include "shapes.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <set>
+
+namespace pipe::fem {
+
+std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& s) {
+  const double t = s.translation_step, r = s.rotation_step, g = s.gripper_step;
+  const double mm = 1e3, deg = 180 / std::acos(-1.0);
+  std::vector<PrimitiveMotion> out;
+  const char* axes[] = {"x", "y", "z"};
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {+1, -1}) {
+      PrimitiveMotion m;
+      m.name = fmt::format("a{}", out.size() + 1);
+      m.description = fmt::format("move {}{} {:g} mm", sign > 0 ? "+" : "-", axes[axis], t * mm);
+      m.translation(axis) = sign * t;
+      out.push_back(m);
+    }
+  out.push_back({"a7", fmt::format("rotate clockwise {:g} deg", r * deg), Eigen::Vector3d::Zero(), -r, 0});
+  out.push_back({"a8", fmt::format("rotate counter-clockwise {:g} deg", r * deg), Eigen::Vector3d::Zero(), r, 0});
+  out.push_back({"a9", fmt::format("open gripper {:g} mm", 2 * g * mm), Eigen::Vector3d::Zero(), 0, 2 * g});
+  out.push_back({"a10", fmt::format("close gripper {:g} mm", 2 * g * mm), Eigen::Vector3d::Zero(), 0, -2 * g});
+  return out;
+}
+
+namespace {
+
+// The tool frame in the object frame and the opening define both pads' poses.
+struct GripperState {
+  Eigen::Matrix3d rotation;    // object <- tool
+  Eigen::Vector3d origin;      // tool origin: between the pads, at their centre height
+  double opening = 0;          // m, between the pads' inner faces
+};
+
+std::vector<RigidPose> pad_poses(const GripperState& g, const ParallelGripper& gripper) {
+  std::vector<RigidPose> poses;
+  for (int side : {+1, -1}) {
+    RigidPose p;
+    p.rotation = g.rotation;
+    p.translation = g.origin + g.rotation * Eigen::Vector3d(side * (g.opening / 2 + gripper.pad_thickness / 2), 0, 0);
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+}  // namespace
+
+Eigen::MatrixX3d surface_forces(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
+                                const Eigen::VectorXd& forces) {
+  const Eigen::Index n = mesh.surface_vertex_count;
+  Eigen::MatrixX3d out = Eigen::MatrixX3d::Zero(n, 3);
+  for (Eigen::Index v = 0; v < n; ++v) out.row(v) = forces.segment<3>(3 * v).transpose();
+  std::set<Eigen::Index> done;
+  for (Eigen::Index f = 0; f < mesh.boundary_faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Index v = mesh.boundary_faces(f, k);
+      if (v < n || done.count(v)) continue;
+      const int tri = mesh.face_triangles.size() > f ? mesh.face_triangles(f) : -1;
+      if (tri < 0 || tri >= surface_faces.rows() || (surface_faces.row(tri).array() >= n).any())
+        throw Error(fmt::format("mesh '{}': surface vertex {} added by the mesher lies on no known input triangle",
+                                mesh.name, v));
+      done.insert(v);
+      const Eigen::Vector3d a = mesh.vertices.row(surface_faces(tri, 0)), b = mesh.vertices.row(surface_faces(tri, 1)),
+                            c = mesh.vertices.row(surface_faces(tri, 2)), p = mesh.vertices.row(v);
+      // Barycentric coordinates by areas.
+      const Eigen::Vector3d normal = (b - a).cross(c - a);
+      const double area = normal.squaredNorm();
+      const double wa = (c - b).cross(p - b).dot(normal) / area, wb = (a - c).cross(p - c).dot(normal) / area;
+      const double weights[3] = {wa, wb, 1 - wa - wb};
+      for (int j = 0; j < 3; ++j) out.row(surface_faces(tri, j)) += weights[j] * forces.segment<3>(3 * v).transpose();
+    }
+  return out;
+}
+
+PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
+                                    const PrimitiveSetup& setup, const std::function<void(size_t, size_t)>& report) {
+  if (mesh.surface_vertex_count <= 0)
+    throw Error(fmt::format("mesh '{}' does not say which vertices are its surface's; tetrahedralize the surface "
+                            "with fem.tetrahedralize",
+                            mesh.name));
+  if (setup.steps < 1) throw Error("steps must be at least 1");
+  for (Eigen::Index f = 0; f < mesh.boundary_faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.boundary_faces(f, k) >= mesh.surface_vertex_count && surface_faces.rows() == 0)
+        throw Error(fmt::format("mesh '{}' has surface vertices the mesher added; connect its input surface so their "
+                                "forces can be mapped to the surface's vertices",
+                                mesh.name));
+  const ElasticBody body(mesh, NeoHookean::from_young_poisson(setup.young_modulus, setup.poisson_ratio));
+  StaticSolver solver(body);
+  solver.set_external_force(gravity_load(body, setup.density, setup.gravity));
+
+  // The object: base fixed, extent at the grasp height.
+  const Eigen::Vector3d lo = mesh.vertices.colwise().minCoeff(), hi = mesh.vertices.colwise().maxCoeff();
+  const double height = hi.z() - lo.z();
+  const double grip = setup.grip_height > 0 ? setup.grip_height : 0.6 * height;
+  if (grip > height) throw Error(fmt::format("grip_height {} m exceeds the object's height {} m", grip, height));
+  int fixed = 0;
+  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v)
+    if (mesh.vertices(v, 2) <= lo.z() + setup.base_band) {
+      for (int a = 0; a < 3; ++a) solver.prescribe(3 * v + a, mesh.vertices(v, a));
+      ++fixed;
+    }
+  if (fixed < 3) throw Error(fmt::format("base_band {} m fixes only {} vertices of '{}'", setup.base_band, fixed, mesh.name));
+
+  const ParallelGripper& gripper = setup.gripper;
+  const double dhat = setup.contact.dhat;
+  GripperState state;
+  state.rotation = Eigen::Vector3d(1, -1, -1).asDiagonal();  // tool z down, tool x along object x
+  const Eigen::Vector3d centre((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2, hi.z() - grip + gripper.pad_length / 2);
+  state.origin = centre;
+  double half_width = 0;
+  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v)
+    if (mesh.vertices(v, 2) >= hi.z() - grip) half_width = std::max(half_width, std::abs(mesh.vertices(v, 0) - centre.x()));
+  state.opening = 2 * (half_width + 0.8 * dhat);
+  if (state.opening + 2 * setup.squeeze > gripper.stroke || state.opening > gripper.stroke)
+    throw Error(fmt::format("'{}' is {:.1f} mm wide at the grasp, more than the gripper's {:.1f} mm stroke", mesh.name,
+                            2e3 * half_width, 1e3 * gripper.stroke));
+
+  // One level set serves both pads (same shape, different poses).
+  Surface pad = box_surface({-gripper.pad_thickness / 2, -gripper.pad_width / 2, -gripper.pad_length / 2},
+                            {gripper.pad_thickness / 2, gripper.pad_width / 2, gripper.pad_length / 2}, {1, 1, 1});
+  const LevelSet pad_field(pad.vertices, pad.faces, setup.voxel_size,
+                           std::max(4 * setup.voxel_size, 2 * dhat));
+
+  // Grasp: close onto the object by `squeeze` per pad, in `steps` steps.
+  Eigen::VectorXd grasped = body.rest_positions();
+  std::vector<RigidPose> poses = pad_poses(state, gripper);
+  {
+    ContactSimulation sim(mesh, solver, {&pad_field, &pad_field}, poses, setup.contact);
+    sim.settle(grasped);
+    for (int k = 1; k <= setup.steps; ++k) {
+      GripperState next = state;
+      next.opening = state.opening - 2 * setup.squeeze * k / setup.steps;
+      sim.step(grasped, pad_poses(next, gripper));
+    }
+    state.opening -= 2 * setup.squeeze;
+    poses = sim.poses();
+  }
+
+  PrimitiveForces out;
+  out.mesh_name = mesh.name;
+  out.vertices = mesh.vertices.topRows(mesh.surface_vertex_count);
+  const auto dictionary = primitive_dictionary(setup);
+  for (size_t m = 0; m < dictionary.size(); ++m) {
+    const PrimitiveMotion& motion = dictionary[m];
+    Eigen::VectorXd x = grasped;
+    ContactSimulation sim(mesh, solver, {&pad_field, &pad_field}, poses, setup.contact);
+    StepStats total;
+    for (int k = 1; k <= setup.steps; ++k) {
+      const double s = static_cast<double>(k) / setup.steps;
+      GripperState next = state;
+      next.origin += s * motion.translation;
+      next.rotation = Eigen::AngleAxisd(s * motion.rotation, Eigen::Vector3d::UnitZ()).toRotationMatrix() * state.rotation;
+      next.opening += s * motion.opening_change;
+      if (next.opening > gripper.stroke) throw Error(fmt::format("{} opens beyond the gripper's stroke", motion.name));
+      StepStats stats = sim.step(x, pad_poses(next, gripper));
+      total.newton_iterations += stats.newton_iterations;
+      total.residual = stats.residual;
+      total.force_scale = stats.force_scale;
+    }
+    const Eigen::VectorXd f = sim.contact_forces(x);
+    PrimitiveForce p;
+    p.primitive = motion.name;
+    p.description = motion.description;
+    for (Eigen::Index v = 0; v < body.vertex_count(); ++v) {
+      const Eigen::Vector3d fv = f.segment<3>(3 * v);
+      p.total_force += fv;
+      p.total_torque += x.segment<3>(3 * v).cross(fv);
+    }
+    p.force = surface_forces(mesh, surface_faces, f);
+    p.magnitude = p.force.rowwise().norm();
+    p.iterations = total.newton_iterations;
+    p.relative_residual = total.force_scale > 0 ? total.residual / total.force_scale : total.residual;
+    out.primitives.push_back(std::move(p));
+    if (report) report(m + 1, dictionary.size());
+  }
+  return out;
+}
+
+}  // namespace pipe::fem

@@ -1,0 +1,69 @@
+// The robot's primitive dictionary of the mirroring paper (section 3.3: "moves in all six
+// canonical directions, rotations in both clockwise and counter-clockwise directions, and
+// opening/closing the gripper", M = 10) simulated for a parallel gripper holding the object, and
+// the per-vertex force each primitive exerts on the object's surface (F_m^sim, eq. 7-8).
+#pragma once
+
+#include "contact_simulation.h"
+#include "elastic_body.h"
+
+#include <pipe/vocab/primitive_forces.h>
+#include <pipe/vocab/tet_mesh.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pipe::fem {
+
+// Two flat finger pads closing along the tool x axis; the tool z axis points from the wrist to
+// the object (down when grasping from above).
+struct ParallelGripper {
+  double stroke = 0.085;         // m, largest opening (Robotiq 2F-85, robots/baxter.yaml)
+  double pad_width = 0.022;      // m, along the tool y axis
+  double pad_length = 0.037;     // m, along the tool z axis
+  double pad_thickness = 0.008;  // m, along the closing direction
+};
+
+struct PrimitiveSetup {
+  ParallelGripper gripper;
+  double young_modulus = 2e7, poisson_ratio = 0.4, density = 1000;  // Pa, -, kg/m^3
+  Eigen::Vector3d gravity{0, 0, -9.81};
+  double base_band = 1e-3;       // m: vertices this close to the object's lowest z are fixed
+  double grip_height = 0.0;      // m of the object's side the pads cover from its top; 0: 60% of its height
+  double squeeze = 3e-4;         // m each pad moves in past first contact to grasp
+  double translation_step = 2e-3;  // m, a1..a6
+  double rotation_step = 0.1;      // rad, a7, a8
+  double gripper_step = 3e-4;      // m each pad moves, a9, a10
+  int steps = 2;                   // quasi-static steps per primitive
+  double voxel_size = 2.5e-4;      // m, level-set resolution
+  ContactOptions contact;
+};
+
+struct PrimitiveMotion {
+  std::string name, description;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // object frame, m
+  double rotation = 0;                                    // about the tool axis, rad (right-handed about object +z)
+  double opening_change = 0;                              // m, + opens
+};
+
+// a1..a10: +x, -x, +y, -y, +z, -z, clockwise and counter-clockwise seen from above (about the
+// tool axis), open, close.
+std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& setup);
+
+// Grasps the object (its base fixed) from above and simulates each primitive from that grasp.
+// `surface_faces` are the triangles of the surface the mesh was made from (needed only when the
+// mesher added surface vertices, see surface_forces; may be empty otherwise). `report`
+// (optional) is called after each primitive with its index and count.
+PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
+                                    const PrimitiveSetup& setup,
+                                    const std::function<void(size_t, size_t)>& report = {});
+
+// Sums per-vertex forces of the tet mesh onto the vertex set of its input surface: vertices
+// TetGen added on the surface pass their force to the corners of the input triangle they lie
+// on, by barycentric weights (which conserves total force). `surface_faces` are that surface's
+// triangles (the TetMesh's face_triangles index them).
+Eigen::MatrixX3d surface_forces(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
+                                const Eigen::VectorXd& forces);
+
+}  // namespace pipe::fem
