@@ -1,1 +1,1 @@
-pipe_add_benchmark(bench_fem SOURCES bench_clamped_block.cpp LIBRARIES pipe_fem_lib)
+pipe_add_benchmark(bench_fem SOURCES bench_clamped_block.cpp bench_primitives.cpp LIBRARIES pipe_fem_lib)

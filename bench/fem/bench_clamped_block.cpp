@@ -22,14 +22,14 @@
 
 namespace {
 
-using namespace pipe::fem;
+using namespace pipeline::fem;
 
 std::filesystem::path output_dir() {
   const char* dir = std::getenv("PIPE_FEM_BENCH_DIR");
   return dir ? std::filesystem::path(dir) : std::filesystem::path("fem-block");
 }
 
-pipe::TetMesh block_mesh(double max_volume) {
+pipeline::TetMesh block_mesh(double max_volume) {
   Surface box = box_surface({0, 0, 0}, {0.02, 0.02, 0.06}, {1, 1, 1});
   TetgenOptions options;
   options.max_volume = max_volume;
@@ -39,7 +39,7 @@ pipe::TetMesh block_mesh(double max_volume) {
 }
 
 void clamped_block(benchmark::State& state, const char* label, double max_volume) {
-  const pipe::TetMesh mesh = block_mesh(max_volume);
+  const pipeline::TetMesh mesh = block_mesh(max_volume);
   std::filesystem::create_directories(output_dir());
   write_tetgen(output_dir() / label, mesh);
   const ElasticBody body(mesh, NeoHookean::from_young_poisson(1e6, 0.35));
@@ -79,7 +79,7 @@ void clamped_block(benchmark::State& state, const char* label, double max_volume
   state.counters["solve_s_total"] = report.seconds;
   state.counters["reaction_top_z_N"] = reaction;
   state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
-  pipe::io::write_json(output_dir() / (std::string(label) + ".json"),
+  pipeline::io::write_json(output_dir() / (std::string(label) + ".json"),
                        {{"mesh", label},
                         {"tets", mesh.tets.rows()},
                         {"vertices", mesh.vertices.rows()},
@@ -98,4 +98,5 @@ BENCHMARK_CAPTURE(clamped_block, block_80k, "block_80k", 6.3e-10)->Unit(benchmar
 
 }  // namespace
 
+// One main for both benchmark files of bench_fem.
 BENCHMARK_MAIN();

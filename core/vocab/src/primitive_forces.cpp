@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 PrimitiveForces::~PrimitiveForces() = default;
@@ -88,4 +88,4 @@ void register_primitive_forces_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_primitive_forces_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 TetMesh::~TetMesh() = default;
@@ -92,4 +92,4 @@ void register_tet_mesh_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_tet_mesh_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

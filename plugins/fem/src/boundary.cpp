@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 std::vector<Eigen::Index> faces_with_marker(const TetMesh& mesh, int marker) {
   std::vector<Eigen::Index> out;
@@ -70,4 +70,4 @@ Eigen::VectorXd gravity_load(const ElasticBody& body, double density, const Eige
   return f;
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -10,7 +10,7 @@
 
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 // Boundary faces whose marker is `marker`.
 std::vector<Eigen::Index> faces_with_marker(const TetMesh& mesh, int marker);
@@ -30,4 +30,4 @@ Eigen::VectorXd traction_load(const TetMesh& mesh, const std::vector<Eigen::Inde
 // uniform field on linear tetrahedra.
 Eigen::VectorXd gravity_load(const ElasticBody& body, double density, const Eigen::Vector3d& g);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -136,4 +136,4 @@ void LaggedFriction::add_hessian(const Eigen::VectorXd& x, SparseSystem& system)
   }
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

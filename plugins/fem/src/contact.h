@@ -28,7 +28,7 @@
 
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 // world <- obstacle frame
 struct RigidPose {
@@ -101,4 +101,4 @@ class LaggedFriction : public Potential {
 // An orthonormal basis of the plane orthogonal to unit vector n.
 Eigen::Matrix<double, 3, 2> tangent_basis(const Eigen::Vector3d& n);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -10,7 +10,7 @@
 
 #include <algorithm>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 RigidPose interpolate(const RigidPose& a, const RigidPose& b, double s) {
   RigidPose p;
@@ -152,4 +152,4 @@ Eigen::VectorXd ContactSimulation::contact_forces(const Eigen::VectorXd& x) cons
   return -g;
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 struct ContactOptions {
   double dhat = 5e-4;              // m, contact distance of the barrier
@@ -62,4 +62,4 @@ class ContactSimulation {
 // Interpolates between two poses: translation linearly, rotation by slerp.
 RigidPose interpolate(const RigidPose& a, const RigidPose& b, double s);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

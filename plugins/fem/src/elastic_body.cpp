@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -101,4 +101,4 @@ double ElasticBody::min_volume_ratio(const Eigen::VectorXd& x) const {
   return m;
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -11,13 +11,13 @@
 
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
 class ElasticBody {
  public:
-  // Throws pipe::Error on a degenerate or inverted rest element.
+  // Throws pipeline::Error on a degenerate or inverted rest element.
   ElasticBody(const TetMesh& mesh, NeoHookean material);
 
   Eigen::Index vertex_count() const { return vertex_count_; }
@@ -50,4 +50,4 @@ class ElasticBody {
   std::vector<double> volume_;
 };
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

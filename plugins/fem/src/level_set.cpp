@@ -1,21 +1,17 @@
-// OpenVDB (through TBB) includes <unistd.h>, whose function ::pipe clashes with namespace
-// pipe; it is included first with that declaration renamed for this file.
-#define pipe posix_pipe
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
-#undef pipe
-
 #include "level_set.h"
 
 #include <pipe/error.h>
 
 #include <fmt/format.h>
 
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/MeshToVolume.h>
+
 #include <cmath>
 #include <mutex>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 struct LevelSet::Impl {
   openvdb::DoubleGrid::Ptr grid;
@@ -83,4 +79,4 @@ double LevelSet::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) c
   return value;
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

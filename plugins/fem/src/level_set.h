@@ -7,7 +7,7 @@
 
 #include <memory>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 class LevelSet {
  public:
@@ -30,4 +30,4 @@ class LevelSet {
   double voxel_size_ = 0, half_band_ = 0;
 };
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

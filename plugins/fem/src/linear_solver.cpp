@@ -6,7 +6,7 @@
 
 #include <Eigen/CholmodSupport>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 struct LinearSolver::Impl {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
@@ -47,4 +47,4 @@ void LinearSolver::factorize(const Eigen::SparseMatrix<double>& lower) {
 
 Eigen::VectorXd LinearSolver::solve(const Eigen::VectorXd& rhs) const { return impl_->llt.solve(rhs); }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

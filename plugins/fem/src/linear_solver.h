@@ -8,7 +8,7 @@
 
 #include <memory>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 class LinearSolver {
  public:
@@ -19,7 +19,7 @@ class LinearSolver {
 
   // Factorises the symmetric matrix given by its lower triangle. A matrix that is only positive
   // semi-definite (a body free to move rigidly) is regularised by a small diagonal shift, growing
-  // until the factorisation succeeds; throws pipe::Error if it never does.
+  // until the factorisation succeeds; throws pipeline::Error if it never does.
   void factorize(const Eigen::SparseMatrix<double>& lower);
   // Factorises without any shift; false if the matrix is not positive definite.
   bool try_factorize(const Eigen::SparseMatrix<double>& lower);
@@ -33,4 +33,4 @@ class LinearSolver {
   double shift_ = 0;
 };
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

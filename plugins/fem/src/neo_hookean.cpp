@@ -11,7 +11,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 NeoHookean NeoHookean::from_young_poisson(double E, double nu) {
   if (!(E > 0)) throw Error(fmt::format("Young's modulus must be positive, got {} Pa", E));
@@ -64,4 +64,4 @@ void project_to_psd(Matrix9d& H) {
   H = eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 using Matrix9d = Eigen::Matrix<double, 9, 9>;
 
@@ -15,10 +15,10 @@ struct NeoHookean {
   double mu = 0;      // shear modulus, Pa
   double lambda = 0;  // first Lame parameter, Pa
 
-  // From Young's modulus E (Pa) and Poisson's ratio nu; throws pipe::Error outside E > 0,
+  // From Young's modulus E (Pa) and Poisson's ratio nu; throws pipeline::Error outside E > 0,
   // -1 < nu < 0.5.
   static NeoHookean from_young_poisson(double E, double nu);
-  // Throws pipe::Error unless mu > 0 and lambda > -2 mu / 3 (positive bulk modulus).
+  // Throws pipeline::Error unless mu > 0 and lambda > -2 mu / 3 (positive bulk modulus).
   static NeoHookean from_lame(double mu, double lambda);
 
   // +infinity when J <= 0: an inverted element has no admissible energy.
@@ -33,4 +33,4 @@ struct NeoHookean {
 // at a fraction of the cost of the eigen-decomposition.
 void project_to_psd(Matrix9d& H);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -1,5 +1,5 @@
-// The POSIX half of run_process. It lives in its own namespace and translation unit because
-// <unistd.h> declares a function ::pipe, which cannot coexist with namespace pipe in one file.
+// The POSIX half of run_process (fork, exec, pseudo-terminal), kept apart from pipeline's types
+// so that the system headers it needs stay in one translation unit.
 #pragma once
 
 #include <string>

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <set>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& s) {
   const double t = s.translation_step, r = s.rotation_step, g = s.gripper_step;
@@ -190,4 +190,4 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   return out;
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

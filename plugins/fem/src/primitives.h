@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 // Two flat finger pads closing along the tool x axis; the tool z axis points from the wrist to
 // the object (down when grasping from above).
@@ -66,4 +66,4 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
 Eigen::MatrixX3d surface_forces(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
                                 const Eigen::VectorXd& forces);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -9,7 +9,7 @@
 #include <tuple>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -133,4 +133,4 @@ Surface cylinder_surface(double radius, double height, int segments, int layers,
   return b.finish();
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 struct Surface {
   Eigen::MatrixX3d vertices;
@@ -21,4 +21,4 @@ Surface box_surface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const 
 // the axis and `rings` on each cap. Markers: 1 side, 2 bottom (z=0), 3 top.
 Surface cylinder_surface(double radius, double height, int segments, int layers, int rings);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -99,4 +99,4 @@ void SparseSystem::add_vertex(Eigen::Index v, const Eigen::Matrix3d& K) {
   }
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 class SparseSystem {
  public:
@@ -39,4 +39,4 @@ class SparseSystem {
   const Eigen::VectorXd* increment_ = nullptr;
 };
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -213,4 +213,4 @@ NewtonReport StaticSolver::solve(Eigen::VectorXd& x, const NewtonOptions& option
   }
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 // An energy term added to the elastic one (contact barrier, friction dissipation).
 class Potential {
@@ -78,7 +78,7 @@ class StaticSolver {
   void set_potentials(std::vector<const Potential*> potentials) { potentials_ = std::move(potentials); }
 
   // Moves x (admissible on entry) to equilibrium with every prescribed dof at its value. Throws
-  // pipe::Error carrying the residual history if it does not converge within the cap.
+  // pipeline::Error carrying the residual history if it does not converge within the cap.
   NewtonReport solve(Eigen::VectorXd& x, const NewtonOptions& options);
 
   double energy(const Eigen::VectorXd& x) const;
@@ -98,4 +98,4 @@ class StaticSolver {
   LinearSolver linear_solver_;
 };
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

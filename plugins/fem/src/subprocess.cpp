@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& working_dir,
                           std::chrono::seconds timeout) {
@@ -17,4 +17,4 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::files
   return {outcome.exit_code, outcome.signal, outcome.timed_out, std::move(outcome.output)};
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 struct ProcessResult {
   int exit_code = -1;    // the exit status, or -1 when killed by a signal
@@ -18,8 +18,8 @@ struct ProcessResult {
   std::string output;    // stdout and stderr interleaved, "\r\n" turned into "\n"
 };
 
-// Throws pipe::Error if the program cannot be started. `timeout` kills it (SIGKILL) when exceeded.
+// Throws pipeline::Error if the program cannot be started. `timeout` kills it (SIGKILL) when exceeded.
 ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& working_dir,
                           std::chrono::seconds timeout);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

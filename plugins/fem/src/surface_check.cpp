@@ -12,7 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -138,4 +138,4 @@ void check_closed_surface(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX
   check_self_intersections(vertices, faces, name);
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -6,9 +6,9 @@
 
 #include <string>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
-// Throws pipe::Error naming `name` and the offending element when the surface has an index out
+// Throws pipeline::Error naming `name` and the offending element when the surface has an index out
 // of range, a degenerate triangle, an edge not shared by exactly two triangles (a hole or a
 // non-manifold edge), inconsistently oriented neighbours, inward-facing triangles (negative
 // enclosed volume), or two triangles that intersect (other than along shared vertices/edges).
@@ -17,4 +17,4 @@ void check_closed_surface(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX
 // The volume enclosed by a closed, consistently oriented surface (negative if it faces inward).
 double enclosed_volume(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& faces);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -15,7 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -254,4 +254,4 @@ void complete_tet_mesh(TetMesh& mesh, const Eigen::MatrixX3i& marked_faces, cons
   }
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

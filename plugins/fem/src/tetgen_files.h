@@ -9,7 +9,7 @@
 
 #include <filesystem>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 // Writes a surface as a .smesh: one triangular facet per face, facet marker = markers(f).
 void write_smesh(const std::filesystem::path& path, const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& faces,
@@ -25,8 +25,8 @@ void write_tetgen(const std::filesystem::path& base, const TetMesh& mesh);
 
 // Orients every tet positively, and sets boundary_faces (outward) from the faces used by one tet
 // only. Markers of the boundary faces are looked up in `marked_faces` (any orientation; -> 0 when
-// absent). Throws pipe::Error on a degenerate tet or an index out of range, naming `source`.
+// absent). Throws pipeline::Error on a degenerate tet or an index out of range, naming `source`.
 void complete_tet_mesh(TetMesh& mesh, const Eigen::MatrixX3i& marked_faces, const Eigen::VectorXi& markers,
                        const std::string& source);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -16,7 +16,7 @@
 #include <system_error>
 #include <random>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 namespace {
 
@@ -208,4 +208,4 @@ TetgenResult tetrahedralize(const Eigen::MatrixX3d& vertices, const Eigen::Matri
   return result;
 }
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

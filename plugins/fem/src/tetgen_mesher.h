@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <string>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 
 struct TetgenOptions {
   double max_radius_edge_ratio = 1.5;  // -q bound on circumradius / shortest edge; 0: no quality refinement
@@ -35,9 +35,9 @@ struct TetgenResult {
 
 // Checks the surface (check_closed_surface), then meshes it. The mesh's first vertices are the
 // surface's, in order (surface_vertex_count); every boundary face knows the surface triangle it
-// lies on (face_triangles) and carries that triangle's marker. Throws pipe::Error with TetGen's
+// lies on (face_triangles) and carries that triangle's marker. Throws pipeline::Error with TetGen's
 // own diagnosis when it fails.
 TetgenResult tetrahedralize(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& faces,
                             const Eigen::VectorXi& markers, const std::string& name, const TetgenOptions& options);
 
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

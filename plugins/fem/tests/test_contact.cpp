@@ -1,6 +1,6 @@
 // Level-set contact: the OpenVDB distance field, force balance of a block pressed by a rigid
 // plate, and Coulomb friction (sticking below mu, never above it when sliding).
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "boundary.h"
 #include "contact_simulation.h"
@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 namespace {
 
 constexpr double kSide = 0.02;  // the block is a 20 mm cube on a fixed base
@@ -141,4 +141,4 @@ TEST(FemContact, FrictionSticksBelowMuAndNeverExceedsIt) {
 }
 
 }  // namespace
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -1,5 +1,5 @@
 // Verification of the Neo-Hookean solver against exact and closed-form answers.
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "boundary.h"
 #include "elastic_body.h"
@@ -13,7 +13,7 @@
 
 #include <cmath>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 namespace {
 
 // A box meshed with TetGen, its surface kept (-Y), tets no larger than about the surface spacing.
@@ -272,4 +272,4 @@ TEST(FemMechanics, InvertedStartIsAnError) {
 }
 
 }  // namespace
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

@@ -1,6 +1,6 @@
 // TetGen meshing through the subprocess, the .node/.ele/.face files, the cache, and the errors
 // a bad surface must produce.
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "shapes.h"
 #include "surface_check.h"
@@ -15,7 +15,7 @@
 
 #include <fstream>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 namespace {
 
 double mesh_volume(const TetMesh& m) {
@@ -196,4 +196,4 @@ TEST(FemMeshing, TetgenFailureCarriesItsMessage) {
 }
 
 }  // namespace
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

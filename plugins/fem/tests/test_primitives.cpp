@@ -1,6 +1,6 @@
 // The ten primitives on a small lid-like cylinder (the test makes its own mesh): each exerts
 // the force its motion implies, and the result maps onto the input surface's vertices.
-#include "gtest_compat.h"
+#include <gtest/gtest.h>
 
 #include "primitives.h"
 #include "shapes.h"
@@ -11,7 +11,7 @@
 #include <cmath>
 #include <map>
 
-namespace pipe::fem {
+namespace pipeline::fem {
 namespace {
 
 TEST(FemPrimitives, TenPrimitivesOnACylinder) {
@@ -66,4 +66,4 @@ TEST(FemPrimitives, ObjectWiderThanTheStrokeIsAnError) {
 }
 
 }  // namespace
-}  // namespace pipe::fem
+}  // namespace pipeline::fem

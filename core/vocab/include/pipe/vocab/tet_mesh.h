@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct PIPE_VOCAB_API TetMesh : Value {
@@ -29,4 +29,4 @@ struct PIPE_VOCAB_API TetMesh : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

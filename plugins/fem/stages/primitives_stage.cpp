@@ -1,0 +1,72 @@
+#include "primitives_stage.h"
+
+#include "force_plot.h"
+#include "primitives.h"
+
+#include <yaml-cpp/yaml.h>
+
+namespace pipeline::fem {
+
+namespace {
+
+double gripper_stroke(const std::filesystem::path& robot) {
+  if (robot.empty()) return 0.085;
+  try {
+    YAML::Node root = YAML::LoadFile(robot.string());
+    YAML::Node stroke = root["grippers"]["robotiq_2f85"]["stroke"];
+    if (!stroke) throw Error(fmt::format("{}: no grippers.robotiq_2f85.stroke", robot.string()));
+    return stroke.as<double>();
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}: {}", robot.string(), e.what()));
+  }
+}
+
+}  // namespace
+
+void SimulatePrimitivesStage::run(Context& ctx) const {
+  const auto object = ctx.get(mesh);
+  Eigen::MatrixX3i surface_faces;
+  if (ctx.has(surface)) {
+    const auto s = ctx.get(surface);
+    if (s->vertices.rows() != object->surface_vertex_count ||
+        (s->vertices.rows() > 0 && s->vertices != object->vertices.topRows(s->vertices.rows())))
+      throw Error(fmt::format("input 'surface' ('{}') is not the surface mesh '{}' was made from", s->name, object->name));
+    surface_faces = s->faces;
+  }
+  PrimitiveSetup setup;
+  setup.gripper.stroke = gripper_stroke(ctx.param(robot));
+  setup.gripper.pad_width = ctx.param(pad_width);
+  setup.gripper.pad_length = ctx.param(pad_length);
+  setup.gripper.pad_thickness = ctx.param(pad_thickness);
+  setup.young_modulus = ctx.param(young_modulus);
+  setup.poisson_ratio = ctx.param(poisson_ratio);
+  setup.density = ctx.param(density);
+  setup.grip_height = ctx.param(grip_height);
+  setup.squeeze = ctx.param(squeeze);
+  setup.base_band = ctx.param(base_band);
+  setup.translation_step = ctx.param(translation_step);
+  setup.rotation_step = ctx.param(rotation_step);
+  setup.gripper_step = ctx.param(gripper_step);
+  setup.steps = ctx.param(steps);
+  setup.voxel_size = ctx.param(voxel_size);
+  setup.contact.dhat = ctx.param(dhat);
+  setup.contact.friction = ctx.param(friction);
+  setup.contact.slip_threshold = ctx.param(slip_threshold);
+  setup.contact.newton.relative_tolerance = ctx.param(relative_tolerance);
+  setup.contact.newton.max_iterations = ctx.param(max_iterations);
+  setup.contact.newton.check_cancelled = [&ctx] { ctx.check_cancelled(); };
+
+  PrimitiveForces result = simulate_primitives(*object, surface_faces, setup, [&ctx](size_t done, size_t total) {
+    ctx.progress(static_cast<double>(done) / static_cast<double>(total), fmt::format("primitive {} of {}", done, total));
+  });
+  for (const auto& p : result.primitives) {
+    ctx.log().info("{} ({}): total force ({:.3g}, {:.3g}, {:.3g}) N, torque ({:.3g}, {:.3g}, {:.3g}) N m, {} Newton "
+                   "iterations",
+                   p.primitive, p.description, p.total_force.x(), p.total_force.y(), p.total_force.z(), p.total_torque.x(),
+                   p.total_torque.y(), p.total_torque.z(), p.iterations);
+    io::write_file_atomic(ctx.artifacts() / (p.primitive + ".svg"), force_plot_svg(result.vertices, p));
+  }
+  ctx.set(forces, std::move(result));
+}
+
+}  // namespace pipeline::fem
