@@ -1,0 +1,27 @@
+// The bottom-up term p(a_{k+1} | a_k, f_k) the robot planner calls each step (feeling-the-force
+// paper, eq. 5 and section IV-C): the robot's observation goes through the embodiment mapping
+// into the human embedding, and the planner turns it and the current action into a
+// distribution over the next action.
+#pragma once
+
+#include "embodiment.h"
+#include "planner.h"
+
+#include <pipe/vocab/planning.h>
+
+namespace pipe::nn {
+
+class NeuralBottomUpTerm final : public BottomUpTerm {
+ public:
+  // Throws pipe::Error when the mapping's output and the planner's input sizes differ.
+  NeuralBottomUpTerm(const TorchScriptNetwork& planner, const TorchScriptNetwork& mapping);
+  // observation: Fx, Fy, Fz, Tx, Ty, Tz (N, N m) and the gripper reading (0..255) as recorded
+  // in robot/*.csv. Unknown actions, a wrong size or non-finite values throw pipe::Error.
+  Distribution next(const Eigen::VectorXd& observation, const std::string& current_action) const override;
+
+ private:
+  Planner planner_;
+  Embodiment mapping_;
+};
+
+}  // namespace pipe::nn

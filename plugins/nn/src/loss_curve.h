@@ -1,0 +1,17 @@
+// The record of one training run: loss per epoch and which epoch's weights were kept.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace pipe::nn {
+
+struct LossCurve {
+  std::vector<double> train;       // mean training loss of each epoch (with noise/dropout)
+  std::vector<double> validation;  // validation loss after each epoch
+  int64_t best_epoch = 0;          // 0-based epoch whose weights were kept
+  bool stopped_early = false;
+  double best_validation() const { return validation.at(static_cast<size_t>(best_epoch)); }
+};
+
+}  // namespace pipe::nn

@@ -1,0 +1,22 @@
+// Per-feature standardisation, fitted on training rows and stored inside each TorchScript
+// archive (buffers input_mean, input_std) so the saved network takes inputs in their own units.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+namespace pipe::nn {
+
+struct Normalisation {
+  Eigen::RowVectorXd mean;
+  Eigen::RowVectorXd std;  // a constant feature gets 1, so it passes through centred
+
+  static Normalisation fit(const Eigen::MatrixXd& rows);
+  Eigen::MatrixXd apply(const Eigen::MatrixXd& rows) const;
+  // Adds buffers <prefix>_mean and <prefix>_std to the module.
+  void register_buffers(torch::jit::Module& module, const std::string& prefix) const;
+  nlohmann::json to_json() const;
+};
+
+}  // namespace pipe::nn

@@ -1,0 +1,96 @@
+#include "samples.h"
+
+#include "actions.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace pipe::nn {
+
+namespace {
+
+void check_labels(const std::vector<int>& labels, const std::string& what, const char* field) {
+  const int n = static_cast<int>(action_vocabulary().size());
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] < 0 || labels[i] >= n)
+      throw Error(fmt::format("{}: sample {} has {} action index {} outside 0..{}", what, i, field, labels[i], n - 1));
+}
+
+void check_finite(const Eigen::MatrixXd& m, const std::string& what, const char* field) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      if (!std::isfinite(m(r, c)))
+        throw Error(fmt::format("{}: {} feature {} of sample {} is not finite ({})", what, field, c, r, m(r, c)));
+}
+
+}  // namespace
+
+void HumanSamples::validate(const std::string& what) const {
+  const auto n = static_cast<Eigen::Index>(current.size());
+  if (next.size() != current.size() || pre.rows() != n || post.rows() != n)
+    throw Error(fmt::format("{}: {} pre rows, {} post rows, {} current and {} next labels disagree", what, pre.rows(),
+                            post.rows(), current.size(), next.size()));
+  if (pre.cols() != post.cols())
+    throw Error(fmt::format("{}: pre features have {} columns, post features {}", what, pre.cols(), post.cols()));
+  if (n == 0) throw Error(fmt::format("{}: no samples", what));
+  check_labels(current, what, "current");
+  check_labels(next, what, "next");
+  check_finite(pre, what, "pre-condition");
+  check_finite(post, what, "post-condition");
+}
+
+void RobotSamples::validate(const std::string& what) const {
+  const auto n = static_cast<Eigen::Index>(current.size());
+  if (next.size() != current.size() || post.rows() != n)
+    throw Error(fmt::format("{}: {} state rows, {} current and {} next labels disagree", what, post.rows(),
+                            current.size(), next.size()));
+  if (post.cols() != 7) throw Error(fmt::format("{}: robot states have {} columns, expected 7", what, post.cols()));
+  if (n == 0) throw Error(fmt::format("{}: no samples", what));
+  check_labels(current, what, "current");
+  check_labels(next, what, "next");
+  check_finite(post, what, "robot");
+}
+
+Split split_indices(size_t n, double test_fraction, double validation_fraction, uint64_t seed) {
+  if (!(test_fraction >= 0 && test_fraction < 1) || !(validation_fraction > 0 && validation_fraction < 1))
+    throw Error(fmt::format("split fractions must lie in [0, 1) (test {}) and (0, 1) (validation {})", test_fraction,
+                            validation_fraction));
+  std::vector<int64_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = static_cast<int64_t>(i);
+  std::mt19937_64 rng(seed);
+  for (size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+
+  const auto n_test = static_cast<size_t>(std::floor(test_fraction * static_cast<double>(n)));
+  const size_t rest = n - n_test;
+  const auto n_validation = std::max<size_t>(1, static_cast<size_t>(std::floor(validation_fraction * static_cast<double>(rest))));
+  if (rest < n_validation + 1)
+    throw Error(fmt::format("{} samples are too few for a test fraction of {} and a validation fraction of {}", n,
+                            test_fraction, validation_fraction));
+  Split split;
+  split.test.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_test));
+  split.validation.assign(order.begin() + static_cast<std::ptrdiff_t>(n_test),
+                          order.begin() + static_cast<std::ptrdiff_t>(n_test + n_validation));
+  split.train.assign(order.begin() + static_cast<std::ptrdiff_t>(n_test + n_validation), order.end());
+  for (auto* part : {&split.train, &split.validation, &split.test}) std::sort(part->begin(), part->end());
+  return split;
+}
+
+Eigen::MatrixXd select_rows(const Eigen::MatrixXd& m, const std::vector<int64_t>& rows) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), m.cols());
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
+  return out;
+}
+
+std::vector<int> select(const std::vector<int>& labels, const std::vector<int64_t>& rows) {
+  std::vector<int> out;
+  out.reserve(rows.size());
+  for (int64_t r : rows) out.push_back(labels[static_cast<size_t>(r)]);
+  return out;
+}
+
+}  // namespace pipe::nn

@@ -1,0 +1,50 @@
+// The training samples of the three networks as plain matrices and labels, independent of the
+// file formats they come from.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pipe::nn {
+
+// One row per human action instance (data README, human/): the glove's 159-d pose+force
+// feature at the start (pre) and just before the end (post) of the action, the action itself
+// and the one that followed, as indices of action_vocabulary().
+struct HumanSamples {
+  Eigen::MatrixXd pre;
+  Eigen::MatrixXd post;
+  std::vector<int> current;
+  std::vector<int> next;
+  size_t size() const { return current.size(); }
+  // Throws pipe::Error when shapes disagree, labels are out of range or a feature is not finite.
+  void validate(const std::string& what) const;
+};
+
+// One row per robot action instance: the 7-d robot state (Fx, Fy, Fz, Tx, Ty, Tz in N and N m,
+// gripper in the recordings' 0..255 units) when the next action began, i.e. the action's
+// post-condition, its action and the next one.
+struct RobotSamples {
+  Eigen::MatrixXd post;
+  std::vector<int> current;
+  std::vector<int> next;
+  std::vector<std::string> trial;  // the file each sample came from
+  size_t size() const { return current.size(); }
+  void validate(const std::string& what) const;
+};
+
+// A seeded split of n items: `test_fraction` of them held out, then `validation_fraction` of
+// the rest for early stopping; each part sorted. The permutation is this file's own Fisher-Yates
+// over std::mt19937_64, so a seed gives the same split on every platform.
+struct Split {
+  std::vector<int64_t> train, validation, test;
+};
+Split split_indices(size_t n, double test_fraction, double validation_fraction, uint64_t seed);
+
+// Rows of a matrix / entries of a label list, in the order given.
+Eigen::MatrixXd select_rows(const Eigen::MatrixXd& m, const std::vector<int64_t>& rows);
+std::vector<int> select(const std::vector<int>& labels, const std::vector<int64_t>& rows);
+
+}  // namespace pipe::nn

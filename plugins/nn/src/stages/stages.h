@@ -1,0 +1,114 @@
+// The nn plugin's stages. Specs (ports, parameters) are declared here; each run() lives in its
+// own source file.
+#pragma once
+
+#include <pipe/stage.h>
+#include <pipe/types.h>
+#include <pipe/vocab/models.h>
+#include <pipe/vocab/planning.h>
+#include <pipe/vocab/windows.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pipe::nn {
+
+// Parameters every training stage has; defaults differ per network.
+class TrainingStage : public Stage {
+ public:
+  struct Defaults {
+    double learning_rate;
+    int64_t batch_size;
+    int64_t max_epochs;
+    int64_t patience;
+  };
+  TrainingStage(std::string name, std::string doc, Defaults d);
+
+  Param<double> learning_rate;
+  Param<double> weight_decay;
+  Param<int64_t> batch_size;
+  Param<int64_t> max_epochs;
+  Param<int64_t> patience;
+  Param<double> test_fraction;
+  Param<double> validation_fraction;
+  Param<int64_t> split_seed;
+};
+
+struct ReadRobotTrials : Stage {
+  ReadRobotTrials();
+  Output<Table> samples = output<Table>(
+      "samples", "One row per robot action instance: trial, action, next_action, Fx, Fy, Fz, Tx, Ty, Tz, gripper.");
+  Param<std::filesystem::path> directory =
+      param("directory", std::filesystem::path(), "Folder of Baxter trial CSVs (robot/ of the OpenBottle data).").required();
+  Param<std::string> pattern = param("pattern", "success", "Only files whose name contains this text are read.");
+  void run(Context& ctx) const override;
+};
+
+struct TrainAutoencoder : TrainingStage {
+  TrainAutoencoder();
+  Input<HumanWindows> windows = input<HumanWindows>("windows", "Labelled pre/post-condition glove windows.");
+  Output<TactileAutoencoder> autoencoder = output<TactileAutoencoder>("autoencoder", "The trained autoencoder.");
+  Output<Json> metrics = output<Json>("metrics", "Test reconstruction error, sizes, epochs, training time.");
+  Output<Table> loss_curve = output<Table>("loss_curve", "Training and validation loss per epoch.");
+  Param<int64_t> embedding = param<int64_t>("embedding", 8, "Size of the fluent embedding (8 in the paper, 6 in the thesis).").range(1, 64);
+  Param<std::vector<int64_t>> hidden = param<std::vector<int64_t>>("hidden", {64, 32}, "Encoder hidden widths; the decoder mirrors them.").range(1, 4096);
+  Param<std::string> activation = param("activation", "sigmoid", "Non-linearity of every layer but the reconstruction.").choices({"sigmoid", "tanh", "relu"});
+  Param<bool> include_pre = param("include_pre", true, "Train on pre- as well as post-condition rows (shared weights).");
+  Param<double> input_noise = param("input_noise", 0.1, "Std of Gaussian noise on standardised inputs while training.").range(0, 10);
+  Param<double> dropout = param("dropout", 0.0, "Drop probability after hidden layers while training.").range(0, 0.9);
+  void run(Context& ctx) const override;
+};
+
+struct TrainPlanner : TrainingStage {
+  TrainPlanner();
+  Input<HumanWindows> windows = input<HumanWindows>("windows", "Labelled pre/post-condition glove windows.");
+  Input<TactileAutoencoder> autoencoder = input<TactileAutoencoder>("autoencoder", "Embeds the post-conditions.");
+  Output<NextActionPlanner> planner = output<NextActionPlanner>("planner", "The trained bottom-up planner.");
+  Output<TactileAutoencoder> embedding = output<TactileAutoencoder>(
+      "embedding", "The autoencoder whose codes the planner reads: fine-tuned when joint, else the input.");
+  Output<Json> metrics = output<Json>("metrics", "Test next-action accuracy against baselines, per-action accuracy.");
+  Output<Table> confusion = output<Table>("confusion", "Test confusion matrix: rows true next action, columns predicted.");
+  Output<Table> loss_curve = output<Table>("loss_curve", "Training and validation loss per epoch.");
+  Param<std::vector<int64_t>> hidden = param<std::vector<int64_t>>("hidden", {}, "Hidden widths (none: the paper's 21 -> 13 classifier).").range(1, 4096);
+  Param<std::string> activation = param("activation", "sigmoid", "Non-linearity of hidden layers.").choices({"sigmoid", "tanh", "relu"});
+  Param<bool> predict_current = param("predict_current", false, "Also predict the current action from the embedding (thesis section 5.1).");
+  Param<bool> joint = param("joint", true, "Train the autoencoder and the planner simultaneously (thesis section 5.1).");
+  Param<double> reconstruction_weight = param("reconstruction_weight", 1.0, "Weight of the eq. 8 residual in the joint loss.").range(0, 1000);
+  Param<double> input_noise = param("input_noise", 0.1, "Std of Gaussian noise on standardised features in joint training.").range(0, 10);
+  void run(Context& ctx) const override;
+};
+
+struct TrainEmbodiment : TrainingStage {
+  TrainEmbodiment();
+  Input<HumanWindows> windows = input<HumanWindows>("windows", "Labelled glove windows whose embeddings are the targets.");
+  Input<TactileAutoencoder> autoencoder = input<TactileAutoencoder>("autoencoder", "Embeds the human post-conditions.");
+  Input<NextActionPlanner> planner = input<NextActionPlanner>("planner", "Evaluates mapped robot states (metrics only).");
+  Input<Table> robot = input<Table>("robot", "Robot samples as nn.read_robot writes them.");
+  Output<EmbodimentMapping> mapping = output<EmbodimentMapping>("mapping", "The trained embodiment mapping.");
+  Output<Json> metrics = output<Json>("metrics", "Test residual against a constant predictor, next-action accuracy of mapped states.");
+  Output<Table> loss_curve = output<Table>("loss_curve", "Training and validation loss per epoch.");
+  Param<std::vector<int64_t>> hidden = param<std::vector<int64_t>>("hidden", {256}, "Hidden widths (paper: 7 -> 256 -> 8).").range(1, 4096);
+  Param<std::string> activation = param("activation", "relu", "Non-linearity of hidden layers.").choices({"sigmoid", "tanh", "relu"});
+  void run(Context& ctx) const override;
+};
+
+struct LoadNetworks : Stage {
+  LoadNetworks();
+  Output<TactileAutoencoder> autoencoder = output<TactileAutoencoder>("autoencoder", "The loaded autoencoder.");
+  Output<NextActionPlanner> planner = output<NextActionPlanner>("planner", "The loaded planner.");
+  Output<EmbodimentMapping> mapping = output<EmbodimentMapping>("mapping", "The loaded embodiment mapping.");
+  Param<std::filesystem::path> directory = param("directory", std::filesystem::path(),
+      "Folder with autoencoder/, planner/ and mapping/, each holding network.pt and network.json.").required();
+  void run(Context& ctx) const override;
+};
+
+struct MakeBottomUp : Stage {
+  MakeBottomUp();
+  Input<NextActionPlanner> planner = input<NextActionPlanner>("planner", "p(next action | embedding, current action).");
+  Input<EmbodimentMapping> mapping = input<EmbodimentMapping>("mapping", "Robot state -> human embedding.");
+  Output<BottomUpTerm> term = output<BottomUpTerm>("term", "p(next action | robot observation, current action).");
+  void run(Context& ctx) const override;
+};
+
+}  // namespace pipe::nn

@@ -1,0 +1,84 @@
+#include "actions.h"
+#include "common.h"
+#include "embodiment.h"
+#include "workflow.h"
+
+#include <pipe/context.h>
+
+#include <chrono>
+
+namespace pipe::nn {
+
+TrainEmbodiment::TrainEmbodiment()
+    : TrainingStage("nn.train_embodiment",
+                    "Learns the embodiment mapping s_h = phi_hat(s_r) (feeling-the-force paper, section IV-C c, Fig. 7c, "
+                    "eq. 9): a network 7 -> 256 -> 8 from the robot's wrist wrench and gripper reading at an action's "
+                    "post-condition to the autoencoder embedding of a human post-condition of the same action and "
+                    "next action, paired one-to-one per (action, next action) cell. Pairs are split into train, "
+                    "validation and test; reports the test residual against a constant predictor (the mean training "
+                    "target) and the planner's next-action accuracy on mapped robot test states.",
+                    {1e-3, 32, 5000, 200}) {}
+
+void TrainEmbodiment::run(Context& ctx) const {
+  const TorchThreads threads(ctx);
+  const HumanSamples human = human_samples(*ctx.get(windows));
+  const Autoencoder encoder(ctx.get(autoencoder)->network, "input 'autoencoder'");
+  const Planner planner_network(ctx.get(planner)->network, "input 'planner'");
+  if (planner_network.embedding_size() != encoder.embedding_size())
+    throw Error(fmt::format("input 'planner' reads {}-d codes but the autoencoder makes {}-d ones",
+                            planner_network.embedding_size(), encoder.embedding_size()));
+  const RobotSamples robot_data = robot_samples(*ctx.get(robot));
+
+  std::vector<int64_t> all_windows(human.size());
+  for (size_t i = 0; i < human.size(); ++i) all_windows[i] = static_cast<int64_t>(i);
+  const EmbodimentData data = embodiment_data(encoder, human, all_windows, robot_data, ctx.param(test_fraction),
+                                              ctx.param(validation_fraction), static_cast<uint64_t>(ctx.param(split_seed)));
+  for (const auto& cell : data.pairing.unmatched) ctx.log().warn("no human window for robot cell {}", cell);
+
+  EmbodimentOptions options;
+  options.hidden = ctx.param(hidden);
+  options.activation = ctx.param(activation);
+  options.training = training_options(ctx, *this);
+  options.seed = ctx.rng()();
+
+  const auto& s = data.split;
+  const auto start = std::chrono::steady_clock::now();
+  EmbodimentResult result = train_embodiment(select_rows(data.robot, s.train), select_rows(data.code, s.train),
+                                             select_rows(data.robot, s.validation), select_rows(data.code, s.validation),
+                                             options, epoch_reporter(ctx, options.training.max_epochs, "embodiment"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const Embodiment trained(result.network);
+  nlohmann::json m = {{"robot_samples", robot_data.size()},
+                      {"pairs", {{"train", s.train.size()}, {"validation", s.validation.size()}, {"test", s.test.size()}}},
+                      {"robot_samples_unpaired", data.pairing.dropped_robot},
+                      {"epochs", result.curve.train.size()},
+                      {"best_epoch", result.curve.best_epoch + 1},
+                      {"stopped_early", result.curve.stopped_early},
+                      {"training_seconds", seconds},
+                      {"validation_residual", result.curve.best_validation()}};
+  const auto& evaluated = s.test.empty() ? s.validation : s.test;
+  m["evaluated_on"] = s.test.empty() ? "validation" : "test";
+  const Eigen::MatrixXd robot_test = select_rows(data.robot, evaluated), code_test = select_rows(data.code, evaluated);
+  const Eigen::MatrixXd mapped = trained.map(robot_test);
+  const Eigen::RowVectorXd constant = select_rows(data.code, s.train).colwise().mean();
+  m["residual"] = (mapped - code_test).array().square().mean();
+  m["constant_predictor_residual"] = (code_test.rowwise() - constant).array().square().mean();
+  const std::vector<int> current = select(data.current, evaluated), next = select(data.next, evaluated);
+  m["mapped_next_action_accuracy"] = accuracy(next, planner_network.predict(mapped, current));
+  m["human_code_next_action_accuracy"] = accuracy(next, planner_network.predict(code_test, current));
+  result.network.description["training"]["metrics"] = m;
+  ctx.log().info("embodiment: {} epochs in {:.1f} s, test residual {:.4g} (constant predictor {:.4g}), next-action "
+                 "accuracy of mapped states {:.3f}",
+                 m["epochs"].get<size_t>(), seconds, m["residual"].get<double>(),
+                 m["constant_predictor_residual"].get<double>(), m["mapped_next_action_accuracy"].get<double>());
+  write_loss_artifacts(ctx, result.curve, "embodiment mapping: mean squared residual in the embedding");
+
+  auto value = std::make_shared<EmbodimentMapping>();
+  value->network = std::move(result.network);
+  ctx.set(mapping, std::shared_ptr<const EmbodimentMapping>(value));
+  ctx.set(metrics, Json(m));
+  ctx.set(loss_curve, loss_table(result.curve));
+}
+
+}  // namespace pipe::nn

@@ -1,0 +1,113 @@
+#include "actions.h"
+#include "baselines.h"
+#include "common.h"
+#include "planner.h"
+#include "workflow.h"
+
+#include <pipe/context.h>
+#include <pipe/io.h>
+
+#include <chrono>
+
+namespace pipe::nn {
+
+TrainPlanner::TrainPlanner()
+    : TrainingStage("nn.train_planner",
+                    "Learns the bottom-up action planner p(a_{k+1} | a_k, f_k) (feeling-the-force paper, section IV-C b, "
+                    "Fig. 7b): a softmax classifier of the next action from the autoencoder's embedding of the "
+                    "previous action's post-condition and a one-hot of the current action (8 + 13 = 21 -> 13), trained "
+                    "with Adam on cross-entropy. Uses the same split_seed split as nn.train_autoencoder and reports "
+                    "test accuracy next to the majority-class and current-action-only baselines, with the confusion "
+                    "matrix. By default (joint) the autoencoder is fine-tuned together with the planner, as the thesis "
+                    "trains all elements simultaneously; output 'embedding' is the autoencoder to use with this planner. "
+                    "predict_current adds the thesis's current-action head.",
+                    {1e-2, 64, 3000, 150}) {}
+
+void TrainPlanner::run(Context& ctx) const {
+  const TorchThreads threads(ctx);
+  const HumanSamples human = human_samples(*ctx.get(windows));
+  const auto input = ctx.get(autoencoder);
+  const TorchScriptNetwork& input_autoencoder = input->network;
+  const Autoencoder initial(input_autoencoder, "input 'autoencoder'");
+  const Split split = human_split(ctx, *this, human.size());
+
+  PlannerOptions options;
+  options.hidden = ctx.param(hidden);
+  options.activation = ctx.param(activation);
+  options.predict_current = ctx.param(predict_current);
+  options.training = training_options(ctx, *this);
+  options.seed = ctx.rng()();
+
+  const auto start = std::chrono::steady_clock::now();
+  PlannerResult result;
+  auto tuned = std::make_shared<TactileAutoencoder>();
+  if (ctx.param(joint)) {
+    const auto joint_samples = [&](const std::vector<int64_t>& rows) {
+      return JointSamples{select_rows(human.post, rows), select(human.current, rows), select(human.next, rows)};
+    };
+    JointPlannerResult r = train_planner_jointly(input_autoencoder, joint_samples(split.train),
+                                                 joint_samples(split.validation), options,
+                                                 ctx.param(reconstruction_weight), ctx.param(input_noise),
+                                                 epoch_reporter(ctx, options.training.max_epochs, "planner"));
+    result = std::move(r.planner);
+    tuned->network = std::move(r.autoencoder);
+  } else {
+    result = train_planner(planner_samples(initial, human, split.train),
+                           planner_samples(initial, human, split.validation), options,
+                           epoch_reporter(ctx, options.training.max_epochs, "planner"));
+    tuned->network = input_autoencoder;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Autoencoder encoder(tuned->network);
+  const PlannerSamples train = planner_samples(encoder, human, split.train);
+
+  const Planner trained(result.network);
+  nlohmann::json m = {{"windows", {{"train", split.train.size()}, {"validation", split.validation.size()}, {"test", split.test.size()}}},
+                      {"epochs", result.curve.train.size()},
+                      {"best_epoch", result.curve.best_epoch + 1},
+                      {"stopped_early", result.curve.stopped_early},
+                      {"training_seconds", seconds},
+                      {"validation_loss", result.curve.best_validation()}};
+  // Evaluate on the held-out windows, or on the validation windows when nothing is held out.
+  const auto& evaluated = split.test.empty() ? split.validation : split.test;
+  m["evaluated_on"] = split.test.empty() ? "validation" : "test";
+  const PlannerSamples test = planner_samples(encoder, human, evaluated);
+  const std::vector<int> predicted = trained.predict(test.codes, test.current);
+  m["accuracy"] = accuracy(test.next, predicted);
+  m["majority_baseline_accuracy"] = accuracy(test.next, majority_baseline(train.next, test.next.size()));
+  m["current_action_baseline_accuracy"] =
+      accuracy(test.next, current_action_baseline(train.current, train.next, test.current));
+  if (options.predict_current)
+    m["current_action_accuracy"] = accuracy(test.current, argmax_rows(trained.current_probabilities(test.codes)));
+  nlohmann::json per_action = nlohmann::json::object();
+  const auto& names = action_vocabulary();
+  for (size_t a = 0; a < names.size(); ++a) {
+    std::vector<int> truth, guess;
+    for (size_t i = 0; i < test.current.size(); ++i)
+      if (test.current[i] == static_cast<int>(a)) truth.push_back(test.next[i]), guess.push_back(predicted[i]);
+    if (!truth.empty()) per_action[names[a]] = {{"samples", truth.size()}, {"accuracy", accuracy(truth, guess)}};
+  }
+  m["per_current_action"] = per_action;
+  m["joint"] = ctx.param(joint);
+  if (!split.test.empty())
+    m["test_post_reconstruction_error"] = encoder.standardised_error(select_rows(human.post, split.test));
+  result.network.description["training"]["metrics"] = m;
+  ctx.log().info("planner: {} epochs in {:.1f} s, accuracy {:.3f} (majority {:.3f}, current action alone {:.3f})",
+                 m["epochs"].get<size_t>(), seconds, m["accuracy"].get<double>(),
+                 m["majority_baseline_accuracy"].get<double>(), m["current_action_baseline_accuracy"].get<double>());
+
+  const Table confusion_matrix = confusion_table(test.next, predicted);
+  write_loss_artifacts(ctx, result.curve, "planner: cross-entropy");
+  io::write_csv(ctx.artifacts() / "confusion.csv", confusion_matrix);
+  write_confusion_plot(ctx.artifacts() / "confusion.svg", test.next, predicted, "next action, test windows");
+
+  auto value = std::make_shared<NextActionPlanner>();
+  value->network = std::move(result.network);
+  ctx.set(planner, std::shared_ptr<const NextActionPlanner>(value));
+  ctx.set(embedding, std::shared_ptr<const TactileAutoencoder>(tuned));
+  ctx.set(metrics, Json(m));
+  ctx.set(confusion, confusion_matrix);
+  ctx.set(loss_curve, loss_table(result.curve));
+}
+
+}  // namespace pipe::nn

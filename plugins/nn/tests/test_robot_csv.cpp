@@ -1,0 +1,75 @@
+#include "actions.h"
+#include "robot_csv.h"
+
+#include <pipe/error.h>
+
+#include <test_env.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace pipe::nn {
+namespace {
+
+std::map<std::pair<std::string, std::string>, int> cells(const RobotSamples& s) {
+  std::map<std::pair<std::string, std::string>, int> out;
+  for (size_t i = 0; i < s.size(); ++i)
+    ++out[{action_vocabulary()[static_cast<size_t>(s.current[i])], action_vocabulary()[static_cast<size_t>(s.next[i])]}];
+  return out;
+}
+
+TEST(NnRobotCsv, SharedTrialsGiveTheDocumentedActionInstances) {
+  const RobotSamples s = read_robot_trials(pipe_test::openbottle_dir() / "robot", "success");
+  ASSERT_NO_THROW(s.validate("robot"));
+  EXPECT_EQ(s.size(), 279u);
+  EXPECT_EQ(std::set<std::string>(s.trial.begin(), s.trial.end()).size(), 30u);
+  const auto c = cells(s);
+  EXPECT_EQ(c.at({"approach", "grasp_right"}), 10);
+  EXPECT_EQ(c.at({"grasp_right", "twist"}), 37);
+  EXPECT_EQ(c.at({"grasp_right", "pull"}), 7);
+  EXPECT_EQ(c.at({"twist", "pull"}), 23);
+  EXPECT_EQ(c.at({"twist", "unpinch"}), 10);
+  EXPECT_EQ(c.at({"move", "grasp_right"}), 24);
+  EXPECT_EQ(c.at({"pull", "end"}), 30);
+  EXPECT_EQ(c.size(), 18u);
+  // The gripper stays in the recordings' units (12 open .. 137 closed).
+  EXPECT_GE(s.post.col(6).minCoeff(), 12.0);
+  EXPECT_LE(s.post.col(6).maxCoeff(), 137.0);
+}
+
+TEST(NnRobotCsv, PostConditionIsTheFirstRowOfTheNextAction) {
+  pipe_test::TempDir dir;
+  std::ofstream(dir / "t.csv") << "1,0,1,2,3,4,5,6,12,approach\n"
+                                  "1,1,1.5,2,3,4,5,6,12,approach\n"
+                                  "1,2,9,8,7,6,5,4,100,grasp_right\n"
+                                  "1,3,0,0,0,0,0,1,110,grasp_right\n";
+  const RobotSamples s = read_robot_trial(dir / "t.csv");
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s.current, (std::vector<int>{1, 4}));
+  EXPECT_EQ(s.next, (std::vector<int>{4, 0}));
+  EXPECT_DOUBLE_EQ(s.post(0, 0), 9.0);   // first grasp_right row
+  EXPECT_DOUBLE_EQ(s.post(0, 6), 100.0);
+  EXPECT_DOUBLE_EQ(s.post(1, 5), 1.0);   // the file's last row
+  EXPECT_DOUBLE_EQ(s.post(1, 6), 110.0);
+}
+
+TEST(NnRobotCsv, BadRowsNameFileAndLine) {
+  pipe_test::TempDir dir;
+  std::ofstream(dir / "short.csv") << "1,0,1,2,3,4,5,6,12,approach\n1,1,1,2,3,4,5,12,approach\n";
+  EXPECT_THAT([&] { read_robot_trial(dir / "short.csv"); },
+              testing::ThrowsMessage<Error>(testing::AllOf(testing::HasSubstr("short.csv:2"), testing::HasSubstr("9 columns"))));
+  std::ofstream(dir / "nan.csv") << "1,0,1,2,nan,4,5,6,12,approach\n";
+  EXPECT_THAT([&] { read_robot_trial(dir / "nan.csv"); },
+              testing::ThrowsMessage<Error>(testing::AllOf(testing::HasSubstr("nan.csv:1"), testing::HasSubstr("column 5"))));
+  std::ofstream(dir / "label.csv") << "1,0,1,2,3,4,5,6,12,wiggle\n";
+  EXPECT_THAT([&] { read_robot_trial(dir / "label.csv"); },
+              testing::ThrowsMessage<Error>(testing::HasSubstr("unknown action 'wiggle'")));
+  EXPECT_THROW(read_robot_trials(dir.path(), "no-such-pattern"), Error);
+}
+
+}  // namespace
+}  // namespace pipe::nn
