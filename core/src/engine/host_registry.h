@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct StageType {
@@ -31,6 +31,8 @@ class HostRegistry : public Registry {
   // Built-in value types (core and shared vocabulary) are registered on construction.
   HostRegistry();
 
+  using Registry::stage;
+  using Registry::value_type;
   void add_stage(StageFactory factory) override;
   void add_value_type(ValueTypeInfo info) override;
 
@@ -52,8 +54,8 @@ class HostRegistry : public Registry {
   std::map<std::string, StageType> stages_;
   std::map<std::string, ValueType> value_types_;
   std::vector<std::string> errors_;
-  std::string plugin_ = "core", version_ = "0.1.0", file_ = "(built in)";
+  std::string plugin_ = "core", version_ = PIPE_VERSION, file_ = "(built in)";
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline
