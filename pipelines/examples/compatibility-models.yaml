@@ -16,7 +16,7 @@ seed: 1
 stages:
   windows:
     use: glove.read_windows
-    with: {directory: ../../../shared/data/openbottle/human}
+    with: {path: ../../../shared/data/openbottle/human}
   robot:
     use: nn.read_robot
     with: {directory: ../../../shared/data/openbottle/robot, pattern: success}

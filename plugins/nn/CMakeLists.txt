@@ -30,18 +30,17 @@ set_target_properties(pipe_nn_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SI
 
 set(_windows_header ${PROJECT_SOURCE_DIR}/core/vocab/include/pipe/vocab/windows.h)
 if(EXISTS ${_windows_header})
-  pipe_add_plugin(nn
-    SOURCES
-      src/plugin.cpp
-      src/stages/common.cpp
-      src/stages/read_robot.cpp
-      src/stages/train_autoencoder.cpp
-      src/stages/train_planner.cpp
-      src/stages/train_embodiment.cpp
-      src/stages/load.cpp
-      src/stages/bottom_up.cpp
-    LIBRARIES pipe_nn_lib)
-  set_target_properties(pipe_plugin_nn PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  add_library(pipe_nn_stages STATIC
+    src/stages/common.cpp
+    src/stages/read_robot.cpp
+    src/stages/train_autoencoder.cpp
+    src/stages/train_planner.cpp
+    src/stages/train_embodiment.cpp
+    src/stages/load.cpp
+    src/stages/bottom_up.cpp)
+  target_link_libraries(pipe_nn_stages PUBLIC pipe_nn_lib)
+  set_target_properties(pipe_nn_stages PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  pipe_add_plugin(nn SOURCES src/plugin.cpp LIBRARIES pipe_nn_stages)
 else()
   # The stages read the glove plugin's HumanWindows type; until its header is in the
   # vocabulary only the libraries and their tests build.
@@ -56,5 +55,9 @@ if(PIPE_BUILD_TESTS)
   target_link_libraries(pipe_nn_test_data PUBLIC pipe_nn_data PkgConfig::MATIO)
 
   pipe_add_test(test_nn_robot_csv SOURCES tests/test_robot_csv.cpp LIBRARIES pipe_nn_data GTest::gmock)
-  pipe_add_test(test_nn_networks SOURCES tests/test_networks.cpp LIBRARIES pipe_nn_lib pipe_nn_test_data)
+  pipe_add_test(test_nn_networks SOURCES tests/test_networks.cpp LIBRARIES pipe_nn_lib GTest::gmock)
+  if(TARGET pipe_nn_stages)
+    pipe_add_test(test_nn_stages SOURCES tests/test_stages.cpp LIBRARIES pipe_nn_stages pipe_nn_test_data pipe::testing)
+  endif()
+  pipe_add_test(test_nn_acceptance SOURCES tests/test_acceptance.cpp LIBRARIES pipe_nn_lib pipe_nn_test_data)
 endif()

@@ -7,7 +7,7 @@
 
 #include <algorithm>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 const std::vector<std::string>& action_vocabulary() {
   static const std::vector<std::string> names = {"end",          "approach", "move",          "grasp_left", "grasp_right",
@@ -24,4 +24,4 @@ int action_index(const std::string& name, const std::string& where) {
   return static_cast<int>(it - names.begin());
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

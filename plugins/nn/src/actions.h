@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 const std::vector<std::string>& action_vocabulary();
-// Index of an action name; throws pipe::Error naming `where` for an unknown name.
+// Index of an action name; throws pipeline::Error naming `where` for an unknown name.
 int action_index(const std::string& name, const std::string& where);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 void check_input(const Eigen::MatrixXd& m, int64_t cols, const std::string& what, const char* name) {
   if (m.cols() != cols)
@@ -155,4 +155,4 @@ double Autoencoder::raw_error(const Eigen::MatrixXd& features) const {
   return (features - reconstruct(features)).array().square().mean();
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

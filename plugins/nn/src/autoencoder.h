@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 inline constexpr const char* kAutoencoderArchitecture = "tactile_autoencoder/1";
 
@@ -72,7 +72,7 @@ class Autoencoder {
   std::string what_;
 };
 
-// Throws pipe::Error naming `what` when the matrix is not `cols` wide or holds a NaN or infinity.
+// Throws pipeline::Error naming `what` when the matrix is not `cols` wide or holds a NaN or infinity.
 void check_input(const Eigen::MatrixXd& m, int64_t cols, const std::string& what, const char* name);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

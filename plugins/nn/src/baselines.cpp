@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 namespace {
 int most_frequent(const std::vector<int>& counts) {
@@ -33,4 +33,4 @@ std::vector<int> current_action_baseline(const std::vector<int>& train_current, 
   return out;
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

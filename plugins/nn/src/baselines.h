@@ -1,9 +1,10 @@
 // Reference predictors the planner's accuracy is reported against.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 // The most frequent next action of the training set, for every test sample.
 std::vector<int> majority_baseline(const std::vector<int>& train_next, size_t test_size);
@@ -12,4 +13,4 @@ std::vector<int> majority_baseline(const std::vector<int>& train_next, size_t te
 std::vector<int> current_action_baseline(const std::vector<int>& train_current, const std::vector<int>& train_next,
                                          const std::vector<int>& test_current);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

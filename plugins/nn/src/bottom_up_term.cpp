@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 NeuralBottomUpTerm::NeuralBottomUpTerm(const TorchScriptNetwork& planner, const TorchScriptNetwork& mapping)
     : planner_(planner, "bottom-up term: planner"), mapping_(mapping, "bottom-up term: embodiment mapping") {
@@ -27,4 +27,4 @@ Distribution NeuralBottomUpTerm::next(const Eigen::VectorXd& observation, const 
   return d;
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

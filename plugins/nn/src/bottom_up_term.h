@@ -9,14 +9,14 @@
 
 #include <pipe/vocab/planning.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 class NeuralBottomUpTerm final : public BottomUpTerm {
  public:
-  // Throws pipe::Error when the mapping's output and the planner's input sizes differ.
+  // Throws pipeline::Error when the mapping's output and the planner's input sizes differ.
   NeuralBottomUpTerm(const TorchScriptNetwork& planner, const TorchScriptNetwork& mapping);
   // observation: Fx, Fy, Fz, Tx, Ty, Tz (N, N m) and the gripper reading (0..255) as recorded
-  // in robot/*.csv. Unknown actions, a wrong size or non-finite values throw pipe::Error.
+  // in robot/*.csv. Unknown actions, a wrong size or non-finite values throw pipeline::Error.
   Distribution next(const Eigen::VectorXd& observation, const std::string& current_action) const override;
 
  private:
@@ -24,4 +24,4 @@ class NeuralBottomUpTerm final : public BottomUpTerm {
   Embodiment mapping_;
 };
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

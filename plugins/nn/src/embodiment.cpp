@@ -13,7 +13,7 @@
 #include <map>
 #include <random>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 EmbodimentResult train_embodiment(const Eigen::MatrixXd& robot_train, const Eigen::MatrixXd& code_train,
                                   const Eigen::MatrixXd& robot_validation, const Eigen::MatrixXd& code_validation,
@@ -124,4 +124,4 @@ Pairing pair_robot_with_human(const RobotSamples& robot, const std::vector<int>&
   return pairing;
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

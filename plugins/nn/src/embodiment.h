@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 inline constexpr const char* kEmbodimentArchitecture = "embodiment_mapping/1";
 inline constexpr int64_t kRobotStateSize = 7;
@@ -59,4 +59,4 @@ struct Pairing {
 Pairing pair_robot_with_human(const RobotSamples& robot, const std::vector<int>& human_current,
                               const std::vector<int>& human_next, uint64_t seed);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -1,10 +1,11 @@
 // The record of one training run: loss per epoch and which epoch's weights were kept.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 struct LossCurve {
   std::vector<double> train;       // mean training loss of each epoch (with noise/dropout)
@@ -14,4 +15,4 @@ struct LossCurve {
   double best_validation() const { return validation.at(static_cast<size_t>(best_epoch)); }
 };
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

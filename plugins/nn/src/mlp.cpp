@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 Activation parse_activation(const std::string& name) {
   if (name == "sigmoid") return Activation::Sigmoid;
@@ -107,4 +107,4 @@ void load_mlp(const torch::jit::Module& module, Mlp& mlp, const std::string& pre
     }
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

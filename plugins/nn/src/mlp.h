@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 enum class Activation { Sigmoid, Relu, Tanh, Identity };
 Activation parse_activation(const std::string& name);  // "sigmoid", "relu", "tanh", "identity"
@@ -44,8 +44,8 @@ TORCH_MODULE(Mlp);
 // TorchScript statements that apply it to variable `var` (indented for a method body).
 std::string script_mlp(torch::jit::Module& module, const Mlp& mlp, const std::string& prefix, const std::string& var);
 
-// Copies parameters <prefix>_<i>_weight / _bias of `module` into the MLP; throws pipe::Error
+// Copies parameters <prefix>_<i>_weight / _bias of `module` into the MLP; throws pipeline::Error
 // naming `what` when one is missing or of another shape.
 void load_mlp(const torch::jit::Module& module, Mlp& mlp, const std::string& prefix, const std::string& what);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 Normalisation Normalisation::fit(const Eigen::MatrixXd& rows) {
   Normalisation n;
@@ -30,4 +30,4 @@ nlohmann::json Normalisation::to_json() const {
           {"std", std::vector<double>(std.data(), std.data() + std.size())}};
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

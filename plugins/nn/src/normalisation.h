@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 struct Normalisation {
   Eigen::RowVectorXd mean;
@@ -19,4 +19,4 @@ struct Normalisation {
   nlohmann::json to_json() const;
 };
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -10,7 +10,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 namespace {
 
@@ -247,4 +247,4 @@ Eigen::MatrixXd Planner::current_probabilities(const Eigen::MatrixXd& codes) con
   return to_eigen(module_.run_method("current_action", to_tensor(codes)).toTensor());
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 inline constexpr const char* kPlannerArchitecture = "next_action_planner/1";
 
@@ -82,4 +82,4 @@ class Planner {
 // Index of the largest entry of each row (the first on a tie).
 std::vector<int> argmax_rows(const Eigen::MatrixXd& m);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -2,11 +2,11 @@
 
 #include <pipe/plugin.h>
 
-PIPE_PLUGIN("nn", "0.1.0", [](pipe::Registry& r) {
-  r.stage<pipe::nn::ReadRobotTrials>();
-  r.stage<pipe::nn::TrainAutoencoder>();
-  r.stage<pipe::nn::TrainPlanner>();
-  r.stage<pipe::nn::TrainEmbodiment>();
-  r.stage<pipe::nn::LoadNetworks>();
-  r.stage<pipe::nn::MakeBottomUp>();
+PIPE_PLUGIN("nn", "0.1.0", [](pipeline::Registry& r) {
+  r.stage<pipeline::nn::ReadRobotTrials>();
+  r.stage<pipeline::nn::TrainAutoencoder>();
+  r.stage<pipeline::nn::TrainPlanner>();
+  r.stage<pipeline::nn::TrainEmbodiment>();
+  r.stage<pipeline::nn::LoadNetworks>();
+  r.stage<pipeline::nn::MakeBottomUp>();
 })

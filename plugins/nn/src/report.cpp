@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 Table loss_table(const LossCurve& curve) {
   std::vector<double> epoch, best;
@@ -122,4 +122,4 @@ double accuracy(const std::vector<int>& truth, const std::vector<int>& predicted
   return static_cast<double>(right) / static_cast<double>(truth.size());
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

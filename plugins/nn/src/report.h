@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 // Columns epoch (1-based), train, validation, best (1 on the epoch whose weights were kept).
 Table loss_table(const LossCurve& curve);
@@ -25,4 +25,4 @@ void write_confusion_plot(const std::filesystem::path& svg, const std::vector<in
 
 double accuracy(const std::vector<int>& truth, const std::vector<int>& predicted);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 namespace {
 
@@ -115,4 +115,4 @@ RobotSamples read_robot_trials(const std::filesystem::path& directory, const std
   return all;
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

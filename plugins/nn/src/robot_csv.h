@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 // Cuts one trial into action instances at label changes and returns one sample per instance:
 // its post-condition is the first row of the following instance (the state when the next
@@ -18,4 +18,4 @@ RobotSamples read_robot_trial(const std::filesystem::path& csv);
 // Every file matching `*<pattern>*.csv` in `directory`, in name order.
 RobotSamples read_robot_trials(const std::filesystem::path& directory, const std::string& pattern);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

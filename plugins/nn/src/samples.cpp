@@ -10,7 +10,7 @@
 #include <cmath>
 #include <random>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 namespace {
 
@@ -93,4 +93,4 @@ std::vector<int> select(const std::vector<int>& labels, const std::vector<int64_
   return out;
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

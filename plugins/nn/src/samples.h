@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 // One row per human action instance (data README, human/): the glove's 159-d pose+force
 // feature at the start (pre) and just before the end (post) of the action, the action itself
@@ -19,7 +19,7 @@ struct HumanSamples {
   std::vector<int> current;
   std::vector<int> next;
   size_t size() const { return current.size(); }
-  // Throws pipe::Error when shapes disagree, labels are out of range or a feature is not finite.
+  // Throws pipeline::Error when shapes disagree, labels are out of range or a feature is not finite.
   void validate(const std::string& what) const;
 };
 
@@ -47,4 +47,4 @@ Split split_indices(size_t n, double test_fraction, double validation_fraction, 
 Eigen::MatrixXd select_rows(const Eigen::MatrixXd& m, const std::vector<int64_t>& rows);
 std::vector<int> select(const std::vector<int>& labels, const std::vector<int64_t>& rows);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

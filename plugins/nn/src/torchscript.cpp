@@ -6,7 +6,7 @@
 
 #include <sstream>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 std::string save_module(const torch::jit::Module& module) {
   std::ostringstream out;
@@ -43,4 +43,4 @@ int64_t description_size(const TorchScriptNetwork& network, const std::string& k
   return d[key].get<int64_t>();
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 std::string save_module(const torch::jit::Module& module);
 
@@ -21,4 +21,4 @@ torch::jit::Module load_module(const TorchScriptNetwork& network, const std::str
 // description[key] as a positive integer; throws naming `what` and the key.
 int64_t description_size(const TorchScriptNetwork& network, const std::string& key, const std::string& what);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

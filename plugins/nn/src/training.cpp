@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 at::Generator make_generator(uint64_t seed) { return at::make_generator<at::CPUGeneratorImpl>(seed); }
 
@@ -97,4 +97,4 @@ torch::Tensor labels_tensor(const std::vector<int>& labels) {
   return t;
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -11,7 +11,7 @@
 #include <functional>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 struct TrainingOptions {
   int64_t max_epochs = 2000;
@@ -28,7 +28,7 @@ struct TrainingOptions {
 using BatchLoss = std::function<torch::Tensor(const torch::Tensor& batch)>;
 // The validation loss, in evaluation mode.
 using ValidationLoss = std::function<double()>;
-// Called after each epoch; may throw (e.g. pipe::Cancelled) to abort.
+// Called after each epoch; may throw (e.g. pipeline::Cancelled) to abort.
 using EpochCallback = std::function<void(int64_t epoch, const LossCurve& curve)>;
 
 LossCurve fit(torch::nn::Module& model, int64_t train_rows, const BatchLoss& batch_loss,
@@ -44,4 +44,4 @@ Eigen::MatrixXd to_eigen(const torch::Tensor& t);
 torch::Tensor one_hot(const std::vector<int>& labels, int64_t classes);
 torch::Tensor labels_tensor(const std::vector<int>& labels);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -2,7 +2,7 @@
 
 #include <pipe/error.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 Eigen::MatrixXd autoencoder_rows(const HumanSamples& human, const std::vector<int64_t>& windows, bool include_pre) {
   const Eigen::MatrixXd post = select_rows(human.post, windows);
@@ -34,4 +34,4 @@ EmbodimentData embodiment_data(const Autoencoder& autoencoder, const HumanSample
   return d;
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

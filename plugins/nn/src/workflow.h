@@ -9,7 +9,7 @@
 
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 // The feature rows of these windows: their post-conditions, preceded by their pre-conditions
 // when `include_pre` (the pre- and post-condition autoencoders share weights).
@@ -33,4 +33,4 @@ EmbodimentData embodiment_data(const Autoencoder& autoencoder, const HumanSample
                                const std::vector<int64_t>& human_windows, const RobotSamples& robot,
                                double test_fraction, double validation_fraction, uint64_t seed);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-namespace pipe::nn::testing {
+namespace pipeline::nn::test_data {
 
 namespace {
 
@@ -59,4 +59,4 @@ HumanSamples load_human_windows(const std::filesystem::path& directory) {
   return s;
 }
 
-}  // namespace pipe::nn::testing
+}  // namespace pipeline::nn::test_data

@@ -6,10 +6,10 @@
 
 #include <filesystem>
 
-namespace pipe::nn::testing {
+namespace pipeline::nn::test_data {
 
 // Every <action>_windows.mat of the folder, in name order: pre/post rows = columns 3..161,
 // current action from the file name, next action from column 162 of the pre row (-1 -> end).
 HumanSamples load_human_windows(const std::filesystem::path& directory);
 
-}  // namespace pipe::nn::testing
+}  // namespace pipeline::nn::test_data

@@ -1,70 +1,214 @@
+// Unit tests of the three networks on small synthetic problems: shapes, falling loss, seeded
+// determinism, TorchScript round trips, and clear errors for bad input.
 #include "autoencoder.h"
-#include "human_windows_loader.h"
+#include "bottom_up_term.h"
+#include "embodiment.h"
 #include "planner.h"
-#include "samples.h"
+
+#include <pipe/error.h>
+#include <pipe/vocab/models.h>
 
 #include <test_env.h>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <iostream>
+#include <cmath>
+#include <random>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 namespace {
 
-TEST(NnExplore, Accuracy) {
-  at::set_num_threads(1);
-  const HumanSamples h = testing::load_human_windows(pipe_test::openbottle_dir() / "human");
-  ASSERT_EQ(h.size(), 578u);
-  for (uint64_t seed : {1, 2, 3}) {
-    const Split s = split_indices(h.size(), 0.2, 0.2, seed);
-    const auto stack = [&](const std::vector<int64_t>& rows) {
-      Eigen::MatrixXd m(2 * rows.size(), 159);
-      m << select_rows(h.pre, rows), select_rows(h.post, rows);
-      return m;
-    };
-    AutoencoderOptions ao;
-    ao.seed = seed;
-    ao.training.learning_rate = 3e-3;
-    ao.training.patience = 100;
-    auto t0 = std::chrono::steady_clock::now();
-    auto ae = train_autoencoder(stack(s.train), stack(s.validation), ao);
-    auto t1 = std::chrono::steady_clock::now();
-    Autoencoder enc(ae.network);
-    std::cout << "seed " << seed << " AE epochs " << ae.curve.train.size() << " best " << ae.curve.best_validation()
-              << " test err " << enc.standardised_error(select_rows(h.post, s.test)) << " time "
-              << std::chrono::duration<double>(t1 - t0).count() << "\n";
-    PlannerOptions po;
-    po.seed = seed;
-    po.training.learning_rate = 3e-3;
-    PlannerSamples tr{enc.encode(select_rows(h.post, s.train)), select(h.current, s.train), select(h.next, s.train)};
-    PlannerSamples va{enc.encode(select_rows(h.post, s.validation)), select(h.current, s.validation),
-                      select(h.next, s.validation)};
-    auto pl = train_planner(tr, va, po);
-    Planner planner(pl.network);
-    auto pred = planner.predict(enc.encode(select_rows(h.post, s.test)), select(h.current, s.test));
-    auto truth = select(h.next, s.test);
-    int ok = 0;
-    for (size_t i = 0; i < pred.size(); ++i) ok += pred[i] == truth[i];
-    std::cout << "  planner epochs " << pl.curve.train.size() << " acc " << double(ok) / pred.size() << "\n";
-    for (double w : {1.0, 0.1}) {
-      auto t2 = std::chrono::steady_clock::now();
-      auto joint = train_planner_jointly(ae.network, {select_rows(h.post, s.train), select(h.current, s.train), select(h.next, s.train)},
-                                         {select_rows(h.post, s.validation), select(h.current, s.validation), select(h.next, s.validation)},
-                                         po, w, 0.1);
-      auto t3 = std::chrono::steady_clock::now();
-      Autoencoder enc2(joint.autoencoder);
-      Planner p2(joint.planner.network);
-      auto pred2 = p2.predict(enc2.encode(select_rows(h.post, s.test)), select(h.current, s.test));
-      int ok2 = 0;
-      for (size_t i = 0; i < pred2.size(); ++i) ok2 += pred2[i] == truth[i];
-      std::cout << "  joint w=" << w << " epochs " << joint.planner.curve.train.size() << " acc " << double(ok2) / pred2.size()
-                << " recon " << enc2.standardised_error(select_rows(h.post, s.test)) << " time "
-                << std::chrono::duration<double>(t3 - t2).count() << "\n";
-    }
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+// Features that live on a 3-d manifold inside 20 dimensions, with labels that depend on it.
+struct Toy {
+  Eigen::MatrixXd x;
+  std::vector<int> current, next;
+};
+Toy toy(int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  const Eigen::MatrixXd mix = Eigen::MatrixXd::NullaryExpr(3, 20, [&] { return normal(rng); });
+  Toy t;
+  t.x.resize(n, 20);
+  for (int i = 0; i < n; ++i) {
+    Eigen::RowVector3d z(normal(rng), normal(rng), normal(rng));
+    t.x.row(i) = (z * mix).array().tanh().matrix() * 50.0 + Eigen::RowVectorXd::Constant(20, 10.0);
+    t.current.push_back(1 + i % 3);
+    t.next.push_back(z(0) > 0 ? 7 : (t.current.back() == 1 ? 4 : 8));
   }
+  return t;
+}
+
+TrainingOptions quick(int64_t epochs) {
+  TrainingOptions o;
+  o.max_epochs = epochs;
+  o.batch_size = 32;
+  o.learning_rate = 1e-2;
+  o.patience = epochs;
+  return o;
+}
+
+AutoencoderResult toy_autoencoder(uint64_t seed, int64_t epochs = 60) {
+  const Toy t = toy(160, 3);
+  AutoencoderOptions o;
+  o.hidden = {16};
+  o.embedding = 4;
+  o.seed = seed;
+  o.training = quick(epochs);
+  return train_autoencoder(t.x.topRows(128), t.x.bottomRows(32), o);
+}
+
+std::vector<torch::Tensor> parameters_of(const TorchScriptNetwork& n) {
+  std::istringstream in(n.torchscript);
+  auto m = torch::jit::load(in);
+  std::vector<torch::Tensor> out;
+  for (const auto& p : m.parameters()) out.push_back(p.clone());
+  return out;
+}
+
+class NnNetworks : public ::testing::Test {
+ protected:
+  void SetUp() override { at::set_num_threads(1); }
+};
+
+TEST_F(NnNetworks, AutoencoderShapesAndFallingLoss) {
+  const AutoencoderResult r = toy_autoencoder(1);
+  ASSERT_EQ(r.curve.train.size(), 60u);
+  EXPECT_LT(r.curve.validation[static_cast<size_t>(r.curve.best_epoch)], 0.5 * r.curve.validation.front());
+  EXPECT_LT(r.curve.train.back(), 0.5 * r.curve.train.front());
+  const Autoencoder ae(r.network);
+  const Toy t = toy(10, 3);
+  EXPECT_EQ(ae.input_size(), 20);
+  EXPECT_EQ(ae.embedding_size(), 4);
+  const Eigen::MatrixXd code = ae.encode(t.x);
+  EXPECT_EQ(code.rows(), 10);
+  EXPECT_EQ(code.cols(), 4);
+  EXPECT_GT(code.minCoeff(), 0.0);  // sigmoid code
+  EXPECT_LT(code.maxCoeff(), 1.0);
+  EXPECT_EQ(ae.reconstruct(t.x).cols(), 20);
+  // Better than the constant (mean) predictor, whose standardised error is about 1.
+  EXPECT_LT(ae.standardised_error(t.x), 0.6);
+  EXPECT_EQ(r.network.description["normalisation"]["mean"].size(), 20u);
+}
+
+TEST_F(NnNetworks, SameSeedSameWeightsOtherSeedOtherWeights) {
+  const auto a = parameters_of(toy_autoencoder(5, 15).network);
+  const auto b = parameters_of(toy_autoencoder(5, 15).network);
+  const auto c = parameters_of(toy_autoencoder(6, 15).network);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "parameter " << i;
+  bool differs = false;
+  for (size_t i = 0; i < a.size(); ++i) differs = differs || !torch::equal(a[i], c[i]);
+  EXPECT_TRUE(differs);
+}
+
+TEST_F(NnNetworks, TorchScriptRoundTripThroughTheCodecGivesIdenticalOutputs) {
+  const AutoencoderResult r = toy_autoencoder(2, 10);
+  pipe_test::TempDir dir;
+  vocab::write_network(r.network, dir / "ae");
+  EXPECT_TRUE(std::filesystem::exists(dir / "ae" / "network.pt"));
+  const TorchScriptNetwork back = vocab::read_network(dir / "ae");
+  EXPECT_EQ(back.torchscript, r.network.torchscript);
+  const Toy t = toy(25, 4);
+  const Eigen::MatrixXd before = Autoencoder(r.network).encode(t.x);
+  const Eigen::MatrixXd after = Autoencoder(back).encode(t.x);
+  EXPECT_EQ((before - after).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((Autoencoder(r.network).reconstruct(t.x) - Autoencoder(back).reconstruct(t.x)).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST_F(NnNetworks, PlannerLearnsTheLabelsAndItsProbabilitiesSumToOne) {
+  const Toy t = toy(200, 7);
+  const Autoencoder ae(toy_autoencoder(1).network);
+  PlannerSamples train{ae.encode(t.x.topRows(150)), {t.current.begin(), t.current.begin() + 150}, {t.next.begin(), t.next.begin() + 150}};
+  PlannerSamples val{ae.encode(t.x.bottomRows(50)), {t.current.begin() + 150, t.current.end()}, {t.next.begin() + 150, t.next.end()}};
+  PlannerOptions o;
+  o.training = quick(150);
+  o.predict_current = true;
+  const PlannerResult r = train_planner(train, val, o);
+  EXPECT_LT(r.curve.best_validation(), 0.5 * r.curve.validation.front());
+  const Planner p(r.network);
+  EXPECT_EQ(p.actions().size(), 13u);
+  const Eigen::MatrixXd prob = p.probabilities(val.codes, val.current);
+  ASSERT_EQ(prob.cols(), 13);
+  for (Eigen::Index i = 0; i < prob.rows(); ++i) EXPECT_NEAR(prob.row(i).sum(), 1.0, 1e-5);
+  const auto predicted = p.predict(val.codes, val.current);
+  int right = 0;
+  for (size_t i = 0; i < predicted.size(); ++i) right += predicted[i] == val.next[i];
+  EXPECT_GT(right, 40);  // of 50
+  EXPECT_EQ(p.current_probabilities(val.codes).cols(), 13);
+}
+
+TEST_F(NnNetworks, EmbodimentBeatsAConstantPredictorAndFeedsTheBottomUpTerm) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd robot(240, 7), code(240, 4);
+  for (int i = 0; i < 240; ++i) {
+    for (int c = 0; c < 7; ++c) robot(i, c) = normal(rng) * (c == 6 ? 40.0 : 5.0) + (c == 6 ? 70.0 : 0.0);
+    for (int c = 0; c < 4; ++c) code(i, c) = 0.5 + 0.3 * std::tanh(0.2 * robot(i, c) - 0.01 * robot(i, 6) + 0.05 * normal(rng));
+  }
+  EmbodimentOptions o;
+  o.hidden = {32};
+  o.training = quick(120);
+  o.training.learning_rate = 3e-3;
+  const EmbodimentResult r = train_embodiment(robot.topRows(180), code.topRows(180), robot.bottomRows(60), code.bottomRows(60), o);
+  const Embodiment e(r.network);
+  const Eigen::MatrixXd mapped = e.map(robot.bottomRows(60));
+  const double residual = (mapped - code.bottomRows(60)).array().square().mean();
+  const double constant = (code.bottomRows(60).rowwise() - code.topRows(180).colwise().mean()).array().square().mean();
+  EXPECT_LT(residual, 0.5 * constant);
+
+  // The bottom-up term composes mapping and planner.
+  PlannerSamples train{code.topRows(180), std::vector<int>(180, 7), {}}, val{code.bottomRows(60), std::vector<int>(60, 7), {}};
+  for (int i = 0; i < 240; ++i) (i < 180 ? train.next : val.next).push_back(code(i, 0) > 0.5 ? 10 : 9);
+  PlannerOptions po;
+  po.training = quick(30);
+  const PlannerResult planner = train_planner(train, val, po);
+  const NeuralBottomUpTerm term(planner.network, r.network);
+  const Distribution d = term.next(robot.row(0).transpose(), "twist");
+  ASSERT_EQ(d.probabilities.size(), 13u);
+  double sum = 0;
+  for (const auto& [name, p] : d.probabilities) sum += p;
+  EXPECT_NEAR(sum, 1.0, 1e-5);
+  EXPECT_THAT([&] { term.next(Eigen::VectorXd::Zero(6), "twist"); }, ThrowsMessage<Error>(HasSubstr("6 values, expected 7")));
+  EXPECT_THAT([&] { term.next(robot.row(0).transpose(), "juggle"); }, ThrowsMessage<Error>(HasSubstr("unknown action 'juggle'")));
+  Eigen::VectorXd nan_obs = robot.row(0).transpose();
+  nan_obs(2) = std::nan("");
+  EXPECT_THAT([&] { term.next(nan_obs, "twist"); }, ThrowsMessage<Error>(HasSubstr("not finite")));
+}
+
+TEST_F(NnNetworks, BadInputGivesClearErrors) {
+  const AutoencoderResult r = toy_autoencoder(1, 5);
+  const Autoencoder ae(r.network, "input 'autoencoder'");
+  EXPECT_THAT([&] { ae.encode(Eigen::MatrixXd::Zero(3, 19)); },
+              ThrowsMessage<Error>(HasSubstr("19 features a row, the network expects 20")));
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(3, 20);
+  nan(1, 4) = std::nan("");
+  EXPECT_THAT([&] { ae.encode(nan); }, ThrowsMessage<Error>(HasSubstr("row 1 feature 4 is not finite")));
+  // A network of another architecture.
+  EXPECT_THAT([&] { Planner p(r.network, "input 'planner'"); },
+              ThrowsMessage<Error>(HasSubstr("architecture is 'tactile_autoencoder/1', expected 'next_action_planner/1'")));
+  // An archive that is not TorchScript.
+  TorchScriptNetwork broken = r.network;
+  broken.torchscript = "not a zip file";
+  EXPECT_THAT([&] { Autoencoder a(broken, "model"); }, ThrowsMessage<Error>(HasSubstr("not a readable TorchScript archive")));
+  // A description claiming the right architecture over an archive that lacks its methods.
+  TorchScriptNetwork relabelled = r.network;
+  relabelled.description["architecture"] = kEmbodimentArchitecture;
+  // It has forward(), but its sizes say 20 inputs:
+  EXPECT_THAT([&] { Embodiment e(relabelled); }, ThrowsMessage<Error>(HasSubstr("20 robot features, expected 7")));
+  relabelled.description["architecture"] = kPlannerArchitecture;
+  EXPECT_THAT([&] { Planner p(relabelled); }, ThrowsMessage<Error>(HasSubstr("no method 'probabilities'")));
+  // Training data with NaN.
+  AutoencoderOptions o;
+  o.training = quick(2);
+  EXPECT_THAT([&] { train_autoencoder(nan, nan, o); }, ThrowsMessage<Error>(HasSubstr("not finite")));
+  pipe_test::TempDir dir;
+  EXPECT_THAT([&] { vocab::read_network(dir.path()); }, ThrowsMessage<Error>(HasSubstr("has no network.pt")));
 }
 
 }  // namespace
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

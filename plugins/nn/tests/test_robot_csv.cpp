@@ -12,7 +12,7 @@
 #include <map>
 #include <set>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 namespace {
 
 std::map<std::pair<std::string, std::string>, int> cells(const RobotSamples& s) {
@@ -61,15 +61,15 @@ TEST(NnRobotCsv, BadRowsNameFileAndLine) {
   pipe_test::TempDir dir;
   std::ofstream(dir / "short.csv") << "1,0,1,2,3,4,5,6,12,approach\n1,1,1,2,3,4,5,12,approach\n";
   EXPECT_THAT([&] { read_robot_trial(dir / "short.csv"); },
-              testing::ThrowsMessage<Error>(testing::AllOf(testing::HasSubstr("short.csv:2"), testing::HasSubstr("9 columns"))));
+              ::testing::ThrowsMessage<Error>(::testing::AllOf(::testing::HasSubstr("short.csv:2"), ::testing::HasSubstr("9 columns"))));
   std::ofstream(dir / "nan.csv") << "1,0,1,2,nan,4,5,6,12,approach\n";
   EXPECT_THAT([&] { read_robot_trial(dir / "nan.csv"); },
-              testing::ThrowsMessage<Error>(testing::AllOf(testing::HasSubstr("nan.csv:1"), testing::HasSubstr("column 5"))));
+              ::testing::ThrowsMessage<Error>(::testing::AllOf(::testing::HasSubstr("nan.csv:1"), ::testing::HasSubstr("column 5"))));
   std::ofstream(dir / "label.csv") << "1,0,1,2,3,4,5,6,12,wiggle\n";
   EXPECT_THAT([&] { read_robot_trial(dir / "label.csv"); },
-              testing::ThrowsMessage<Error>(testing::HasSubstr("unknown action 'wiggle'")));
+              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("unknown action 'wiggle'")));
   EXPECT_THROW(read_robot_trials(dir.path(), "no-such-pattern"), Error);
 }
 
 }  // namespace
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

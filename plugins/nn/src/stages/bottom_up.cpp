@@ -3,7 +3,7 @@
 
 #include <pipe/context.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 MakeBottomUp::MakeBottomUp()
     : Stage("nn.bottom_up",
@@ -18,4 +18,4 @@ void MakeBottomUp::run(Context& ctx) const {
                     std::make_shared<NeuralBottomUpTerm>(ctx.get(planner)->network, ctx.get(mapping)->network)));
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

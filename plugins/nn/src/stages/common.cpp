@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 TrainingStage::TrainingStage(std::string name, std::string doc, Defaults d)
     : Stage(std::move(name), std::move(doc)),
@@ -110,4 +110,4 @@ void write_loss_artifacts(Context& ctx, const LossCurve& curve, const std::strin
   write_loss_plot(ctx.artifacts() / "loss_curve.svg", curve, title);
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

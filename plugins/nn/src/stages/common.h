@@ -12,7 +12,7 @@
 
 #include <string>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 HumanSamples human_samples(const HumanWindows& windows);
 // The table nn.read_robot writes; errors name the missing column or bad row.
@@ -38,4 +38,4 @@ EpochCallback epoch_reporter(Context& ctx, int64_t max_epochs, const std::string
 // loss_curve.csv and loss_curve.svg in the artifact directory.
 void write_loss_artifacts(Context& ctx, const LossCurve& curve, const std::string& title);
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

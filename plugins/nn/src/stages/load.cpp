@@ -5,7 +5,7 @@
 
 #include <pipe/context.h>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 LoadNetworks::LoadNetworks()
     : Stage("nn.load",
@@ -34,4 +34,4 @@ void LoadNetworks::run(Context& ctx) const {
   ctx.set(mapping, std::shared_ptr<const EmbodimentMapping>(map));
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

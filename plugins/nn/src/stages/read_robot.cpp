@@ -5,7 +5,7 @@
 
 #include <set>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 ReadRobotTrials::ReadRobotTrials()
     : Stage("nn.read_robot",
@@ -22,4 +22,4 @@ void ReadRobotTrials::run(Context& ctx) const {
   ctx.set(samples, robot_table(s));
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

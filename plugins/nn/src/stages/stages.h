@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 // Parameters every training stage has; defaults differ per network.
 class TrainingStage : public Stage {
@@ -111,4 +111,4 @@ struct MakeBottomUp : Stage {
   void run(Context& ctx) const override;
 };
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

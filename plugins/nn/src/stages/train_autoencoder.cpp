@@ -6,7 +6,7 @@
 
 #include <chrono>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 TrainAutoencoder::TrainAutoencoder()
     : TrainingStage("nn.train_autoencoder",
@@ -65,4 +65,4 @@ void TrainAutoencoder::run(Context& ctx) const {
   ctx.set(loss_curve, loss_table(result.curve));
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

@@ -7,7 +7,7 @@
 
 #include <chrono>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 TrainEmbodiment::TrainEmbodiment()
     : TrainingStage("nn.train_embodiment",
@@ -81,4 +81,4 @@ void TrainEmbodiment::run(Context& ctx) const {
   ctx.set(loss_curve, loss_table(result.curve));
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

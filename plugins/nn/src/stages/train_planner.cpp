@@ -9,7 +9,7 @@
 
 #include <chrono>
 
-namespace pipe::nn {
+namespace pipeline::nn {
 
 TrainPlanner::TrainPlanner()
     : TrainingStage("nn.train_planner",
@@ -110,4 +110,4 @@ void TrainPlanner::run(Context& ctx) const {
   ctx.set(loss_curve, loss_table(result.curve));
 }
 
-}  // namespace pipe::nn
+}  // namespace pipeline::nn

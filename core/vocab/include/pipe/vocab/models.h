@@ -18,7 +18,7 @@
 #include <filesystem>
 #include <string>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct PIPE_VOCAB_API TorchScriptNetwork {
@@ -53,7 +53,7 @@ struct PIPE_VOCAB_API EmbodimentMapping : Value {
 namespace vocab {
 // The codec's directory layout, shared with plugins that read or write networks themselves.
 PIPE_VOCAB_API void write_network(const TorchScriptNetwork& network, const std::filesystem::path& directory);
-// Throws pipe::Error naming the directory and the missing or unreadable file.
+// Throws pipeline::Error naming the directory and the missing or unreadable file.
 PIPE_VOCAB_API TorchScriptNetwork read_network(const std::filesystem::path& directory);
 }  // namespace vocab
 

@@ -1,0 +1,101 @@
+// The stages through the engine's test harness: parameters checked and defaulted as the engine
+// does, real data in, typed outputs, reports in the artifact directory, bad input refused.
+#include "human_windows_loader.h"
+#include "stages/common.h"
+
+#include <pipe/testing.h>
+#include <pipe/vocab/windows.h>
+
+#include <test_env.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace pipeline::nn {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+std::shared_ptr<HumanWindows> shared_windows() {
+  const HumanSamples h = test_data::load_human_windows(pipe_test::openbottle_dir() / "human");
+  auto w = std::make_shared<HumanWindows>();
+  w->pre = h.pre;
+  w->post = h.post;
+  w->action = Eigen::Map<const Eigen::VectorXi>(h.current.data(), static_cast<Eigen::Index>(h.current.size()));
+  w->next_action = Eigen::Map<const Eigen::VectorXi>(h.next.data(), static_cast<Eigen::Index>(h.next.size()));
+  return w;
+}
+
+TEST(NnStages, TrainAllThreeAndMakeTheBottomUpTerm) {
+  at::set_num_threads(1);
+  const auto windows = shared_windows();
+  pipe_test::TempDir artifacts;
+  const nlohmann::json quick = {{"max_epochs", 20}, {"patience", 20}};
+
+  ReadRobotTrials read;
+  const auto robot = ::pipeline::testing::run_stage(read, {}, {{"directory", (pipe_test::openbottle_dir() / "robot").string()}})
+                         .get<Table>("samples");
+  EXPECT_EQ(robot->rows(), 279u);
+
+  TrainAutoencoder ae_stage;
+  const auto ae = ::pipeline::testing::run_stage(ae_stage, {{"windows", {windows}}}, quick, 1, artifacts / "ae");
+  EXPECT_TRUE(std::filesystem::exists(artifacts / "ae" / "loss_curve.csv"));
+  EXPECT_TRUE(std::filesystem::exists(artifacts / "ae" / "loss_curve.svg"));
+  EXPECT_EQ(ae.get<Table>("loss_curve")->rows(), 20u);
+  EXPECT_EQ(ae.get<Json>("metrics")->json["windows"]["test"], 115);
+
+  TrainPlanner planner_stage;
+  const auto planner = ::pipeline::testing::run_stage(
+      planner_stage, {{"windows", {windows}}, {"autoencoder", {ae.get<TactileAutoencoder>("autoencoder")}}}, quick, 1,
+      artifacts / "planner");
+  const auto& m = planner.get<Json>("metrics")->json;
+  EXPECT_GT(m["accuracy"].get<double>(), m["majority_baseline_accuracy"].get<double>());
+  EXPECT_TRUE(std::filesystem::exists(artifacts / "planner" / "confusion.svg"));
+  const auto confusion = planner.get<Table>("confusion");
+  double total = 0;
+  for (const auto& name : confusion->names)
+    if (name != "true_action")
+      for (double c : confusion->numbers(name)) total += c;
+  EXPECT_EQ(total, 115.0);
+
+  TrainEmbodiment embodiment_stage;
+  const auto embodiment = ::pipeline::testing::run_stage(
+      embodiment_stage,
+      {{"windows", {windows}},
+       {"autoencoder", {planner.get<TactileAutoencoder>("embedding")}},
+       {"planner", {planner.get<NextActionPlanner>("planner")}},
+       {"robot", {robot}}},
+      quick, 1, artifacts / "embodiment");
+  EXPECT_GT(embodiment.get<Json>("metrics")->json["pairs"]["test"].get<int>(), 40);
+
+  MakeBottomUp bottom_up;
+  const auto term = ::pipeline::testing::run_stage(bottom_up, {{"planner", {planner.get<NextActionPlanner>("planner")}},
+                                                               {"mapping", {embodiment.get<EmbodimentMapping>("mapping")}}})
+                        .get<BottomUpTerm>("term");
+  Eigen::VectorXd obs(7);
+  obs << -5, 1, 7, -0.5, -1, 0.2, 12;
+  EXPECT_EQ(term->next(obs, "approach").probabilities.size(), 13u);
+
+  // nn.load reads what the codec wrote and refuses networks in the wrong place.
+  pipe_test::TempDir saved;
+  vocab::write_network(planner.get<TactileAutoencoder>("embedding")->network, saved / "autoencoder");
+  vocab::write_network(planner.get<NextActionPlanner>("planner")->network, saved / "planner");
+  vocab::write_network(embodiment.get<EmbodimentMapping>("mapping")->network, saved / "mapping");
+  LoadNetworks load;
+  const auto loaded = ::pipeline::testing::run_stage(load, {}, {{"directory", saved.path().string()}});
+  EXPECT_EQ(loaded.get<NextActionPlanner>("planner")->network.torchscript,
+            planner.get<NextActionPlanner>("planner")->network.torchscript);
+  vocab::write_network(planner.get<NextActionPlanner>("planner")->network, saved / "mapping");
+  EXPECT_THAT([&] { ::pipeline::testing::run_stage(load, {}, {{"directory", saved.path().string()}}); },
+              ThrowsMessage<Error>(HasSubstr("expected 'embodiment_mapping/1'")));
+}
+
+TEST(NnStages, RobotTableWithoutAColumnIsRefused) {
+  Table t;
+  t.add("trial", std::vector<std::string>{"a"}).add("action", std::vector<std::string>{"twist"});
+  EXPECT_THAT([&] { robot_samples(t); }, ThrowsMessage<Error>(HasSubstr("no column 'next_action'")));
+}
+
+}  // namespace
+}  // namespace pipeline::nn
