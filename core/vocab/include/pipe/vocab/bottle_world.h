@@ -1,0 +1,80 @@
+// A simulated bottle-opening world: the bottles of the papers with their lock mechanics, the
+// physical parameters the noise of an execution comes from, and the wrist sensor model.
+// Each bottle carries the paper and number it has there, so every table uses its paper's
+// numbering (the mirroring paper numbers its three bottles on its own).
+#pragma once
+
+#include <pipe/value.h>
+#include <pipe/vocab/register.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace pipe {
+inline namespace v0 {
+
+enum class LockType { None, PushAndTwist, PinchAndTwist };
+const char* lock_type_name(LockType lock);
+LockType lock_type_from_name(const std::string& name);  // throws pipe::Error
+
+struct BottleSpec {
+  std::string paper;       // "compatibility" or "mirroring"
+  int number = 0;          // the bottle's number in that paper
+  std::string description;
+  std::string recording;   // the real bottle of robot/*.csv its cap matches, or ""
+  LockType lock = LockType::None;
+  double cap_diameter = 0.05;    // m
+  double cap_height = 0.02;      // m
+  double push_threshold = 0;     // N axial force that engages the inner cap (push-and-twist)
+  double pinch_threshold = 0;    // N squeeze on the tabs that releases the lock (pinch-and-twist)
+  double tab_half_width = 0;     // rad: the fingers act on the tabs within this angle
+  double lid_stiffness = 2000;   // N/m axial spring of the lid
+  double lid_travel = 0.003;     // m the lid moves down under a push before it bottoms out
+  double thread_torque = 0.3;    // N m to turn the thread
+  double release_angle = 3.0;    // rad of unscrewing after which the lid is free
+  double retention_force = 2.0;  // N a free lid still needs to come off
+  double friction = 0.6;         // finger-cap friction coefficient
+  std::string id() const { return paper + "/" + std::to_string(number); }
+};
+
+// Sources of execution noise, as physical quantities (no success probabilities).
+struct WorldPhysics {
+  double dt = 0.01;                   // s, simulation and sensor step (the recordings are 100 Hz)
+  double arm_stiffness = 600;         // N/m, Cartesian stiffness of the compliant arm at the tool
+  double pose_error = 0.003;          // m, std of the cap position error after the approach
+  double yaw_error = 0.15;            // rad, std of the finger orientation about the cap axis
+  double friction_spread = 0.15;      // relative std of the finger-cap friction per trial
+  double torque_spread = 0.15;        // relative std of the thread torque per trial
+  double grip_force_spread = 0.10;    // relative std of the grip force per trial
+  double threshold_spread = 0.10;     // relative std of the lock thresholds per trial
+  Eigen::Vector3d cap_position = Eigen::Vector3d(0.60, 0.29, 0.10);  // cap top centre, robot base
+  double grasp_yaw = 0;               // rad about the base z of the fingers' closing direction
+  double ratchet_torque = 0.05;       // N m of a push lid's outer shell turning freely
+};
+
+// The wrist wrench reading: the estimate's offset, a payload mismatch of the gravity
+// compensation (so the reading depends on the wrist orientation), friction of moving joints,
+// the contact wrench, and coloured noise.
+struct SensorModel {
+  Eigen::Matrix<double, 6, 1> offset = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Vector3d payload_lever = Eigen::Vector3d::Zero();  // m, payload centre in the tool frame
+  double payload_error = 0;    // kg the gravity compensation gets wrong
+  Eigen::Matrix<double, 6, 1> motion_gain = Eigen::Matrix<double, 6, 1>::Zero();  // per unit tool speed
+  Eigen::Matrix<double, 6, 1> noise = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std
+  double noise_correlation = 0.98;  // AR(1) coefficient per step
+};
+
+struct PIPE_VOCAB_API BottleWorld : Value {
+  PIPE_VALUE_TYPE("BottleWorld");
+  ~BottleWorld() override;
+  std::vector<BottleSpec> bottles;
+  WorldPhysics physics;
+  SensorModel sensor;
+  // The bottle with this id ("compatibility/2"); throws pipe::Error listing the ids.
+  const BottleSpec& bottle(const std::string& id) const;
+};
+
+}  // namespace v0
+}  // namespace pipe

@@ -1,0 +1,142 @@
+#include <pipe/error.h>
+#include <pipe/io.h>
+#include <pipe/vocab/bottle_world.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace pipe {
+inline namespace v0 {
+
+BottleWorld::~BottleWorld() = default;
+
+const char* lock_type_name(LockType lock) {
+  switch (lock) {
+    case LockType::None: return "none";
+    case LockType::PushAndTwist: return "push_and_twist";
+    case LockType::PinchAndTwist: return "pinch_and_twist";
+  }
+  return "none";
+}
+
+LockType lock_type_from_name(const std::string& name) {
+  for (auto l : {LockType::None, LockType::PushAndTwist, LockType::PinchAndTwist})
+    if (name == lock_type_name(l)) return l;
+  throw Error(fmt::format("unknown lock type '{}' (none, push_and_twist, pinch_and_twist)", name));
+}
+
+const BottleSpec& BottleWorld::bottle(const std::string& id) const {
+  std::string known;
+  for (const auto& b : bottles) {
+    if (b.id() == id) return b;
+    known += (known.empty() ? "" : ", ") + b.id();
+  }
+  throw Error(fmt::format("no bottle '{}' in the world (it has {})", id, known));
+}
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+template <int N>
+json arr(const Eigen::Matrix<double, N, 1>& v) {
+  return std::vector<double>(v.data(), v.data() + N);
+}
+template <int N>
+Eigen::Matrix<double, N, 1> arr(const json& j, const char* field) {
+  auto v = j.at(field).get<std::vector<double>>();
+  if (v.size() != N) throw Error(fmt::format("field '{}' must have {} entries, has {}", field, N, v.size()));
+  return Eigen::Map<Eigen::Matrix<double, N, 1>>(v.data());
+}
+
+void write_world(const Value& value, const fs::path& path) {
+  const auto& w = dynamic_cast<const BottleWorld&>(value);
+  json bottles = json::array();
+  for (const auto& b : w.bottles)
+    bottles.push_back({{"paper", b.paper}, {"number", b.number}, {"description", b.description},
+                       {"recording", b.recording}, {"lock", lock_type_name(b.lock)},
+                       {"cap_diameter", b.cap_diameter}, {"cap_height", b.cap_height},
+                       {"push_threshold", b.push_threshold}, {"pinch_threshold", b.pinch_threshold},
+                       {"tab_half_width", b.tab_half_width}, {"lid_stiffness", b.lid_stiffness},
+                       {"lid_travel", b.lid_travel}, {"thread_torque", b.thread_torque},
+                       {"release_angle", b.release_angle}, {"retention_force", b.retention_force},
+                       {"friction", b.friction}});
+  const auto& p = w.physics;
+  const auto& s = w.sensor;
+  json j = {{"bottles", bottles},
+            {"physics",
+             {{"dt", p.dt}, {"arm_stiffness", p.arm_stiffness}, {"pose_error", p.pose_error},
+              {"yaw_error", p.yaw_error}, {"friction_spread", p.friction_spread},
+              {"torque_spread", p.torque_spread}, {"grip_force_spread", p.grip_force_spread},
+              {"threshold_spread", p.threshold_spread}, {"cap_position", arr<3>(p.cap_position)},
+              {"grasp_yaw", p.grasp_yaw}, {"ratchet_torque", p.ratchet_torque}}},
+            {"sensor",
+             {{"offset", arr<6>(s.offset)}, {"payload_lever", arr<3>(s.payload_lever)},
+              {"payload_error", s.payload_error}, {"motion_gain", arr<6>(s.motion_gain)},
+              {"noise", arr<6>(s.noise)}, {"noise_correlation", s.noise_correlation}}}};
+  io::write_json(path, j);
+}
+
+ValuePtr read_world(const fs::path& path, int) {
+  try {
+    json j = io::read_json(path);
+    auto w = std::make_shared<BottleWorld>();
+    for (const auto& bj : j.at("bottles")) {
+      BottleSpec b;
+      b.paper = bj.at("paper").get<std::string>();
+      b.number = bj.at("number").get<int>();
+      b.description = bj.at("description").get<std::string>();
+      b.recording = bj.at("recording").get<std::string>();
+      b.lock = lock_type_from_name(bj.at("lock").get<std::string>());
+      b.cap_diameter = bj.at("cap_diameter").get<double>();
+      b.cap_height = bj.at("cap_height").get<double>();
+      b.push_threshold = bj.at("push_threshold").get<double>();
+      b.pinch_threshold = bj.at("pinch_threshold").get<double>();
+      b.tab_half_width = bj.at("tab_half_width").get<double>();
+      b.lid_stiffness = bj.at("lid_stiffness").get<double>();
+      b.lid_travel = bj.at("lid_travel").get<double>();
+      b.thread_torque = bj.at("thread_torque").get<double>();
+      b.release_angle = bj.at("release_angle").get<double>();
+      b.retention_force = bj.at("retention_force").get<double>();
+      b.friction = bj.at("friction").get<double>();
+      w->bottles.push_back(b);
+    }
+    const json& p = j.at("physics");
+    w->physics.dt = p.at("dt").get<double>();
+    w->physics.arm_stiffness = p.at("arm_stiffness").get<double>();
+    w->physics.pose_error = p.at("pose_error").get<double>();
+    w->physics.yaw_error = p.at("yaw_error").get<double>();
+    w->physics.friction_spread = p.at("friction_spread").get<double>();
+    w->physics.torque_spread = p.at("torque_spread").get<double>();
+    w->physics.grip_force_spread = p.at("grip_force_spread").get<double>();
+    w->physics.threshold_spread = p.at("threshold_spread").get<double>();
+    w->physics.cap_position = arr<3>(p, "cap_position");
+    w->physics.grasp_yaw = p.at("grasp_yaw").get<double>();
+    w->physics.ratchet_torque = p.at("ratchet_torque").get<double>();
+    const json& s = j.at("sensor");
+    w->sensor.offset = arr<6>(s, "offset");
+    w->sensor.payload_lever = arr<3>(s, "payload_lever");
+    w->sensor.payload_error = s.at("payload_error").get<double>();
+    w->sensor.motion_gain = arr<6>(s, "motion_gain");
+    w->sensor.noise = arr<6>(s, "noise");
+    w->sensor.noise_correlation = s.at("noise_correlation").get<double>();
+    return ValuePtr(std::move(w));
+  } catch (const json::exception& e) {
+    throw Error(fmt::format("{}: {}", path.string(), e.what()));
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", path.string(), e.what()));
+  }
+}
+
+void register_world_types(Registry& r) {
+  r.value_type<BottleWorld>("Simulated bottles with lock mechanics, physical noise sources and the wrist sensor model",
+                            Codec{1, 1, "json", write_world, read_world});
+}
+
+}  // namespace
+
+PIPE_VOCAB_TYPES(register_world_types)
+
+}  // namespace v0
+}  // namespace pipe

@@ -1,0 +1,86 @@
+#include "ik.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pipe::baxter {
+
+namespace {
+
+Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& current, const Eigen::Isometry3d& target) {
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = target.translation() - current.translation();
+  const Eigen::AngleAxisd r(target.linear() * current.linear().transpose());
+  e.tail<3>() = r.axis() * r.angle();
+  return e;
+}
+
+}  // namespace
+
+IkResult solve_ik(const ArmModel& arm, const Eigen::Isometry3d& target, const Joints& seed, const IkOptions& o) {
+  IkResult r;
+  Joints lo = arm.lower().array() + o.limit_margin, hi = arm.upper().array() - o.limit_margin;
+  Joints q = seed.cwiseMax(lo).cwiseMin(hi);
+  for (r.iterations = 0; r.iterations < o.max_iterations; ++r.iterations) {
+    Eigen::Matrix<double, 6, 1> e = pose_error(arm.tool(q), target);
+    r.position_error = e.head<3>().norm();
+    r.orientation_error = e.tail<3>().norm();
+    if (r.position_error < o.position_tolerance && (o.position_only || r.orientation_error < o.orientation_tolerance)) {
+      r.converged = true;
+      break;
+    }
+    Jacobian j = arm.jacobian(q);
+    if (o.position_only) {
+      j.bottomRows<3>().setZero();
+      e.tail<3>().setZero();
+    }
+    // Damped least squares: dq = J^T (J J^T + lambda^2 I)^-1 e. The damping keeps the step
+    // bounded near singularities (e.g. the straight-elbow pose e1 = 0).
+    const Eigen::Matrix<double, 6, 6> jjt = j * j.transpose() + o.damping * o.damping * Eigen::Matrix<double, 6, 6>::Identity();
+    Joints dq = j.transpose() * jjt.ldlt().solve(e);
+    const double largest = dq.cwiseAbs().maxCoeff();
+    if (largest > o.max_step) dq *= o.max_step / largest;
+    q = (q + dq).cwiseMax(lo).cwiseMin(hi);
+  }
+  r.q = q;
+  return r;
+}
+
+std::vector<Joints> cartesian_path(const ArmModel& arm, const Joints& q0, const Eigen::Isometry3d& target,
+                                   const std::string& what, double step, double step_angle, const IkOptions& options) {
+  const Eigen::Isometry3d start = arm.tool(q0);
+  const double distance = (target.translation() - start.translation()).norm();
+  const Eigen::Quaterniond qa(start.linear()), qb(target.linear());
+  const double angle = qa.angularDistance(qb);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(distance / step, angle / step_angle))));
+  std::vector<Joints> path;
+  path.reserve(static_cast<size_t>(n));
+  Joints q = q0;
+  for (int i = 1; i <= n; ++i) {
+    const double s = static_cast<double>(i) / n;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = qa.slerp(s, qb).toRotationMatrix();
+    pose.translation() = start.translation() + s * (target.translation() - start.translation());
+    IkResult r = solve_ik(arm, pose, q, options);
+    if (!r.converged)
+      throw Error(fmt::format(
+          "{}: target pose ({:.3f}, {:.3f}, {:.3f}) m is unreachable: waypoint {} of {} misses by {:.1f} mm / "
+          "{:.3f} rad within the joint limits",
+          what, target.translation().x(), target.translation().y(), target.translation().z(), i, n,
+          r.position_error * 1e3, r.orientation_error));
+    // A jump between neighbouring waypoints means IK switched branch: not a straight motion.
+    if ((r.q - q).cwiseAbs().maxCoeff() > 0.5)
+      throw Error(fmt::format("{}: the Cartesian path jumps between IK branches at waypoint {} of {}", what, i, n));
+    q = r.q;
+    path.push_back(q);
+  }
+  return path;
+}
+
+}  // namespace pipe::baxter

@@ -1,0 +1,32 @@
+// The robot's vocabulary: the mirroring paper's ten primitives (section 3.3, Fig. 8: a1 forward,
+// a2 backward, a3 left, a4 right, a5 up, a6 down, a7 clockwise, a8 counter-clockwise, a9 open,
+// a10 close) and the compatibility paper's atomic actions as the original system executed them
+// (notes/baxter-actions.md section 4, with the effective wrist displacements of push, neutral
+// and pull), all as MotionStep lists.
+#pragma once
+
+#include <pipe/vocab/robot.h>
+
+#include <filesystem>
+
+namespace pipe::baxter {
+
+struct PrimitiveOptions {
+  double translation_step = 0.01;  // m per move primitive
+  double rotation_step = 0.7854;   // rad per rotate primitive
+  double tool_offset = 0.142;      // m, flange -> fingertip centre of the Robotiq gripper
+  double grip_force = 60;          // N
+  double grip_speed = 0.05;        // m/s
+  double pause = 2.0;              // s between atomic actions
+  Eigen::VectorXd natural_pose;    // empty: the original init pose of the left arm
+};
+
+RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, const PrimitiveOptions& options);
+
+std::vector<Primitive> mirroring_primitives(double translation_step, double rotation_step, double gripper_seconds);
+std::vector<Primitive> atomic_actions();
+
+// The left-arm init pose of the original arm server (s0 .. w2, rad).
+Eigen::VectorXd original_init_pose();
+
+}  // namespace pipe::baxter

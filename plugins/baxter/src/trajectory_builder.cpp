@@ -1,0 +1,267 @@
+#include "trajectory_builder.h"
+
+#include "ik.h"
+#include "spline.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pipe::baxter {
+
+namespace {
+constexpr double kPregraspHeight = 0.07;  // m above the cap, as the original cap planner
+constexpr int kWrist = 6;                 // w2, the roll joint about the tool axis
+}  // namespace
+
+TrajectoryBuilder::TrajectoryBuilder(const RobotPrimitives& robot, const Eigen::Isometry3d& grasp_pose, ArmState start,
+                                     double dt, double velocity_scaling, double acceleration_limit)
+    : robot_(robot), arm_(robot.arm), grasp_pose_(grasp_pose), state_(start), dt_(dt), scaling_(velocity_scaling),
+      acceleration_limit_(acceleration_limit), initial_closed_(start.closed) {
+  if (!arm_.within_limits(start.q, -1e-9)) throw Error("trajectory: the start pose is outside the joint limits");
+  pieces_.push_back({{0.0}, {start.q}, false, ""});
+}
+
+double TrajectoryBuilder::duration() const { return now_; }
+
+double TrajectoryBuilder::segment_time(const Joints& a, const Joints& b) const {
+  const Joints v = Joints(robot_.arm.velocity_limits) * scaling_;
+  // A clamped cubic reaches 1.5x its mean speed; keep that under the limit.
+  const double t = 1.5 * ((b - a).cwiseAbs().cwiseQuotient(v)).maxCoeff();
+  return std::max(t, dt_);
+}
+
+void TrajectoryBuilder::hold(double seconds, const std::string& label) {
+  if (seconds <= 0) return;
+  now_ += seconds;
+  pieces_.push_back({{now_}, {state_.q}, false, label});
+}
+
+void TrajectoryBuilder::motion(const std::vector<Joints>& via, const std::string& label) {
+  if (via.empty()) return;
+  Piece p{{}, {}, true, label};
+  Joints last = state_.q;
+  for (const Joints& q : via) {
+    if ((q - last).cwiseAbs().maxCoeff() < 1e-9) continue;
+    now_ += segment_time(last, q);
+    p.times.push_back(now_);
+    p.via.push_back(q);
+    last = q;
+  }
+  if (p.via.empty()) return;
+  // Keep the piece's peak joint acceleration under the limit: time scaling by k divides
+  // accelerations by k^2 (capped: a piece never needs more than a few stretches).
+  const double t0 = pieces_.back().times.back();
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    std::vector<double> t{t0};
+    Eigen::MatrixXd points(static_cast<Eigen::Index>(p.via.size() + 1), 7);
+    points.row(0) = state_.q.transpose();
+    for (size_t k = 0; k < p.via.size(); ++k) {
+      t.push_back(p.times[k]);
+      points.row(static_cast<Eigen::Index>(k + 1)) = p.via[k].transpose();
+    }
+    const CubicSpline spline(t, points);
+    double peak = 0;
+    const int samples = 20 * static_cast<int>(t.size());
+    for (int k = 0; k <= samples; ++k)
+      peak = std::max(peak, spline.acceleration(t0 + (t.back() - t0) * k / samples).cwiseAbs().maxCoeff());
+    if (peak <= acceleration_limit_) break;
+    const double stretch = std::sqrt(peak / acceleration_limit_) * 1.05;
+    for (double& time : p.times) time = t0 + (time - t0) * stretch;
+  }
+  now_ = p.times.back();
+  state_.q = last;
+  pieces_.push_back(std::move(p));
+}
+
+void TrajectoryBuilder::command_gripper(bool close, double settle, const std::string& label) {
+  gripper_.push_back({now_, close});
+  state_.closed = close;
+  hold(std::max(settle, dt_), label);
+}
+
+void TrajectoryBuilder::rotate_wrist_to(double target, double settle, const std::string& label) {
+  const double lo = robot_.arm.lower[kWrist], hi = robot_.arm.upper[kWrist];
+  if (target < lo || target > hi)
+    throw Error(fmt::format("{}: wrist roll target {:.3f} rad is outside the joint limits [{}, {}]", label, target, lo, hi));
+  Joints q = state_.q;
+  q[kWrist] = target;
+  motion({q}, label);
+  hold(settle, label);
+}
+
+void TrajectoryBuilder::return_to_natural(const std::string& label) {
+  // Mirroring paper, 3.3: at a joint limit the arm first returns to its natural pose. Only the
+  // roll joint returns (the tool stays where it is); a closed gripper is opened first and closed
+  // again after, so that the return does not turn the lid back.
+  events_.push_back(fmt::format("joint limit of {}: return to the natural pose", robot_.arm.joint_names[kWrist]));
+  const bool was_closed = state_.closed;
+  const double gripper_time = robot_.gripper.stroke / robot_.gripper.speed + 0.3;
+  if (was_closed) command_gripper(false, gripper_time, label);
+  Joints q = state_.q;
+  q[kWrist] = robot_.arm.natural_pose[kWrist];
+  motion({q}, label);
+  if (was_closed) command_gripper(true, gripper_time, label);
+}
+
+void TrajectoryBuilder::add(const std::string& name, const std::string& where) {
+  const Primitive* p = robot_.find(name);
+  if (!p) {
+    std::string known;
+    for (const auto& x : robot_.primitives) known += x.name + " ";
+    for (const auto& x : robot_.actions) known += x.name + " ";
+    throw Error(fmt::format("{}: unknown primitive or action '{}' (known: {})", where, name, known));
+  }
+  add(*p, name);
+}
+
+void TrajectoryBuilder::add(const Primitive& p, const std::string& label) {
+  for (const MotionStep& s : p.steps) {
+    switch (s.kind) {
+      case MotionStep::Kind::Gripper:
+        command_gripper(s.close, s.seconds, label);
+        break;
+      case MotionStep::Kind::Wait:
+        hold(s.seconds, label);
+        break;
+      case MotionStep::Kind::WristTo:
+        rotate_wrist_to(s.angle, s.seconds, label);
+        break;
+      case MotionStep::Kind::Rotate: {
+        // The tool axis is the w2 axis, so a rotation about the tool is a w2 increment; with the
+        // tool pointing down, +angle (counter-clockwise seen from above) is a negative w2 turn.
+        const double lo = robot_.arm.lower[kWrist], hi = robot_.arm.upper[kWrist];
+        const double target = state_.q[kWrist] - s.angle;
+        if (target < lo || target > hi) return_to_natural(label);
+        rotate_wrist_to(state_.q[kWrist] - s.angle, s.seconds, label);
+        break;
+      }
+      case MotionStep::Kind::Translate: {
+        Eigen::Isometry3d target = arm_.tool(state_.q);
+        target.translation() += s.translation;
+        auto path = cartesian_path(arm_, state_.q, target, fmt::format("{} (translate)", label));
+        std::vector<Joints> via;
+        for (size_t i = 9; i < path.size(); i += 10) via.push_back(path[i]);
+        if (via.empty() || (via.back() - path.back()).norm() > 0) via.push_back(path.back());
+        motion(via, label);
+        hold(s.seconds, label);
+        break;
+      }
+      case MotionStep::Kind::ApproachCap: {
+        Eigen::Isometry3d above = grasp_pose_;
+        above.translation().z() += kPregraspHeight;
+        IkOptions options;
+        options.max_iterations = 1000;
+        IkResult r = solve_ik(arm_, above, robot_.arm.natural_pose, options);
+        if (!r.converged)
+          throw Error(fmt::format("{}: the pre-grasp pose ({:.3f}, {:.3f}, {:.3f}) m above the cap is unreachable "
+                                  "(misses by {:.1f} mm)",
+                                  label, above.translation().x(), above.translation().y(), above.translation().z(),
+                                  r.position_error * 1e3));
+        motion({r.q}, label);
+        auto path = cartesian_path(arm_, state_.q, grasp_pose_, fmt::format("{} (descend onto the cap)", label));
+        std::vector<Joints> via;
+        for (size_t i = 9; i < path.size(); i += 10) via.push_back(path[i]);
+        via.push_back(path.back());
+        motion(via, label);
+        hold(s.seconds, label);
+        break;
+      }
+    }
+  }
+}
+
+void TrajectoryBuilder::wait(double seconds, const std::string& label) { hold(seconds, label); }
+
+void TrajectoryBuilder::move_to(const Joints& q, const std::string& label) {
+  if (!arm_.within_limits(q)) throw Error(fmt::format("{}: joint target outside the limits", label));
+  motion({q}, label);
+}
+
+void TrajectoryBuilder::follow(const std::vector<Eigen::Isometry3d>& poses, const std::vector<double>& times,
+                               const std::vector<bool>& closed, const std::string& label, const std::string& where) {
+  if (poses.size() != times.size() || poses.size() != closed.size()) throw Error(where + ": poses, times and grip differ in length");
+  Piece p{{}, {}, true, label};
+  const double t0 = now_;
+  Joints q = state_.q;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    IkResult r = solve_ik(arm_, poses[i], q);
+    if (!r.converged)
+      throw Error(fmt::format("{}: target pose {} ({:.3f}, {:.3f}, {:.3f}) m is unreachable (misses by {:.1f} mm)", where, i,
+                              poses[i].translation().x(), poses[i].translation().y(), poses[i].translation().z(),
+                              r.position_error * 1e3));
+    q = r.q;
+    const double t = t0 + std::max(times[i] - times[0], 0.0) + dt_;
+    const double earliest = (p.times.empty() ? now_ : p.times.back()) + segment_time(p.via.empty() ? state_.q : p.via.back(), q);
+    p.times.push_back(std::max(t, earliest));
+    p.via.push_back(q);
+    if (closed[i] != state_.closed) {
+      gripper_.push_back({p.times.back(), closed[i]});
+      state_.closed = closed[i];
+    }
+  }
+  if (p.via.empty()) return;
+  now_ = p.times.back();
+  state_.q = p.via.back();
+  pieces_.push_back(std::move(p));
+}
+
+JointTrajectory TrajectoryBuilder::build() const {
+  // Group consecutive moving pieces into spline blocks that start from the preceding still pose.
+  std::vector<std::pair<double, double>> block_range;
+  std::vector<CubicSpline> splines;
+  std::vector<std::pair<double, std::string>> labels;  // (end time of piece, label)
+  for (size_t i = 1; i < pieces_.size();) {
+    if (!pieces_[i].moving) {
+      labels.push_back({pieces_[i].times.back(), pieces_[i].label});
+      ++i;
+      continue;
+    }
+    std::vector<double> t{pieces_[i - 1].times.back()};
+    std::vector<Joints> via{pieces_[i - 1].via.back()};
+    while (i < pieces_.size() && pieces_[i].moving) {
+      for (size_t k = 0; k < pieces_[i].times.size(); ++k) {
+        t.push_back(pieces_[i].times[k]);
+        via.push_back(pieces_[i].via[k]);
+      }
+      labels.push_back({pieces_[i].times.back(), pieces_[i].label});
+      ++i;
+    }
+    Eigen::MatrixXd points(static_cast<Eigen::Index>(via.size()), 7);
+    for (size_t k = 0; k < via.size(); ++k) points.row(static_cast<Eigen::Index>(k)) = via[k].transpose();
+    splines.emplace_back(t, points);
+    block_range.push_back({t.front(), t.back()});
+  }
+  JointTrajectory out;
+  out.joint_names = robot_.arm.joint_names;
+  const auto n = static_cast<Eigen::Index>(std::ceil(now_ / dt_ - 1e-9)) + 1;
+  out.time.resize(n);
+  out.positions.resize(n, 7);
+  out.gripper.resize(n);
+  out.labels.resize(static_cast<size_t>(n));
+  size_t block = 0, label = 0, grip = 0;
+  bool closed = initial_closed_;
+  Joints still = pieces_.front().via.front();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * dt_;
+    out.time[k] = t;
+    while (block < splines.size() && t > block_range[block].second) {
+      still = splines[block].position(block_range[block].second);
+      ++block;
+    }
+    if (block < splines.size() && t >= block_range[block].first)
+      out.positions.row(k) = splines[block].position(t).transpose();
+    else
+      out.positions.row(k) = still.transpose();
+    while (grip < gripper_.size() && gripper_[grip].time <= t + 1e-12) closed = gripper_[grip++].close;
+    out.gripper[k] = closed ? 0.0 : robot_.gripper.stroke;
+    while (label + 1 < labels.size() && t > labels[label].first + 1e-12) ++label;
+    out.labels[static_cast<size_t>(k)] = labels.empty() ? "" : labels[label].second;
+  }
+  return out;
+}
+
+}  // namespace pipe::baxter

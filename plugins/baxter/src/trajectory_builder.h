@@ -1,0 +1,77 @@
+// Turns primitives and atomic actions into one joint trajectory. Consecutive arm motions are
+// joined into one cubic B-spline through their via points (C2 across the junction, so two
+// primitives meet without a velocity or acceleration jump); the spline stops (zero velocity)
+// wherever the arm has to hold still: gripper actions and waits. When a rotation would drive
+// the wrist roll past its limit, the arm first returns that joint to the natural pose (mirroring
+// paper, section 3.3), releasing and re-closing the gripper if it holds something so that the
+// return does not undo the rotation.
+#pragma once
+
+#include "kinematics.h"
+
+#include <pipe/vocab/robot.h>
+
+#include <string>
+#include <vector>
+
+namespace pipe::baxter {
+
+struct ArmState {
+  Joints q = Joints::Zero();
+  bool closed = false;  // gripper commanded closed
+};
+
+class TrajectoryBuilder {
+ public:
+  // `grasp_pose`: where the tool must be to grasp the cap (used by ApproachCap).
+  TrajectoryBuilder(const RobotPrimitives& robot, const Eigen::Isometry3d& grasp_pose, ArmState start,
+                    double dt = 0.01, double velocity_scaling = 0.75, double acceleration_limit = 4.0);
+
+  // Appends a primitive or atomic action by name; throws pipe::Error naming `where` for an
+  // unknown name or an unreachable pose.
+  void add(const std::string& name, const std::string& where);
+  void add(const Primitive& p, const std::string& label);
+  void wait(double seconds, const std::string& label);
+  // Moves in joint space to q (e.g. the start of a recorded trajectory).
+  void move_to(const Joints& q, const std::string& label);
+  // Follows Cartesian tool poses in order (via points of one spline), with the gripper command.
+  void follow(const std::vector<Eigen::Isometry3d>& poses, const std::vector<double>& times,
+              const std::vector<bool>& closed, const std::string& label, const std::string& where);
+
+  const ArmState& state() const { return state_; }
+  double duration() const;
+  // Events such as joint-limit returns, in order.
+  const std::vector<std::string>& events() const { return events_; }
+  JointTrajectory build() const;
+
+ private:
+  struct Piece {
+    std::vector<double> times;  // absolute, increasing
+    std::vector<Joints> via;    // one per time
+    bool moving = false;        // part of a spline block
+    std::string label;
+  };
+  struct GripperEvent {
+    double time;
+    bool close;
+  };
+  void hold(double seconds, const std::string& label);
+  void motion(const std::vector<Joints>& via, const std::string& label);
+  void command_gripper(bool close, double settle, const std::string& label);
+  void rotate_wrist_to(double target, double settle, const std::string& label);
+  void return_to_natural(const std::string& label);
+  double segment_time(const Joints& a, const Joints& b) const;
+
+  const RobotPrimitives& robot_;
+  ArmModel arm_;
+  Eigen::Isometry3d grasp_pose_;
+  ArmState state_;
+  double dt_, scaling_, acceleration_limit_;  // s, fraction of the velocity limits, rad/s^2
+  double now_ = 0;
+  std::vector<Piece> pieces_;
+  std::vector<GripperEvent> gripper_;
+  bool initial_closed_;
+  std::vector<std::string> events_;
+};
+
+}  // namespace pipe::baxter
