@@ -61,7 +61,7 @@ void write_world(const Value& value, const fs::path& path) {
                        {"tab_half_width", b.tab_half_width}, {"lid_stiffness", b.lid_stiffness},
                        {"lid_travel", b.lid_travel}, {"thread_torque", b.thread_torque},
                        {"release_angle", b.release_angle}, {"retention_force", b.retention_force},
-                       {"friction", b.friction}});
+                       {"friction", b.friction}, {"taper", b.taper}});
   const auto& p = w.physics;
   const auto& s = w.sensor;
   json j = {{"bottles", bottles},
@@ -69,11 +69,12 @@ void write_world(const Value& value, const fs::path& path) {
              {{"dt", p.dt}, {"arm_stiffness", p.arm_stiffness}, {"pose_error", p.pose_error},
               {"yaw_error", p.yaw_error}, {"friction_spread", p.friction_spread},
               {"torque_spread", p.torque_spread}, {"grip_force_spread", p.grip_force_spread},
-              {"threshold_spread", p.threshold_spread}, {"cap_position", arr<3>(p.cap_position)},
+              {"threshold_spread", p.threshold_spread}, {"stiffness_spread", p.stiffness_spread}, {"cap_position", arr<3>(p.cap_position)},
               {"grasp_yaw", p.grasp_yaw}, {"ratchet_torque", p.ratchet_torque}}},
             {"sensor",
              {{"offset", arr<6>(s.offset)}, {"payload_lever", arr<3>(s.payload_lever)},
-              {"payload_error", s.payload_error}, {"motion_gain", arr<6>(s.motion_gain)},
+              {"payload_error", s.payload_error}, {"motion_gain", arr<6>(s.motion_gain)}, {"base_bias", arr<3>(s.base_bias)},
+              {"height_gain", arr<6>(s.height_gain)},
               {"noise", arr<6>(s.noise)}, {"noise_correlation", s.noise_correlation}}}};
   io::write_json(path, j);
 }
@@ -100,6 +101,7 @@ ValuePtr read_world(const fs::path& path, int) {
       b.release_angle = bj.at("release_angle").get<double>();
       b.retention_force = bj.at("retention_force").get<double>();
       b.friction = bj.at("friction").get<double>();
+      b.taper = bj.at("taper").get<double>();
       w->bottles.push_back(b);
     }
     const json& p = j.at("physics");
@@ -111,6 +113,7 @@ ValuePtr read_world(const fs::path& path, int) {
     w->physics.torque_spread = p.at("torque_spread").get<double>();
     w->physics.grip_force_spread = p.at("grip_force_spread").get<double>();
     w->physics.threshold_spread = p.at("threshold_spread").get<double>();
+    w->physics.stiffness_spread = p.at("stiffness_spread").get<double>();
     w->physics.cap_position = arr<3>(p, "cap_position");
     w->physics.grasp_yaw = p.at("grasp_yaw").get<double>();
     w->physics.ratchet_torque = p.at("ratchet_torque").get<double>();
@@ -119,6 +122,8 @@ ValuePtr read_world(const fs::path& path, int) {
     w->sensor.payload_lever = arr<3>(s, "payload_lever");
     w->sensor.payload_error = s.at("payload_error").get<double>();
     w->sensor.motion_gain = arr<6>(s, "motion_gain");
+    w->sensor.base_bias = arr<3>(s, "base_bias");
+    w->sensor.height_gain = arr<6>(s, "height_gain");
     w->sensor.noise = arr<6>(s, "noise");
     w->sensor.noise_correlation = s.at("noise_correlation").get<double>();
     return ValuePtr(std::move(w));

@@ -15,7 +15,7 @@ struct PrimitiveOptions {
   double translation_step = 0.01;  // m per move primitive
   double rotation_step = 0.7854;   // rad per rotate primitive
   double tool_offset = 0.142;      // m, flange -> fingertip centre of the Robotiq gripper
-  double grip_force = 60;          // N
+  double grip_force = 100;         // N
   double grip_speed = 0.05;        // m/s
   double pause = 2.0;              // s between atomic actions
   Eigen::VectorXd natural_pose;    // empty: the original init pose of the left arm

@@ -14,6 +14,7 @@ namespace pipe::baxter {
 
 namespace {
 constexpr double kPregraspHeight = 0.07;  // m above the cap, as the original cap planner
+constexpr double kPregraspSettle = 0.2;  // s between the two motions of the approach
 constexpr int kWrist = 6;                 // w2, the roll joint about the tool axis
 }  // namespace
 
@@ -162,6 +163,7 @@ void TrajectoryBuilder::add(const Primitive& p, const std::string& label) {
                                   label, above.translation().x(), above.translation().y(), above.translation().z(),
                                   r.position_error * 1e3));
         motion({r.q}, label);
+        hold(kPregraspSettle, label);  // joint-space move and Cartesian descent are two plans
         auto path = cartesian_path(arm_, state_.q, grasp_pose_, fmt::format("{} (descend onto the cap)", label));
         std::vector<Joints> via;
         for (size_t i = 9; i < path.size(); i += 10) via.push_back(path[i]);

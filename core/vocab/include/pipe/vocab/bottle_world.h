@@ -36,6 +36,7 @@ struct BottleSpec {
   double release_angle = 3.0;    // rad of unscrewing after which the lid is free
   double retention_force = 2.0;  // N a free lid still needs to come off
   double friction = 0.6;         // finger-cap friction coefficient
+  double taper = 0.015;          // axial over radial force of the fingers on the cap's chamfer
   std::string id() const { return paper + "/" + std::to_string(number); }
 };
 
@@ -49,9 +50,10 @@ struct WorldPhysics {
   double torque_spread = 0.15;        // relative std of the thread torque per trial
   double grip_force_spread = 0.10;    // relative std of the grip force per trial
   double threshold_spread = 0.10;     // relative std of the lock thresholds per trial
+  double stiffness_spread = 0.20;     // relative std of the arm stiffness per trial
   Eigen::Vector3d cap_position = Eigen::Vector3d(0.60, 0.29, 0.10);  // cap top centre, robot base
   double grasp_yaw = 0;               // rad about the base z of the fingers' closing direction
-  double ratchet_torque = 0.05;       // N m of a push lid's outer shell turning freely
+  double ratchet_torque = 0.5;        // N m of a push lid's outer shell turning freely
 };
 
 // The wrist wrench reading: the estimate's offset, a payload mismatch of the gravity
@@ -62,6 +64,8 @@ struct SensorModel {
   Eigen::Vector3d payload_lever = Eigen::Vector3d::Zero();  // m, payload centre in the tool frame
   double payload_error = 0;    // kg the gravity compensation gets wrong
   Eigen::Matrix<double, 6, 1> motion_gain = Eigen::Matrix<double, 6, 1>::Zero();  // per unit tool speed
+  Eigen::Vector3d base_bias = Eigen::Vector3d::Zero();  // N, a force error fixed in the base frame
+  Eigen::Matrix<double, 6, 1> height_gain = Eigen::Matrix<double, 6, 1>::Zero();  // per m of tool height above the cap
   Eigen::Matrix<double, 6, 1> noise = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std
   double noise_correlation = 0.98;  // AR(1) coefficient per step
 };

@@ -1,0 +1,293 @@
+#include "bottle_sim.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pipe::baxter {
+
+Executor::~Executor() = default;
+
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr double kLidOffLift = 0.005;   // m of lift after which a free lid is off the thread
+constexpr double kPadCompression = 0.0005;  // m the finger pads give on a cap
+constexpr double kFingerReach = 0.004;  // m above the cap top the finger pads still hold
+constexpr double kMinRoll = 1e-4;       // rad per step below which the wrist is not turning
+
+double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+double tool_roll(const Eigen::Isometry3d& tool) { return std::atan2(tool.linear()(1, 0), tool.linear()(0, 0)); }
+
+}  // namespace
+
+TrialPhysics TrialPhysics::draw(const BottleWorld& w, const BottleSpec& b, double grip_force, std::mt19937_64* rng) {
+  TrialPhysics t;
+  t.friction = b.friction;
+  t.thread_torque = b.thread_torque;
+  t.grip_force = grip_force;
+  t.push_threshold = b.push_threshold;
+  t.pinch_threshold = b.pinch_threshold;
+  t.arm_stiffness = w.physics.arm_stiffness;
+  if (!rng) return t;
+  std::normal_distribution<double> n(0, 1);
+  auto spread = [&](double mean, double relative) { return std::max(0.05 * mean, mean * (1 + relative * n(*rng))); };
+  t.cap_error = Eigen::Vector3d(n(*rng), n(*rng), 0.5 * n(*rng)) * w.physics.pose_error;
+  t.tab_offset = w.physics.yaw_error * n(*rng);
+  t.friction = spread(b.friction, w.physics.friction_spread);
+  t.thread_torque = spread(b.thread_torque, w.physics.torque_spread);
+  t.grip_force = spread(grip_force, w.physics.grip_force_spread);
+  t.push_threshold = spread(b.push_threshold, w.physics.threshold_spread);
+  t.pinch_threshold = spread(b.pinch_threshold, w.physics.threshold_spread);
+  t.arm_stiffness = spread(w.physics.arm_stiffness, w.physics.stiffness_spread);
+  return t;
+}
+
+SimulatedBottle::SimulatedBottle(const RobotPrimitives& robot, const BottleWorld& world, const std::string& bottle_id,
+                                 const Joints& start, std::mt19937_64* rng)
+    : robot_(robot), arm_(robot.arm), bottle_(world.bottle(bottle_id)), world_(world.physics), sensor_(world.sensor),
+      trial_(TrialPhysics::draw(world, bottle_, robot.gripper.force, rng)), rng_(rng), q_(start),
+      opening_(robot.gripper.stroke) {
+  cap_top_ = world_.cap_position + trial_.cap_error;
+  const Eigen::Isometry3d tool = arm_.tool(q_);
+  roll_ = tool_roll(tool);
+  last_tool_ = tool.translation();
+  // The tabs lie along the fingers' closing direction of the nominal grasp, up to the error.
+  lid_angle_ = 0;
+  grasp_position_ = grasp_pose().translation();
+  if (rng_) {  // start the sensor noise in its stationary distribution
+    std::normal_distribution<double> n(0, 1);
+    for (int i = 0; i < 6; ++i) noise_[i] = sensor_.noise[i] * n(*rng_);
+  }
+}
+
+Eigen::Isometry3d SimulatedBottle::grasp_pose() const {
+  // The perceived grasp: fingertip centre at the cap's mid height, tool pointing down, from the
+  // nominal cap position (the robot does not know the trial's error).
+  Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
+  g.linear() = Eigen::AngleAxisd(world_.grasp_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+               Eigen::Vector3d(1, -1, -1).asDiagonal();
+  g.translation() = world_.cap_position - Eigen::Vector3d(0, 0, bottle_.cap_height / 2);
+  return g;
+}
+
+void SimulatedBottle::event(const std::string& what) {
+  events_.push_back(fmt::format("{:.2f} s: {}", time_, what));
+}
+
+void SimulatedBottle::run(const JointTrajectory& t) {
+  if (t.samples() == 0) return;
+  if (t.positions.cols() != 7) throw Error("trajectory: expected 7 joint columns");
+  const Joints first = t.positions.row(0).transpose();
+  if ((first - q_).cwiseAbs().maxCoeff() > 1e-3)
+    throw Error(fmt::format("trajectory: starts {:.4f} rad away from the robot's current joints",
+                            (first - q_).cwiseAbs().maxCoeff()));
+  for (Eigen::Index k = 0; k < t.samples(); ++k) {
+    const double dt = k == 0 ? world_.dt : t.time[k] - t.time[k - 1];
+    const Joints q = t.positions.row(k).transpose();
+    if (!arm_.within_limits(q, -1e-6)) throw Error(fmt::format("trajectory: sample {} is outside the joint limits", k));
+    step(q, t.gripper[k] < 0.5 * robot_.gripper.stroke, dt, t.labels[static_cast<size_t>(k)]);
+  }
+}
+
+void SimulatedBottle::step(const Joints& q, bool close, double dt, const std::string& label) {
+  time_ += dt;
+  q_ = q;
+  const Eigen::Isometry3d tool = arm_.tool(q);
+  const Eigen::Vector3d p = tool.translation() - cap_top_;
+  const double speed = (tool.translation() - last_tool_).norm() / dt;
+  last_tool_ = tool.translation();
+  const double new_roll = tool_roll(tool);
+  const double droll = wrap(new_roll - wrap(roll_));
+  roll_ += droll;
+  const double radius = bottle_.cap_diameter / 2;
+  const double k_arm = trial_.arm_stiffness;
+  const double grip_capacity = 2 * trial_.friction * trial_.grip_force;  // N, two finger contacts
+
+  // Fingers.
+  if (close != command_closed_) {
+    command_closed_ = close;
+    if (!close && grasped_) {
+      grasped_ = false;
+      event(lid_off_ ? "released the lid" : "released the cap");
+    }
+    if (!close) closed_on_nothing_ = false;
+  }
+  const double travel = robot_.gripper.speed * dt;
+  if (!close) {
+    opening_ = std::min(robot_.gripper.stroke, opening_ + travel);
+  } else if (!grasped_) {
+    const double next = std::max(0.0, opening_ - travel);
+    const double contact = bottle_.cap_diameter - kPadCompression;
+    if (!closed_on_nothing_ && opening_ > contact && next <= contact) {
+      const double lateral = p.head<2>().norm();
+      const bool in_band = p.z() <= kFingerReach && p.z() >= -bottle_.cap_height - kFingerReach;
+      if (in_band && !lid_off_ && lateral <= (robot_.gripper.stroke - bottle_.cap_diameter) / 2) {
+        grasped_ = true;
+        grasp_z_ = p.z();
+        grasp_xy_ = p.head<2>();
+        opening_ = contact;
+        held_torque_ = released_wrench_[5];  // a wind-up still held by stiction is now held by the cap
+        event("fingers closed on the cap");
+      } else {
+        closed_on_nothing_ = true;
+        opening_ = next;
+        event(in_band ? "missed the cap" : "closed the gripper away from the cap");
+      }
+    } else if (grasped_) {
+      opening_ = contact;
+    } else {
+      opening_ = next;
+    }
+  }
+
+  Eigen::Vector3d force_on_tool = Eigen::Vector3d::Zero();  // base frame
+  axial_force_ = 0;
+  if (grasped_) {
+    // Axial: depth below where the fingers took hold (positive = pressing down).
+    const double depth = grasp_z_ - p.z();
+    double axial = 0;
+    if (lid_off_) {
+      axial = 0;
+      held_torque_ = 0;  // a free lid turns with the fingers: the wind-up unwinds
+    } else if (depth >= 0) {
+      const double lid = bottle_.lock == LockType::PushAndTwist
+                             ? std::min(bottle_.lid_travel, k_arm * depth / (k_arm + bottle_.lid_stiffness))
+                             : 0.0;
+      axial = k_arm * (depth - lid);
+      // Fingers closing on the cap's chamfer press it down (and the tool up).
+      axial += bottle_.taper * trial_.grip_force;
+    } else if (released_) {
+      lid_lift_ = -depth;
+      axial = -bottle_.retention_force;
+      if (lid_lift_ >= kLidOffLift && !lid_off_) {
+        lid_off_ = true;
+        event("lid off");
+      }
+    } else {
+      axial = k_arm * depth;
+    }
+    if (std::abs(axial) > grip_capacity) {
+      // The fingers slide along the cap until friction carries the force.
+      const double excess = (std::abs(axial) - grip_capacity) / k_arm;
+      grasp_z_ += axial > 0 ? -excess : excess;
+      axial = std::copysign(grip_capacity, axial);
+      if (grasp_z_ > kFingerReach) {
+        grasped_ = false;
+        closed_on_nothing_ = true;
+        held_torque_ = 0;
+        event("the fingers slid off the cap");
+      }
+    }
+    axial_force_ = axial;
+    // Lateral: the compliant arm pulls on the held cap.
+    Eigen::Vector2d lateral = k_arm * (p.head<2>() - grasp_xy_);
+    if (lateral.norm() > grip_capacity) {
+      grasp_xy_ = p.head<2>() - lateral.normalized() * grip_capacity / k_arm;
+      lateral = lateral.normalized() * grip_capacity;
+      if ((p.head<2>() - grasp_xy_).norm() > radius && grasped_) {
+        grasped_ = false;
+        closed_on_nothing_ = true;
+        event("a sideways move pulled the fingers off the cap");
+      }
+    }
+    force_on_tool = Eigen::Vector3d(-lateral.x(), -lateral.y(), axial);
+    // A push lid no longer pressed disengages its inner cap: the outer shell can only hold the
+    // ratchet's torque.
+    if (bottle_.lock == LockType::PushAndTwist && axial < trial_.push_threshold &&
+        std::abs(held_torque_) > world_.ratchet_torque)
+      held_torque_ = std::copysign(world_.ratchet_torque, held_torque_);
+
+    // Rotation about the cap axis (+ = counter-clockwise from above = unscrewing).
+    if (grasped_ && !lid_off_ && std::abs(droll) > kMinRoll) {
+      const double capacity = grip_capacity * radius;  // N m
+      bool thread_free = true;
+      bool ratchet = false;
+      if (bottle_.lock == LockType::PushAndTwist) {
+        thread_free = axial >= trial_.push_threshold;
+        ratchet = !thread_free;
+      } else if (bottle_.lock == LockType::PinchAndTwist) {
+        const double misalignment = std::abs(std::remainder(roll_ - (lid_angle_ + trial_.tab_offset), M_PI));
+        thread_free = misalignment <= bottle_.tab_half_width && trial_.grip_force >= trial_.pinch_threshold;
+      }
+      double needed = trial_.thread_torque;
+      if (droll < 0 && unscrewed_ <= 0) thread_free = false, ratchet = false;  // already tight
+      if (ratchet) {
+        lid_angle_ += droll;  // the outer shell turns, the inner cap does not
+        held_torque_ = std::copysign(world_.ratchet_torque, droll);
+        if (slipping_) slipping_ = false;
+      } else if (thread_free && needed <= capacity) {
+        lid_angle_ += droll;
+        unscrewed_ = std::max(0.0, unscrewed_ + droll);
+        held_torque_ = std::copysign(needed, droll);
+        slipping_ = false;
+        if (!released_ && unscrewed_ >= bottle_.release_angle) {
+          released_ = true;
+          event("thread released");
+        }
+      } else {
+        held_torque_ = std::copysign(capacity, droll);
+        if (!slipping_) event(thread_free ? "grip slip: the thread torque exceeds the grip" : "grip slip: the lid is locked");
+        slipping_ = true;
+      }
+    }
+  }
+  Eigen::Matrix<double, 6, 1> contact;
+  if (grasped_) {
+    contact.head<3>() = tool.linear().transpose() * force_on_tool;
+    contact.tail<3>() = Eigen::Vector3d(0, 0, held_torque_);  // about the tool axis
+    released_wrench_ = contact;
+  } else {
+    // The arm's series-elastic deflection stays, held by joint stiction, after the fingers let
+    // go, until the arm moves again (the recordings keep Fz and Tz through ungrasp and neutral
+    // until the next motion).
+    if (speed > 1e-3 || std::abs(droll) > kMinRoll) released_wrench_.setZero();
+    held_torque_ = 0;
+    contact = released_wrench_;
+  }
+
+  SensorSample s;
+  s.time = time_;
+  s.wrench = sense(tool, speed + 0.01 * std::abs(droll) / dt, contact);
+  const auto& g = robot_.gripper;
+  s.gripper = std::round(g.reading_open + (g.reading_closed - g.reading_open) * (1 - opening_ / g.stroke));
+  s.label = label;
+  log_.push_back(std::move(s));
+}
+
+Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool, double speed,
+                                                   const Eigen::Matrix<double, 6, 1>& contact) {
+  Eigen::Matrix<double, 6, 1> r = sensor_.offset + contact;
+  // Gravity compensation with a wrong payload: the residual weight seen in the tool frame.
+  const Eigen::Vector3d weight = tool.linear().transpose() * Eigen::Vector3d(0, 0, -sensor_.payload_error * kGravity);
+  r.head<3>() += weight;
+  r.tail<3>() += sensor_.payload_lever.cross(weight);
+  // A force error fixed in the base frame turns with the wrist in the tool frame, and the
+  // gravity-model error changes with the arm's configuration, linearised in the tool height
+  // about the grasp pose.
+  r.head<3>() += tool.linear().transpose() * sensor_.base_bias;
+  r += sensor_.height_gain * (tool.translation().z() - grasp_position_.z());
+  // Unmodelled joint friction while moving appears in the wrench estimate.
+  r += sensor_.motion_gain * std::min(speed, 1.0);
+  if (rng_) {
+    std::normal_distribution<double> n(0, 1);
+    const double rho = sensor_.noise_correlation, innovation = std::sqrt(1 - rho * rho);
+    for (int i = 0; i < 6; ++i) noise_[i] = rho * noise_[i] + innovation * sensor_.noise[i] * n(*rng_);
+    r += noise_;
+  }
+  return r;
+}
+
+Eigen::VectorXd SimulatedBottle::observation() const {
+  Eigen::VectorXd o = Eigen::VectorXd::Zero(7);
+  if (log_.empty()) return o;
+  o.head<6>() = log_.back().wrench;
+  o[6] = log_.back().gripper / 255.0;
+  return o;
+}
+
+}  // namespace pipe::baxter

@@ -1,0 +1,94 @@
+// The simulated bottle world, the default execution backend. The right hand holds the bottle
+// still with its cap at a known place; the left arm's tool acts on the cap through the
+// mechanics of its lock:
+//  - push-and-twist: the thread turns only while the axial force on the lid exceeds the
+//    threshold; otherwise the outer shell ratchets freely;
+//  - pinch-and-twist: the thread turns only while the fingers squeeze the tabs, i.e. the
+//    closing axis lies within the tabs' angle and the grip force exceeds the threshold;
+//  - the fingers slip when grip force x friction (two contacts at the cap radius) cannot carry
+//    the thread torque, and slide along the cap when they cannot carry the axial force;
+//  - the lid is free after enough unscrewing, and comes off when pulled up.
+// The arm is position-controlled and compliant: a tool displaced from where it holds the cap
+// exerts stiffness x displacement. Noise comes from physical quantities drawn per trial (cap
+// position error, tab orientation, friction, thread torque, grip force, lock thresholds) and
+// the wrist sensor's own model; nothing draws a success.
+#pragma once
+
+#include "executor.h"
+#include "kinematics.h"
+
+#include <pipe/vocab/bottle_world.h>
+#include <pipe/vocab/robot.h>
+
+#include <random>
+
+namespace pipe::baxter {
+
+// The per-trial physical draw; `nominal` gives the mean values (no noise).
+struct TrialPhysics {
+  Eigen::Vector3d cap_error = Eigen::Vector3d::Zero();
+  double tab_offset = 0;
+  double friction = 0, thread_torque = 0, grip_force = 0, push_threshold = 0, pinch_threshold = 0;
+  double arm_stiffness = 0;
+  static TrialPhysics draw(const BottleWorld& world, const BottleSpec& bottle, double grip_force, std::mt19937_64* rng);
+};
+
+class SimulatedBottle final : public Executor {
+ public:
+  // rng == nullptr: nominal physics and a noiseless sensor.
+  SimulatedBottle(const RobotPrimitives& robot, const BottleWorld& world, const std::string& bottle_id,
+                  const Joints& start, std::mt19937_64* rng);
+
+  Joints joints() const override { return q_; }
+  bool gripper_closed() const override { return command_closed_; }
+  Eigen::Isometry3d grasp_pose() const override;
+  void run(const JointTrajectory& trajectory) override;
+  Eigen::VectorXd observation() const override;
+  const std::vector<SensorSample>& log() const override { return log_; }
+  bool task_complete() const override { return lid_off_; }
+  std::vector<std::string> events() const override { return events_; }
+
+  // Inspection for tests and reports.
+  double unscrewed() const { return unscrewed_; }  // rad of thread turned
+  bool grasped() const { return grasped_; }
+  double axial_force() const { return axial_force_; }
+  const BottleSpec& bottle() const { return bottle_; }
+  const TrialPhysics& physics() const { return trial_; }
+
+ private:
+  void step(const Joints& q, bool close, double dt, const std::string& label);
+  void event(const std::string& what);
+  Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, const Eigen::Matrix<double, 6, 1>& contact);
+  Eigen::Vector3d grasp_position_;  // perceived grasp point, where the sensor model is linearised
+
+  const RobotPrimitives& robot_;
+  ArmModel arm_;
+  BottleSpec bottle_;
+  WorldPhysics world_;
+  SensorModel sensor_;
+  TrialPhysics trial_;
+  std::mt19937_64* rng_;
+  Eigen::Vector3d cap_top_;  // true cap top centre
+
+  Joints q_;
+  double time_ = 0;
+  bool command_closed_ = false;
+  double opening_;          // m
+  bool grasped_ = false, closed_on_nothing_ = false;
+  double grasp_z_ = 0;      // tool z relative to the cap top when the fingers closed
+  Eigen::Vector2d grasp_xy_ = Eigen::Vector2d::Zero();
+  double roll_ = 0;         // unwrapped tool roll about the base z
+  double lid_angle_ = 0;    // outer lid angle about the base z
+  double unscrewed_ = 0;
+  double lid_lift_ = 0;
+  bool lid_off_ = false, released_ = false, slipping_ = false;
+  double held_torque_ = 0;  // torque wound up in the wrist while it holds a resisting lid
+  double axial_force_ = 0;
+  Eigen::Matrix<double, 6, 1> released_wrench_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> noise_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Vector3d last_tool_ = Eigen::Vector3d::Zero();
+  std::vector<SensorSample> log_;
+  std::vector<std::string> events_;
+};
+
+}  // namespace pipe::baxter

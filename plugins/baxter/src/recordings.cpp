@@ -1,0 +1,76 @@
+#include "recordings.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace pipe::baxter {
+
+std::vector<SensorSample> read_recording(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw Error(fmt::format("{}: cannot open", csv.string()));
+  std::vector<SensorSample> out;
+  std::string line;
+  double t0 = std::nan("");
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (line.back() == ',') cells.push_back("");
+    if (cells.size() != 10)
+      throw Error(fmt::format("{}: line {} has {} fields, expected 10 (sec, nsec, Fx..Tz, gripper, action)", csv.string(),
+                              number, cells.size()));
+    SensorSample s;
+    try {
+      const double t = std::stod(cells[0]) + 1e-9 * std::stod(cells[1]);
+      if (std::isnan(t0)) t0 = t;
+      s.time = t - t0;
+      for (int i = 0; i < 6; ++i) s.wrench[i] = std::stod(cells[static_cast<size_t>(i) + 2]);
+      s.gripper = std::stod(cells[8]);
+    } catch (const std::exception&) {
+      throw Error(fmt::format("{}: line {} has a field that is not a number", csv.string(), number));
+    }
+    s.label = cells[9];
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::vector<std::string> action_sequence(const std::vector<SensorSample>& samples) {
+  std::vector<std::string> seq;
+  std::string last;
+  for (const auto& s : samples) {
+    if (s.label != last && !s.label.empty() && s.label != "end") seq.push_back(s.label);
+    last = s.label;
+  }
+  return seq;
+}
+
+std::map<std::string, ChannelStats> per_action_stats(const std::vector<std::vector<SensorSample>>& logs) {
+  std::map<std::string, ChannelStats> stats;
+  std::map<std::string, Eigen::Matrix<double, 7, 1>> sq;
+  for (const auto& log : logs)
+    for (const auto& s : log) {
+      Eigen::Matrix<double, 7, 1> v;
+      v.head<6>() = s.wrench;
+      v[6] = s.gripper;
+      auto& st = stats[s.label];
+      st.mean += v;
+      auto& q = sq.try_emplace(s.label, Eigen::Matrix<double, 7, 1>::Zero()).first->second;
+      q += v.cwiseProduct(v);
+      ++st.samples;
+    }
+  for (auto& [label, st] : stats) {
+    const double n = static_cast<double>(st.samples);
+    st.mean /= n;
+    st.stddev = (sq[label] / n - st.mean.cwiseProduct(st.mean)).cwiseMax(0).cwiseSqrt();
+  }
+  return stats;
+}
+
+}  // namespace pipe::baxter

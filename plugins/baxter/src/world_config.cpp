@@ -1,0 +1,122 @@
+#include "world_config.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace pipe::baxter {
+
+namespace {
+
+// Cap diameters follow from the closed gripper readings of robot/*.csv (gPOA 98 on bottle64,
+// 135 on bottle68, 115 on bottle69, with 12 = open = 85 mm and 255 = closed).
+double diameter_from_reading(double reading) { return 0.085 * (1.0 - (reading - 12.0) / (255.0 - 12.0)); }
+
+BottleSpec push_bottle(std::string paper, int number, std::string description, std::string recording, double diameter,
+                       double threshold, double release) {
+  BottleSpec b;
+  b.paper = std::move(paper);
+  b.number = number;
+  b.description = std::move(description);
+  b.recording = std::move(recording);
+  b.lock = LockType::PushAndTwist;
+  b.cap_diameter = diameter;
+  b.push_threshold = threshold;
+  b.release_angle = release;
+  return b;
+}
+
+}  // namespace
+
+BottleWorld default_world() {
+  BottleWorld w;
+  const double d64 = diameter_from_reading(98), d68 = diameter_from_reading(135), d69 = diameter_from_reading(115);
+  // Compatibility paper (section VI-A, Fig. 3): 1, 3, 4 push-and-twist, 2 pinch-and-twist, 5 no lock.
+  // Bottle 1 needs two push-and-twist turns (discussion c): its release angle exceeds one twist.
+  // bottle64 of robot/*.csv needed two push-twist cycles in every recording: it is Bottle 1.
+  w.bottles.push_back(push_bottle("compatibility", 1, "push-and-twist, needs two turns", "bottle64", d64, 3.0, 4.2));
+  BottleSpec pinch;
+  pinch.paper = "compatibility";
+  pinch.number = 2;
+  pinch.description = "pinch-and-twist: squeeze the two tabs while turning";
+  pinch.recording = "bottle68";
+  pinch.lock = LockType::PinchAndTwist;
+  pinch.cap_diameter = d68;
+  pinch.pinch_threshold = 25;
+  pinch.tab_half_width = 0.35;
+  pinch.release_angle = 2.2;
+  w.bottles.push_back(pinch);
+  w.bottles.push_back(push_bottle("compatibility", 3, "push-and-twist", "", 0.052, 3.0, 2.2));
+  w.bottles.push_back(push_bottle("compatibility", 4, "push-and-twist, smaller cap", "", 0.046, 3.5, 2.2));
+  BottleSpec plain;
+  plain.paper = "compatibility";
+  plain.number = 5;
+  plain.description = "no safety lock";
+  plain.recording = "bottle69";
+  plain.cap_diameter = d69;
+  plain.release_angle = 2.2;
+  w.bottles.push_back(plain);
+  // Mirroring paper (section 4.4): its Bottle 1 is the demonstrated push-to-open bottle, Bottle 2
+  // another push-to-open bottle of a different shape and size, Bottle 3 one without a lock.
+  w.bottles.push_back(push_bottle("mirroring", 1, "demonstrated push-to-open bottle", "bottle64", d64, 3.0, 2.2));
+  BottleSpec m2 = push_bottle("mirroring", 2, "push-to-open, different shape and size", "", 0.044, 3.5, 2.6);
+  m2.cap_height = 0.016;
+  w.bottles.push_back(m2);
+  BottleSpec m3 = plain;
+  m3.paper = "mirroring";
+  m3.number = 3;
+  m3.recording = "";
+  m3.cap_diameter = 0.052;
+  w.bottles.push_back(m3);
+  // The wound-up wrist torque of the recordings' twists (Tz about 1.4 N m above its rest value).
+  for (auto& b : w.bottles) b.thread_torque = 1.5;
+  w.bottles[1].taper = 0.01;   // the pinch bottle's tabs are nearly straight
+  w.bottles[4].taper = 0.005;  // the plain cap is cylindrical
+  w.bottles[7].taper = 0.005;
+
+  // Sensor model calibrated on robot/*.csv: the offset is the mean reading at the cap with the
+  // gripper open and no contact ('move' segments, all three bottles), less the gravity term of
+  // the payload error in that (tool down) orientation.
+  w.physics.arm_stiffness = 450;
+  SensorModel& s = w.sensor;
+  s.payload_error = 0.3;
+  s.payload_lever = Eigen::Vector3d(0, 0, 0.05);
+  const double gravity_z = s.payload_error * 9.81;  // tool z down: the error reads +m g on Fz
+  // Before and after a twist (w2 = 0 and -3 rad) Fy reads 2.4 and -0.5 N: a force error of
+  // about 1.45 N fixed in the base frame.
+  s.base_bias = Eigen::Vector3d(0.2, -1.45, 0);  // tool down, yaw 0: reads (0.2, +1.45) N
+  s.offset << -7.1 - 0.2, 2.4 - 1.45, 9.2 - gravity_z, -0.01, -1.5, 0.26;
+  // The 9 cm pull raises Fx by ~3 N and Ty by ~1 N m (pull segments against 'move').
+  s.height_gain << 33, 0, 0, 0, 11, 0;
+  s.motion_gain << -20, 8, -10, -1.5, -4, 0.6;
+  s.noise << 0.9, 0.7, 0.5, 0.22, 0.3, 0.15;
+  s.noise_correlation = 0.99;
+  return w;
+}
+
+void validate_world(const BottleWorld& w) {
+  auto positive = [](const BottleSpec& b, const char* field, double v) {
+    if (!(v > 0) || !std::isfinite(v)) throw Error(fmt::format("bottle {}: {} must be positive, is {}", b.id(), field, v));
+  };
+  for (const auto& b : w.bottles) {
+    positive(b, "cap_diameter", b.cap_diameter);
+    positive(b, "cap_height", b.cap_height);
+    positive(b, "lid_stiffness", b.lid_stiffness);
+    positive(b, "release_angle", b.release_angle);
+    positive(b, "friction", b.friction);
+    if (b.cap_diameter >= 0.085) throw Error(fmt::format("bottle {}: cap_diameter {} m does not fit the gripper", b.id(), b.cap_diameter));
+    if (b.lock == LockType::PushAndTwist) positive(b, "push_threshold", b.push_threshold);
+    if (b.lock == LockType::PinchAndTwist) {
+      positive(b, "pinch_threshold", b.pinch_threshold);
+      positive(b, "tab_half_width", b.tab_half_width);
+    }
+  }
+  if (!(w.physics.dt > 0)) throw Error("physics.dt must be positive");
+  if (!(w.physics.arm_stiffness > 0)) throw Error("physics.arm_stiffness must be positive");
+  if (!(w.sensor.noise_correlation >= 0 && w.sensor.noise_correlation < 1))
+    throw Error("sensor.noise_correlation must be in [0, 1)");
+}
+
+}  // namespace pipe::baxter
