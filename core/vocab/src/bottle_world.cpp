@@ -143,5 +143,11 @@ void register_world_types(Registry& r) {
 
 PIPE_VOCAB_TYPES(register_world_types)
 
+std::shared_ptr<const BottleWorld> read_bottle_world(const std::filesystem::path& path) {
+  return std::static_pointer_cast<const BottleWorld>(read_world(path, 1));
+}
+
+void write_bottle_world(const BottleWorld& world, const std::filesystem::path& path) { write_world(world, path); }
+
 }  // namespace v0
 }  // namespace pipe

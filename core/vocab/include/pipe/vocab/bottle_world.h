@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,10 @@ struct PIPE_VOCAB_API BottleWorld : Value {
   // The bottle with this id ("compatibility/2"); throws pipe::Error listing the ids.
   const BottleSpec& bottle(const std::string& id) const;
 };
+
+// Reads and writes the JSON form of the codec; errors name the file and field.
+PIPE_VOCAB_API std::shared_ptr<const BottleWorld> read_bottle_world(const std::filesystem::path& path);
+PIPE_VOCAB_API void write_bottle_world(const BottleWorld& world, const std::filesystem::path& path);
 
 }  // namespace v0
 }  // namespace pipe

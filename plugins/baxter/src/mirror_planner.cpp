@@ -1,0 +1,119 @@
+#include "mirror_planner.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace pipe::baxter {
+
+Eigen::VectorXd force_distribution(const Eigen::VectorXd& f, double epsilon, const std::string& what) {
+  if (f.size() == 0) throw Error(fmt::format("{}: the force distribution has no vertices", what));
+  if (!f.allFinite()) throw Error(fmt::format("{}: the force magnitudes are not all finite", what));
+  if ((f.array() < 0).any()) throw Error(fmt::format("{}: force magnitudes must not be negative", what));
+  const double z = f.sum();
+  const double v = static_cast<double>(f.size());
+  Eigen::VectorXd p = z > 0 ? Eigen::VectorXd(f / z) : Eigen::VectorXd::Constant(f.size(), 1.0 / v);
+  return (p.array() + epsilon) / (1 + v * epsilon);
+}
+
+double kl_divergence(const Eigen::VectorXd& p, const Eigen::VectorXd& q) {
+  double d = 0;
+  for (Eigen::Index v = 0; v < p.size(); ++v)
+    if (p[v] > 0) d += p[v] * std::log(p[v] / q[v]);
+  return d;
+}
+
+std::vector<RepairedUnit> repair_state_discontinuities(const std::vector<HoiUnit>& units,
+                                                       const std::vector<std::vector<HoiUnit>>& corpus,
+                                                       const Eigen::MatrixX2d& states, const std::string& what) {
+  auto state = [&](int s) -> Eigen::Vector2d {
+    if (s < 0 || s >= states.rows())
+      throw Error(fmt::format("{}: state index {} outside the {} state values", what, s, states.rows()));
+    return states.row(s).transpose();
+  };
+  // Mean state change of each force type over the corpus: Delta s = <d_j - d_i, theta_j - theta_i>.
+  std::map<int, std::pair<Eigen::Vector2d, int>> change;
+  for (const auto& seq : corpus)
+    for (const auto& u : seq) {
+      auto& [sum, n] = change.try_emplace(u.force_type, Eigen::Vector2d::Zero(), 0).first->second;
+      sum += state(u.post_state) - state(u.pre_state);
+      ++n;
+    }
+  std::vector<RepairedUnit> out;
+  for (size_t i = 0; i < units.size(); ++i) {
+    out.push_back({units[i], false});
+    if (i + 1 == units.size() || units[i].post_state == units[i + 1].pre_state) continue;
+    const Eigen::Vector2d gap = state(units[i + 1].pre_state) - state(units[i].post_state);
+    int best = -1;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (const auto& [type, sum_n] : change) {
+      const double d = (gap - sum_n.first / sum_n.second).norm();
+      if (d < best_distance) best_distance = d, best = type;
+    }
+    if (best < 0) throw Error(fmt::format("{}: no force type with a state change to repair a discontinuity", what));
+    HoiUnit bridge;
+    bridge.pre_state = units[i].post_state;
+    bridge.force_type = best;
+    bridge.post_state = units[i + 1].pre_state;
+    out.push_back({bridge, true});
+  }
+  return out;
+}
+
+MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& sim, const HoiSequences* corpus,
+                            const MirrorOptions& o) {
+  if (parse.sequences.empty() || o.sequence >= parse.sequences.size() || parse.sequences[o.sequence].empty())
+    throw Error("input 'parse': the parse tree has no hoi units");
+  if (sim.primitives.empty()) throw Error("input 'primitive_forces': no simulated primitives");
+  const Eigen::Index vertices = parse.force_means.cols();
+  if (sim.vertices.rows() != vertices)
+    throw Error(fmt::format(
+        "force distributions on different vertex sets: input 'parse' has F_k over {} vertices, input "
+        "'primitive_forces' (mesh '{}') over {}",
+        vertices, sim.mesh_name, sim.vertices.rows()));
+  MirrorResult r;
+  const auto& corpus_sequences = corpus ? corpus->sequences : parse.sequences;
+  r.units = repair_state_discontinuities(parse.sequences[o.sequence], corpus_sequences, parse.state_values,
+                                         "input 'parse'");
+  std::vector<Eigen::VectorXd> q;
+  for (const auto& p : sim.primitives) {
+    Eigen::VectorXd m = p.magnitude;
+    if (m.size() == 0 && p.force.rows() > 0) m = p.force.rowwise().norm();
+    if (m.size() != vertices)
+      throw Error(fmt::format("force distributions on different vertex sets: primitive '{}' of input "
+                              "'primitive_forces' has {} magnitudes for {} vertices",
+                              p.primitive, m.size(), vertices));
+    q.push_back(force_distribution(m, o.epsilon, fmt::format("input 'primitive_forces', primitive '{}'", p.primitive)));
+    r.primitive_names.push_back(p.primitive);
+  }
+  r.kl.resize(static_cast<Eigen::Index>(r.units.size()), static_cast<Eigen::Index>(q.size()));
+  for (size_t i = 0; i < r.units.size(); ++i) {
+    const int k = r.units[i].unit.force_type;
+    if (k < 0 || k >= parse.force_means.rows())
+      throw Error(fmt::format("input 'parse': hoi unit {} has force type {}, but there are {} force means", i, k,
+                              parse.force_means.rows()));
+    const Eigen::VectorXd p =
+        force_distribution(parse.force_means.row(k).transpose(), o.epsilon, fmt::format("input 'parse', F_{}", k));
+    size_t best = 0;
+    for (size_t m = 0; m < q.size(); ++m) {
+      r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(m)) = kl_divergence(p, q[m]);
+      if (r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(m)) <
+          r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(best)))
+        best = m;
+    }
+    PlanStep step;
+    step.action = r.primitive_names[best];
+    step.origin = r.units[i].inserted ? "repair:state" : "hoi";
+    step.hoi = static_cast<int>(i);
+    step.force_type = k;
+    step.kl = r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(best));
+    r.plan.steps.push_back(step);
+  }
+  return r;
+}
+
+}  // namespace pipe::baxter

@@ -1,0 +1,126 @@
+#include "trial_runner.h"
+
+#include "action_runner.h"
+#include "bottle_sim.h"
+#include "trajectory_builder.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
+namespace pipe::baxter {
+
+Method method_from_name(const std::string& n) {
+  if (n == "plan") return Method::Plan;
+  if (n == "trajectory") return Method::Trajectory;
+  if (n == "top_down") return Method::TopDown;
+  if (n == "bottom_up") return Method::BottomUp;
+  if (n == "combined") return Method::Combined;
+  if (n == "online") return Method::Online;
+  throw Error(fmt::format("unknown method '{}' (plan, trajectory, top_down, bottom_up, combined, online)", n));
+}
+
+namespace {
+
+bool all_atomic(const RobotPrimitives& robot, const RobotPlan& plan) {
+  for (const auto& s : plan.steps) {
+    bool atomic = false;
+    for (const auto& a : robot.actions) atomic = atomic || a.name == s.action;
+    if (!atomic) return false;
+  }
+  return true;
+}
+
+// The primitive plan as one trajectory: approach, then the primitives joined by the spline.
+JointTrajectory plan_trajectory(const RobotPrimitives& robot, const Executor& executor, const RobotPlan& plan) {
+  TrajectoryBuilder b(robot, executor.grasp_pose(), {executor.joints(), executor.gripper_closed()});
+  b.add("approach", "approach");
+  for (size_t i = 0; i < plan.steps.size(); ++i) b.add(plan.steps[i].action, fmt::format("input 'plan', step {}", i));
+  b.wait(robot.pause, "end");
+  return b.build();
+}
+
+// Executes what the record says on a world; returns whether the lid came off.
+struct Execution {
+  std::vector<std::string> actions;
+  bool opened = false;
+};
+
+Execution execute(const TrialSetup& s, SimulatedBottle& sim, const TopDownTerm* top_down, std::mt19937_64& rng) {
+  Execution e;
+  switch (s.method) {
+    case Method::Plan: {
+      if (!s.plan || s.plan->steps.empty()) throw Error("input 'plan' is required (and must not be empty) for method 'plan'");
+      if (all_atomic(*s.robot, *s.plan)) {
+        e.actions = run_actions(*s.robot, sim, s.plan->actions(), "input 'plan'");
+      } else {
+        sim.run(plan_trajectory(*s.robot, sim, *s.plan));
+        e.actions = s.plan->actions();
+      }
+      break;
+    }
+    case Method::Trajectory: {
+      if (!s.trajectory) throw Error("input 'trajectory' is required for method 'trajectory'");
+      sim.run(*s.trajectory);
+      e.actions = {"trajectory"};
+      break;
+    }
+    default: {
+      CompatOptions o = s.planner;
+      o.mode = s.method == Method::TopDown ? PlannerMode::TopDown
+               : s.method == Method::BottomUp ? PlannerMode::BottomUp
+                                              : PlannerMode::Combined;
+      CompatibilityPlanner planner(top_down, s.bottom_up, o);
+      e.actions = run_planned_trial(*s.robot, sim, planner, o.max_actions, rng);
+      break;
+    }
+  }
+  e.opened = sim.task_complete();
+  return e;
+}
+
+}  // namespace
+
+TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
+  if (trials < 1) throw Error("trials must be at least 1");
+  if (s.method == Method::Online && !s.grammar_update)
+    throw Error("input 'grammar_update' is required for method 'online' (thesis 6.2)");
+  TrialRun out;
+  std::shared_ptr<const TopDownTerm> top_down = s.top_down;
+  for (int i = 0; i < trials; ++i) {
+    const uint64_t seed = rng();
+    std::mt19937_64 trial_rng(seed);
+    SimulatedBottle sim(*s.robot, *s.world, s.bottle, Joints(s.robot->arm.natural_pose), &trial_rng);
+    Execution e = execute(s, sim, top_down.get(), trial_rng);
+    TrialRecord r;
+    r.bottle = s.bottle;
+    r.method = s.label;
+    r.index = i;
+    r.seed = seed;
+    r.actions = e.actions;
+    r.opened = e.opened;
+    r.events = sim.events();
+    r.duration = sim.log().empty() ? 0 : sim.log().back().time;
+    // The same actions under nominal physics tell an execution failure from an action failure.
+    SimulatedBottle nominal(*s.robot, *s.world, s.bottle, Joints(s.robot->arm.natural_pose), nullptr);
+    if (s.method == Method::Trajectory) {
+      nominal.run(*s.trajectory);
+    } else if (s.method == Method::Plan && !all_atomic(*s.robot, *s.plan)) {
+      nominal.run(plan_trajectory(*s.robot, nominal, *s.plan));
+    } else {
+      run_actions(*s.robot, nominal, e.actions, "nominal re-run");
+    }
+    r.opens_nominally = nominal.task_complete();
+    if (i == 0) out.first_log = sim.log();
+    if (s.method == Method::Online && r.opened) {
+      // Thesis 6.2: a successful execution is added to the grammar before the next trial.
+      out.learnt.push_back(r.actions);
+      top_down = s.grammar_update->with_sequences(out.learnt);
+      if (!top_down) throw Error("input 'grammar_update' returned no top-down term");
+    }
+    out.records.trials.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace pipe::baxter

@@ -1,0 +1,89 @@
+#include "stages.h"
+
+#include "trial_runner.h"
+
+#include <pipe/vocab/grammar_update.h>
+#include <pipe/vocab/planning.h>
+
+namespace pipe::baxter {
+
+struct ExecuteStage : Stage {
+  ExecuteStage()
+      : Stage("baxter.execute",
+              "Runs N trials of one method on one bottle of the simulated world (the embedded execution backend): a "
+              "fixed plan of primitives or atomic actions, a joint trajectory (the trajectory baseline), or the "
+              "compatibility planner: top-down only (a sentence sampled from the grammar), bottom-up only (Markovian, "
+              "from the haptic term), combined (argmin of w_td E_top-down + w_bu E_bottom-up, eq. 2-5) or online "
+              "(combined, updating the grammar with every successful sequence, thesis 6.2). Each trial draws its "
+              "physical parameters from the world's noise; each is re-run under nominal physics to tell execution "
+              "failures from action failures.") {}
+  Input<RobotPrimitives> robot = input<RobotPrimitives>("robot", "Arm and primitive dictionary.");
+  Input<BottleWorld> world = input<BottleWorld>("world", "Bottles and physics.");
+  Input<RobotPlan> plan = optional_input<RobotPlan>("plan", "For method 'plan'.");
+  Input<JointTrajectory> trajectory = optional_input<JointTrajectory>("trajectory", "For method 'trajectory'.");
+  Input<TopDownTerm> top_down = optional_input<TopDownTerm>("top_down", "Grammar prefix term, for the planner methods.");
+  Input<BottomUpTerm> bottom_up = optional_input<BottomUpTerm>("bottom_up", "Haptic term, for bottom_up, combined, online.");
+  Input<GrammarUpdate> grammar_update = optional_input<GrammarUpdate>("grammar_update", "For method 'online'.");
+  Output<TrialRecords> trials = output<TrialRecords>("trials", "One record per trial.");
+  Output<Table> log = output<Table>("log", "The first trial's sensor log in the recordings' layout.");
+  Param<std::string> bottle = param("bottle", "compatibility/1", "Bottle id (paper/number).");
+  Param<std::string> method = param("method", "plan", "How actions are chosen.")
+                                  .choices({"plan", "trajectory", "top_down", "bottom_up", "combined", "online"});
+  Param<std::string> label = param("label", "", "The method's name in the tables (default: mirroring for plan, baseline for trajectory, else the method).");
+  Param<int64_t> trials_count = param("trials", int64_t{20}, "Number of trials.").range(1, 10000);
+  Param<double> w_top_down = param("w_top_down", 1.0, "Weight of E_top-down.").range(0, 100);
+  Param<double> w_bottom_up = param("w_bottom_up", 1.0, "Weight of E_bottom-up.").range(0, 100);
+  Param<int64_t> max_actions = param("max_actions", int64_t{12}, "Cap on planned actions per trial.").range(1, 100);
+  Param<bool> sample_after_approach = param("sample_after_approach", true, "Sample the action after approach from the grammar.");
+
+  void run(Context& ctx) const override {
+    auto r = ctx.get(robot);
+    auto w = ctx.get(world);
+    TrialSetup s;
+    s.robot = r.get();
+    s.world = w.get();
+    s.bottle = ctx.param(bottle);
+    w->bottle(s.bottle);  // names the bottle before any work
+    const std::string m = ctx.param(method);
+    s.method = method_from_name(m);
+    s.label = ctx.param(label);
+    if (s.label.empty()) s.label = m == "plan" ? "mirroring" : m == "trajectory" ? "baseline" : m;
+    std::shared_ptr<const RobotPlan> p;
+    std::shared_ptr<const JointTrajectory> t;
+    std::shared_ptr<const BottomUpTerm> bu;
+    std::shared_ptr<const GrammarUpdate> gu;
+    if (ctx.has(plan)) s.plan = (p = ctx.get(plan)).get();
+    if (ctx.has(trajectory)) s.trajectory = (t = ctx.get(trajectory)).get();
+    if (ctx.has(top_down)) s.top_down = ctx.get(top_down);
+    if (ctx.has(bottom_up)) s.bottom_up = (bu = ctx.get(bottom_up)).get();
+    if (ctx.has(grammar_update)) s.grammar_update = (gu = ctx.get(grammar_update)).get();
+    s.planner.w_top_down = ctx.param(w_top_down);
+    s.planner.w_bottom_up = ctx.param(w_bottom_up);
+    s.planner.max_actions = static_cast<int>(ctx.param(max_actions));
+    s.planner.sample_after_approach = ctx.param(sample_after_approach);
+    TrialRun run = run_trials(s, static_cast<int>(ctx.param(trials_count)), ctx.rng());
+    size_t opened = 0;
+    for (const auto& rec : run.records.trials) opened += rec.opened;
+    ctx.log().info("{} on {}: {} of {} trials opened the bottle", s.label, s.bottle, opened, run.records.trials.size());
+    Table log_table;
+    std::vector<double> time, grip;
+    std::vector<std::vector<double>> wrench(6);
+    std::vector<std::string> labels;
+    for (const auto& smp : run.first_log) {
+      time.push_back(smp.time);
+      for (int c = 0; c < 6; ++c) wrench[static_cast<size_t>(c)].push_back(smp.wrench[c]);
+      grip.push_back(smp.gripper);
+      labels.push_back(smp.label);
+    }
+    log_table.add("time", time);
+    const char* names[6] = {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"};
+    for (int c = 0; c < 6; ++c) log_table.add(names[c], wrench[static_cast<size_t>(c)]);
+    log_table.add("gripper", grip).add("action", labels);
+    ctx.set(log, std::move(log_table));
+    ctx.set(trials, std::move(run.records));
+  }
+};
+
+void register_execute_stage(Registry& r) { r.stage<ExecuteStage>(); }
+
+}  // namespace pipe::baxter

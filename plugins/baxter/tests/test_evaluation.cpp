@@ -1,0 +1,85 @@
+// Classification of scripted trial outcomes and the tables.
+#include "evaluation.h"
+#include "world_fixture.h"
+
+#include <pipe/error.h>
+
+#include <gtest/gtest.h>
+
+namespace pipe::baxter {
+namespace {
+
+TrialRecord trial(std::string bottle, std::string method, std::vector<std::string> actions, bool opened, bool nominal) {
+  TrialRecord t;
+  t.bottle = std::move(bottle);
+  t.method = std::move(method);
+  t.actions = std::move(actions);
+  t.opened = opened;
+  t.opens_nominally = nominal;
+  return t;
+}
+
+TEST(BaxterEvaluation, ReadsTheHumanDemonstrations) {
+  const Demonstrations d = read_demonstrations(pipe_test::openbottle_dir() / "grammar");
+  EXPECT_GT(d.size(), 5u);
+  EXPECT_TRUE(d.count({"approach", "grasp_right", "twist", "ungrasp_right", "move", "grasp_right", "twist", "pull"}));
+}
+
+TEST(BaxterEvaluation, ClassifiesScriptedOutcomes) {
+  const Demonstrations d = read_demonstrations(pipe_test::openbottle_dir() / "grammar");
+  const std::vector<std::string> human{"approach", "grasp_right", "twist", "ungrasp_right", "move", "grasp_right", "twist", "pull"};
+  EXPECT_EQ(classify(trial("compatibility/5", "combined", human, true, true), LockType::None, d), Outcome::Success);
+  auto extra = human;
+  extra.insert(extra.end() - 1, {"ungrasp_right", "move", "grasp_right", "twist"});
+  EXPECT_EQ(classify(trial("compatibility/5", "combined", extra, true, true), LockType::None, d), Outcome::SuccessExtra);
+  EXPECT_EQ(classify(trial("compatibility/5", "combined", {"approach", "push", "twist", "pull"}, true, true), LockType::None, d),
+            Outcome::SuccessWrong);
+  EXPECT_EQ(classify(trial("compatibility/1", "combined", {"approach", "grasp_right", "twist", "pull"}, false, false),
+                     LockType::PushAndTwist, d),
+            Outcome::FailureAction);
+  EXPECT_EQ(classify(trial("compatibility/3", "combined", {"approach", "push", "twist", "pull"}, false, true),
+                     LockType::PushAndTwist, d),
+            Outcome::FailureExecution);
+}
+
+TEST(BaxterEvaluation, WilsonInterval) {
+  const Proportion p = wilson(5, 10);
+  EXPECT_NEAR(p.rate, 0.5, 1e-12);
+  EXPECT_NEAR(p.low, 0.2366, 1e-4);
+  EXPECT_NEAR(p.high, 0.7634, 1e-4);
+  EXPECT_NEAR(wilson(0, 20).high, 0.1611, 1e-4);
+}
+
+TEST(BaxterEvaluation, TablesInThePapersShapes) {
+  const Demonstrations d = read_demonstrations(pipe_test::openbottle_dir() / "grammar");
+  TrialRecords r;
+  r.trials.push_back(trial("compatibility/3", "combined", {"approach", "push", "twist", "pull"}, true, true));
+  r.trials.push_back(trial("compatibility/3", "combined", {"approach", "grasp_right", "twist", "pull"}, false, false));
+  r.trials.push_back(trial("mirroring/1", "mirroring", {"a10", "a6", "a8", "a5"}, true, true));
+  r.trials.push_back(trial("mirroring/1", "baseline", {"trajectory"}, false, false));
+  r.trials.push_back(trial("compatibility/2", "online", {"approach", "pinch", "twist", "pull"}, true, true));
+  const Tables t = make_tables(r, test_world(), d);
+  EXPECT_NE(t.markdown.find("Table III"), std::string::npos);
+  EXPECT_NE(t.markdown.find("Table 1"), std::string::npos);
+  EXPECT_NE(t.markdown.find("Table 7.2"), std::string::npos);
+  EXPECT_NE(t.markdown.find("(n=2)"), std::string::npos);
+  // combined: 4 classes on one bottle; mirroring and baseline: 1 each; online: 5.
+  EXPECT_EQ(t.cells.rows(), 4u + 1u + 1u + 5u);
+  const auto& rate = t.cells.numbers("rate");
+  const auto& outcome = t.cells.strings("outcome");
+  const auto& method = t.cells.strings("method");
+  for (size_t i = 0; i < t.cells.rows(); ++i) {
+    if (method[i] == "combined" && outcome[i] == "failure (action)") {
+      EXPECT_DOUBLE_EQ(rate[i], 0.5);
+    }
+    if (method[i] == "mirroring") {
+      EXPECT_DOUBLE_EQ(rate[i], 1.0);
+    }
+  }
+  TrialRecords unknown;
+  unknown.trials.push_back(trial("compatibility/7", "combined", {}, false, false));
+  EXPECT_THROW(make_tables(unknown, test_world(), d), Error);
+}
+
+}  // namespace
+}  // namespace pipe::baxter

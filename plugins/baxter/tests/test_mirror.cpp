@@ -1,0 +1,160 @@
+// The mirroring planner: KL selection, the state-space repair, bad input; primitive plans and
+// the trajectory baseline executed in the world.
+#include "bottle_sim.h"
+#include "mirror_planner.h"
+#include "trajectory_baseline.h"
+#include "trial_runner.h"
+#include "world_fixture.h"
+
+#include <pipe/error.h>
+
+#include <gtest/gtest.h>
+
+namespace pipe::baxter {
+namespace {
+
+PrimitiveForces four_vertex_primitives() {
+  PrimitiveForces f;
+  f.mesh_name = "cap";
+  f.vertices = Eigen::MatrixX3d::Zero(4, 3);
+  auto add = [&](const char* name, Eigen::Vector4d m) {
+    PrimitiveForce p;
+    p.primitive = name;
+    p.magnitude = m;
+    f.primitives.push_back(p);
+  };
+  add("a6", Eigen::Vector4d(5, 4, 0.1, 0));   // pressing the top (vertices 0, 1)
+  add("a8", Eigen::Vector4d(0, 0.2, 3, 3));   // twisting the side (vertices 2, 3)
+  add("a9", Eigen::Vector4d(0, 0, 0, 0));     // open gripper: no contact
+  return f;
+}
+
+HoiSequences parse_of(std::vector<HoiUnit> units) {
+  HoiSequences h;
+  h.sequences = {units};
+  h.force_means.resize(3, 4);
+  h.force_means << 2, 2, 0, 0,   // F_0: press
+                   0, 0, 1, 1,   // F_1: twist
+                   0, 0, 0, 0;   // F_2: nothing
+  h.state_values.resize(4, 2);
+  h.state_values << 0, 0, 0.1, 0, 0.1, 0.5, 0.1, 1.0;
+  return h;
+}
+
+TEST(BaxterMirror, KlSelectsTheFunctionallyEquivalentPrimitive) {
+  const HoiSequences parse = parse_of({{0, 0, 1}, {1, 1, 2}, {2, 2, 2}});
+  MirrorResult r = plan_mirroring(parse, four_vertex_primitives(), nullptr, MirrorOptions{});
+  ASSERT_EQ(r.kl.rows(), 3);
+  ASSERT_EQ(r.kl.cols(), 3);
+  EXPECT_EQ(r.plan.actions(), (std::vector<std::string>{"a6", "a8", "a9"}));
+  EXPECT_TRUE(r.kl.allFinite()) << "smoothing keeps zero entries finite";
+  // Hand-computed KL of the press against a6 with the documented smoothing.
+  const Eigen::VectorXd p = force_distribution(Eigen::Vector4d(2, 2, 0, 0), 1e-6, "p");
+  const Eigen::VectorXd q = force_distribution(Eigen::Vector4d(5, 4, 0.1, 0), 1e-6, "q");
+  EXPECT_NEAR(r.kl(0, 0), kl_divergence(p, q), 1e-12);
+  EXPECT_NEAR(p.sum(), 1.0, 1e-12);
+  // No force at all is the uniform distribution, as is the open gripper's: KL 0.
+  EXPECT_NEAR(r.kl(2, 2), 0.0, 1e-9);
+}
+
+TEST(BaxterMirror, StateDiscontinuityIsBridgedByTheNearestStateChange) {
+  // Unit 0 ends in state 1, unit 1 starts in state 2: a gap of (0, +0.5), which is exactly the
+  // state change of force type 1 in the corpus.
+  const HoiSequences parse = parse_of({{0, 0, 1}, {2, 1, 3}});
+  HoiSequences corpus = parse_of({{0, 0, 1}, {1, 1, 2}, {2, 1, 3}});
+  corpus.sequences.push_back({{0, 2, 0}});
+  MirrorResult r = plan_mirroring(parse, four_vertex_primitives(), &corpus, MirrorOptions{});
+  ASSERT_EQ(r.units.size(), 3u);
+  EXPECT_TRUE(r.units[1].inserted);
+  EXPECT_EQ(r.units[1].unit.pre_state, 1);
+  EXPECT_EQ(r.units[1].unit.post_state, 2);
+  EXPECT_EQ(r.units[1].unit.force_type, 1);
+  EXPECT_EQ(r.plan.steps[1].origin, "repair:state");
+  EXPECT_EQ(r.plan.steps[1].action, "a8");
+}
+
+TEST(BaxterMirror, BadInputIsNamed) {
+  HoiSequences empty = parse_of({});
+  try {
+    plan_mirroring(empty, four_vertex_primitives(), nullptr, MirrorOptions{});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("parse tree has no hoi units"), std::string::npos);
+  }
+  PrimitiveForces other = four_vertex_primitives();
+  other.vertices = Eigen::MatrixX3d::Zero(5, 3);
+  try {
+    plan_mirroring(parse_of({{0, 0, 1}}), other, nullptr, MirrorOptions{});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("different vertex sets"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("'primitive_forces'"), std::string::npos);
+  }
+}
+
+TEST(BaxterMirror, PrimitivePlanOpensThePushBottleAndNeedsThePush) {
+  const RobotPrimitives& robot = test_robot();
+  RobotPlan with_push, without_push;
+  for (const char* a : {"a10", "a6", "a8", "a8", "a8", "a8", "a5", "a5"}) with_push.steps.push_back({a, "test"});
+  for (const char* a : {"a10", "a8", "a8", "a8", "a8", "a5", "a5"}) without_push.steps.push_back({a, "test"});
+  TrialSetup s;
+  s.robot = &robot;
+  s.world = &test_world();
+  s.bottle = "mirroring/1";
+  s.method = Method::Plan;
+  s.label = "mirroring";
+  s.plan = &with_push;
+  std::mt19937_64 rng(3);
+  TrialRun run = run_trials(s, 3, rng);
+  int opened = 0;
+  for (const auto& t : run.records.trials) opened += t.opened;
+  EXPECT_GE(opened, 2);
+  EXPECT_TRUE(run.records.trials[0].opens_nominally);
+  s.plan = &without_push;
+  run = run_trials(s, 2, rng);
+  for (const auto& t : run.records.trials) EXPECT_FALSE(t.opened);
+  s.bottle = "mirroring/3";  // no lock: the same plan opens it
+  run = run_trials(s, 2, rng);
+  for (const auto& t : run.records.trials) EXPECT_TRUE(t.opened);
+}
+
+TEST(BaxterMirror, TrajectoryBaselineMirrorsTheWristButNotTheForce) {
+  // A demonstrator's wrist: down onto the lid, a slight 3 mm press (the lid gives under a
+  // human push), a turn of 2.5 rad in small steps with regrips, lift.
+  Table wrist;
+  std::vector<double> t, x, y, z, yaw, grip;
+  double time = 0;
+  auto push = [&](double zz, double yy, double g, double dt) {
+    time += dt;
+    t.push_back(time), x.push_back(0), y.push_back(0), z.push_back(zz), yaw.push_back(yy), grip.push_back(g);
+  };
+  push(0.05, 0, 0, 0.5);
+  push(-0.01, 0, 0, 1.0);
+  push(-0.01, 0, 1, 1.0);
+  push(-0.013, 0, 1, 0.5);
+  for (int i = 1; i <= 10; ++i) push(-0.013, 0.25 * i, 1, 0.3);
+  push(-0.01, 2.5, 1, 0.5);
+  push(0.05, 2.5, 1, 1.0);
+  wrist.add("time", t).add("x", x).add("y", y).add("z", z).add("yaw", yaw).add("grip", grip);
+  const RobotPrimitives& robot = test_robot();
+  SimulatedBottle probe(robot, test_world(), "mirroring/3", Joints(robot.arm.natural_pose), nullptr);
+  const BottleSpec& plain = probe.bottle();
+  JointTrajectory plain_traj =
+      map_wrist_trajectory(robot, wrist, probe.grasp_pose(), plain.cap_height, plain.cap_diameter / 2, Joints(robot.arm.natural_pose));
+  SimulatedBottle sim3(robot, test_world(), "mirroring/3", Joints(robot.arm.natural_pose), nullptr);
+  sim3.run(plain_traj);
+  EXPECT_TRUE(sim3.task_complete()) << "no lock: following the wrist opens it";
+  SimulatedBottle probe1(robot, test_world(), "mirroring/1", Joints(robot.arm.natural_pose), nullptr);
+  const BottleSpec& push_bottle = probe1.bottle();
+  JointTrajectory push_traj = map_wrist_trajectory(robot, wrist, probe1.grasp_pose(), push_bottle.cap_height,
+                                                   push_bottle.cap_diameter / 2, Joints(robot.arm.natural_pose));
+  SimulatedBottle sim1(robot, test_world(), "mirroring/1", Joints(robot.arm.natural_pose), nullptr);
+  sim1.run(push_traj);
+  EXPECT_FALSE(sim1.task_complete()) << "3 mm of the compliant arm is not the human's push force";
+  Table bad = wrist;
+  bad.names[0] = "t";
+  EXPECT_THROW(map_wrist_trajectory(robot, bad, probe.grasp_pose(), 0.02, 0.02, Joints(robot.arm.natural_pose)), Error);
+}
+
+}  // namespace
+}  // namespace pipe::baxter
