@@ -18,17 +18,15 @@ add_library(pipe_baxter_lib STATIC
 target_include_directories(pipe_baxter_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_baxter_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp)
 
-pipe_add_plugin(baxter
-  SOURCES
-    stages/plugin.cpp
-    stages/primitives_stage.cpp
-    stages/world_stage.cpp
-    stages/mirror_plan_stage.cpp
-    stages/trajectory_stage.cpp
-    stages/trajectory_baseline_stage.cpp
-    stages/execute_stage.cpp
-    stages/evaluate_stage.cpp
-  LIBRARIES pipe_baxter_lib)
+set(BAXTER_STAGES
+  stages/primitives_stage.cpp
+  stages/world_stage.cpp
+  stages/mirror_plan_stage.cpp
+  stages/trajectory_stage.cpp
+  stages/trajectory_baseline_stage.cpp
+  stages/execute_stage.cpp
+  stages/evaluate_stage.cpp)
+pipe_add_plugin(baxter SOURCES stages/plugin.cpp ${BAXTER_STAGES} LIBRARIES pipe_baxter_lib)
 
 if(PIPE_BUILD_TESTS)
   pipe_add_test(test_baxter_robot SOURCES tests/test_kinematics.cpp tests/test_trajectory.cpp LIBRARIES pipe_baxter_lib)
@@ -36,4 +34,5 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_baxter_planning
     SOURCES tests/test_mirror.cpp tests/test_compat.cpp tests/test_evaluation.cpp
     LIBRARIES pipe_baxter_lib)
+  pipe_add_test(test_baxter_stages SOURCES tests/test_stages.cpp ${BAXTER_STAGES} LIBRARIES pipe_baxter_lib pipe::testing)
 endif()

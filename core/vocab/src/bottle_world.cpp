@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 BottleWorld::~BottleWorld() = default;
@@ -150,4 +150,4 @@ std::shared_ptr<const BottleWorld> read_bottle_world(const std::filesystem::path
 void write_bottle_world(const BottleWorld& world, const std::filesystem::path& path) { write_world(world, path); }
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

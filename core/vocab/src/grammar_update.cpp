@@ -1,6 +1,6 @@
 #include <pipe/vocab/grammar_update.h>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 GrammarUpdate::~GrammarUpdate() = default;
@@ -14,4 +14,4 @@ void register_grammar_update_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_grammar_update_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 RobotPrimitives::~RobotPrimitives() = default;
@@ -240,4 +240,4 @@ void register_robot_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_robot_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 TrialRecords::~TrialRecords() = default;
@@ -58,4 +58,4 @@ void register_trial_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_trial_types)
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 void run_action(const RobotPrimitives& robot, Executor& executor, const std::string& action, const std::string& where) {
   TrajectoryBuilder builder(robot, executor.grasp_pose(), {executor.joints(), executor.gripper_closed()});
@@ -23,4 +23,4 @@ std::vector<std::string> run_actions(const RobotPrimitives& robot, Executor& exe
   return done;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

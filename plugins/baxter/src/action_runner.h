@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
-// Runs one action (plus the pause after it). Throws pipe::Error naming `where` for an unknown
+// Runs one action (plus the pause after it). Throws pipeline::Error naming `where` for an unknown
 // action or an unreachable pose.
 void run_action(const RobotPrimitives& robot, Executor& executor, const std::string& action, const std::string& where);
 
@@ -19,4 +19,4 @@ void run_action(const RobotPrimitives& robot, Executor& executor, const std::str
 std::vector<std::string> run_actions(const RobotPrimitives& robot, Executor& executor,
                                      const std::vector<std::string>& actions, const std::string& where);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 Executor::~Executor() = default;
 
@@ -290,4 +290,4 @@ Eigen::VectorXd SimulatedBottle::observation() const {
   return o;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -22,7 +22,7 @@
 
 #include <random>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 // The per-trial physical draw; `nominal` gives the mean values (no noise).
 struct TrialPhysics {
@@ -91,4 +91,4 @@ class SimulatedBottle final : public Executor {
   std::vector<std::string> events_;
 };
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 PlannerMode planner_mode_from_name(const std::string& name) {
   if (name == "top_down") return PlannerMode::TopDown;
@@ -82,4 +82,4 @@ std::vector<std::string> run_planned_trial(const RobotPrimitives& robot, Executo
   return done;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 enum class PlannerMode { TopDown, BottomUp, Combined };
 PlannerMode planner_mode_from_name(const std::string& name);
@@ -55,4 +55,4 @@ std::string sample(const Distribution& d, std::mt19937_64& rng, const std::strin
 std::vector<std::string> run_planned_trial(const RobotPrimitives& robot, Executor& executor,
                                            const CompatibilityPlanner& planner, int max_actions, std::mt19937_64& rng);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 const char* outcome_name(Outcome o) {
   switch (o) {
@@ -178,4 +178,4 @@ Tables make_tables(const TrialRecords& trials, const BottleWorld& world, const D
   return out;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 enum class Outcome { Success, SuccessExtra, SuccessWrong, FailureAction, FailureExecution };
 const char* outcome_name(Outcome o);
@@ -42,4 +42,4 @@ struct Tables {
 };
 Tables make_tables(const TrialRecords& trials, const BottleWorld& world, const Demonstrations& demos);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

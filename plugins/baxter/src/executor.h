@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 // One reading per control step, as the original recorder wrote them (robot/*.csv):
 // wrist force/torque, the gripper position in its own units, the action label.
@@ -42,4 +42,4 @@ class Executor {
   virtual std::vector<std::string> events() const = 0;
 };
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 namespace {
 
@@ -83,4 +83,4 @@ std::vector<Joints> cartesian_path(const ArmModel& arm, const Joints& q0, const 
   return path;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

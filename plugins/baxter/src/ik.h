@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct IkOptions {
   double damping = 0.05;            // lambda of (J J^T + lambda^2 I)^-1
@@ -30,10 +30,10 @@ IkResult solve_ik(const ArmModel& arm, const Eigen::Isometry3d& target, const Jo
                   const IkOptions& options = {});
 
 // The joint waypoints of a straight tool motion from the pose at q0 to `target`, one per `step`
-// metres (or per `step_angle` radians of rotation). Throws pipe::Error naming `what` when a
+// metres (or per `step_angle` radians of rotation). Throws pipeline::Error naming `what` when a
 // waypoint is unreachable within the joint limits.
 std::vector<Joints> cartesian_path(const ArmModel& arm, const Joints& q0, const Eigen::Isometry3d& target,
                                    const std::string& what, double step = 0.001, double step_angle = 0.01,
                                    const IkOptions& options = {});
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

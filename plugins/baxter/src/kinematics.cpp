@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 ArmDescription read_arm_yaml(const std::filesystem::path& path) {
   YAML::Node root;
@@ -123,4 +123,4 @@ Joints ArmModel::clamp(const Joints& q) const {
   return q.cwiseMax(Joints(d_.lower)).cwiseMin(Joints(d_.upper));
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -8,7 +8,7 @@
 
 #include <filesystem>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 using Joints = Eigen::Matrix<double, 7, 1>;
 using Jacobian = Eigen::Matrix<double, 6, 7>;
@@ -47,4 +47,4 @@ class ArmModel {
   Eigen::Isometry3d base_;
 };
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

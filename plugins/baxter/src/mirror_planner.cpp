@@ -8,7 +8,7 @@
 #include <limits>
 #include <map>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 Eigen::VectorXd force_distribution(const Eigen::VectorXd& f, double epsilon, const std::string& what) {
   if (f.size() == 0) throw Error(fmt::format("{}: the force distribution has no vertices", what));
@@ -116,4 +116,4 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
   return r;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

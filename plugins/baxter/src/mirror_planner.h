@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 // P(F) = F / Z over the vertices (eq. 7). KL needs P(F_m^sim)(v) > 0 wherever P(F_k)(v) > 0,
 // and a primitive without contact has F = 0 everywhere, so both distributions are smoothed:
@@ -49,4 +49,4 @@ struct MirrorOptions {
 MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& primitives, const HoiSequences* corpus,
                             const MirrorOptions& options);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 namespace {
 
@@ -131,4 +131,4 @@ RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, 
   return r;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -9,7 +9,7 @@
 
 #include <filesystem>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct PrimitiveOptions {
   double translation_step = 0.01;  // m per move primitive
@@ -29,4 +29,4 @@ std::vector<Primitive> atomic_actions();
 // The left-arm init pose of the original arm server (s0 .. w2, rad).
 Eigen::VectorXd original_init_pose();
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

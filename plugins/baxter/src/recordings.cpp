@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 std::vector<SensorSample> read_recording(const std::filesystem::path& csv) {
   std::ifstream in(csv);
@@ -73,4 +73,4 @@ std::map<std::string, ChannelStats> per_action_stats(const std::vector<std::vect
   return stats;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

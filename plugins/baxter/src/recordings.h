@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 // Reads one recording; errors name the file and line.
 std::vector<SensorSample> read_recording(const std::filesystem::path& csv);
@@ -26,4 +26,4 @@ struct ChannelStats {
 // Per action label, over all the logs given.
 std::map<std::string, ChannelStats> per_action_stats(const std::vector<std::vector<SensorSample>>& logs);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

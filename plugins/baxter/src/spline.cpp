@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 CubicSpline::CubicSpline(std::vector<double> times, Eigen::MatrixXd points) : t_(std::move(times)), y_(std::move(points)) {
   const size_t n = t_.size();
@@ -70,4 +70,4 @@ Eigen::VectorXd CubicSpline::acceleration(double t) const {
   return (A * m_.row(r) + B * m_.row(r + 1)).transpose();
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

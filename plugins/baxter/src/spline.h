@@ -8,7 +8,7 @@
 
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 class CubicSpline {
  public:
@@ -27,4 +27,4 @@ class CubicSpline {
   Eigen::MatrixXd m_;  // second derivatives at the via points
 };
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

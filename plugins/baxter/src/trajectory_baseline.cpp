@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 JointTrajectory map_wrist_trajectory(const RobotPrimitives& robot, const Table& wrist, const Eigen::Isometry3d& grasp_pose,
                                      double cap_height, double cap_radius, const Joints& start) {
@@ -44,4 +44,4 @@ JointTrajectory map_wrist_trajectory(const RobotPrimitives& robot, const Table& 
   return b.build();
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

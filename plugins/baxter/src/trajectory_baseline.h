@@ -7,7 +7,7 @@
 
 #include <pipe/types.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 // `wrist`: columns time (s), x, y, z (m, the hand's grasp point relative to the lid's top
 // centre, bottle frame = robot base axes), yaw (rad about the bottle axis), and optionally grip
@@ -15,4 +15,4 @@ namespace pipe::baxter {
 JointTrajectory map_wrist_trajectory(const RobotPrimitives& robot, const Table& wrist, const Eigen::Isometry3d& grasp_pose,
                                      double cap_height, double cap_radius, const Joints& start);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

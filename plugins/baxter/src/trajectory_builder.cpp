@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 namespace {
 constexpr double kPregraspHeight = 0.07;  // m above the cap, as the original cap planner
@@ -266,4 +266,4 @@ JointTrajectory TrajectoryBuilder::build() const {
   return out;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

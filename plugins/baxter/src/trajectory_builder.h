@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct ArmState {
   Joints q = Joints::Zero();
@@ -27,7 +27,7 @@ class TrajectoryBuilder {
   TrajectoryBuilder(const RobotPrimitives& robot, const Eigen::Isometry3d& grasp_pose, ArmState start,
                     double dt = 0.01, double velocity_scaling = 0.75, double acceleration_limit = 4.0);
 
-  // Appends a primitive or atomic action by name; throws pipe::Error naming `where` for an
+  // Appends a primitive or atomic action by name; throws pipeline::Error naming `where` for an
   // unknown name or an unreachable pose.
   void add(const std::string& name, const std::string& where);
   void add(const Primitive& p, const std::string& label);
@@ -74,4 +74,4 @@ class TrajectoryBuilder {
   std::vector<std::string> events_;
 };
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

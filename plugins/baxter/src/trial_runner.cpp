@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 Method method_from_name(const std::string& n) {
   if (n == "plan") return Method::Plan;
@@ -123,4 +123,4 @@ TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
   return out;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -12,7 +12,7 @@
 
 #include <random>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 enum class Method { Plan, Trajectory, TopDown, BottomUp, Combined, Online };
 Method method_from_name(const std::string& name);
@@ -39,4 +39,4 @@ struct TrialRun {
 
 TrialRun run_trials(const TrialSetup& setup, int trials, std::mt19937_64& rng);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

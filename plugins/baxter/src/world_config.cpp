@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 namespace {
 
@@ -119,4 +119,4 @@ void validate_world(const BottleWorld& w) {
     throw Error("sensor.noise_correlation must be in [0, 1)");
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

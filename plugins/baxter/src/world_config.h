@@ -4,10 +4,10 @@
 
 #include <pipe/vocab/bottle_world.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 BottleWorld default_world();
-// Throws pipe::Error naming the bottle and field of a physically meaningless value.
+// Throws pipeline::Error naming the bottle and field of a physically meaningless value.
 void validate_world(const BottleWorld& world);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -4,7 +4,7 @@
 
 #include <pipe/io.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct EvaluateStage : Stage {
   EvaluateStage()
@@ -18,8 +18,9 @@ struct EvaluateStage : Stage {
   Input<BottleWorld> world = input<BottleWorld>("world", "The bottles' lock types and paper numbers.");
   Output<Table> table = output<Table>("table", "One row per method, bottle and outcome class.");
   Output<Text> report = output<Text>("report", "The tables as Markdown.");
-  Param<std::filesystem::path> demonstrations = param("demonstrations", std::filesystem::path("../shared/data/openbottle/grammar"),
-                                                      "Folder with the human demonstrations (sentences.txt, annotation_mapping.txt).");
+  Param<std::filesystem::path> demonstrations =
+      param("demonstrations", std::filesystem::path(), "Folder with the human demonstrations (sentences.txt, annotation_mapping.txt).")
+          .required();
 
   void run(Context& ctx) const override {
     TrialRecords all;
@@ -36,4 +37,4 @@ struct EvaluateStage : Stage {
 
 void register_evaluate_stage(Registry& r) { r.stage<EvaluateStage>(); }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -5,7 +5,7 @@
 #include <pipe/vocab/grammar_update.h>
 #include <pipe/vocab/planning.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct ExecuteStage : Stage {
   ExecuteStage()
@@ -35,6 +35,8 @@ struct ExecuteStage : Stage {
   Param<double> w_bottom_up = param("w_bottom_up", 1.0, "Weight of E_bottom-up.").range(0, 100);
   Param<int64_t> max_actions = param("max_actions", int64_t{12}, "Cap on planned actions per trial.").range(1, 100);
   Param<bool> sample_after_approach = param("sample_after_approach", true, "Sample the action after approach from the grammar.");
+  Param<std::vector<std::string>> actions =
+      param("actions", std::vector<std::string>{}, "For method 'plan' without a 'plan' input: the actions or primitives to run.");
 
   void run(Context& ctx) const override {
     auto r = ctx.get(robot);
@@ -52,7 +54,13 @@ struct ExecuteStage : Stage {
     std::shared_ptr<const JointTrajectory> t;
     std::shared_ptr<const BottomUpTerm> bu;
     std::shared_ptr<const GrammarUpdate> gu;
-    if (ctx.has(plan)) s.plan = (p = ctx.get(plan)).get();
+    if (ctx.has(plan)) {
+      s.plan = (p = ctx.get(plan)).get();
+    } else if (!ctx.param(actions).empty()) {
+      auto scripted = std::make_shared<RobotPlan>();
+      for (const auto& a : ctx.param(actions)) scripted->steps.push_back({a, "script"});
+      s.plan = (p = scripted).get();
+    }
     if (ctx.has(trajectory)) s.trajectory = (t = ctx.get(trajectory)).get();
     if (ctx.has(top_down)) s.top_down = ctx.get(top_down);
     if (ctx.has(bottom_up)) s.bottom_up = (bu = ctx.get(bottom_up)).get();
@@ -86,4 +94,4 @@ struct ExecuteStage : Stage {
 
 void register_execute_stage(Registry& r) { r.stage<ExecuteStage>(); }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct MirrorPlanStage : Stage {
   MirrorPlanStage()
@@ -73,4 +73,4 @@ struct MirrorPlanStage : Stage {
 
 void register_mirror_plan_stage(Registry& r) { r.stage<MirrorPlanStage>(); }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -9,7 +9,7 @@
 #include <pipe/vocab/robot.h>
 #include <pipe/vocab/trials.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 void register_primitives_stage(Registry& r);
 void register_world_stage(Registry& r);
@@ -19,4 +19,4 @@ void register_trajectory_baseline_stage(Registry& r);
 void register_execute_stage(Registry& r);
 void register_evaluate_stage(Registry& r);
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

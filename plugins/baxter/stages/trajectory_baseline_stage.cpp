@@ -3,7 +3,7 @@
 #include "bottle_sim.h"
 #include "trajectory_baseline.h"
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct TrajectoryBaselineStage : Stage {
   TrajectoryBaselineStage()
@@ -29,4 +29,4 @@ struct TrajectoryBaselineStage : Stage {
 
 void register_trajectory_baseline_stage(Registry& r) { r.stage<TrajectoryBaselineStage>(); }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

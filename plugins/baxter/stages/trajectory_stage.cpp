@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct TrajectoryStage : Stage {
   TrajectoryStage()
@@ -38,4 +38,4 @@ struct TrajectoryStage : Stage {
 
 void register_trajectory_stage(Registry& r) { r.stage<TrajectoryStage>(); }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

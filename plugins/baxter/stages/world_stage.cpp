@@ -4,7 +4,7 @@
 
 #include <pipe/io.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 struct WorldStage : Stage {
   WorldStage()
@@ -47,4 +47,4 @@ struct WorldStage : Stage {
 
 void register_world_stage(Registry& r) { r.stage<WorldStage>(); }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

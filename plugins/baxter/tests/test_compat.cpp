@@ -9,7 +9,7 @@
 
 #include <map>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 namespace {
 
 using Sentence = std::vector<std::string>;
@@ -149,4 +149,4 @@ TEST(BaxterCompat, PlannedTrialsRunInTheWorldAndOnlineLearningUpdatesTheGrammar)
 }
 
 }  // namespace
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

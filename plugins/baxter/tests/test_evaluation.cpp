@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 namespace {
 
 TrialRecord trial(std::string bottle, std::string method, std::vector<std::string> actions, bool opened, bool nominal) {
@@ -82,4 +82,4 @@ TEST(BaxterEvaluation, TablesInThePapersShapes) {
 }
 
 }  // namespace
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

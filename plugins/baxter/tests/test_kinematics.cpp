@@ -12,7 +12,7 @@
 #include <fstream>
 #include <random>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 namespace {
 
 std::filesystem::path robot_yaml() { return pipe_test::shared_dir() / "data" / "robots" / "baxter.yaml"; }
@@ -185,4 +185,4 @@ TEST(BaxterKinematics, JointLimits) {
 }
 
 }  // namespace
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

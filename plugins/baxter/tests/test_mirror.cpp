@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 namespace {
 
 PrimitiveForces four_vertex_primitives() {
@@ -157,4 +157,4 @@ TEST(BaxterMirror, TrajectoryBaselineMirrorsTheWristButNotTheForce) {
 }
 
 }  // namespace
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

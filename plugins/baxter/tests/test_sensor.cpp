@@ -11,7 +11,7 @@
 #include <fstream>
 #include <iostream>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 namespace {
 
 const char* kChannels[7] = {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz", "gripper"};
@@ -77,4 +77,4 @@ TEST(BaxterSensor, ReadsRecordingsAndNamesBadLines) {
 }
 
 }  // namespace
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

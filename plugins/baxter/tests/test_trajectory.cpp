@@ -10,7 +10,7 @@
 
 #include "test_env.h"
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 namespace {
 
 RobotPrimitives robot() {
@@ -165,4 +165,4 @@ TEST(BaxterTrajectory, AtomicActionsRunTheOriginalTiming) {
 }
 
 }  // namespace
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 namespace {
 
 using Actions = std::vector<std::string>;
@@ -142,4 +142,4 @@ TEST(BaxterWorld, UnknownBottleIsNamed) {
 }
 
 }  // namespace
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

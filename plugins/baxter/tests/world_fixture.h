@@ -7,7 +7,7 @@
 
 #include "test_env.h"
 
-namespace pipe::baxter {
+namespace pipeline::baxter {
 
 inline const RobotPrimitives& test_robot() {
   static const RobotPrimitives r =
@@ -20,4 +20,4 @@ inline const BottleWorld& test_world() {
   return w;
 }
 
-}  // namespace pipe::baxter
+}  // namespace pipeline::baxter

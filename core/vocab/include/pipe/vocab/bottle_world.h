@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 enum class LockType { None, PushAndTwist, PinchAndTwist };
 const char* lock_type_name(LockType lock);
-LockType lock_type_from_name(const std::string& name);  // throws pipe::Error
+LockType lock_type_from_name(const std::string& name);  // throws pipeline::Error
 
 struct BottleSpec {
   std::string paper;       // "compatibility" or "mirroring"
@@ -78,7 +78,7 @@ struct PIPE_VOCAB_API BottleWorld : Value {
   std::vector<BottleSpec> bottles;
   WorldPhysics physics;
   SensorModel sensor;
-  // The bottle with this id ("compatibility/2"); throws pipe::Error listing the ids.
+  // The bottle with this id ("compatibility/2"); throws pipeline::Error listing the ids.
   const BottleSpec& bottle(const std::string& id) const;
 };
 
@@ -87,4 +87,4 @@ PIPE_VOCAB_API std::shared_ptr<const BottleWorld> read_bottle_world(const std::f
 PIPE_VOCAB_API void write_bottle_world(const BottleWorld& world, const std::filesystem::path& path);
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

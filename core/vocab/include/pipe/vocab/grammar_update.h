@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct PIPE_VOCAB_API GrammarUpdate : Value {
@@ -23,4 +23,4 @@ struct PIPE_VOCAB_API GrammarUpdate : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 // One row of the standard Denavit-Hartenberg table: theta_i = q_i + offset.
@@ -98,4 +98,4 @@ struct PIPE_VOCAB_API JointTrajectory : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

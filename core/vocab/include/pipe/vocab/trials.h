@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace pipe {
+namespace pipeline {
 inline namespace v0 {
 
 struct TrialRecord {
@@ -33,4 +33,4 @@ struct PIPE_VOCAB_API TrialRecords : Value {
 };
 
 }  // namespace v0
-}  // namespace pipe
+}  // namespace pipeline

@@ -1,0 +1,133 @@
+// The stages through the engine's test harness: parameters, ports and errors as users see them.
+#include "stages.h"
+
+#include <pipe/testing.h>
+#include <pipe/vocab/hoi.h>
+#include <pipe/vocab/primitive_forces.h>
+
+#include <gtest/gtest.h>
+
+#include "test_env.h"
+
+namespace pipeline::baxter {
+namespace {
+
+struct CaptureRegistry : Registry {
+  std::vector<StageFactory> factories;
+  void add_stage(StageFactory f) override { factories.push_back(std::move(f)); }
+  void add_value_type(ValueTypeInfo) override {}
+};
+
+std::unique_ptr<Stage> make(const std::string& name) {
+  CaptureRegistry r;
+  register_primitives_stage(r);
+  register_world_stage(r);
+  register_mirror_plan_stage(r);
+  register_trajectory_stage(r);
+  register_trajectory_baseline_stage(r);
+  register_execute_stage(r);
+  register_evaluate_stage(r);
+  for (auto& f : r.factories) {
+    auto s = f();
+    if (s->spec().name == name) return s;
+  }
+  throw Error("no stage " + name);
+}
+
+using testing::run_stage;
+
+std::string robot_file() { return (pipe_test::shared_dir() / "data" / "robots" / "baxter.yaml").string(); }
+
+TEST(BaxterStages, ScriptedTrialsEvaluatedIntoTables) {
+  auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
+  auto world = run_stage(*make("baxter.world")).get<BottleWorld>("world");
+  auto exec = make("baxter.execute");
+  testing::Inputs in{{"robot", {robot}}, {"world", {world}}};
+  auto push = run_stage(*exec, in,
+                        {{"bottle", "compatibility/3"}, {"method", "plan"}, {"label", "combined"}, {"trials", 3},
+                         {"actions", {"approach", "push", "twist", "pull"}}},
+                        5);
+  auto trials = push.get<TrialRecords>("trials");
+  ASSERT_EQ(trials->trials.size(), 3u);
+  EXPECT_GT(push.get<Table>("log")->rows(), 1000u);
+  auto eval = run_stage(*make("baxter.evaluate"), {{"trials", {trials}}, {"world", {world}}},
+                        {{"demonstrations", (pipe_test::openbottle_dir() / "grammar").string()}});
+  EXPECT_NE(eval.get<Text>("report")->text.find("Table III"), std::string::npos);
+  EXPECT_EQ(eval.get<Table>("table")->rows(), 4u);
+}
+
+TEST(BaxterStages, SameSeedSameTrials) {
+  auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
+  auto world = run_stage(*make("baxter.world"), {}, {{"pose_error", 0.01}}).get<BottleWorld>("world");
+  testing::Inputs in{{"robot", {robot}}, {"world", {world}}};
+  nlohmann::json p{{"bottle", "compatibility/5"}, {"trials", 2}, {"actions", {"approach", "grasp_right", "twist", "pull"}}};
+  auto a = run_stage(*make("baxter.execute"), in, p, 11).get<TrialRecords>("trials");
+  auto b = run_stage(*make("baxter.execute"), in, p, 11).get<TrialRecords>("trials");
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a->trials[i].seed, b->trials[i].seed);
+    EXPECT_EQ(a->trials[i].events, b->trials[i].events);
+  }
+}
+
+TEST(BaxterStages, BadInputErrorsNameTheInput) {
+  auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
+  auto world = run_stage(*make("baxter.world")).get<BottleWorld>("world");
+  // A plan naming an unknown primitive.
+  auto plan = std::make_shared<RobotPlan>();
+  plan->steps.push_back({"a6", "test"});
+  plan->steps.push_back({"a12", "test"});
+  try {
+    run_stage(*make("baxter.trajectory"), {{"robot", {robot}}, {"plan", {plan}}, {"world", {world}}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("input 'plan', step 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a12"), std::string::npos);
+  }
+  // An empty parse tree.
+  auto parse = std::make_shared<HoiSequences>();
+  auto forces = std::make_shared<PrimitiveForces>();
+  try {
+    run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("input 'parse'"), std::string::npos) << e.what();
+  }
+  // An unreachable target pose: a world whose cap is out of the arm's reach.
+  auto far = std::make_shared<BottleWorld>(*world);
+  far->physics.cap_position = Eigen::Vector3d(1.6, 0.3, 0.1);
+  auto ok = std::make_shared<RobotPlan>();
+  ok->steps.push_back({"a6", "test"});
+  try {
+    run_stage(*make("baxter.trajectory"), {{"robot", {robot}}, {"plan", {ok}}, {"world", {far}}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unreachable"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BaxterStages, MirrorPlanToTrajectory) {
+  auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
+  auto world = run_stage(*make("baxter.world")).get<BottleWorld>("world");
+  auto parse = std::make_shared<HoiSequences>();
+  parse->sequences = {{{0, 0, 1}, {1, 1, 2}}};
+  parse->force_means.resize(2, 3);
+  parse->force_means << 3, 1, 0, 0, 1, 3;
+  parse->state_values.resize(3, 2);
+  parse->state_values << 0, 0, 0, 0.5, 0.1, 1;
+  auto forces = std::make_shared<PrimitiveForces>();
+  forces->mesh_name = "cap";
+  forces->vertices = Eigen::MatrixX3d::Zero(3, 3);
+  forces->primitives.push_back({"a6", {}, Eigen::Vector3d(4, 1, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0});
+  forces->primitives.push_back({"a8", {}, Eigen::Vector3d(0, 1, 4), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0});
+  auto r = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}});
+  auto plan = r.get<RobotPlan>("plan");
+  EXPECT_EQ(plan->actions(), (std::vector<std::string>{"a6", "a8"}));
+  EXPECT_EQ(r.get<Matrix>("kl")->data.rows(), 2);
+  auto traj = run_stage(*make("baxter.trajectory"), {{"robot", {robot}}, {"plan", {plan}}, {"world", {world}}})
+                  .get<JointTrajectory>("trajectory");
+  EXPECT_GT(traj->samples(), 100);
+  EXPECT_EQ(traj->labels.back(), "a8");
+}
+
+}  // namespace
+}  // namespace pipeline::baxter
