@@ -12,8 +12,6 @@
 #include <test_env.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <functional>
 
@@ -34,15 +32,6 @@ std::shared_ptr<const pipeline::AndOrGrammar> earley_grammar() {
   pg::LoadStage load;
   return pipeline::testing::run_stage(load, {}, json{{"path", grammar_file("earley_parser_input.txt")}, {"format", "pcfg"}})
       .get<pipeline::AndOrGrammar>("grammar");
-}
-
-// The built `pipe`: PIPE_BINARY, or bin/pipe beside this test's own build directory (ctest does
-// not always pass PIPE_BINARY through).
-pipe_test::CommandResult run_pipe(const std::string& arguments) {
-  const char* env = std::getenv("PIPE_BINARY");
-  const std::filesystem::path binary =
-      env && *env ? std::filesystem::path(env) : std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path() / "bin" / "pipe";
-  return pipe_test::run_command("'" + binary.string() + "' " + arguments);
 }
 
 std::string error_of(const std::function<void()>& f) {
@@ -172,10 +161,10 @@ TEST(GrammarStages, LearningCurveGrowsWithData) {
 
 TEST(GrammarStages, PipeExecFromAShell) {
   const pipe_test::TempDir dir;
-  auto load = run_pipe("exec grammar.load -p path=" + grammar_file("earley_parser_input.txt") +
+  auto load = pipe_test::run_pipe("exec grammar.load -p path=" + grammar_file("earley_parser_input.txt") +
                                   " -p format=pcfg -o grammar=" + (dir / "g").string());
   ASSERT_EQ(load.exit_code, 0) << load.output;
-  auto next = run_pipe("exec grammar.predict_next -i grammar=" + (dir / "g").string() +
+  auto next = pipe_test::run_pipe("exec grammar.predict_next -i grammar=" + (dir / "g").string() +
                                   " -p prefix=\"approach grasp_right\" -o next=" + (dir / "n.json").string());
   ASSERT_EQ(next.exit_code, 0) << next.output;
   const json n = pipeline::io::read_json(dir / "n.json");
