@@ -52,7 +52,8 @@ TEST(ClusterStages, KMeansThenForceTypes) {
   ASSERT_EQ(clustering->labels.size(), 2u);
 
   ForceTypesStage types;
-  const auto categorized = testing::run_stage(types, {{"forces", {in}}, {"clustering", {clustering}}}, {}, 5);
+  const auto categorized = testing::run_stage(types, {{"forces", {in}}, {"clustering", {clustering}}},
+                                                nlohmann::json::object(), 5);
   const auto t = categorized.get<ForceTypes>("force_types");
   EXPECT_EQ(t->segments.size(), 16u);  // 8 runs of 10 frames per demonstration
   EXPECT_GE(t->no_force_type, 0);
