@@ -41,4 +41,8 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_fem_mechanics SOURCES tests/test_mechanics.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_contact SOURCES tests/test_contact.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_primitives SOURCES tests/test_primitives.cpp LIBRARIES pipe_fem_lib)
+  pipe_add_test(test_fem_stages
+    SOURCES tests/test_stages.cpp stages/meshing_stages.cpp stages/solve_stage.cpp
+    LIBRARIES pipe_fem_lib pipe::testing)
+  target_include_directories(test_fem_stages PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/stages)
 endif()

@@ -15,7 +15,11 @@ struct LinearSolver::Impl {
   Eigen::Index nonzeros = -1;
 };
 
-LinearSolver::LinearSolver() : impl_(std::make_unique<Impl>()) {}
+LinearSolver::LinearSolver() : impl_(std::make_unique<Impl>()) {
+  // A failed factorisation is an expected answer (the exact Hessian is indefinite); report it
+  // through info(), not on stderr.
+  impl_->llt.cholmod().print = 0;
+}
 LinearSolver::~LinearSolver() = default;
 
 bool LinearSolver::try_factorize(const Eigen::SparseMatrix<double>& lower) {
