@@ -56,6 +56,7 @@ TEST(FemPrimitives, ObjectWiderThanTheStrokeIsAnError) {
   Surface lid = cylinder_surface(0.05, 0.02, 24, 2, 2);
   TetgenOptions options;
   options.max_volume = 1e-5;
+  options.preserve_surface = false;  // too coarse a surface for -Y; the added surface vertices map back
   TetMesh mesh = tetrahedralize(lid.vertices, lid.faces, lid.markers, "wide", options).mesh;
   try {
     simulate_primitives(mesh, lid.faces, PrimitiveSetup{});
