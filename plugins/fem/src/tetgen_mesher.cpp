@@ -131,7 +131,8 @@ TetMesh finish(TetMesh mesh, const Eigen::MatrixX3d& vertices, const Eigen::Vect
       worst_ratio = std::max(worst_ratio, radius / shortest);
     }
     std::string problem;
-    if (options.max_volume > 0 && largest > 1.01 * options.max_volume)
+    // TetGen honours -a only approximately next to a frozen surface; far above it is the trap.
+    if (options.max_volume > 0 && largest > 1.5 * options.max_volume)
       problem = fmt::format("the largest tet is {:.3g} m^3, above max_volume {:.3g}", largest, options.max_volume);
     else if (no_interior && options.max_radius_edge_ratio > 0 && worst_ratio > 1.01 * options.max_radius_edge_ratio)
       problem = fmt::format("it added no interior points and a tet has radius-edge ratio {:.3g} > {:.3g}", worst_ratio,
