@@ -15,7 +15,7 @@ add_library(pipe_baxter_lib STATIC
   src/evaluation.cpp
   src/trajectory_baseline.cpp
   src/trial_runner.cpp)
-target_include_directories(pipe_baxter_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(pipe_baxter_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/stages)
 target_link_libraries(pipe_baxter_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp)
 
 set(BAXTER_STAGES
