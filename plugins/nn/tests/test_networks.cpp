@@ -121,7 +121,7 @@ TEST_F(NnNetworks, TorchScriptRoundTripThroughTheCodecGivesIdenticalOutputs) {
 }
 
 TEST_F(NnNetworks, PlannerLearnsTheLabelsAndItsProbabilitiesSumToOne) {
-  const Toy t = toy(200, 7);
+  const Toy t = toy(200, 3);  // the autoencoder was trained on the first 160 of these
   const Autoencoder ae(toy_autoencoder(1).network);
   PlannerSamples train{ae.encode(t.x.topRows(150)), {t.current.begin(), t.current.begin() + 150}, {t.next.begin(), t.next.begin() + 150}};
   PlannerSamples val{ae.encode(t.x.bottomRows(50)), {t.current.begin() + 150, t.current.end()}, {t.next.begin() + 150, t.next.end()}};

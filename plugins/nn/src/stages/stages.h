@@ -73,7 +73,7 @@ struct TrainPlanner : TrainingStage {
   Param<std::vector<int64_t>> hidden = param<std::vector<int64_t>>("hidden", {}, "Hidden widths (none: the paper's 21 -> 13 classifier).").range(1, 4096);
   Param<std::string> activation = param("activation", "sigmoid", "Non-linearity of hidden layers.").choices({"sigmoid", "tanh", "relu"});
   Param<bool> predict_current = param("predict_current", false, "Also predict the current action from the embedding (thesis section 5.1).");
-  Param<bool> joint = param("joint", true, "Train the autoencoder and the planner simultaneously (thesis section 5.1).");
+  Param<bool> joint = param("joint", false, "Train the autoencoder and the planner simultaneously (thesis section 5.1).");
   Param<double> reconstruction_weight = param("reconstruction_weight", 1.0, "Weight of the eq. 8 residual in the joint loss.").range(0, 1000);
   Param<double> input_noise = param("input_noise", 0.1, "Std of Gaussian noise on standardised features in joint training.").range(0, 10);
   void run(Context& ctx) const override;

@@ -18,7 +18,7 @@ TrainPlanner::TrainPlanner()
                     "previous action's post-condition and a one-hot of the current action (8 + 13 = 21 -> 13), trained "
                     "with Adam on cross-entropy. Uses the same split_seed split as nn.train_autoencoder and reports "
                     "test accuracy next to the majority-class and current-action-only baselines, with the confusion "
-                    "matrix. By default (joint) the autoencoder is fine-tuned together with the planner, as the thesis "
+                    "matrix. With joint the autoencoder is fine-tuned together with the planner, as the thesis "
                     "trains all elements simultaneously; output 'embedding' is the autoencoder to use with this planner. "
                     "predict_current adds the thesis's current-action head.",
                     {1e-2, 64, 3000, 150}) {}
