@@ -53,7 +53,7 @@ class NnAcceptance : public ::testing::Test {
 };
 HumanSamples* NnAcceptance::human_ = nullptr;
 
-TEST_F(NnAcceptance, NextActionAccuracyThroughTheEmbeddingAndEmbodimentResidual) {
+TEST_F(NnAcceptance, NextActionAccuracyThroughTheEmbedding) {
   const HumanSamples& h = *human_;
   ASSERT_EQ(h.size(), 578u);
   Scores mean;
