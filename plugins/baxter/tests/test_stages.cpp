@@ -117,8 +117,14 @@ TEST(BaxterStages, MirrorPlanToTrajectory) {
   auto forces = std::make_shared<PrimitiveForces>();
   forces->mesh_name = "cap";
   forces->vertices = Eigen::MatrixX3d::Zero(3, 3);
-  forces->primitives.push_back({"a6", {}, Eigen::Vector3d(4, 1, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0});
-  forces->primitives.push_back({"a8", {}, Eigen::Vector3d(0, 1, 4), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0});
+  auto add_primitive = [&](const std::string& name, const Eigen::Vector3d& magnitude) {
+    PrimitiveForce p;
+    p.primitive = name;
+    p.magnitude = magnitude;
+    forces->primitives.push_back(p);
+  };
+  add_primitive("a6", Eigen::Vector3d(4, 1, 0));
+  add_primitive("a8", Eigen::Vector3d(0, 1, 4));
   auto r = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}});
   auto plan = r.get<RobotPlan>("plan");
   EXPECT_EQ(plan->actions(), (std::vector<std::string>{"a6", "a8"}));

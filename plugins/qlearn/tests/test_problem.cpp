@@ -134,10 +134,10 @@ TEST(BuildProblem, AcceptsStatesAlreadyPerSegment) {
   ObjectStates per_segment;
   per_segment.per_segment = true;
   per_segment.normalised = true;
-  per_segment.demos.push_back({"one", Eigen::VectorXd::LinSpaced(5, 0, 4), Eigen::VectorXd(5), Eigen::VectorXd(5)});
+  per_segment.demos.push_back({"one", Eigen::VectorXd::LinSpaced(5, 0, 4), Eigen::VectorXd(5), Eigen::VectorXd(5), {}, {}, {}});
   per_segment.demos[0].distance << 0, 0, 0, 0, 1;
   per_segment.demos[0].angle << 0, 0, 0.5, 1, 1;
-  per_segment.demos.push_back({"two", Eigen::VectorXd::LinSpaced(4, 0, 3), Eigen::VectorXd(4), Eigen::VectorXd(4)});
+  per_segment.demos.push_back({"two", Eigen::VectorXd::LinSpaced(4, 0, 3), Eigen::VectorXd(4), Eigen::VectorXd(4), {}, {}, {}});
   per_segment.demos[1].distance << 0, 0, 0, 1;
   per_segment.demos[1].angle << 0, 0.5, 1, 1;
   const BuiltProblem a = build_problem(forces, per_frame, {});
