@@ -1,40 +1,23 @@
-# From simulated demonstrations to hoi units and the grammar induced from them (mirroring paper,
-# AAAI 2019, section 3.1-3.2): projected hand forces are clustered into 21 force types (eq. 2-3),
-# the lid-bottle state is quantized per force segment into 25 states (eq. 4), Q-learning
-# associates force types with state changes (eq. 5, Fig. 7), and every successful
-# demonstration's hoi units form the corpus of the T-AOG.
-#
-#   pipe run pipelines/examples/hoi.yaml
-#
-# Swaps, one line each:
-#   clustering:  use: cluster.minibatch_kmeans          (instead of cluster.kmeans)
-#   learning:    use: qlearn.value_iteration            (exact, instead of qlearn.q_learning;
-#                                                        drop the Q-learning parameters)
-# Choosing N: add  select_k: {use: cluster.select_k, in: {forces: forces.forces}}  and look at
-# the plots in its artifact directory.
+# Simulated demonstrations through to hoi sequences and a grammar induced from them: the
+# demonstrations example, then force types (K-means), object states per force segment,
+# Q-learning of force/state associations, hoi units, and T-AOG induction.
 pipeline: hoi
-seed: 7
+extends: demonstrations.yaml
 stages:
-  demos:
-    use: glove.simulate
-    with: {count: 10}
-  forces:
-    use: glove.project_forces
-    in: {demos: demos.demonstrations}
   clustering:
     use: cluster.kmeans
-    in: {forces: forces.forces}
+    in: {forces: project.vertex_forces}
     with: {clusters: 21, restarts: 10}
   force_types:
     use: cluster.force_types
-    in: {forces: forces.forces, clustering: clustering.clustering}
+    in: {forces: project.vertex_forces, clustering: clustering.clustering}
     with: {min_segment_frames: 3}
-  states:
-    use: mocap.object_state
-    in: {demos: demos.demonstrations, force_types: force_types.force_types}
+  segment_states:
+    use: mocap.segment_states
+    in: {states: lid_angle.states, force_types: force_types.force_types}
   problem:
     use: qlearn.build_problem
-    in: {force_types: force_types.force_types, states: states.states}
+    in: {force_types: force_types.force_types, states: segment_states.segment_states}
     with: {distance_bins: 5, angle_bins: 5}
   learning:
     use: qlearn.q_learning
