@@ -18,7 +18,6 @@ target_link_libraries(pipe_cluster_kmeans PUBLIC pipe::sdk PRIVATE ${BLAS_LIBRAR
 add_library(pipe_cluster_lib STATIC
   src/force_frames.cpp
   src/force_categorization.cpp
-  src/svg_chart.cpp
   src/stages/kmeans_stage.cpp
   src/stages/minibatch_stage.cpp
   src/stages/force_types_stage.cpp

@@ -4,6 +4,7 @@ add_library(pipe_mocap_lib STATIC
   src/vicon_csv.cpp
   src/tracks.cpp
   src/align.cpp
+  src/wrist_trajectory.cpp
   src/stages/mocap_stages.cpp)
 target_include_directories(pipe_mocap_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_mocap_lib PUBLIC pipe::sdk pipe::vocab)

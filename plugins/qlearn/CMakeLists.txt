@@ -6,7 +6,6 @@ add_library(pipe_qlearn_lib STATIC
   src/q_learning.cpp
   src/value_iteration.cpp
   src/hoi_extraction.cpp
-  src/svg_chart.cpp
   src/learner_outputs.cpp
   src/stages/build_problem_stage.cpp
   src/stages/q_learning_stage.cpp

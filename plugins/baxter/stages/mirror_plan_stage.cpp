@@ -2,11 +2,38 @@
 
 #include "mirror_planner.h"
 
+#include <pipe/plot.h>
 #include <pipe/vocab/forces.h>
 
 #include <fmt/format.h>
 
 namespace pipeline::baxter {
+namespace {
+
+// The paper's Fig. 8b: the KL divergence of every primitive along the parse tree's hoi units,
+// the chosen primitives joined by a thick red line.
+void plot_kl(const std::filesystem::path& file, const MirrorResult& r) {
+  std::vector<plot::Series> series;
+  std::vector<double> units, chosen;
+  std::vector<std::string> ticks;
+  for (size_t i = 0; i < r.units.size(); ++i) {
+    units.push_back(static_cast<double>(i));
+    const auto row = static_cast<Eigen::Index>(i);
+    Eigen::Index best = 0;
+    r.kl.row(row).minCoeff(&best);
+    chosen.push_back(r.kl(row, best));
+    ticks.push_back(fmt::format("{}{}", r.units[i].unit.symbol(), r.units[i].inserted ? "*" : ""));
+  }
+  for (size_t m = 0; m < r.primitive_names.size(); ++m) {
+    const Eigen::VectorXd col = r.kl.col(static_cast<Eigen::Index>(m));
+    series.push_back({r.primitive_names[m], units, std::vector<double>(col.data(), col.data() + col.size()), "", 1.0});
+  }
+  series.push_back({"chosen", units, chosen, "#d62728", 3.0});
+  plot::line_chart(file, "KL divergence of each primitive along the parse tree (* inserted by repair)", "hoi unit",
+                   "KL(P(F_k) || P(F_m^sim))", series, ticks);
+}
+
+}  // namespace
 
 struct MirrorPlanStage : Stage {
   MirrorPlanStage()
@@ -65,6 +92,7 @@ struct MirrorPlanStage : Stage {
     size_t repaired = 0;
     for (const auto& u : r.units) repaired += u.inserted;
     ctx.log().info("{} hoi units ({} inserted by the state repair) -> {} primitives", r.units.size(), repaired, r.plan.steps.size());
+    plot_kl(ctx.artifacts() / "kl.svg", r);
     ctx.set(kl, Matrix{r.kl});
     ctx.set(kl_table, std::move(t));
     ctx.set(plan, std::move(r.plan));

@@ -8,6 +8,7 @@ PIPE_PLUGIN("grammar", "0.1.0", [](pipeline::Registry& r) {
   namespace g = pipeline::grammar;
   r.stage<g::ReadCorpusStage>();
   r.stage<g::CorpusFromHoiStage>();
+  r.stage<g::HoiFromSentencesStage>();
   r.stage<g::LoadStage>();
   r.stage<g::InduceStage>();
   r.stage<g::EvaluateStage>();
@@ -15,6 +16,7 @@ PIPE_PLUGIN("grammar", "0.1.0", [](pipeline::Registry& r) {
   r.stage<g::PredictNextStage>();
   r.stage<g::TopDownStage>();
   r.stage<g::UpdateStage>();
+  r.stage<g::OnlineStage>();
   r.stage<g::ExportStage>();
   r.stage<g::LearningCurveStage>();
 })

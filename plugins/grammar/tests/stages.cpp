@@ -222,3 +222,59 @@ TEST(GrammarStages, LearnersSwapInTheInduceStage) {
             pg::format_jaog_grammar(*adios.get<pipeline::AndOrGrammar>("grammar")));
   EXPECT_THROW(pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json{{"learner", "sequitur"}}), pipeline::Error);
 }
+
+TEST(GrammarStages, OnlineUpdateRaisesTheExecutedBranchAndLearnsUnparsableSequences) {
+  const auto g = earley_grammar();
+  pg::OnlineStage online;
+  auto counts_only = pipeline::testing::run_stage(online, {{"grammar", {g}}}, json{{"weight", 20.0}})
+                         .get<pipeline::GrammarUpdate>("update");
+  pg::TopDownStage top;
+  auto before = pipeline::testing::run_stage(top, {{"grammar", {g}}}).get<pipeline::TopDownTerm>("term");
+  const std::vector<std::string> executed = {"approach", "push", "twist", "neutral", "move",
+                                             "push", "twist", "neutral", "grasp_right", "pull"};
+  auto after = counts_only->with_sequences({executed});
+  EXPECT_GT(after->next({"approach"}).probabilities.at("push"), before->next({"approach"}).probabilities.at("push"));
+  // Without the training corpus a sequence outside the grammar cannot be learnt.
+  const std::vector<std::string> outside = {"pull", "approach"};
+  EXPECT_THROW(counts_only->with_sequences({outside}), pipeline::Error);
+  // With it, the grammar is induced again and then derives the new sequence.
+  auto learning = pipeline::testing::run_stage(online, {{"grammar", {g}}, {"training", {shared_corpus()}}})
+                      .get<pipeline::GrammarUpdate>("update");
+  const std::vector<std::string> novel = {"approach", "pinch", "twist", "unpinch", "pull"};
+  auto relearnt = learning->with_sequences({novel});
+  EXPECT_GT(relearnt->next(novel).probabilities.at("end"), 0);
+}
+
+TEST(GrammarStages, SampledSentencesBecomeHoiSequencesAgain) {
+  auto hoi = std::make_shared<pipeline::HoiSequences>();
+  const pipeline::HoiUnit a{0, 3, 1}, b{1, 5, 2}, c{1, 7, 2};
+  hoi->sequences = {{a, b}, {a, c}, {a, b}};
+  hoi->force_means = Eigen::MatrixXd::Random(8, 4);
+  hoi->state_values = Eigen::MatrixXd::Random(3, 2);
+  pg::CorpusFromHoiStage to_corpus;
+  pg::InduceStage induce;
+  pg::SampleStage sample;
+  pg::HoiFromSentencesStage to_hoi;
+  auto corpus = pipeline::testing::run_stage(to_corpus, {{"hoi", {hoi}}}).get<pipeline::Corpus>("corpus");
+  auto g = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}).get<pipeline::AndOrGrammar>("grammar");
+  auto sentences = pipeline::testing::run_stage(sample, {{"grammar", {g}}}, json{{"count", 5}}, 3).get<pipeline::Corpus>("sentences");
+  auto parse = pipeline::testing::run_stage(to_hoi, {{"sentences", {sentences}}, {"hoi", {hoi}}})
+                   .get<pipeline::HoiSequences>("parse");
+  ASSERT_EQ(parse->sequences.size(), 5u);
+  EXPECT_EQ(parse->force_means, hoi->force_means);
+  for (size_t i = 0; i < parse->sequences.size(); ++i) {
+    ASSERT_EQ(parse->sequences[i].size(), 2u);
+    EXPECT_EQ(parse->sequences[i][0].symbol(), a.symbol());
+    const std::string second = parse->sequences[i][1].symbol();
+    EXPECT_TRUE(second == b.symbol() || second == c.symbol()) << second;
+    EXPECT_EQ(sentences->words(i)[1], second);
+  }
+  // A unit naming a force type the demonstrations do not have is refused, naming it.
+  auto small = std::make_shared<pipeline::HoiSequences>(*hoi);
+  small->force_means = Eigen::MatrixXd::Zero(4, 4);
+  const std::string message = error_of([&] { pipeline::testing::run_stage(to_hoi, {{"sentences", {sentences}}, {"hoi", {small}}}); });
+  EXPECT_NE(message.find("outside input 'hoi'"), std::string::npos) << message;
+  // Sentences over plain action names carry no hoi units.
+  const std::string plain = error_of([&] { pipeline::testing::run_stage(to_hoi, {{"sentences", {shared_corpus()}}, {"hoi", {hoi}}}); });
+  EXPECT_NE(plain.find("carries no hoi unit"), std::string::npos) << plain;
+}

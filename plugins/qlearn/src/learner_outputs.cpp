@@ -1,24 +1,25 @@
 #include "learner_outputs.h"
 
-#include "svg_chart.h"
+#include <pipe/plot.h>
 
 namespace pipeline::qlearn {
 
 void write_learner_plots(Context& ctx, const LearnerResult& result, const std::string& training_column,
                          const std::string& training_label) {
   const std::vector<double>& x = result.training.numbers(result.training.names.front());
-  std::vector<ChartSeries> series;
+  // The paper's Fig. 7a: training in red, greedy evaluation in blue.
+  std::vector<plot::Series> series;
   series.push_back({training_label, x, result.training.numbers(training_column), "#d62728"});
   if (training_column == "return")
     series.push_back({"greedy evaluation (mean)", result.evaluation.numbers("episode"),
                       result.evaluation.numbers("mean_return"), "#1f77b4"});
-  write_line_chart(ctx.artifacts() / "rewards.svg", "Cumulative reward per episode", result.training.names.front(),
+  plot::line_chart(ctx.artifacts() / "rewards.svg", "Cumulative reward per episode", result.training.names.front(),
                    training_column == "return" ? "cumulative reward" : training_column, series);
   if (training_column != "return")
-    write_line_chart(ctx.artifacts() / "evaluation.svg", "Greedy policy return", "sweep", "mean return",
+    plot::line_chart(ctx.artifacts() / "evaluation.svg", "Greedy policy return", "sweep", "mean return",
                      {{"greedy evaluation", result.evaluation.numbers("episode"),
                        result.evaluation.numbers("mean_return"), "#1f77b4"}});
-  write_heatmap(ctx.artifacts() / "q_table.svg", "Q-table", "state", "force type", result.table.q);
+  plot::heatmap(ctx.artifacts() / "q_table.svg", {"Q-table", "state", "force type", result.table.q, {}, {}});
 }
 
 }  // namespace pipeline::qlearn

@@ -3,9 +3,9 @@
 #include "force_frames.h"
 #include "kmeans.h"
 #include "silhouette.h"
-#include "svg_chart.h"
 
 #include <pipe/error.h>
+#include <pipe/plot.h>
 
 #include <fmt/format.h>
 
@@ -47,9 +47,9 @@ void SelectKStage::run(Context& ctx) const {
   const auto best = std::max_element(silhouettes.begin(), silhouettes.end()) - silhouettes.begin();
   ctx.log().info("highest silhouette {:.4f} at N = {}", silhouettes[static_cast<size_t>(best)],
                  ks[static_cast<size_t>(best)]);
-  write_line_chart(ctx.artifacts() / "select_k_inertia.svg", "K-means inertia against N", "number of force types N",
+  plot::line_chart(ctx.artifacts() / "select_k_inertia.svg", "K-means inertia against N", "number of force types N",
                    "inertia (N^2)", {{"inertia", ks, inertias, "#1f77b4"}});
-  write_line_chart(ctx.artifacts() / "select_k_silhouette.svg", "Silhouette against N", "number of force types N",
+  plot::line_chart(ctx.artifacts() / "select_k_silhouette.svg", "Silhouette against N", "number of force types N",
                    "silhouette", {{"silhouette", ks, silhouettes, "#d62728"}});
   Table table;
   table.add("clusters", ks).add("inertia", inertias).add("silhouette", silhouettes);

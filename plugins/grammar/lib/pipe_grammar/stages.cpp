@@ -10,6 +10,7 @@
 #include "scores.h"
 #include "span_chart.h"
 #include "text_lines.h"
+#include "top_down_term.h"
 #include "tu_learner.h"
 
 #include <pipe/context.h>
@@ -95,23 +96,6 @@ nlohmann::json scores_json(const GrammarScores& s) {
           {"score_b", finite(s.score_b)}};
 }
 
-// Implements the planner's top-down term with an Earley parser over one grammar.
-class EarleyTopDownTerm final : public TopDownTerm {
- public:
-  explicit EarleyTopDownTerm(const AndOrGrammar& g)
-      : parser_(std::make_shared<EarleyParser>(std::make_shared<GrammarRules>(g))) {}
-  Distribution next(const std::vector<std::string>& prefix) const override {
-    const NextSymbols n = predict_next(*parser_, prefix);
-    Distribution d;
-    for (size_t t = 0; t < n.symbols.size(); ++t) d.probabilities[n.symbols[t]] = n.probability[t];
-    d.probabilities["end"] = n.end;
-    return d;
-  }
-  std::vector<std::string> vocabulary() const override { return parser_->rules().terminal_names(); }
-
- private:
-  std::shared_ptr<const EarleyParser> parser_;
-};
 
 }  // namespace
 
@@ -258,6 +242,13 @@ void SampleStage::run(Context& ctx) const {
   ParseTrees out;
   Corpus sentences_out;
   sentences_out.symbols = g->terminal_symbols();
+  // Terminals standing for hoi units keep them, so the samples can be planned for.
+  bool any_hoi = false;
+  for (const std::string& w : sentences_out.symbols) {
+    sentences_out.hoi.push_back(g->nodes[static_cast<size_t>(g->terminal(w))].hoi);
+    any_hoi = any_hoi || sentences_out.hoi.back().has_value();
+  }
+  if (!any_hoi) sentences_out.hoi.clear();
   const size_t n = static_cast<size_t>(ctx.param(count));
   for (size_t i = 0; i < n; ++i) {
     ctx.check_cancelled();
@@ -284,8 +275,7 @@ PredictNextStage::PredictNextStage()
 
 void PredictNextStage::run(Context& ctx) const {
   const auto g = ctx.get(grammar);
-  const EarleyTopDownTerm term(*g);
-  Distribution d = term.next(words_of(ctx.param(prefix)));
+  Distribution d = make_top_down_term(*g)->next(words_of(ctx.param(prefix)));
   std::vector<std::pair<double, std::string>> ranked;
   for (const auto& [a, p] : d.probabilities)
     if (p > 0) ranked.emplace_back(-p, a);
@@ -303,7 +293,7 @@ TopDownStage::TopDownStage()
 
 void TopDownStage::run(Context& ctx) const {
   const auto g = ctx.get(grammar);
-  ctx.set(term, std::shared_ptr<const TopDownTerm>(std::make_shared<EarleyTopDownTerm>(*g)));
+  ctx.set(term, make_top_down_term(*g));
 }
 
 UpdateStage::UpdateStage()
@@ -324,19 +314,9 @@ void UpdateStage::run(Context& ctx) const {
   }
   if (!ctx.has(training)) throw Error("reinduce=true needs the 'training' input (the corpus the grammar came from)");
   Corpus all = *ctx.get(training);
-  for (size_t i = 0; i < e->sentences.size(); ++i) {
-    std::vector<int> s;
-    for (const std::string& w : e->words(i)) {
-      int id = all.symbol(w);
-      if (id < 0) {
-        id = static_cast<int>(all.symbols.size());
-        all.symbols.push_back(w);
-        if (!all.hoi.empty()) all.hoi.push_back(e->hoi.empty() ? std::nullopt : e->hoi[static_cast<size_t>(e->symbol(w))]);
-      }
-      s.push_back(id);
-    }
-    all.sentences.push_back(std::move(s));
-  }
+  std::vector<std::vector<std::string>> seqs;
+  for (size_t i = 0; i < e->sentences.size(); ++i) seqs.push_back(e->words(i));
+  append_sentences(all, seqs, e.get());
   TuLearnerOptions o;
   o.beam_size = static_cast<int>(ctx.param(beam_size));
   TuLearnerResult r = learn_tu(all, o);

@@ -5,6 +5,7 @@
 #include <pipe/stage.h>
 #include <pipe/types.h>
 #include <pipe/vocab/grammar.h>
+#include <pipe/vocab/grammar_update.h>
 #include <pipe/vocab/hoi.h>
 #include <pipe/vocab/planning.h>
 
@@ -34,6 +35,14 @@ struct CorpusFromHoiStage : Stage {
   CorpusFromHoiStage();
   Input<HoiSequences> hoi = input<HoiSequences>("hoi", "Hoi-unit sequences, one per demonstration.");
   Output<Corpus> corpus = output<Corpus>("corpus", "One sentence per demonstration; terminals are the hoi units (s<pre>_f<type>_s<post>).");
+  void run(Context& ctx) const override;
+};
+
+struct HoiFromSentencesStage : Stage {
+  HoiFromSentencesStage();
+  Input<Corpus> sentences = input<Corpus>("sentences", "Sentences over hoi terminals, e.g. grammar.sample's parse trees.");
+  Input<HoiSequences> hoi = input<HoiSequences>("hoi", "The demonstrations' hoi sequences: F_k and the states' values.");
+  Output<HoiSequences> parse = output<HoiSequences>("parse", "One hoi sequence per sentence, named sample_<i>.");
   void run(Context& ctx) const override;
 };
 
@@ -107,6 +116,17 @@ struct TopDownStage : Stage {
   TopDownStage();
   Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar.");
   Output<TopDownTerm> term = output<TopDownTerm>("term", "p(pg_k+1 | pg_k) from Earley prefix probabilities.");
+  void run(Context& ctx) const override;
+};
+
+struct OnlineStage : Stage {
+  OnlineStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar learnt from the demonstrations.");
+  Input<Corpus> training = optional_input<Corpus>("training", "The corpus it was induced from (needed to re-induce).");
+  Output<GrammarUpdate> update = output<GrammarUpdate>("update", "What the robot's execution loop calls after each success.");
+  Param<double> weight = param("weight", 1.0, "Count added to each Or branch an executed sequence's Viterbi parse uses.").range(1e-12, 1e12);
+  Param<bool> reinduce = param("reinduce", false, "Always re-induce from training + executed sequences instead of adding counts.");
+  Param<int64_t> beam_size = param<int64_t>("beam_size", 1, "Learner beam when re-inducing.").range(1, 64);
   void run(Context& ctx) const override;
 };
 

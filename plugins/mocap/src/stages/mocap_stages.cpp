@@ -3,6 +3,7 @@
 #include "align.h"
 #include "tracks.h"
 #include "vicon_csv.h"
+#include "wrist_trajectory.h"
 
 #include <fmt/format.h>
 
@@ -105,6 +106,26 @@ void SegmentStates::run(Context& ctx) const {
   }
   if (ctx.param(normalise)) mocap::normalise(out);
   ctx.set(segment_states, std::move(out));
+}
+
+void WristTrajectory::run(Context& ctx) const {
+  const auto demos = ctx.get(demonstrations);
+  const std::string id = ctx.param(demonstration);
+  const Demonstration* chosen = nullptr;
+  for (const Demonstration& d : demos->demos)
+    if (id.empty() || d.id == id) {
+      chosen = &d;
+      break;
+    }
+  if (!chosen)
+    throw Error(id.empty() ? std::string("input 'demonstrations' is empty")
+                           : fmt::format("input 'demonstrations' has no demonstration '{}'", id));
+  WristTrajectoryOptions options;
+  options.wrist = ctx.param(wrist), options.bottle = ctx.param(bottle), options.lid = ctx.param(lid);
+  options.rate = ctx.param(rate), options.radius = ctx.param(radius);
+  Table table = wrist_trajectory(chosen->mocap, options);
+  ctx.log().info("{}: {} wrist samples over {:.1f} s", chosen->id, table.rows(), table.numbers("time").back());
+  ctx.set(trajectory, std::move(table));
 }
 
 }  // namespace pipeline::mocap

@@ -72,4 +72,22 @@ struct SegmentStates : Stage {
   void run(Context& ctx) const override;
 };
 
+struct WristTrajectory : Stage {
+  WristTrajectory()
+      : Stage("mocap.wrist_trajectory",
+              "The demonstrator's wrist trajectory relative to the bottle, for the mirroring paper's trajectory-only "
+              "baseline (section 4.4, baxter.trajectory_baseline): position in the bottle's frame, zero where the "
+              "wrist comes closest to the lid (the hand is on the cap there), within `radius` of that point, and the "
+              "wrist's heading about the bottle's axis, resampled to `rate`. No force information.") {}
+  Input<Demonstrations> demonstrations = input<Demonstrations>("demonstrations", "Aligned demonstrations (mocap.align).");
+  Param<std::string> demonstration = param("demonstration", "", "Id of the demonstration to follow (empty: the first).");
+  Param<std::string> wrist = param("wrist", "wrist", "Rigid body of the wrist.");
+  Param<std::string> bottle = param("bottle", "bottle", "Rigid body of the bottle.");
+  Param<std::string> lid = param("lid", "lid", "Rigid body of the lid.");
+  Param<double> rate = param("rate", 20.0, "Samples per second of the output.").range(0.1, 1000).unit("Hz");
+  Param<double> radius = param("radius", 0.08, "Keep the samples this close to the cap: the manipulation, not the reach.").range(0.001, 10).unit("m");
+  Output<Table> trajectory = output<Table>("trajectory", "Columns time (s), x, y, z (m), yaw (rad).");
+  void run(Context& ctx) const override;
+};
+
 }  // namespace pipeline::mocap

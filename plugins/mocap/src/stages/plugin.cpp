@@ -6,4 +6,5 @@ PIPE_PLUGIN("mocap", "0.1.0", [](pipeline::Registry& r) {
   r.stage<Align>();
   r.stage<ObjectState>();
   r.stage<SegmentStates>();
+  r.stage<WristTrajectory>();
 })

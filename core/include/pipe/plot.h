@@ -1,0 +1,47 @@
+// Small SVG charts for the plots stages leave in their artifact directory (ctx.artifacts()).
+// They are plain files that open in any browser and that the run report embeds; a stage that
+// needs a richer figure writes its own.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pipeline {
+inline namespace v0 {
+namespace plot {
+
+struct Series {
+  std::string name;
+  std::vector<double> x, y;
+  std::string colour;  // empty: the next colour of the palette
+  double width = 1.5;
+};
+
+// One chart with axes, five ticks per axis, one polyline per series and a legend. Non-finite
+// points are skipped. `x_ticks`, when given, names the integer x positions 0, 1, ... instead
+// of numbering them.
+void line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
+                const std::string& y_label, const std::vector<Series>& series,
+                const std::vector<std::string>& x_ticks = {});
+
+// A matrix as a heatmap, low values blue, high values yellow, with the value range in the
+// title. Row and column names default to their indices.
+struct Heatmap {
+  std::string title, row_label, column_label;
+  Eigen::MatrixXd values;
+  std::vector<std::string> row_names, column_names;
+};
+void heatmap(const std::filesystem::path& file, const Heatmap& map);
+
+// The i-th colour of a ten-colour qualitative palette (wraps around).
+const std::string& palette(size_t i);
+
+// Text made safe for SVG/HTML content and attribute values.
+std::string xml_escape(const std::string& text);
+
+}  // namespace plot
+}  // namespace v0
+}  // namespace pipeline

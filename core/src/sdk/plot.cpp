@@ -1,0 +1,147 @@
+#include <pipe/io.h>
+#include <pipe/plot.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace pipeline {
+inline namespace v0 {
+namespace plot {
+
+const std::string& palette(size_t i) {
+  static const std::array<std::string, 10> colours = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                                       "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  return colours[i % colours.size()];
+}
+
+std::string xml_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::string svg_header(double width, double height, int font_size) {
+  return fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"sans-serif\" font-size=\"{2}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      width, height, font_size);
+}
+
+}  // namespace
+
+void line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
+                const std::string& y_label, const std::vector<Series>& series, const std::vector<std::string>& x_ticks) {
+  constexpr double H = 400, left = 80, top = 40, bottom = 60;
+  const double legend = series.size() > 1 ? 170 : 20;
+  const double W = std::max(640.0, left + legend + 14.0 * static_cast<double>(x_ticks.size()));
+  const double plot_right = W - legend;
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const Series& s : series)
+    for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
+        x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+        y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+      }
+  if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  if (!x_ticks.empty()) x0 = std::min(x0, 0.0), x1 = std::max(x1, static_cast<double>(x_ticks.size() - 1));
+  if (x1 == x0) x1 = x0 + 1;
+  if (y1 == y0) y1 = y0 + 1;
+  auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (plot_right - left); };
+  auto py = [&](double y) { return H - bottom - (y - y0) / (y1 - y0) * (H - top - bottom); };
+
+  std::string svg = svg_header(W, H, 12);
+  svg += fmt::format("<text x=\"{}\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">{}</text>\n", W / 2,
+                     xml_escape(title));
+  svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"black\"/>\n", left, H - bottom, plot_right);
+  svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"black\"/>\n", left, top, H - bottom);
+  for (int t = 0; t <= 4; ++t) {
+    const double yv = y0 + (y1 - y0) * t / 4;
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{:.4g}</text>\n", left - 6, py(yv) + 4, yv);
+    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>\n", left,
+                       py(yv), plot_right);
+    if (x_ticks.empty()) {
+      const double xv = x0 + (x1 - x0) * t / 4;
+      svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{:.4g}</text>\n", px(xv),
+                         H - bottom + 18, xv);
+    }
+  }
+  for (size_t i = 0; i < x_ticks.size(); ++i)
+    svg += fmt::format("<text transform=\"translate({:.1f} {:.1f}) rotate(-60)\" text-anchor=\"end\" font-size=\"10\">{}</text>\n",
+                       px(static_cast<double>(i)) + 3, H - bottom + 12, xml_escape(x_ticks[i]));
+  svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", left + (plot_right - left) / 2,
+                     H - 8, xml_escape(x_label));
+  svg += fmt::format("<text transform=\"translate(18 {:.1f}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+                     top + (H - top - bottom) / 2, xml_escape(y_label));
+  for (size_t k = 0; k < series.size(); ++k) {
+    const Series& s = series[k];
+    const std::string& colour = s.colour.empty() ? palette(k) : s.colour;
+    std::string points;
+    for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) points += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
+    svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" points=\"{}\"/>\n", colour, s.width,
+                       points);
+    if (series.size() > 1)
+      svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"{}\">{}</text>\n", plot_right + 10, top + 16 + 16.0 * k,
+                         colour, xml_escape(s.name));
+  }
+  svg += "</svg>\n";
+  io::write_file_atomic(file, svg);
+}
+
+void heatmap(const std::filesystem::path& file, const Heatmap& map) {
+  const Eigen::MatrixXd& values = map.values;
+  constexpr double cell = 18, left = 70, top = 60;
+  const double W = std::max(320.0, left + cell * static_cast<double>(values.cols()) + 20);
+  const double H = top + cell * static_cast<double>(values.rows()) + 40;
+  const double low = values.size() ? values.minCoeff() : 0, high = values.size() ? values.maxCoeff() : 1;
+  auto name = [](const std::vector<std::string>& names, Eigen::Index i) {
+    return static_cast<size_t>(i) < names.size() ? xml_escape(names[static_cast<size_t>(i)]) : std::to_string(i);
+  };
+  std::string svg = svg_header(W, H, 11);
+  svg += fmt::format("<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{} (blue {:.3g}, yellow {:.3g})</text>\n",
+                     W / 2, xml_escape(map.title), low, high);
+  for (Eigen::Index r = 0; r < values.rows(); ++r) {
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>\n", left - 4,
+                       top + cell * (static_cast<double>(r) + 0.7), name(map.row_names, r));
+    for (Eigen::Index c = 0; c < values.cols(); ++c) {
+      const double t = high > low ? (values(r, c) - low) / (high - low) : 0.5;
+      // Blue (low) through green to yellow (high), as the mirroring paper's Fig. 7b.
+      const int red = static_cast<int>(std::lround(68 + t * (253 - 68)));
+      const int green = static_cast<int>(std::lround(1 + t * (231 - 1)));
+      const int blue = static_cast<int>(std::lround(84 + (t < 0.5 ? t * 2 * (140 - 84) : (140 - (t - 0.5) * 2 * (140 - 37)))));
+      svg += fmt::format(
+          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{}\" height=\"{}\" fill=\"rgb({},{},{})\"><title>{:.4g}</title></rect>\n",
+          left + cell * static_cast<double>(c), top + cell * static_cast<double>(r), cell, cell, red, green, blue,
+          values(r, c));
+    }
+  }
+  for (Eigen::Index c = 0; c < values.cols(); ++c)
+    svg += fmt::format("<text transform=\"translate({:.1f} {:.1f}) rotate(-60)\" font-size=\"10\">{}</text>\n",
+                       left + cell * (static_cast<double>(c) + 0.5), top - 4, name(map.column_names, c));
+  svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", W / 2, H - 12,
+                     xml_escape(map.column_label));
+  svg += fmt::format("<text transform=\"translate(14 {:.1f}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n", H / 2,
+                     xml_escape(map.row_label));
+  svg += "</svg>\n";
+  io::write_file_atomic(file, svg);
+}
+
+}  // namespace plot
+}  // namespace v0
+}  // namespace pipeline

@@ -1,0 +1,145 @@
+# Force-based mirroring (Liu et al., "Mirroring without Overimitation", AAAI 2019), end to end on
+# the embedded simulated demonstrator:
+#
+#   demonstrations (raw glove + Vicon files) -> calibrated forces and hand poses -> forces on the
+#   bottle-1 lid -> K-means force types (N = 21) and segments -> object states -> Q-learning of
+#   force/state associations -> hoi units -> T-AOG induction -> a sampled parse tree -> FEM force
+#   responses of the robot's ten primitives -> KL mirroring plan -> execution on the paper's three
+#   bottles against the trajectory-only baseline (Table 1).
+#
+#   pipe run pipelines/mirroring.yaml
+#
+# The run directory gets report.html with the figures of the paper's sections 4.2-4.4. Variants
+# extend this file: mirroring-baseline.yaml, mirroring-value-iteration.yaml. To feed your own
+# recordings, replace `simulate` by a stage (or a path) giving the same raw files: the readers
+# below take a directory of <id>.glove.csv/.json and <id>.vicon.csv files.
+pipeline: mirroring
+seed: 7
+stages:
+  # --- Demonstrations: the human opens the push-to-open bottle 1 ---------------------------------
+  simulate:
+    use: glove.simulate
+    with:
+      bottles: [bottle1]
+      trials: 8
+      hand: ../../shared/data/openbottle/glove/hand.yaml
+      calibration: ../../shared/data/openbottle/glove/calibration.yaml
+      bottles_file: ../../shared/data/openbottle/bottles.yaml
+  glove: {use: glove.read_stream, in: {directory: simulate.directory}}
+  vicon: {use: mocap.read_vicon, in: {directory: simulate.directory}, with: {max_gap: 0.1}}
+  align: {use: mocap.align, in: {glove: glove.streams, mocap: vicon.recordings}}
+  forces:
+    use: glove.calibrate
+    in: {streams: glove.streams}
+    with: {calibration: ../../shared/data/openbottle/glove/calibration.yaml, law: exponential}
+  poses:
+    use: glove.hand_pose
+    in: {streams: glove.streams}
+    with: {hand: ../../shared/data/openbottle/glove/hand.yaml, calibration_frames: 5}
+  mesh:
+    use: glove.bottle_mesh
+    with: {bottle: bottle1, bottles: ../../shared/data/openbottle/bottles.yaml}
+
+  # --- Section 3.1: forces on the object, force types, states, hoi units --------------------------
+  project:
+    use: glove.project_forces
+    in: {forces: forces.forces, poses: poses.poses, demonstrations: align.demonstrations, mesh: mesh.lid}
+  lid_state:
+    use: mocap.object_state
+    in: {demonstrations: align.demonstrations}
+    with: {segments: frame, normalise: false}
+  plot: {use: glove.plot, in: {forces: project.vertex_forces, states: lid_state.states}}
+  clustering:
+    use: cluster.kmeans
+    in: {forces: project.vertex_forces}
+    with: {clusters: 21, restarts: 10}
+  force_types:
+    use: cluster.force_types
+    in: {forces: project.vertex_forces, clustering: clustering.clustering}
+    with: {min_segment_frames: 3}
+  segment_states:
+    use: mocap.segment_states
+    in: {states: lid_state.states, force_types: force_types.force_types}
+  problem:
+    use: qlearn.build_problem
+    in: {force_types: force_types.force_types, states: segment_states.segment_states}
+    # The lid is off once it has travelled half the largest distance seen.
+    with: {distance_bins: 5, angle_bins: 5, goal_distance: 0.5}
+  learning:
+    use: qlearn.q_learning
+    in: {problem: problem.problem}
+    with: {episodes: 2000, discount: 0.99, evaluate_every: 10}
+  hoi: {use: qlearn.hoi_units, in: {problem: problem.problem, q_table: learning.q_table}}
+
+  # --- Section 3.2: the T-AOG and a parse tree sampled from it -------------------------------------
+  corpus: {use: grammar.corpus_from_hoi, in: {hoi: hoi.hoi}}
+  grammar: {use: grammar.induce, in: {corpus: corpus.corpus}}
+  grammar_drawing: {use: grammar.export, in: {grammar: grammar.grammar}, with: {format: svg}}
+  sample: {use: grammar.sample, in: {grammar: grammar.grammar}, with: {count: 1}}
+  parse_tree: {use: grammar.hoi_from_sentences, in: {sentences: sample.sentences, hoi: hoi.hoi}}
+
+  # --- Section 3.3: the robot's primitives simulated with FEM, and the mirroring plan --------------
+  lid_volume:
+    use: fem.tetrahedralize
+    in: {surface: mesh.lid}
+    with: {max_volume: 5.0e-8, preserve_surface: true}
+  primitive_forces:
+    use: fem.simulate_primitives
+    in: {mesh: lid_volume.mesh, surface: mesh.lid}
+    with: {robot: ../../shared/data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2}
+  robot: {use: baxter.primitives, with: {robot_file: ../../shared/data/robots/baxter.yaml}}
+  plan:
+    use: baxter.mirror_plan
+    in:
+      parse: parse_tree.parse
+      primitive_forces: primitive_forces.forces
+      robot: robot.robot
+      corpus: hoi.hoi
+      vertex_forces: project.vertex_forces
+
+  # --- Section 4.4: execution on the paper's three bottles, against the baseline -------------------
+  world: {use: baxter.world}
+  mirror_bottle1:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, plan: plan.plan}
+    with: {bottle: mirroring/1, trials: 26}
+  mirror_bottle2:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, plan: plan.plan}
+    with: {bottle: mirroring/2, trials: 26}
+  mirror_bottle3:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, plan: plan.plan}
+    with: {bottle: mirroring/3, trials: 26}
+  wrist: {use: mocap.wrist_trajectory, in: {demonstrations: align.demonstrations}}
+  baseline_path1:
+    use: baxter.trajectory_baseline
+    in: {robot: robot.robot, world: world.world, wrist: wrist.trajectory}
+    with: {bottle: mirroring/1}
+  baseline_path2:
+    use: baxter.trajectory_baseline
+    in: {robot: robot.robot, world: world.world, wrist: wrist.trajectory}
+    with: {bottle: mirroring/2}
+  baseline_path3:
+    use: baxter.trajectory_baseline
+    in: {robot: robot.robot, world: world.world, wrist: wrist.trajectory}
+    with: {bottle: mirroring/3}
+  baseline_bottle1:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, trajectory: baseline_path1.trajectory}
+    with: {bottle: mirroring/1, method: trajectory, trials: 26}
+  baseline_bottle2:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, trajectory: baseline_path2.trajectory}
+    with: {bottle: mirroring/2, method: trajectory, trials: 26}
+  baseline_bottle3:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, trajectory: baseline_path3.trajectory}
+    with: {bottle: mirroring/3, method: trajectory, trials: 26}
+  table1:
+    use: baxter.evaluate
+    in:
+      trials: [baseline_bottle1.trials, baseline_bottle2.trials, baseline_bottle3.trials,
+               mirror_bottle1.trials, mirror_bottle2.trials, mirror_bottle3.trials]
+      world: world.world
+    with: {demonstrations: ../../shared/data/openbottle/grammar}

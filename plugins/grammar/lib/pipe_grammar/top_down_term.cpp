@@ -1,0 +1,85 @@
+#include "top_down_term.h"
+
+#include "earley.h"
+#include "rules.h"
+#include "sample_update.h"
+
+#include <pipe/error.h>
+
+namespace pipeline::grammar {
+namespace {
+
+class EarleyTopDownTerm final : public TopDownTerm {
+ public:
+  explicit EarleyTopDownTerm(const AndOrGrammar& g)
+      : parser_(std::make_shared<EarleyParser>(std::make_shared<GrammarRules>(g))) {}
+  Distribution next(const std::vector<std::string>& prefix) const override {
+    const NextSymbols n = predict_next(*parser_, prefix);
+    Distribution d;
+    for (size_t t = 0; t < n.symbols.size(); ++t) d.probabilities[n.symbols[t]] = n.probability[t];
+    d.probabilities["end"] = n.end;
+    return d;
+  }
+  std::vector<std::string> vocabulary() const override { return parser_->rules().terminal_names(); }
+
+ private:
+  std::shared_ptr<const EarleyParser> parser_;
+};
+
+class OnlineGrammar final : public GrammarUpdate {
+ public:
+  OnlineGrammar(AndOrGrammar grammar, std::optional<Corpus> training, OnlineUpdateOptions options)
+      : grammar_(std::move(grammar)), training_(std::move(training)), options_(options) {}
+
+  std::shared_ptr<const TopDownTerm> with_sequences(const std::vector<std::vector<std::string>>& executed) const override {
+    if (!options_.reinduce) {
+      try {
+        return make_top_down_term(update_counts(grammar_, executed, options_.weight).grammar);
+      } catch (const Error&) {
+        // A sequence the grammar cannot parse: only re-induction can learn it.
+        if (!training_) throw;
+      }
+    }
+    if (!training_) throw Error("re-inducing the grammar online needs the corpus it was induced from");
+    Corpus all = *training_;
+    append_sentences(all, executed);
+    return make_top_down_term(learn_tu(all, options_.learner).grammar);
+  }
+
+ private:
+  AndOrGrammar grammar_;
+  std::optional<Corpus> training_;
+  OnlineUpdateOptions options_;
+};
+
+}  // namespace
+
+std::shared_ptr<const TopDownTerm> make_top_down_term(const AndOrGrammar& grammar) {
+  return std::make_shared<EarleyTopDownTerm>(grammar);
+}
+
+void append_sentences(Corpus& corpus, const std::vector<std::vector<std::string>>& sentences, const Corpus* hoi_source) {
+  for (const std::vector<std::string>& words : sentences) {
+    std::vector<int> s;
+    for (const std::string& w : words) {
+      int id = corpus.symbol(w);
+      if (id < 0) {
+        id = static_cast<int>(corpus.symbols.size());
+        corpus.symbols.push_back(w);
+        if (!corpus.hoi.empty()) {
+          const int source = hoi_source && !hoi_source->hoi.empty() ? hoi_source->symbol(w) : -1;
+          corpus.hoi.push_back(source < 0 ? std::nullopt : hoi_source->hoi[static_cast<size_t>(source)]);
+        }
+      }
+      s.push_back(id);
+    }
+    corpus.sentences.push_back(std::move(s));
+  }
+}
+
+std::shared_ptr<const GrammarUpdate> make_grammar_update(AndOrGrammar grammar, std::optional<Corpus> training,
+                                                         OnlineUpdateOptions options) {
+  return std::make_shared<OnlineGrammar>(std::move(grammar), std::move(training), options);
+}
+
+}  // namespace pipeline::grammar

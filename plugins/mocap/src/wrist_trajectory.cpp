@@ -1,0 +1,82 @@
+#include "wrist_trajectory.h"
+
+#include "tracks.h"
+
+#include <pipe/error.h>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace pipeline::mocap {
+namespace {
+
+Eigen::Quaterniond orientation(const RigidBodyTrack& t, Eigen::Index f) {
+  return Eigen::Quaterniond(t.orientation(f, 0), t.orientation(f, 1), t.orientation(f, 2), t.orientation(f, 3)).normalized();
+}
+
+}  // namespace
+
+Table wrist_trajectory(const MocapRecording& rec, const WristTrajectoryOptions& options) {
+  if (!(options.rate > 0)) throw Error(fmt::format("rate must be positive, got {}", options.rate));
+  if (!(options.radius > 0)) throw Error(fmt::format("radius must be positive, got {}", options.radius));
+  const RigidBodyTrack& wrist = rec.body(options.wrist);
+  const RigidBodyTrack& bottle = rec.body(options.bottle);
+  const RigidBodyTrack& lid = rec.body(options.lid);
+  struct Sample {
+    double time;
+    Eigen::Vector3d position;
+    Eigen::Matrix3d rotation;  // wrist in the bottle's frame
+  };
+  std::vector<Sample> samples;
+  double closest = std::numeric_limits<double>::infinity();
+  size_t anchor_sample = 0;
+  for (Eigen::Index f = 0; f < rec.time.size(); ++f) {
+    const auto k = static_cast<size_t>(f);
+    if (!wrist.valid[k] || !bottle.valid[k]) continue;
+    const Eigen::Quaterniond qb = orientation(bottle, f);
+    const Eigen::Vector3d p = qb.conjugate() * (wrist.position.row(f) - bottle.position.row(f)).transpose();
+    if (lid.valid[k]) {
+      const double d = (wrist.position.row(f) - lid.position.row(f)).norm();
+      if (d < closest) closest = d, anchor_sample = samples.size();
+    }
+    samples.push_back({rec.time(f), p, (qb.conjugate() * orientation(wrist, f)).toRotationMatrix()});
+  }
+  if (!std::isfinite(closest))
+    throw Error(fmt::format("mocap recording '{}': '{}' is never tracked together with '{}' and '{}'", rec.id,
+                            options.lid, options.wrist, options.bottle));
+  // The heading of the wrist axis that lies flattest at the anchor: a twist-angle extraction
+  // from the quaternion is unstable when the hand points down, as it does on the cap.
+  const Eigen::Vector3d anchor = samples[anchor_sample].position;
+  Eigen::Index axis = 0;  // 0: the wrist's x axis, 1: its y axis
+  samples[anchor_sample].rotation.row(2).head<2>().cwiseAbs().minCoeff(&axis);
+  std::vector<double> t, x, y, z, yaw;
+  double next_time = -std::numeric_limits<double>::infinity();
+  for (const Sample& s : samples) {
+    const Eigen::Vector3d p = s.position - anchor;
+    if (s.time < next_time || p.norm() > options.radius) continue;
+    next_time = s.time + 1 / options.rate;
+    t.push_back(s.time);
+    x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
+    yaw.push_back(std::atan2(s.rotation(1, axis), s.rotation(0, axis)));
+  }
+  if (t.size() < 2)
+    throw Error(fmt::format("mocap recording '{}': fewer than two samples of '{}' within {} m of the lid", rec.id,
+                            options.wrist, options.radius));
+  Eigen::VectorXd angles = Eigen::Map<const Eigen::VectorXd>(yaw.data(), static_cast<Eigen::Index>(yaw.size()));
+  angles = unwrap(angles);
+  const double t0 = t.front();
+  for (size_t i = 0; i < t.size(); ++i) {
+    t[i] -= t0;
+    x[i] -= anchor.x(), y[i] -= anchor.y(), z[i] -= anchor.z();
+    yaw[i] = angles(static_cast<Eigen::Index>(i)) - angles(0);
+  }
+  Table table;
+  table.add("time", t).add("x", x).add("y", y).add("z", z).add("yaw", yaw);
+  return table;
+}
+
+}  // namespace pipeline::mocap
