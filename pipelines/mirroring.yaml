@@ -69,7 +69,12 @@ stages:
     use: qlearn.q_learning
     in: {problem: problem.problem}
     with: {episodes: 2000, discount: 0.99, evaluate_every: 10}
-  hoi: {use: qlearn.hoi_units, in: {problem: problem.problem, q_table: learning.q_table}}
+  # Units that keep the state are kept too: grasping and pressing change no state, yet they are
+  # the hidden forces the robot must reproduce.
+  hoi:
+    use: qlearn.hoi_units
+    in: {problem: problem.problem, q_table: learning.q_table}
+    with: {keep_unchanged: true}
 
   # --- Section 3.2: the T-AOG and a parse tree sampled from it -------------------------------------
   corpus: {use: grammar.corpus_from_hoi, in: {hoi: hoi.hoi}}

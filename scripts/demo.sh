@@ -5,4 +5,4 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$(nproc)"
-build/bin/pipe run pipelines/hello.yaml "$@"
+build/bin/pipe run pipelines/mirroring.yaml "$@"

@@ -23,3 +23,9 @@ add_dependencies(test_core pipe_cli pipe_plugin_example test_plugin_bad_abi test
 add_test(NAME out_of_tree_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600)
+
+# The paper pipelines end to end through `pipe` (needs the plugins).
+if(PIPE_BUILD_PLUGINS)
+  pipe_add_test(test_pipelines SOURCES pipelines/pipelines_test.cpp LIBRARIES pipe::sdk)
+  add_dependencies(test_pipelines pipe_cli)
+endif()

@@ -12,5 +12,5 @@ target_link_libraries(pipe_mocap_lib PUBLIC pipe::sdk pipe::vocab)
 pipe_add_plugin(mocap SOURCES src/stages/plugin.cpp LIBRARIES pipe_mocap_lib)
 
 if(PIPE_BUILD_TESTS)
-  pipe_add_test(test_mocap SOURCES tests/test_vicon.cpp tests/test_tracks.cpp LIBRARIES pipe_mocap_lib pipe::testing)
+  pipe_add_test(test_mocap SOURCES tests/test_vicon.cpp tests/test_tracks.cpp tests/test_wrist_trajectory.cpp LIBRARIES pipe_mocap_lib pipe::testing)
 endif()

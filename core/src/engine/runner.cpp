@@ -15,6 +15,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <ctime>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -112,6 +113,13 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
   log.set_level(options.level);
 
   Cache cache(options.cache_dir);
+  // A rebuilt plugin keeps its version but not its behaviour: its results are keyed on its bytes.
+  std::map<std::string, std::string> plugin_builds;
+  if (options.use_cache)
+    for (const Node& node : graph.nodes)
+      if (!plugin_builds.count(node.type->file))
+        plugin_builds[node.type->file] =
+            std::filesystem::is_regular_file(node.type->file) ? hash_path(node.type->file) : PIPE_VERSION;
   const unsigned stage_threads = std::max(1u, jobs);
 
   // Runs node i on a worker; everything it touches besides its own report slot is read-only
@@ -150,6 +158,7 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
           codecs[out.name] = fmt::format("{}@{}", out.type, t && t->info.codec ? t->info.codec->version : 0);
         }
         components = {{"stage", spec.name},   {"plugin", node.type->plugin}, {"version", node.type->version},
+                      {"build", plugin_builds.at(node.type->file)},
                       {"params", params_for_key(spec, node.params)}, {"inputs", input_hashes}, {"seed", node.seed},
                       {"outputs", codecs}};
         r.key = Cache::key_of(components);

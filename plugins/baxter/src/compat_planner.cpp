@@ -1,6 +1,7 @@
 #include "compat_planner.h"
 
 #include "action_runner.h"
+#include "ik.h"
 
 #include <pipe/error.h>
 
@@ -70,16 +71,23 @@ std::string CompatibilityPlanner::next(const std::vector<std::string>& prefix, c
   return best;
 }
 
-std::vector<std::string> run_planned_trial(const RobotPrimitives& robot, Executor& executor,
-                                           const CompatibilityPlanner& planner, int max_actions, std::mt19937_64& rng) {
-  std::vector<std::string> done;
+PlannedTrial run_planned_trial(const RobotPrimitives& robot, Executor& executor, const CompatibilityPlanner& planner,
+                               int max_actions, std::mt19937_64& rng) {
+  PlannedTrial trial;
+  std::vector<std::string>& done = trial.actions;
   while (static_cast<int>(done.size()) < max_actions && !executor.task_complete()) {
     const std::string action = planner.next(done, executor.observation(), rng);
     if (action == "end" || action.empty()) break;
-    run_action(robot, executor, action, fmt::format("planned action {} ({})", done.size(), action));
+    try {
+      run_action(robot, executor, action, fmt::format("planned action {} ({})", done.size(), action));
+    } catch (const Unreachable& e) {
+      trial.refused_action = action;
+      trial.refused_because = e.what();
+      break;
+    }
     done.push_back(action);
   }
-  return done;
+  return trial;
 }
 
 }  // namespace pipeline::baxter

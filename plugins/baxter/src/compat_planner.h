@@ -51,8 +51,14 @@ class CompatibilityPlanner {
 
 std::string sample(const Distribution& d, std::mt19937_64& rng, const std::string& what);
 
-// Plans and executes actions one at a time until "end", the lid comes off, or the cap.
-std::vector<std::string> run_planned_trial(const RobotPrimitives& robot, Executor& executor,
-                                           const CompatibilityPlanner& planner, int max_actions, std::mt19937_64& rng);
+// Plans and executes actions one at a time until "end", the lid comes off, the cap, or an action
+// the arm cannot perform from where it is (an unreachable pose): the robot then stops, and
+// `refused` says which action and why. That ends the trial; it is not an error of the run.
+struct PlannedTrial {
+  std::vector<std::string> actions;  // executed
+  std::string refused_action, refused_because;
+};
+PlannedTrial run_planned_trial(const RobotPrimitives& robot, Executor& executor, const CompatibilityPlanner& planner,
+                               int max_actions, std::mt19937_64& rng);
 
 }  // namespace pipeline::baxter

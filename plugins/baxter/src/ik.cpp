@@ -69,14 +69,14 @@ std::vector<Joints> cartesian_path(const ArmModel& arm, const Joints& q0, const 
     pose.translation() = start.translation() + s * (target.translation() - start.translation());
     IkResult r = solve_ik(arm, pose, q, options);
     if (!r.converged)
-      throw Error(fmt::format(
+      throw Unreachable(fmt::format(
           "{}: target pose ({:.3f}, {:.3f}, {:.3f}) m is unreachable: waypoint {} of {} misses by {:.1f} mm / "
           "{:.3f} rad within the joint limits",
           what, target.translation().x(), target.translation().y(), target.translation().z(), i, n,
           r.position_error * 1e3, r.orientation_error));
     // A jump between neighbouring waypoints means IK switched branch: not a straight motion.
     if ((r.q - q).cwiseAbs().maxCoeff() > 0.5)
-      throw Error(fmt::format("{}: the Cartesian path jumps between IK branches at waypoint {} of {}", what, i, n));
+      throw Unreachable(fmt::format("{}: the Cartesian path jumps between IK branches at waypoint {} of {}", what, i, n));
     q = r.q;
     path.push_back(q);
   }

@@ -5,6 +5,8 @@
 
 #include "kinematics.h"
 
+#include <pipe/error.h>
+
 #include <vector>
 
 namespace pipeline::baxter {
@@ -26,11 +28,18 @@ struct IkResult {
   double position_error = 0, orientation_error = 0;
 };
 
+// A pose the arm cannot reach from where it is. Planners treat it as the end of a trial (the
+// robot refuses the motion); for a fixed plan it is an error of the input.
+class Unreachable : public Error {
+ public:
+  using Error::Error;
+};
+
 IkResult solve_ik(const ArmModel& arm, const Eigen::Isometry3d& target, const Joints& seed,
                   const IkOptions& options = {});
 
 // The joint waypoints of a straight tool motion from the pose at q0 to `target`, one per `step`
-// metres (or per `step_angle` radians of rotation). Throws pipeline::Error naming `what` when a
+// metres (or per `step_angle` radians of rotation). Throws Unreachable naming `what` when a
 // waypoint is unreachable within the joint limits.
 std::vector<Joints> cartesian_path(const ArmModel& arm, const Joints& q0, const Eigen::Isometry3d& target,
                                    const std::string& what, double step = 0.001, double step_angle = 0.01,

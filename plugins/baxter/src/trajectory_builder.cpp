@@ -158,7 +158,7 @@ void TrajectoryBuilder::add(const Primitive& p, const std::string& label) {
         options.max_iterations = 1000;
         IkResult r = solve_ik(arm_, above, robot_.arm.natural_pose, options);
         if (!r.converged)
-          throw Error(fmt::format("{}: the pre-grasp pose ({:.3f}, {:.3f}, {:.3f}) m above the cap is unreachable "
+          throw Unreachable(fmt::format("{}: the pre-grasp pose ({:.3f}, {:.3f}, {:.3f}) m above the cap is unreachable "
                                   "(misses by {:.1f} mm)",
                                   label, above.translation().x(), above.translation().y(), above.translation().z(),
                                   r.position_error * 1e3));
@@ -192,7 +192,7 @@ void TrajectoryBuilder::follow(const std::vector<Eigen::Isometry3d>& poses, cons
   for (size_t i = 0; i < poses.size(); ++i) {
     IkResult r = solve_ik(arm_, poses[i], q);
     if (!r.converged)
-      throw Error(fmt::format("{}: target pose {} ({:.3f}, {:.3f}, {:.3f}) m is unreachable (misses by {:.1f} mm)", where, i,
+      throw Unreachable(fmt::format("{}: target pose {} ({:.3f}, {:.3f}, {:.3f}) m is unreachable (misses by {:.1f} mm)", where, i,
                               poses[i].translation().x(), poses[i].translation().y(), poses[i].translation().z(),
                               r.position_error * 1e3));
     q = r.q;
@@ -258,6 +258,9 @@ JointTrajectory TrajectoryBuilder::build() const {
       out.positions.row(k) = splines[block].position(t).transpose();
     else
       out.positions.row(k) = still.transpose();
+    // Every via point is within the limits, but the spline through them can overshoot a limit
+    // between two of them; the joint controller clamps the command, as here.
+    out.positions.row(k) = out.positions.row(k).cwiseMax(robot_.arm.lower.transpose()).cwiseMin(robot_.arm.upper.transpose());
     while (grip < gripper_.size() && gripper_[grip].time <= t + 1e-12) closed = gripper_[grip++].close;
     out.gripper[k] = closed ? 0.0 : robot_.gripper.stroke;
     while (label + 1 < labels.size() && t > labels[label].first + 1e-12) ++label;

@@ -2,6 +2,7 @@
 
 #include "action_runner.h"
 #include "bottle_sim.h"
+#include "ik.h"
 #include "trajectory_builder.h"
 
 #include <pipe/error.h>
@@ -43,6 +44,7 @@ JointTrajectory plan_trajectory(const RobotPrimitives& robot, const Executor& ex
 // Executes what the record says on a world; returns whether the lid came off.
 struct Execution {
   std::vector<std::string> actions;
+  std::string refused_action, refused_because;  // a planned action the arm could not perform
   bool opened = false;
 };
 
@@ -71,7 +73,10 @@ Execution execute(const TrialSetup& s, SimulatedBottle& sim, const TopDownTerm* 
                : s.method == Method::BottomUp ? PlannerMode::BottomUp
                                               : PlannerMode::Combined;
       CompatibilityPlanner planner(top_down, s.bottom_up, o);
-      e.actions = run_planned_trial(*s.robot, sim, planner, o.max_actions, rng);
+      PlannedTrial t = run_planned_trial(*s.robot, sim, planner, o.max_actions, rng);
+      e.actions = std::move(t.actions);
+      e.refused_action = std::move(t.refused_action);
+      e.refused_because = std::move(t.refused_because);
       break;
     }
   }
@@ -100,6 +105,7 @@ TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
     r.actions = e.actions;
     r.opened = e.opened;
     r.events = sim.events();
+    if (!e.refused_action.empty()) r.events.push_back(fmt::format("{} refused: {}", e.refused_action, e.refused_because));
     r.duration = sim.log().empty() ? 0 : sim.log().back().time;
     // The same actions under nominal physics tell an execution failure from an action failure.
     SimulatedBottle nominal(*s.robot, *s.world, s.bottle, Joints(s.robot->arm.natural_pose), nullptr);
@@ -108,7 +114,13 @@ TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
     } else if (s.method == Method::Plan && !all_atomic(*s.robot, *s.plan)) {
       nominal.run(plan_trajectory(*s.robot, nominal, *s.plan));
     } else {
-      run_actions(*s.robot, nominal, e.actions, "nominal re-run");
+      std::vector<std::string> attempted = e.actions;
+      if (!e.refused_action.empty()) attempted.push_back(e.refused_action);
+      try {
+        run_actions(*s.robot, nominal, attempted, "nominal re-run");
+      } catch (const Unreachable&) {
+        // Refused without noise too: the sequence itself leads the arm out of its reach.
+      }
     }
     r.opens_nominally = nominal.task_complete();
     if (i == 0) out.first_log = sim.log();

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <optional>
 #include <set>
 
 namespace pipeline::fem {
@@ -38,14 +39,15 @@ std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& s) {
 
 namespace {
 
-// The tool frame in the object frame and the opening define both pads' poses.
+// The tool frame in the object frame and the opening define the poses of the pads and the palm.
 struct GripperState {
   Eigen::Matrix3d rotation;    // object <- tool
   Eigen::Vector3d origin;      // tool origin: between the pads, at their centre height
   double opening = 0;          // m, between the pads' inner faces
+  double palm_height = 0;      // m from the tool origin to the palm's centre, against tool z
 };
 
-std::vector<RigidPose> pad_poses(const GripperState& g, const ParallelGripper& gripper) {
+std::vector<RigidPose> gripper_poses(const GripperState& g, const ParallelGripper& gripper) {
   std::vector<RigidPose> poses;
   for (int side : {+1, -1}) {
     RigidPose p;
@@ -53,6 +55,7 @@ std::vector<RigidPose> pad_poses(const GripperState& g, const ParallelGripper& g
     p.translation = g.origin + g.rotation * Eigen::Vector3d(side * (g.opening / 2 + gripper.pad_thickness / 2), 0, 0);
     poses.push_back(p);
   }
+  if (gripper.palm) poses.push_back({g.rotation, g.origin + g.rotation * Eigen::Vector3d(0, 0, -g.palm_height)});
   return poses;
 }
 
@@ -130,21 +133,33 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
                             2e3 * half_width, 1e3 * gripper.stroke));
 
   // One level set serves both pads (same shape, different poses).
+  const double band = std::max(4 * setup.voxel_size, 2 * dhat);
   Surface pad = box_surface({-gripper.pad_thickness / 2, -gripper.pad_width / 2, -gripper.pad_length / 2},
                             {gripper.pad_thickness / 2, gripper.pad_width / 2, gripper.pad_length / 2}, {1, 1, 1});
-  const LevelSet pad_field(pad.vertices, pad.faces, setup.voxel_size,
-                           std::max(4 * setup.voxel_size, 2 * dhat));
+  const LevelSet pad_field(pad.vertices, pad.faces, setup.voxel_size, band);
+  std::vector<const LevelSet*> fields = {&pad_field, &pad_field};
+  // The palm spans the fingers and rests on the object's top.
+  std::optional<LevelSet> palm_field;
+  if (gripper.palm) {
+    const double half_x = state.opening / 2 + gripper.pad_thickness;
+    Surface palm = box_surface({-half_x, -gripper.pad_width / 2, -gripper.palm_thickness / 2},
+                               {half_x, gripper.pad_width / 2, gripper.palm_thickness / 2}, {1, 1, 1});
+    palm_field.emplace(palm.vertices, palm.faces, setup.voxel_size, band);
+    // Just beyond the barrier's reach (dhat): touching, but without pressing before it moves.
+    state.palm_height = hi.z() + 1.05 * dhat + gripper.palm_thickness / 2 - state.origin.z();
+    fields.push_back(&*palm_field);
+  }
 
   // Grasp: close onto the object by `squeeze` per pad, in `steps` steps.
   Eigen::VectorXd grasped = body.rest_positions();
-  std::vector<RigidPose> poses = pad_poses(state, gripper);
+  std::vector<RigidPose> poses = gripper_poses(state, gripper);
   {
-    ContactSimulation sim(mesh, solver, {&pad_field, &pad_field}, poses, setup.contact);
+    ContactSimulation sim(mesh, solver, fields, poses, setup.contact);
     sim.settle(grasped);
     for (int k = 1; k <= setup.steps; ++k) {
       GripperState next = state;
       next.opening = state.opening - 2 * setup.squeeze * k / setup.steps;
-      sim.step(grasped, pad_poses(next, gripper));
+      sim.step(grasped, gripper_poses(next, gripper));
     }
     state.opening -= 2 * setup.squeeze;
     poses = sim.poses();
@@ -157,7 +172,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   for (size_t m = 0; m < dictionary.size(); ++m) {
     const PrimitiveMotion& motion = dictionary[m];
     Eigen::VectorXd x = grasped;
-    ContactSimulation sim(mesh, solver, {&pad_field, &pad_field}, poses, setup.contact);
+    ContactSimulation sim(mesh, solver, fields, poses, setup.contact);
     StepStats total;
     for (int k = 1; k <= setup.steps; ++k) {
       const double s = static_cast<double>(k) / setup.steps;
@@ -166,7 +181,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
       next.rotation = Eigen::AngleAxisd(s * motion.rotation, Eigen::Vector3d::UnitZ()).toRotationMatrix() * state.rotation;
       next.opening += s * motion.opening_change;
       if (next.opening > gripper.stroke) throw Error(fmt::format("{} opens beyond the gripper's stroke", motion.name));
-      StepStats stats = sim.step(x, pad_poses(next, gripper));
+      StepStats stats = sim.step(x, gripper_poses(next, gripper));
       total.newton_iterations += stats.newton_iterations;
       total.residual = stats.residual;
       total.force_scale = stats.force_scale;

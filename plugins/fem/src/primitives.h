@@ -17,12 +17,16 @@
 namespace pipeline::fem {
 
 // Two flat finger pads closing along the tool x axis; the tool z axis points from the wrist to
-// the object (down when grasping from above).
+// the object (down when grasping from above). The palm is the gripper's body between the
+// fingers: grasping from above it rests on the object's top (a contact gap away), so pressing
+// down pushes on the top as a hand's palm does, not only through the pads' friction.
 struct ParallelGripper {
   double stroke = 0.085;         // m, largest opening (Robotiq 2F-85, robots/baxter.yaml)
   double pad_width = 0.022;      // m, along the tool y axis
   double pad_length = 0.037;     // m, along the tool z axis
   double pad_thickness = 0.008;  // m, along the closing direction
+  bool palm = true;
+  double palm_thickness = 0.01;  // m, along the tool z axis
 };
 
 struct PrimitiveSetup {

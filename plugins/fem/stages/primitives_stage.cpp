@@ -38,6 +38,7 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
   setup.gripper.pad_width = ctx.param(pad_width);
   setup.gripper.pad_length = ctx.param(pad_length);
   setup.gripper.pad_thickness = ctx.param(pad_thickness);
+  setup.gripper.palm = ctx.param(palm);
   setup.young_modulus = ctx.param(young_modulus);
   setup.poisson_ratio = ctx.param(poisson_ratio);
   setup.density = ctx.param(density);

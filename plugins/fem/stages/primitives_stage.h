@@ -35,6 +35,7 @@ struct SimulatePrimitivesStage : Stage {
   Param<double> pad_width = param("pad_width", 0.022, "Finger pad width (tool y).").range(1e-3, 0.2).unit("m");
   Param<double> pad_length = param("pad_length", 0.037, "Finger pad length (tool z).").range(1e-3, 0.2).unit("m");
   Param<double> pad_thickness = param("pad_thickness", 0.008, "Finger pad thickness.").range(1e-3, 0.1).unit("m");
+  Param<bool> palm = param("palm", true, "The gripper's palm rests on the object's top (pressing down pushes on it).");
   Param<double> grip_height = param("grip_height", 0.0, "How far down from the top the pads reach; 0: 60% of the height.").min(0).unit("m");
   Param<double> squeeze = param("squeeze", 3e-4, "How far each pad closes past first contact to grasp.").range(0, 0.01).unit("m");
   Param<double> base_band = param("base_band", 1e-3, "Vertices this close to the lowest z are fixed (the lid on its bottle).").range(0, 0.1).unit("m");

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace pipeline::mocap {
@@ -32,19 +33,25 @@ Table wrist_trajectory(const MocapRecording& rec, const WristTrajectoryOptions& 
     Eigen::Matrix3d rotation;  // wrist in the bottle's frame
   };
   std::vector<Sample> samples;
-  double closest = std::numeric_limits<double>::infinity();
-  size_t anchor_sample = 0;
+  // The lid where it sits closed, in the bottle's frame: its first tracked pose. (Closest to the
+  // lid itself would be the end, when the hand holds the lid it pulled off.)
+  std::optional<Eigen::Vector3d> lid_rest;
   for (Eigen::Index f = 0; f < rec.time.size(); ++f) {
     const auto k = static_cast<size_t>(f);
     if (!wrist.valid[k] || !bottle.valid[k]) continue;
     const Eigen::Quaterniond qb = orientation(bottle, f);
-    const Eigen::Vector3d p = qb.conjugate() * (wrist.position.row(f) - bottle.position.row(f)).transpose();
-    if (lid.valid[k]) {
-      const double d = (wrist.position.row(f) - lid.position.row(f)).norm();
-      if (d < closest) closest = d, anchor_sample = samples.size();
-    }
-    samples.push_back({rec.time(f), p, (qb.conjugate() * orientation(wrist, f)).toRotationMatrix()});
+    if (!lid_rest && lid.valid[k])
+      lid_rest = qb.conjugate() * (lid.position.row(f) - bottle.position.row(f)).transpose();
+    samples.push_back({rec.time(f), qb.conjugate() * (wrist.position.row(f) - bottle.position.row(f)).transpose(),
+                       (qb.conjugate() * orientation(wrist, f)).toRotationMatrix()});
   }
+  double closest = std::numeric_limits<double>::infinity();
+  size_t anchor_sample = 0;
+  if (lid_rest)
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double d = (samples[i].position - *lid_rest).norm();
+      if (d < closest) closest = d, anchor_sample = i;
+    }
   if (!std::isfinite(closest))
     throw Error(fmt::format("mocap recording '{}': '{}' is never tracked together with '{}' and '{}'", rec.id,
                             options.lid, options.wrist, options.bottle));
@@ -71,7 +78,6 @@ Table wrist_trajectory(const MocapRecording& rec, const WristTrajectoryOptions& 
   const double t0 = t.front();
   for (size_t i = 0; i < t.size(); ++i) {
     t[i] -= t0;
-    x[i] -= anchor.x(), y[i] -= anchor.y(), z[i] -= anchor.z();
     yaw[i] = angles(static_cast<Eigen::Index>(i)) - angles(0);
   }
   Table table;

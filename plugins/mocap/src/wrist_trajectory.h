@@ -16,8 +16,8 @@ struct WristTrajectoryOptions {
 };
 
 // Columns time (s, from 0), x, y, z (m) and yaw (rad): the wrist's position in the bottle's
-// frame, shifted so that it is 0 where the wrist comes closest to the lid (the hand is then on
-// the cap, which is where the robot's fingertips must be), and its heading about the bottle's
+// frame, shifted so that it is 0 where the wrist comes closest to where the lid sits closed (its
+// first tracked pose: the hand is then on the cap, which is where the robot's fingertips must be), and its heading about the bottle's
 // axis relative to the first sample, unwrapped. Only the manipulation is kept: samples within
 // `radius` of the anchor (the reach towards the bottle and away from it is the robot's own
 // approach). Frames where the wrist or the bottle is not tracked are left out. Throws when

@@ -17,6 +17,12 @@ std::vector<HoiUnit> demonstrated_changes(const DecisionProblem& problem, const 
   for (size_t i = 0; i + 1 < walk.states.size(); ++i) {
     const int from = walk.states[i], to = walk.states[i + 1];
     if (from == to && !keep_unchanged) continue;
+    if (from == to) {
+      // Every force type that keeps the state has the same value, gamma V(s): the Q-table cannot
+      // tell them apart, so the unit keeps the force the demonstrator applied (a grasp, a push).
+      units.push_back({from, walk.force_types[i], to});
+      continue;
+    }
     int best = -1;
     double best_value = -std::numeric_limits<double>::infinity();
     for (int k = 0; k < problem.actions(); ++k)

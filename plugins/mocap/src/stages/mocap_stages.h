@@ -77,7 +77,7 @@ struct WristTrajectory : Stage {
       : Stage("mocap.wrist_trajectory",
               "The demonstrator's wrist trajectory relative to the bottle, for the mirroring paper's trajectory-only "
               "baseline (section 4.4, baxter.trajectory_baseline): position in the bottle's frame, zero where the "
-              "wrist comes closest to the lid (the hand is on the cap there), within `radius` of that point, and the "
+              "wrist comes closest to the closed lid (the hand is on the cap there), within `radius` of that point, and the "
               "wrist's heading about the bottle's axis, resampled to `rate`. No force information.") {}
   Input<Demonstrations> demonstrations = input<Demonstrations>("demonstrations", "Aligned demonstrations (mocap.align).");
   Param<std::string> demonstration = param("demonstration", "", "Id of the demonstration to follow (empty: the first).");

@@ -22,7 +22,7 @@ struct HoiUnitsStage : Stage {
   Param<std::string> mode = param("mode", "demonstrated", "demonstrated or greedy (see above).")
                                 .choices({"demonstrated", "greedy"});
   Param<bool> keep_unchanged =
-      param("keep_unchanged", false, "Also emit units whose state does not change (s_i = s_{i+1}).");
+      param("keep_unchanged", false, "Also emit units whose state does not change (s_i = s_{i+1}), with the demonstrated force type (grasping, pressing).");
 
   void run(Context& ctx) const override;
 };

@@ -1,0 +1,68 @@
+# Neural compatibility (Edmonds et al., "Feeling the Force", IROS 2017, and the thesis behind it),
+# end to end on the original authors' recordings:
+#
+#   the 65 segmented human demonstrations -> T-AOG induced from them -> Earley prefix
+#   probabilities as the top-down term; the glove windows -> tactile autoencoder (fluent
+#   embedding) -> bottom-up next-action planner; the Baxter's successful executions -> embodiment
+#   mapping robot -> human embedding; the bottom-up term -> the robot planner choosing each next
+#   action by argmin E_top-down + E_bottom-up (eq. 2-5) -> execution on the simulated bottles 1-5
+#   -> Tables I-III (top-down only, bottom-up only, combined).
+#
+#   pipe run pipelines/compatibility.yaml
+#
+# Variants: compatibility-topdown.yaml, compatibility-bottomup.yaml, compatibility-online.yaml.
+pipeline: compatibility
+seed: 1
+stages:
+  # --- Top-down: the grammar of the demonstrations (section IV-B) ---------------------------------
+  corpus:
+    use: grammar.read_corpus
+    with:
+      path: ../../shared/data/openbottle/grammar/sentences.txt
+      mapping: ../../shared/data/openbottle/grammar/annotation_mapping.txt
+  grammar: {use: grammar.induce, in: {corpus: corpus.corpus}}
+  grammar_drawing: {use: grammar.export, in: {grammar: grammar.grammar}, with: {format: svg}}
+  grammar_scores: {use: grammar.evaluate, in: {grammar: grammar.grammar, corpus: corpus.corpus}}
+  top_down: {use: grammar.top_down, in: {grammar: grammar.grammar}}
+
+  # --- Bottom-up: the networks of section IV-C, trained on the real recordings ------------------
+  windows: {use: glove.read_windows, with: {path: ../../shared/data/openbottle/human}}
+  robot_samples: {use: nn.read_robot, with: {directory: ../../shared/data/openbottle/robot, pattern: success}}
+  autoencoder:
+    use: nn.train_autoencoder
+    in: {windows: windows.windows}
+    with: {embedding: 8, hidden: [64, 32], split_seed: 0}
+  planner:
+    use: nn.train_planner
+    in: {windows: windows.windows, autoencoder: autoencoder.autoencoder}
+    with: {split_seed: 0}
+  embodiment:
+    use: nn.train_embodiment
+    in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples}
+    with: {hidden: [256], split_seed: 0}
+  bottom_up: {use: nn.bottom_up, in: {planner: planner.planner, mapping: embodiment.mapping}}
+
+  # --- The robot: plan each next action and execute it in the simulated bottle world (section V) --
+  robot: {use: baxter.primitives, with: {robot_file: ../../shared/data/robots/baxter.yaml}}
+  world: {use: baxter.world}
+  td_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/1, trials: 20}}
+  td_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/2, trials: 20}}
+  td_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/3, trials: 20}}
+  td_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/4, trials: 20}}
+  td_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/5, trials: 20}}
+  bu_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/1, trials: 20}}
+  bu_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/2, trials: 20}}
+  bu_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/3, trials: 20}}
+  bu_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/4, trials: 20}}
+  bu_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/5, trials: 20}}
+  both_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/1, trials: 20}}
+  both_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/2, trials: 20}}
+  both_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/3, trials: 20}}
+  both_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/4, trials: 20}}
+  both_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/5, trials: 20}}
+  tables:
+    use: baxter.evaluate
+    in:
+      trials: [td_1.trials, td_2.trials, td_3.trials, td_4.trials, td_5.trials, bu_1.trials, bu_2.trials, bu_3.trials, bu_4.trials, bu_5.trials, both_1.trials, both_2.trials, both_3.trials, both_4.trials, both_5.trials]
+      world: world.world
+    with: {demonstrations: ../../shared/data/openbottle/grammar}

@@ -1,0 +1,15 @@
+# The mirroring paper's baseline alone (section 4.4, Table 1 row B): the demonstrator's wrist
+# trajectory from motion capture mapped straight to the robot's end effector, with no force
+# information, on the paper's three bottles. Nothing of the force pipeline runs.
+#   pipe run pipelines/mirroring-baseline.yaml
+pipeline: mirroring-baseline
+extends: mirroring.yaml
+stages:
+  lid_volume: ~
+  primitive_forces: ~
+  plan: ~
+  mirror_bottle1: ~
+  mirror_bottle2: ~
+  mirror_bottle3: ~
+  table1:
+    in: {trials: [baseline_bottle1.trials, baseline_bottle2.trials, baseline_bottle3.trials]}

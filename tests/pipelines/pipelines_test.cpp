@@ -1,0 +1,102 @@
+// The paper pipelines through the `pipe` command, as a user runs them: every graph file
+// validates, the mirroring pipeline runs end to end on the simulated demonstrator and is then
+// served from the cache, and the top-down compatibility variant runs on the real recordings.
+#include <pipe/io.h>
+#include <pipe/types.h>
+
+#include <gtest/gtest.h>
+#include <test_env.h>
+
+#include <algorithm>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path pipelines_dir() { return pipe_test::source_dir() / "pipelines"; }
+
+// The stage ids a `pipe run` summary lists with the given status ("ran", "cached").
+std::set<std::string> stages_with_status(const std::string& output, const std::string& status) {
+  std::set<std::string> ids;
+  std::istringstream lines(output);
+  const std::regex row("^([A-Za-z0-9_]+) +(ran|cached|FAILED|not run) +[0-9.]+s");
+  std::smatch m;
+  for (std::string line; std::getline(lines, line);)
+    if (std::regex_search(line, m, row) && m[2] == status) ids.insert(m[1]);
+  return ids;
+}
+
+// Rows of an evaluation table: (method, bottle) -> trials.
+std::map<std::pair<std::string, std::string>, double> trials_per_cell(const fs::path& table_csv) {
+  const pipeline::Table t = pipeline::io::read_csv(table_csv);
+  std::map<std::pair<std::string, std::string>, double> cells;
+  const auto& method = t.strings("method");
+  const auto& bottle = t.strings("bottle");
+  const auto& trials = t.numbers("trials");
+  for (size_t i = 0; i < t.rows(); ++i) cells[{method[i], bottle[i]}] = trials[i];
+  return cells;
+}
+
+}  // namespace
+
+TEST(Pipelines, EveryGraphFileValidates) {
+  size_t files = 0;
+  for (const fs::path& dir : {pipelines_dir(), pipelines_dir() / "examples"})
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      ++files;
+      const auto r = pipe_test::run_pipe("validate " + e.path().string());
+      EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
+    }
+  EXPECT_GE(files, 10u);
+}
+
+TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
+  const pipe_test::TempDir dir;
+  const std::string file = (pipelines_dir() / "mirroring.yaml").string();
+  const std::string cache = " --cache-dir " + (dir / "cache").string();
+  const auto cold = pipe_test::run_pipe("run " + file + cache + " --out " + (dir / "cold").string());
+  ASSERT_EQ(cold.exit_code, 0) << cold.output;
+  EXPECT_TRUE(stages_with_status(cold.output, "cached").empty()) << cold.output;
+
+  // Table 1's shape: both methods on the paper's three bottles, 26 trials each.
+  const auto cells = trials_per_cell(dir / "cold" / "outputs" / "table1" / "table.csv");
+  for (const std::string method : {"mirroring", "baseline"})
+    for (const std::string bottle : {"mirroring/1", "mirroring/2", "mirroring/3"}) {
+      const auto it = cells.find({method, bottle});
+      ASSERT_NE(it, cells.end()) << method << " on " << bottle;
+      EXPECT_EQ(it->second, 26) << method << " on " << bottle;
+    }
+  // The figures of the paper's results are plots in the run.
+  for (const char* plot : {"learning/rewards.svg", "learning/q_table.svg", "force_types/force_types.svg",
+                           "plan/kl.svg", "grammar_drawing/grammar.svg"})
+    EXPECT_TRUE(fs::exists(dir / "cold" / "artifacts" / plot)) << plot;
+
+  const auto warm = pipe_test::run_pipe("run " + file + cache + " --out " + (dir / "warm").string());
+  ASSERT_EQ(warm.exit_code, 0) << warm.output;
+  EXPECT_TRUE(stages_with_status(warm.output, "ran").empty()) << warm.output;
+
+  // A change to one executor's parameters reruns it and what depends on it, nothing else.
+  const auto changed = pipe_test::run_pipe("run " + file + cache + " --out " + (dir / "changed").string() +
+                                           " --set mirror_bottle1.trials=27");
+  ASSERT_EQ(changed.exit_code, 0) << changed.output;
+  EXPECT_EQ(stages_with_status(changed.output, "ran"), (std::set<std::string>{"mirror_bottle1", "table1"}))
+      << changed.output;
+}
+
+TEST(Pipelines, TopDownCompatibilityRunsOnTheRealRecordings) {
+  const pipe_test::TempDir dir;
+  const auto r = pipe_test::run_pipe("run " + (pipelines_dir() / "compatibility-topdown.yaml").string() +
+                                     " --cache-dir " + (dir / "cache").string() + " --out " + (dir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto cells = trials_per_cell(dir / "run" / "outputs" / "tables" / "table.csv");
+  for (int b = 1; b <= 5; ++b)
+    EXPECT_EQ(cells.count({"top_down", "compatibility/" + std::to_string(b)}), 1u) << "bottle " << b;
+  // The variant removed every network stage: none of them ran.
+  for (const char* removed : {"autoencoder", "planner", "embodiment", "bu_1", "both_1"})
+    EXPECT_EQ(r.output.find(std::string("\n") + removed + " "), std::string::npos) << removed;
+}
