@@ -47,6 +47,16 @@ struct StageResult {
 StageResult run_stage(const Stage& stage, const Inputs& inputs = {}, const nlohmann::json& params = nlohmann::json::object(),
                       uint64_t seed = 0, const std::filesystem::path& artifacts = {});
 
+// Writes a value into `dir` with its type's codec, as run outputs and the cache do, and reads it
+// back: a codec test is `EXPECT_EQ(round_trip(v, dir)->field, v.field)`.
+ValuePtr round_trip(const Value& value, const std::filesystem::path& dir);
+template <class T>
+std::shared_ptr<const T> round_trip(const T& value, const std::filesystem::path& dir) {
+  auto typed = std::dynamic_pointer_cast<const T>(round_trip(static_cast<const Value&>(value), dir));
+  if (!typed) throw Error(fmt::format("the {} codec read back another type", T::kTypeName));
+  return typed;
+}
+
 }  // namespace testing
 }  // namespace v0
 }  // namespace pipeline

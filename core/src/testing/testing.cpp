@@ -2,6 +2,7 @@
 
 #include "engine/execute.h"
 #include "engine/params.h"
+#include "engine/value_files.h"
 
 #include <spdlog/sinks/stdout_sinks.h>
 #include <yaml-cpp/yaml.h>
@@ -58,6 +59,15 @@ StageResult run_stage(const Stage& stage, const Inputs& inputs, const nlohmann::
   for (size_t o = 0; o < spec.outputs.size(); ++o) result.outputs[spec.outputs[o].name] = outcome.outputs[o];
   result.warnings = std::move(outcome.warnings);
   return result;
+}
+
+ValuePtr round_trip(const Value& value, const std::filesystem::path& dir) {
+  static const HostRegistry registry;  // the core and vocabulary types
+  const ValueType* type = registry.value_type(value.type_name());
+  if (!type || !type->info.codec) throw Error(fmt::format("value type '{}' has no codec", value.type_name()));
+  const std::filesystem::path payload = dir / payload_name("value", *type->info.codec);
+  write_value(value, *type, payload);
+  return read_value(payload, value.type_name(), registry);
 }
 
 }  // namespace testing

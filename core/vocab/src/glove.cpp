@@ -58,7 +58,9 @@ void write_streams(const Value& v, const std::filesystem::path& dir) {
 
 ValuePtr read_streams(const std::filesystem::path& dir, int) {
   auto out = std::make_shared<GloveStreams>();
-  for (const auto& e : read_index(dir, "GloveStreams").at("recordings"))
+  // The index must outlive the loop: a range-for keeps only .at()'s reference, not the json.
+  const nlohmann::json index = read_index(dir, "GloveStreams");
+  for (const auto& e : index.at("recordings"))
     out->recordings.push_back(vocab_io::read_glove_recording(dir, e));
   return out;
 }
@@ -107,7 +109,8 @@ void write_poses(const Value& v, const std::filesystem::path& dir) {
 
 ValuePtr read_poses(const std::filesystem::path& dir, int) {
   auto out = std::make_shared<HandPoses>();
-  for (const auto& e : read_index(dir, "HandPoses").at("recordings")) {
+  const nlohmann::json index = read_index(dir, "HandPoses");
+  for (const auto& e : index.at("recordings")) {
     const std::string prefix = e.at("prefix").get<std::string>();
     HandPoseSeries s;
     s.id = e.at("id").get<std::string>();
