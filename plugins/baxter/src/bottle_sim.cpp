@@ -9,8 +9,6 @@
 
 namespace pipeline::baxter {
 
-Executor::~Executor() = default;
-
 namespace {
 
 constexpr double kGravity = 9.81;

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include <memory>
+
 namespace pipeline::baxter {
 
 Method method_from_name(const std::string& n) {
@@ -46,7 +48,7 @@ struct Execution {
   bool opened = false;
 };
 
-Execution execute(const TrialSetup& s, SimulatedBottle& sim, const TopDownTerm* top_down, std::mt19937_64& rng) {
+Execution execute(const TrialSetup& s, Executor& sim, const TopDownTerm* top_down, std::mt19937_64& rng) {
   Execution e;
   switch (s.method) {
     case Method::Plan: {
@@ -90,7 +92,14 @@ TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
   for (int i = 0; i < trials; ++i) {
     const uint64_t seed = rng();
     std::mt19937_64 trial_rng(seed);
-    SimulatedBottle sim(*s.robot, *s.world, s.bottle, Joints(s.robot->arm.natural_pose), &trial_rng);
+    std::unique_ptr<Executor> executor;
+    if (s.backend) {
+      ExecutionRequest request{s.robot, s.world, s.bottle, i, Joints(s.robot->arm.natural_pose), &trial_rng, s.cancelled};
+      executor = s.backend->start_trial(request);
+    } else {
+      executor = std::make_unique<SimulatedBottle>(*s.robot, *s.world, s.bottle, Joints(s.robot->arm.natural_pose), &trial_rng);
+    }
+    Executor& sim = *executor;
     Execution e = execute(s, sim, top_down.get(), trial_rng);
     TrialRecord r;
     r.bottle = s.bottle;

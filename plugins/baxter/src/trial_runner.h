@@ -6,10 +6,12 @@
 #include "compat_planner.h"
 
 #include <pipe/vocab/bottle_world.h>
+#include <pipe/vocab/executor.h>
 #include <pipe/vocab/grammar_update.h>
 #include <pipe/vocab/robot.h>
 #include <pipe/vocab/trials.h>
 
+#include <functional>
 #include <random>
 
 namespace pipeline::baxter {
@@ -29,6 +31,9 @@ struct TrialSetup {
   const BottomUpTerm* bottom_up = nullptr;
   const GrammarUpdate* grammar_update = nullptr;
   CompatOptions planner;
+  // Runs the trials; nullptr: the simulated bottle world. The nominal re-run is always simulated.
+  const ExecutionBackend* backend = nullptr;
+  std::function<bool()> cancelled;  // polled by backends that move a real robot
 };
 
 struct TrialRun {

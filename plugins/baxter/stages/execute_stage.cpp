@@ -2,6 +2,7 @@
 
 #include "trial_runner.h"
 
+#include <pipe/vocab/executor.h>
 #include <pipe/vocab/grammar_update.h>
 #include <pipe/vocab/planning.h>
 
@@ -24,6 +25,8 @@ struct ExecuteStage : Stage {
   Input<TopDownTerm> top_down = optional_input<TopDownTerm>("top_down", "Grammar prefix term, for the planner methods.");
   Input<BottomUpTerm> bottom_up = optional_input<BottomUpTerm>("bottom_up", "Haptic term, for bottom_up, combined, online.");
   Input<GrammarUpdate> grammar_update = optional_input<GrammarUpdate>("grammar_update", "For method 'online'.");
+  Input<ExecutionBackend> backend = optional_input<ExecutionBackend>(
+      "backend", "Runs the trials (e.g. a real Baxter); absent: the simulated bottle world. The nominal re-run is simulated.");
   Output<TrialRecords> trials = output<TrialRecords>("trials", "One record per trial.");
   Output<Table> log = output<Table>("log", "The first trial's sensor log in the recordings' layout.");
   Param<std::string> bottle = param("bottle", "compatibility/1", "Bottle id (paper/number).");
@@ -69,6 +72,12 @@ struct ExecuteStage : Stage {
     s.planner.w_bottom_up = ctx.param(w_bottom_up);
     s.planner.max_actions = static_cast<int>(ctx.param(max_actions));
     s.planner.sample_after_approach = ctx.param(sample_after_approach);
+    std::shared_ptr<const ExecutionBackend> be;
+    if (ctx.has(backend)) {
+      s.backend = (be = ctx.get(backend)).get();
+      ctx.log().info("executing on {}", be->describe());
+    }
+    s.cancelled = [&ctx] { return ctx.cancelled(); };
     TrialRun run = run_trials(s, static_cast<int>(ctx.param(trials_count)), ctx.rng());
     size_t opened = 0;
     for (const auto& rec : run.records.trials) opened += rec.opened;

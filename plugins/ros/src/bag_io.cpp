@@ -1,0 +1,67 @@
+#include "bag_io.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pipeline::rosbridge {
+
+std::vector<std::filesystem::path> list_bags(const std::filesystem::path& p) {
+  if (!std::filesystem::exists(p)) throw Error(fmt::format("no bag or directory '{}'", p.string()));
+  if (!std::filesystem::is_directory(p)) return {p};
+  std::vector<std::filesystem::path> bags;
+  for (const auto& entry : std::filesystem::directory_iterator(p))
+    if (entry.is_regular_file() && entry.path().extension() == ".bag") bags.push_back(entry.path());
+  std::sort(bags.begin(), bags.end());
+  if (bags.empty()) throw Error(fmt::format("directory '{}' has no *.bag files", p.string()));
+  return bags;
+}
+
+BagReader::BagReader(const std::filesystem::path& file) : file_(file) {
+  try {
+    bag_.open(file.string(), rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    throw Error(fmt::format("cannot open bag '{}': {}", file.string(), e.what()));
+  }
+  rosbag::View all(bag_);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+    types_[c->topic] = c->datatype;
+    md5_[c->topic] = c->md5sum;
+  }
+}
+
+std::string BagReader::type(const std::string& topic) const {
+  auto it = types_.find(topic);
+  return it == types_.end() ? std::string() : it->second;
+}
+
+void BagReader::require(const std::vector<std::string>& topics) const {
+  std::vector<std::string> missing;
+  for (const auto& t : topics)
+    if (!has(t)) missing.push_back("'" + t + "'");
+  if (missing.empty()) return;
+  std::vector<std::string> present;
+  for (const auto& [t, type] : types_) present.push_back(fmt::format("{} ({})", t, type));
+  throw Error(fmt::format("{}: missing topic{} {}; the bag has {}", file_.string(), missing.size() > 1 ? "s" : "",
+                          fmt::join(missing, ", "), present.empty() ? "no topics" : fmt::format("{}", fmt::join(present, ", "))));
+}
+
+ros::Time to_stamp(double seconds, double origin, const std::string& where) {
+  const double t = seconds + origin;
+  if (!std::isfinite(t) || t < 0 || t > 4294967295.0)
+    throw Error(fmt::format("{}: time {} s (+ time_origin {} s) is not a valid ROS stamp", where, seconds, origin));
+  return ros::Time(t);
+}
+
+double to_seconds(const ros::Time& stamp, double origin) { return stamp.toSec() - origin; }
+
+ros::Time record_time(const ros::Time& stamp) { return std::max(stamp, ros::TIME_MIN); }
+
+void open_for_writing(rosbag::Bag& bag, const std::filesystem::path& file) {
+  try {
+    bag.open(file.string(), rosbag::bagmode::Write);
+  } catch (const rosbag::BagException& e) {
+    throw Error(fmt::format("cannot write bag '{}': {}", file.string(), e.what()));
+  }
+}
+
+}  // namespace pipeline::rosbridge

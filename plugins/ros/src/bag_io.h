@@ -1,0 +1,78 @@
+// What every bag reader and writer shares: finding bags, checking that the topics a reader needs
+// are there with the types it expects, and the mapping between the recordings' clock (seconds)
+// and ROS stamps.
+#pragma once
+
+#include <pipe/error.h>
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <ros/message_traits.h>
+#include <ros/time.h>
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pipeline::rosbridge {
+
+// The *.bag files of a directory (sorted), or the one file given.
+std::vector<std::filesystem::path> list_bags(const std::filesystem::path& file_or_directory);
+
+// A bag opened for reading, with the type of each topic it holds.
+class BagReader {
+ public:
+  explicit BagReader(const std::filesystem::path& file);  // throws pipeline::Error naming the file
+
+  const std::filesystem::path& file() const { return file_; }
+  bool has(const std::string& topic) const { return types_.count(topic) > 0; }
+  // The topic's message type ("geometry_msgs/WrenchStamped"), or "" when absent.
+  std::string type(const std::string& topic) const;
+  const std::map<std::string, std::string>& topics() const { return types_; }
+  // Throws one pipeline::Error naming the file, every missing topic and the topics present.
+  void require(const std::vector<std::string>& topics) const;
+
+  // Calls f(message, record time) for every message of `topic` in record-time order; the topic
+  // must hold messages of type M (same md5 sum), else pipeline::Error names file, topic and types.
+  template <class M, class F>
+  void each(const std::string& topic, F&& f) {
+    expect<M>(topic);
+    rosbag::View view(bag_, rosbag::TopicQuery(topic));
+    for (const rosbag::MessageInstance& m : view) {
+      auto message = m.instantiate<M>();
+      if (!message) throw Error(fmt::format("{}: topic '{}': cannot read a {}", file_.string(), topic, m.getDataType()));
+      f(*message, m.getTime());
+    }
+  }
+
+  template <class M>
+  void expect(const std::string& topic) const {
+    const std::string want = ros::message_traits::datatype<M>();
+    const std::string md5 = ros::message_traits::md5sum<M>();
+    auto it = md5_.find(topic);
+    if (it == md5_.end()) throw Error(fmt::format("{}: no topic '{}'", file_.string(), topic));
+    if (it->second != md5)
+      throw Error(fmt::format("{}: topic '{}' holds {} (md5 {}), expected {} (md5 {})", file_.string(), topic,
+                              type(topic), it->second, want, md5));
+  }
+
+ private:
+  std::filesystem::path file_;
+  rosbag::Bag bag_;
+  std::map<std::string, std::string> types_, md5_;
+};
+
+// Seconds of the recordings' clock <-> ROS stamps: stamp = seconds + origin. Throws
+// pipeline::Error naming `where` when the stamp would be negative or not finite.
+ros::Time to_stamp(double seconds, double origin, const std::string& where);
+double to_seconds(const ros::Time& stamp, double origin);
+// Bags refuse a record time of zero; a message stamped 0 is recorded at the first nanosecond.
+ros::Time record_time(const ros::Time& stamp);
+
+// Opens `file` for writing (replacing it); throws pipeline::Error naming the file.
+void open_for_writing(rosbag::Bag& bag, const std::filesystem::path& file);
+
+}  // namespace pipeline::rosbridge
