@@ -1,11 +1,30 @@
 # The ROS 1 plugin: bags in and out, and a Baxter execution backend over ROS topics. Built only
 # when Debian's ROS 1 packages (packages.txt) are installed; otherwise skipped with a note.
 find_package(roscpp CONFIG QUIET)
-find_package(rosbag_storage CONFIG QUIET)
+# rosbag_storage's CMake config pulls in pluginlib and ament (for its encryption plugins), which
+# need more than a plain CMake build has; the library and its headers are found directly.
+find_library(PIPE_ROSBAG_STORAGE_LIBRARY rosbag_storage)
+find_path(PIPE_ROSBAG_STORAGE_INCLUDE rosbag/bag.h)
+find_library(PIPE_CONSOLE_BRIDGE_LIBRARY console_bridge)
+# rosbag/bag.h includes Debian's pluginlib, whose headers live one level down per package.
+set(PIPE_ROSBAG_HEADER_DIRS)
+foreach(_header pluginlib/class_loader.hpp class_loader/class_loader.hpp ament_index_cpp/get_resource.hpp
+        rcpputils/shared_library.hpp rcutils/logging_macros.h)
+  string(REPLACE "/" "_" _var "PIPE_INC_${_header}")
+  string(REPLACE "." "_" _var "${_var}")
+  get_filename_component(_pkg ${_header} DIRECTORY)
+  find_path(${_var} ${_header} PATHS /usr/include/${_pkg} NO_DEFAULT_PATH)
+  if(NOT ${_var})
+    set(PIPE_ROSBAG_STORAGE_INCLUDE ${_var}-NOTFOUND)
+  endif()
+  list(APPEND PIPE_ROSBAG_HEADER_DIRS ${${_var}})
+endforeach()
 find_package(std_msgs CONFIG QUIET)
 find_package(geometry_msgs CONFIG QUIET)
 find_package(sensor_msgs CONFIG QUIET)
-find_package(gencpp CONFIG QUIET)
+# gencpp's own CMake config needs catkin; its generator script and templates are used directly.
+find_file(PIPE_GENCPP_BIN gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH)
+find_path(PIPE_GENCPP_TEMPLATE_DIR msg.h.template PATHS /usr/share/gencpp NO_DEFAULT_PATH)
 find_program(PIPE_ROS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's, which has genmsg
 set(_ros_msg_dirs /usr/share/std_msgs/msg /usr/share/geometry_msgs/msg)
 foreach(_dir ${_ros_msg_dirs})
@@ -13,8 +32,8 @@ foreach(_dir ${_ros_msg_dirs})
     set(_ros_missing_msgs ${_dir})
   endif()
 endforeach()
-if(NOT (roscpp_FOUND AND rosbag_storage_FOUND AND std_msgs_FOUND AND geometry_msgs_FOUND AND sensor_msgs_FOUND
-        AND gencpp_FOUND AND PIPE_ROS_PYTHON) OR _ros_missing_msgs)
+if(NOT (roscpp_FOUND AND PIPE_ROSBAG_STORAGE_LIBRARY AND PIPE_ROSBAG_STORAGE_INCLUDE AND PIPE_CONSOLE_BRIDGE_LIBRARY AND std_msgs_FOUND AND geometry_msgs_FOUND AND sensor_msgs_FOUND
+        AND PIPE_GENCPP_BIN AND PIPE_GENCPP_TEMPLATE_DIR AND PIPE_ROS_PYTHON) OR _ros_missing_msgs)
   message(STATUS "ros plugin: skipped (ROS 1 packages of plugins/ros/packages.txt missing; scripts/setup.sh installs them)")
   return()
 endif()
@@ -34,9 +53,9 @@ foreach(_msg glove_msgs/Segment glove_msgs/Glove baxter_core_msgs/JointCommand b
   set(_out ${PIPE_ROS_GEN_DIR}/${_msg}.h)
   file(GLOB _pkg_msgs ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_pkg}/*.msg)
   add_custom_command(OUTPUT ${_out}
-    COMMAND ${PIPE_ROS_PYTHON} ${GENCPP_BIN} ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_msg}.msg ${_ros_iflags}
-            -p ${_pkg} -o ${PIPE_ROS_GEN_DIR}/${_pkg} -e ${GENCPP_TEMPLATE_DIR}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_msg}.msg ${_pkg_msgs} ${GENCPP_BIN}
+    COMMAND ${PIPE_ROS_PYTHON} ${PIPE_GENCPP_BIN} ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_msg}.msg ${_ros_iflags}
+            -p ${_pkg} -o ${PIPE_ROS_GEN_DIR}/${_pkg} -e ${PIPE_GENCPP_TEMPLATE_DIR}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_msg}.msg ${_pkg_msgs} ${PIPE_GENCPP_BIN}
     COMMENT "gencpp ${_msg}")
   list(APPEND _ros_headers ${_out})
 endforeach()
@@ -50,10 +69,11 @@ add_library(pipe_ros_lib STATIC
   src/ros_node.cpp
   src/baxter_executor.cpp)
 add_dependencies(pipe_ros_lib pipe_ros_messages)
-target_include_directories(pipe_ros_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(pipe_ros_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/stages)
 target_include_directories(pipe_ros_lib SYSTEM PUBLIC ${PIPE_ROS_GEN_DIR} ${roscpp_INCLUDE_DIRS}
-  ${rosbag_storage_INCLUDE_DIRS} ${std_msgs_INCLUDE_DIRS} ${geometry_msgs_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS})
-target_link_libraries(pipe_ros_lib PUBLIC pipe::sdk pipe::vocab ${roscpp_LIBRARIES} ${rosbag_storage_LIBRARIES})
+  ${PIPE_ROSBAG_STORAGE_INCLUDE} ${PIPE_ROSBAG_HEADER_DIRS} ${std_msgs_INCLUDE_DIRS} ${geometry_msgs_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS})
+target_link_libraries(pipe_ros_lib PUBLIC pipe::sdk pipe::vocab ${roscpp_LIBRARIES} ${PIPE_ROSBAG_STORAGE_LIBRARY}
+  ${PIPE_CONSOLE_BRIDGE_LIBRARY})
 
 set(ROS_STAGES stages/bag_stages.cpp stages/backend_stage.cpp)
 pipe_add_plugin(ros SOURCES stages/plugin.cpp ${ROS_STAGES} LIBRARIES pipe_ros_lib)

@@ -136,7 +136,7 @@ BaxterRosExecutor::BaxterRosExecutor(const BaxterRosOptions& options, const Exec
   auto heard = [&](bool State::*flag) {
     return wait_for([&] {
       std::lock_guard<std::mutex> lock(s->mutex);
-      return s->*flag;
+      return (*s).*flag;
     }, timeout);
   };
   if (!heard(&State::have_joints))

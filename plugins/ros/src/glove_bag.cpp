@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pipeline::rosbridge {
 
@@ -169,6 +170,9 @@ void write_glove_bag(rosbag::Bag& bag, const GloveRecording& r, const GloveBagOp
   }
   for (size_t i = 0; i < r.segments.size(); ++i) {
     const ActionSegment& s = r.segments[i];
+    if (!(s.t_begin < s.t_end) || (i > 0 && s.t_begin < r.segments[i - 1].t_end))
+      throw Error(fmt::format("{}, segment {} ({}, {} s to {} s): segments must be non-empty and in order without overlap",
+                              where, i, s.action, s.t_begin, s.t_end));
     std_msgs::String m;
     m.data = s.action;
     bag.write(o.topics.status, record_time(to_stamp(s.t_begin, o.time_origin, where + ", segmentation")), m);

@@ -8,6 +8,7 @@
 #include <std_msgs/String.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 

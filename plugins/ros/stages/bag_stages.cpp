@@ -141,9 +141,12 @@ void WriteBag::run(Context& ctx) const {
 
   // Everything for one bag name goes into one bag, written in one go.
   std::map<std::string, std::vector<std::function<void(rosbag::Bag&)>>> bags;
-  if (ctx.has(streams))
-    for (const GloveRecording& r : ctx.get(streams)->recordings)
+  std::shared_ptr<const GloveStreams> g;
+  if (ctx.has(streams)) {
+    g = ctx.get(streams);
+    for (const GloveRecording& r : g->recordings)
       bags[r.id].push_back([&r, &glove_o](rosbag::Bag& b) { write_glove_bag(b, r, glove_o); });
+  }
   std::shared_ptr<const MocapRecordings> m;
   if (ctx.has(mocap)) {
     m = ctx.get(mocap);

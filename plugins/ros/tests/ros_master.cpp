@@ -1,5 +1,7 @@
 #include "ros_master.h"
 
+#include "test_env.h"
+
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -45,8 +47,10 @@ int port_of(const std::string& uri) { return std::stoi(uri.substr(uri.rfind(':')
 
 }  // namespace
 
-std::string ros_loopback_environment(const std::filesystem::path& ros_home) {
-  static const std::string uri = [&] {
+std::string ros_loopback_environment() {
+  static const TempDir home;
+  static const std::string uri = [] {
+    const std::filesystem::path& ros_home = home.path();
     const std::string u = "http://127.0.0.1:" + std::to_string(free_loopback_port());
     std::filesystem::create_directories(ros_home / "log");
     ::setenv("ROS_MASTER_URI", u.c_str(), 1);

@@ -10,9 +10,10 @@
 
 namespace pipe_test {
 
-// Sets the loopback ROS environment of this process once (roscpp reads it once per process)
-// and returns the master URI, http://127.0.0.1:<free port>.
-std::string ros_loopback_environment(const std::filesystem::path& ros_home);
+// Sets the loopback ROS environment of this process once (roscpp reads it once per process),
+// with ROS_HOME in a temporary directory that lives as long as the process, and returns the
+// master URI, http://127.0.0.1:<free port>.
+std::string ros_loopback_environment();
 
 // A child process started with the current environment; stopped (SIGTERM, then SIGKILL after
 // 2 s) and reaped when the object goes away.

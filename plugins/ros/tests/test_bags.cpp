@@ -2,6 +2,7 @@
 // generated messages' md5 sums, and `rosbag info` on what we write.
 #include "stages.h"
 
+#include "glove_bag.h"
 #include "robot_bag.h"
 #include "vicon_bag.h"
 
@@ -19,6 +20,7 @@
 
 #include "test_env.h"
 
+#include <functional>
 #include <random>
 
 namespace pipeline::rosbridge {
@@ -52,7 +54,8 @@ GloveRecording glove_recording(const std::string& id, int frames, std::mt19937_6
       r.quaternions.block<1, 4>(k, 4 * i) = q.normalized().transpose();
     }
   }
-  r.segments = {{"approach", 0.0, 0.4}, {"grasp_right", 0.4, 0.7}, {"twist", 0.8, r.time(frames - 1)}};
+  const double end = r.time(frames - 1);  // two adjoining actions, a pause, one to the end
+  r.segments = {{"approach", 0.0, 0.4 * end}, {"grasp_right", 0.4 * end, 0.7 * end}, {"twist", 0.8 * end, end}};
   return r;
 }
 

@@ -17,6 +17,7 @@
 #include "test_env.h"
 
 #include <atomic>
+#include <cstdio>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -109,7 +110,7 @@ JointTrajectory trajectory(int samples, double stroke) {
 
 class RosExecutor : public ::testing::Test {
  protected:
-  void SetUp() override { uri_ = pipe_test::ros_loopback_environment(home_.path()); }
+  void SetUp() override { uri_ = pipe_test::ros_loopback_environment(); }
 
   void start_robot() {
     std::vector<std::string> argv = {PIPE_ROS_FAKE_BAXTER, robot_log_.string()};
@@ -127,7 +128,7 @@ class RosExecutor : public ::testing::Test {
     return ExecutionRequest{robot_model_.get(), world_.get(), "compatibility/1", 0, kStart, nullptr, std::move(cancelled)};
   }
 
-  pipe_test::TempDir home_;  // ROS_HOME, ROS_LOG_DIR and the robot's log
+  pipe_test::TempDir home_;  // the robot's log
   std::string uri_;
   std::filesystem::path robot_log_ = home_ / "robot.log";
   std::shared_ptr<RobotPrimitives> robot_model_ = robot();
