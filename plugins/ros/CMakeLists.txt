@@ -79,7 +79,7 @@ set(ROS_STAGES stages/bag_stages.cpp stages/backend_stage.cpp)
 pipe_add_plugin(ros SOURCES stages/plugin.cpp ${ROS_STAGES} LIBRARIES pipe_ros_lib)
 
 if(PIPE_BUILD_TESTS)
-  pipe_add_test(test_ros_bags SOURCES tests/test_bags.cpp ${ROS_STAGES} LIBRARIES pipe_ros_lib pipe::testing)
+  pipe_add_test(test_ros_bags SOURCES tests/test_bags.cpp tests/ros_master.cpp ${ROS_STAGES} LIBRARIES pipe_ros_lib pipe::testing)
   # The robot the integration test drives: a node that follows the joint commands.
   add_executable(pipe_ros_fake_baxter tests/fake_baxter.cpp)
   target_link_libraries(pipe_ros_fake_baxter PRIVATE pipe_ros_lib)

@@ -4,6 +4,7 @@
 
 #include "glove_bag.h"
 #include "robot_bag.h"
+#include "ros_master.h"
 #include "vicon_bag.h"
 
 #include <pipe/testing.h>
@@ -28,6 +29,13 @@ namespace {
 
 using testing::run_stage;
 using ::testing::HasSubstr;
+
+// Opening a bag runs rospack (rosbag's plugin loader), which caches under ROS_HOME: keep it in a
+// temporary directory, never the home directory.
+struct RosHome : ::testing::Environment {
+  void SetUp() override { pipe_test::ros_loopback_environment(); }
+};
+[[maybe_unused]] ::testing::Environment* const ros_home = ::testing::AddGlobalTestEnvironment(new RosHome);
 
 std::string error_of(const std::function<void()>& f) {
   try {
