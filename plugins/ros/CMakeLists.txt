@@ -86,7 +86,11 @@ if(PIPE_BUILD_TESTS)
   set_target_properties(pipe_ros_fake_baxter PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   pipe_add_test(test_ros_executor SOURCES tests/test_executor.cpp tests/ros_master.cpp ${ROS_STAGES}
     LIBRARIES pipe_ros_lib pipe::testing)
-  add_dependencies(test_ros_executor pipe_ros_fake_baxter)
+  # One test runs `pipe` with the baxter plugin on this backend.
+  add_dependencies(test_ros_executor pipe_ros_fake_baxter pipe_cli pipe_plugin_ros)
+  if(TARGET pipe_plugin_baxter)
+    add_dependencies(test_ros_executor pipe_plugin_baxter)
+  endif()
   target_compile_definitions(test_ros_executor PRIVATE
     PIPE_ROS_FAKE_BAXTER="$<TARGET_FILE:pipe_ros_fake_baxter>")
 endif()

@@ -103,7 +103,7 @@ ReadJoints::ReadJoints()
     : BagReaderStage("ros.read_joints",
                      "Reads the arm's measured joint states (sensor_msgs/JointState with all seven <side>_s0..w2) of one "
                      "bag as a JointTrajectory, with the gripper opening from the gripper joint's reading and the labels "
-                     "of the status topic; e.g. to replay a recorded execution with baxter.execute (method trajectory).") {}
+                     "of the status topic, for example to replay a recorded execution with baxter.execute (method trajectory).") {}
 
 void ReadJoints::run(Context& ctx) const {
   const auto bag_files = files(ctx);

@@ -93,7 +93,7 @@ std::shared_ptr<BottleWorld> world() {
 }
 
 // `samples` at 100 Hz from kStart, every joint moving, the gripper closing half way.
-JointTrajectory trajectory(int samples, double stroke) {
+JointTrajectory trajectory(int samples, double stroke, const ArmJoints& start = kStart) {
   JointTrajectory t;
   t.joint_names = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
   t.time.resize(samples);
@@ -101,7 +101,7 @@ JointTrajectory trajectory(int samples, double stroke) {
   t.gripper.resize(samples);
   for (int k = 0; k < samples; ++k) {
     t.time(k) = 0.01 * k;
-    for (int j = 0; j < 7; ++j) t.positions(k, j) = kStart(j) + 0.002 * k * (j + 1) * (j % 2 ? -1 : 1);
+    for (int j = 0; j < 7; ++j) t.positions(k, j) = start(j) + 0.002 * k * (j + 1) * (j % 2 ? -1 : 1);
     t.gripper(k) = k < samples / 2 ? stroke : 0.02;
     t.labels.push_back(k < samples / 2 ? "approach" : "grasp_right");
   }
@@ -112,9 +112,13 @@ class RosExecutor : public ::testing::Test {
  protected:
   void SetUp() override { uri_ = pipe_test::ros_loopback_environment(); }
 
-  void start_robot() {
+  void start_robot(const ArmJoints& start = kStart) {
     std::vector<std::string> argv = {PIPE_ROS_FAKE_BAXTER, robot_log_.string()};
-    for (int j = 0; j < 7; ++j) argv.push_back(std::to_string(kStart(j)));
+    for (int j = 0; j < 7; ++j) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.17g", start(j));
+      argv.push_back(value);
+    }
     robot_ = std::make_unique<pipe_test::ChildProcess>(argv);
   }
 
@@ -271,6 +275,53 @@ TEST_F(RosExecutor, TaskCompleteIsTheOperatorsVerdict) {
   const auto deadline = Clock::now() + std::chrono::seconds(3);
   while (!e->task_complete() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_TRUE(e->task_complete());
+}
+
+}  // namespace
+}  // namespace pipeline::rosbridge
+
+namespace pipeline::rosbridge {
+namespace {
+
+// The backend selected in YAML: `pipe run` replays a recorded trajectory (a bag, through
+// ros.read_joints) with baxter.execute on the ROS backend, and the robot receives every sample.
+TEST_F(RosExecutor, BaxterExecuteRunsOnTheBackendChosenInYaml) {
+  // The arm starts at the model's natural pose, where the simulated nominal re-run starts too.
+  const std::string robot_file = (pipe_test::shared_dir() / "data" / "robots" / "baxter.yaml").string();
+  const auto model = pipe_test::run_pipe("exec baxter.primitives -p robot_file=" + robot_file + " -o robot=robot.json", home_.path());
+  ASSERT_EQ(model.exit_code, 0) << model.output;
+  std::ifstream model_file(home_ / "robot.json");
+  const auto natural = nlohmann::json::parse(model_file)["arm"]["natural_pose"].get<std::vector<double>>();
+  ASSERT_EQ(natural.size(), 7u);
+  const ArmJoints start = Eigen::Map<const ArmJoints>(natural.data());
+  master_ = std::make_unique<pipe_test::RosMaster>(uri_);
+  start_robot(start);
+  const JointTrajectory t = trajectory(50, robot_model_->gripper.stroke, start);
+  {
+    rosbag::Bag bag;
+    open_for_writing(bag, home_ / "recorded.bag");
+    write_joint_states(bag, t, RobotTopics{}, GripperDescription{}, 1.0);
+  }
+  std::ofstream(home_ / "live.yaml") << "pipeline: ros-live\nseed: 1\nstages:\n"
+                                     << "  robot: {use: baxter.primitives, with: {robot_file: " << robot_file << "}}\n"
+                                     << "  world: {use: baxter.world}\n"
+                                     << "  recorded: {use: ros.read_joints, in: {robot: robot.robot}, with: {path: "
+                                     << (home_ / "recorded.bag").string() << ", time_origin: 1.0}}\n"
+                                     << "  live: {use: ros.baxter, with: {master_uri: '" << uri_ << "'}}\n"
+                                     << "  trial:\n    use: baxter.execute\n"
+                                     << "    in: {robot: robot.robot, world: world.world, trajectory: recorded.trajectory, "
+                                        "backend: live.backend}\n"
+                                     << "    with: {method: trajectory, trials: 1}\n";
+  const auto r = pipe_test::run_pipe("run " + (home_ / "live.yaml").string() + " --no-cache", home_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("executing on the left arm of a Baxter over ROS"));
+  const RobotLogFile log = wait_for_commands(robot_log_, 50);
+  ASSERT_EQ(log.joints.size(), 50u);
+  for (size_t k = 0; k < 50; ++k)
+    for (size_t j = 0; j < 7; ++j)
+      ASSERT_EQ(log.joints[k].values[j], t.positions(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)))
+          << "command " << k << " joint " << j;
+  EXPECT_EQ(log.gripper, (std::vector<std::string>{"grip 25 65538"}));
 }
 
 }  // namespace
