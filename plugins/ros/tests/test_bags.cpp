@@ -323,6 +323,17 @@ TEST(RosBags, WrongMessageTypeIsNamed) {
   EXPECT_THAT(e, HasSubstr("expected geometry_msgs/PoseArray"));
 }
 
+TEST(RosBags, BadInputIsNamedAndLeavesNoBag) {
+  pipe_test::TempDir tmp;
+  std::mt19937_64 rng(6);
+  auto in = std::make_shared<GloveStreams>();
+  in->recordings = {glove_recording("overlap", 8, rng)};
+  in->recordings[0].segments[1].t_begin = 0.0;  // grasp_right starts before approach ends
+  const std::string e = error_of([&] { write_bags({{"streams", {in}}}, tmp.path()); });
+  EXPECT_THAT(e, HasSubstr("glove recording 'overlap', segment 1 (grasp_right"));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp.path()));  // neither a bag nor a partial one
+}
+
 TEST(RosBags, GeneratedMessagesCarryTheUpstreamMd5Sums) {
   // The values of baxter_common's baxter_core_msgs, as a real Baxter checks them on connection.
   EXPECT_STREQ(ros::message_traits::md5sum<baxter_core_msgs::JointCommand>(), "19bfec8434dd568ab3c633d187c36f2e");
