@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace pipeline::rosbridge {
 
@@ -16,13 +17,36 @@ std::vector<std::filesystem::path> list_bags(const std::filesystem::path& p) {
   return bags;
 }
 
-BagReader::BagReader(const std::filesystem::path& file) : file_(file) {
+namespace {
+std::mutex& bag_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+BagFile::BagFile(const std::filesystem::path& file, rosbag::bagmode::BagMode mode) {
+  std::lock_guard<std::mutex> lock(bag_mutex());
+  bag_ = std::make_unique<rosbag::Bag>();
   try {
-    bag_.open(file.string(), rosbag::bagmode::Read);
+    bag_->open(file.string(), mode);
   } catch (const rosbag::BagException& e) {
-    throw Error(fmt::format("cannot open bag '{}': {}", file.string(), e.what()));
+    bag_.reset();
+    throw Error(fmt::format("cannot {} bag '{}': {}", mode == rosbag::bagmode::Read ? "open" : "write", file.string(), e.what()));
   }
-  rosbag::View all(bag_);
+}
+
+void BagFile::close() {
+  std::lock_guard<std::mutex> lock(bag_mutex());
+  if (bag_) bag_->close();
+}
+
+BagFile::~BagFile() {
+  std::lock_guard<std::mutex> lock(bag_mutex());
+  bag_.reset();
+}
+
+BagReader::BagReader(const std::filesystem::path& file) : file_(file), bag_(file, rosbag::bagmode::Read) {
+  rosbag::View all(bag_.get());
   for (const rosbag::ConnectionInfo* c : all.getConnections()) {
     types_[c->topic] = c->datatype;
     md5_[c->topic] = c->md5sum;
@@ -55,13 +79,5 @@ ros::Time to_stamp(double seconds, double origin, const std::string& where) {
 double to_seconds(const ros::Time& stamp, double origin) { return stamp.toSec() - origin; }
 
 ros::Time record_time(const ros::Time& stamp) { return std::max(stamp, ros::TIME_MIN); }
-
-void open_for_writing(rosbag::Bag& bag, const std::filesystem::path& file) {
-  try {
-    bag.open(file.string(), rosbag::bagmode::Write);
-  } catch (const rosbag::BagException& e) {
-    throw Error(fmt::format("cannot write bag '{}': {}", file.string(), e.what()));
-  }
-}
 
 }  // namespace pipeline::rosbridge

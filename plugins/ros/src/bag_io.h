@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,24 @@ namespace pipeline::rosbridge {
 
 // The *.bag files of a directory (sorted), or the one file given.
 std::vector<std::filesystem::path> list_bags(const std::filesystem::path& file_or_directory);
+
+// A bag file, open for reading or writing. rosbag::Bag loads its encryption plugin through
+// pluginlib, whose class loader breaks when threads create or destroy bags at the same time (the
+// engine runs stages in parallel), so creating, opening, closing and destroying a bag take one
+// process-wide lock; reading and writing messages do not.
+class BagFile {
+ public:
+  // Throws pipeline::Error naming the file; Write replaces it.
+  BagFile(const std::filesystem::path& file, rosbag::bagmode::BagMode mode);
+  ~BagFile();
+  BagFile(const BagFile&) = delete;
+  BagFile& operator=(const BagFile&) = delete;
+  rosbag::Bag& get() { return *bag_; }
+  void close();
+
+ private:
+  std::unique_ptr<rosbag::Bag> bag_;
+};
 
 // A bag opened for reading, with the type of each topic it holds.
 class BagReader {
@@ -40,7 +59,7 @@ class BagReader {
   template <class M, class F>
   void each(const std::string& topic, F&& f) {
     expect<M>(topic);
-    rosbag::View view(bag_, rosbag::TopicQuery(topic));
+    rosbag::View view(bag_.get(), rosbag::TopicQuery(topic));
     for (const rosbag::MessageInstance& m : view) {
       auto message = m.instantiate<M>();
       if (!message) throw Error(fmt::format("{}: topic '{}': cannot read a {}", file_.string(), topic, m.getDataType()));
@@ -61,7 +80,7 @@ class BagReader {
 
  private:
   std::filesystem::path file_;
-  rosbag::Bag bag_;
+  BagFile bag_;
   std::map<std::string, std::string> types_, md5_;
 };
 
@@ -72,7 +91,5 @@ double to_seconds(const ros::Time& stamp, double origin);
 // Bags refuse a record time of zero; a message stamped 0 is recorded at the first nanosecond.
 ros::Time record_time(const ros::Time& stamp);
 
-// Opens `file` for writing (replacing it); throws pipeline::Error naming the file.
-void open_for_writing(rosbag::Bag& bag, const std::filesystem::path& file);
 
 }  // namespace pipeline::rosbridge

@@ -176,10 +176,9 @@ void WriteBag::run(Context& ctx) const {
     // Written under a temporary name and renamed, so that a failure leaves no partial bag.
     const std::filesystem::path file = dir / (name + ".bag"), partial = dir / (name + ".bag.partial");
     {
-      rosbag::Bag b;
-      open_for_writing(b, partial);
+      BagFile b(partial, rosbag::bagmode::Write);
       try {
-        for (const auto& w : writers) w(b);
+        for (const auto& w : writers) w(b.get());
       } catch (...) {
         b.close();
         std::filesystem::remove(partial);

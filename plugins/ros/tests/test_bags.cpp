@@ -150,8 +150,8 @@ TEST(RosBags, GloveFramesPairByStampWithinTolerance) {
   std::mt19937_64 rng(4);
   GloveRecording r = glove_recording("shifted", 10, rng);
   {
-    rosbag::Bag bag;
-    open_for_writing(bag, tmp / "shifted.bag");
+    BagFile file(tmp / "shifted.bag", rosbag::bagmode::Write);
+    rosbag::Bag& bag = file.get();
     GloveBagOptions o;
     write_glove_bag(bag, r, o);
     // An extra force frame with no IMU frame near it.
@@ -231,8 +231,8 @@ TEST(RosBags, RobotLogFromEndpointStateAsBaxterPublishesIt) {
   // as well as WrenchStamped. State heard before the first wrench, as the original recorder needs.
   pipe_test::TempDir tmp;
   {
-    rosbag::Bag bag;
-    open_for_writing(bag, tmp / "trial.bag");
+    BagFile file(tmp / "trial.bag", rosbag::bagmode::Write);
+    rosbag::Bag& bag = file.get();
     std_msgs::String label;
     label.data = "approach";
     bag.write("/execution_status", ros::Time(100.0), label);
@@ -311,8 +311,8 @@ TEST(RosBags, MissingTopicsAreNamed) {
 TEST(RosBags, WrongMessageTypeIsNamed) {
   pipe_test::TempDir tmp;
   {
-    rosbag::Bag bag;
-    open_for_writing(bag, tmp / "typo.bag");
+    BagFile file(tmp / "typo.bag", rosbag::bagmode::Write);
+    rosbag::Bag& bag = file.get();
     std_msgs::String s;
     bag.write("/glove/force", ros::Time(1.0), s);
     bag.write("/glove/imu", ros::Time(1.0), s);

@@ -17,7 +17,8 @@ using namespace pipeline;
 template <class Recording, class Read>
 std::vector<Recording> read_recordings(const std::filesystem::path& dir, Read read) {
   std::vector<Recording> out;
-  for (const auto& e : io::read_json(dir / "index.json").at("recordings")) out.push_back(read(dir, e));
+  const nlohmann::json index = io::read_json(dir / "index.json");
+  for (const auto& e : index.at("recordings")) out.push_back(read(dir, e));
   return out;
 }
 

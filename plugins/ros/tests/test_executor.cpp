@@ -298,8 +298,8 @@ TEST_F(RosExecutor, BaxterExecuteRunsOnTheBackendChosenInYaml) {
   start_robot(start);
   const JointTrajectory t = trajectory(50, robot_model_->gripper.stroke, start);
   {
-    rosbag::Bag bag;
-    open_for_writing(bag, home_ / "recorded.bag");
+    BagFile file(home_ / "recorded.bag", rosbag::bagmode::Write);
+    rosbag::Bag& bag = file.get();
     write_joint_states(bag, t, RobotTopics{}, GripperDescription{}, 1.0);
   }
   std::ofstream(home_ / "live.yaml") << "pipeline: ros-live\nseed: 1\nstages:\n"
