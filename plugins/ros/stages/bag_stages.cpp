@@ -86,8 +86,8 @@ RobotTopics robot_topics(const std::string& side, const std::string& wrench, con
 }  // namespace
 
 void ReadRobot::run(Context& ctx) const {
-  const RobotTopics t = robot_topics(ctx.param(side), ctx.param(wrench_topic), ctx.param(joint_states_topic),
-                                     ctx.param(status_topic), ctx.param(gripper_joint));
+  const RobotTopics t = robot_topics("", ctx.param(wrench_topic), ctx.param(joint_states_topic), ctx.param(status_topic),
+                                     ctx.param(gripper_joint));
   std::vector<std::pair<std::string, RobotLog>> trials;
   for (const auto& file : files(ctx)) {
     ctx.check_cancelled();

@@ -48,7 +48,6 @@ struct ReadRobot : BagReaderStage {
   Output<Table> samples = output<Table>(
       "samples", "One row per robot action instance (nn.read_robot's layout): trial, action, next_action, Fx..Tz, gripper.");
   Output<Table> log = output<Table>("log", "Every row as the original recorder wrote it: trial, time, Fx..Tz, gripper, action.");
-  Param<std::string> side = param("side", "left", "The arm.").choices({"left", "right"});
   Param<std::string> wrench_topic = param("wrench_topic", "/robot/limb/left/endpoint_state",
                                           "baxter_core_msgs/EndpointState or geometry_msgs/WrenchStamped.");
   Param<std::string> joint_states_topic = param("joint_states_topic", "/robot/joint_states", "sensor_msgs/JointState.");
