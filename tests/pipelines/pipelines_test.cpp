@@ -8,6 +8,7 @@
 #include <test_env.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -43,11 +44,39 @@ std::map<std::pair<std::string, std::string>, double> trials_per_cell(const fs::
 
 }  // namespace
 
+// The plugins this build loaded (`pipe plugins` starts each one's block with its name).
+std::set<std::string> loaded_plugins() {
+  std::set<std::string> names;
+  std::istringstream lines(pipe_test::run_pipe("plugins").output);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] != ' ' && line.find(".so") != std::string::npos) names.insert(line.substr(0, line.find(' ')));
+  return names;
+}
+
+// The plugins a graph file's `use:` lines name.
+std::set<std::string> plugins_used(const fs::path& file) {
+  std::set<std::string> names;
+  const std::string text = pipeline::io::read_file(file);
+  const std::regex use("use: *([a-z_0-9]+)\\.");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), use); it != std::sregex_iterator(); ++it)
+    names.insert((*it)[1]);
+  return names;
+}
+
 TEST(Pipelines, EveryGraphFileValidates) {
+  const std::set<std::string> loaded = loaded_plugins();
+  ASSERT_TRUE(loaded.count("baxter")) << "the plugins were not found";
   size_t files = 0;
   for (const fs::path& dir : {pipelines_dir(), pipelines_dir() / "examples"})
     for (const auto& e : fs::directory_iterator(dir)) {
       if (e.path().extension() != ".yaml") continue;
+      // Optional plugins (ros: only where Debian's ROS packages are installed) may be absent.
+      bool runnable = true;
+      for (const std::string& p : plugins_used(e.path())) runnable = runnable && loaded.count(p);
+      if (!runnable) {
+        std::printf("skipping %s: it uses a plugin this build does not have\n", e.path().c_str());
+        continue;
+      }
       ++files;
       const auto r = pipe_test::run_pipe("validate " + e.path().string());
       EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
