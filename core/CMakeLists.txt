@@ -10,12 +10,15 @@ set_target_properties(pipe_sdk PROPERTIES OUTPUT_NAME pipe-sdk EXPORT_NAME sdk)
 
 add_subdirectory(vocab)
 
-# pipe_engine: the host — plugin loading, graph files, validation, scheduling, cache, runs.
+# pipe_engine: the host — plugin loading, graph files, validation, scheduling, cache, runs,
+# and the run report, whose pipeline graph Graphviz draws (Debian: libgraphviz-dev).
+pkg_check_modules(GRAPHVIZ REQUIRED IMPORTED_TARGET libgvc libcgraph)
 file(GLOB PIPE_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
 add_library(pipe_engine STATIC ${PIPE_ENGINE_SOURCES})
 add_library(pipe::engine ALIAS pipe_engine)
 target_include_directories(pipe_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(pipe_engine PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::XXHASH Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(pipe_engine PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::XXHASH Threads::Threads ${CMAKE_DL_LIBS}
+                                  PRIVATE PkgConfig::GRAPHVIZ)
 target_compile_definitions(pipe_engine
   PRIVATE PIPE_PLUGIN_SUBDIR="${PIPE_PLUGIN_SUBDIR}"
   PUBLIC PIPE_VERSION="${PROJECT_VERSION}")

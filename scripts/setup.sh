@@ -11,6 +11,8 @@ core_packages=(
   libxxhash-dev libcli11-dev googletest libgtest-dev libgmock-dev libbenchmark-dev
   # Debian's default BLAS is the slow reference one.
   libopenblas0-pthread
+  # The run report draws the pipeline graph with Graphviz; its test opens the page in headless Chromium.
+  libgraphviz-dev chromium
 )
 
 wanted=()

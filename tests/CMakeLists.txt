@@ -11,12 +11,14 @@ pipe_add_test(test_core
     core/values_test.cpp
     core/cli_test.cpp
     core/harness_test.cpp
+    core/report_test.cpp
+    core/report_browser_test.cpp
   LIBRARIES pipe::engine pipe::testing)
 target_compile_definitions(test_core PRIVATE
   PIPE_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
   PIPE_BUILT_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}")
 add_dependencies(test_core pipe_cli pipe_plugin_example test_plugin_bad_abi test_plugin_no_symbol test_plugin_bad_build_id
-                 test_plugin_dup_a test_plugin_dup_b)
+                 test_plugin_dup_a test_plugin_dup_b test_plugin_artifacts)
 
 # Installs pipe into a temporary prefix, builds docs/example-plugin against it with
 # find_package(pipe), and runs it through PIPE_PLUGIN_PATH.

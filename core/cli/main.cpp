@@ -5,8 +5,23 @@
 
 #include <spdlog/spdlog.h>
 
+namespace {
+
+// An argument as a POSIX shell reads it back: plain words as they are, others single-quoted.
+std::string shell_quote(const std::string& arg) {
+  const bool plain = !arg.empty() && arg.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                           "0123456789_-+=.,/:@%") == std::string::npos;
+  if (plain) return arg;
+  std::string out = "'";
+  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   pipeline::Session session;
+  for (int i = 0; i < argc; ++i) session.command_line += (i ? " " : "") + shell_quote(argv[i]);
   int exit_code = pipeline::kExitOk;
   CLI::App app{"pipe: plugin dataflow pipelines from human demonstrations to robot manipulation"};
   app.set_version_flag("--version", std::string("pipe " PIPE_VERSION " (") + PIPE_SDK_BUILD_ID + ")");

@@ -68,6 +68,7 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
     options.level = session.quiet ? spdlog::level::warn : session.verbose > 1 ? spdlog::level::debug : spdlog::level::info;
     options.interactive = ::isatty(STDERR_FILENO);
     options.plugins = session.plugins_json();
+    options.command_line = session.command_line;
     std::signal(SIGINT, on_interrupt);
     RunReport report = run_graph(*graph, session.registry(), options);
     std::signal(SIGINT, SIG_DFL);
@@ -76,6 +77,7 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
       if (s.status == StageStatus::Failed) std::fprintf(stderr, "pipe: stage '%s' failed: %s\n", s.id.c_str(), s.error.c_str());
     if (report.exit_code == 130) std::fprintf(stderr, "pipe: cancelled\n");
     std::printf("run directory: %s\n", report.run_dir.string().c_str());
+    if (!report.report.empty()) std::printf("report: %s\n", report.report.string().c_str());
     exit_code = report.exit_code;
   });
 

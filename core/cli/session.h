@@ -23,6 +23,7 @@ struct Session {
   std::vector<std::string> plugin_dirs;
   int verbose = 0;
   bool quiet = false;
+  std::string command_line;  // how pipe was invoked, quoted so a shell runs it again
 
   // Loads the plugins once and reports refused plugins on stderr.
   HostRegistry& registry();

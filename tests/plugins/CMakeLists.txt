@@ -9,3 +9,8 @@ test_plugin(test_plugin_bad_build_id bad_build_id.cpp)
 test_plugin(test_plugin_no_symbol no_symbol.cpp)
 test_plugin(test_plugin_dup_a duplicate.cpp)
 test_plugin(test_plugin_dup_b duplicate.cpp)
+
+# Stages that leave every kind of artifact the run report shows; in a folder of its own so
+# `--plugin-path` loads it without the broken plugins above.
+test_plugin(test_plugin_artifacts report_artifacts.cpp)
+set_target_properties(test_plugin_artifacts PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/artifacts)

@@ -3,6 +3,7 @@
 #include "cache.h"
 #include "execute.h"
 #include "hash.h"
+#include "report.h"
 #include "value_files.h"
 
 #include <pipe/error.h>
@@ -37,13 +38,14 @@ const char* to_string(StageStatus status) {
 
 namespace {
 
-std::string timestamp() {
+// The local time now, in a strftime format.
+std::string timestamp(const char* format = "%Y%m%d-%H%M%S") {
   const auto now = std::chrono::system_clock::now();
   const std::time_t t = std::chrono::system_clock::to_time_t(now);
   std::tm tm{};
   localtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y%m%d-%H%M%S", &tm);
+  char buffer[64];
+  std::strftime(buffer, sizeof buffer, format, &tm);
   return buffer;
 }
 
@@ -89,6 +91,7 @@ bool cacheable(const StageSpec& spec, const HostRegistry& registry) {
 
 RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunOptions& options) {
   const auto started = Clock::now();
+  const std::string started_at = timestamp("%Y-%m-%d %H:%M:%S %z");
   const unsigned jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   RunReport report;
   report.run_dir = make_run_dir(graph, options);
@@ -299,6 +302,8 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
   }
   nlohmann::json record = {{"pipeline", graph.name},
                            {"pipe_version", PIPE_VERSION},
+                           {"command", options.command_line},
+                           {"started", started_at},
                            {"exit_status", report.exit_code},
                            {"seconds", report.seconds},
                            {"jobs", jobs},
@@ -307,6 +312,12 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
                            {"config", graph.resolved()},
                            {"stages", stages}};
   io::write_json(report.run_dir / "run.json", record);
+  // The report is a view of the run: failing to write it is logged, never turned into a failed run.
+  try {
+    report.report = write_report(graph, report, record);
+  } catch (const std::exception& e) {
+    log.error("could not write {}: {}", (report.run_dir / "report.html").string(), e.what());
+  }
   log.flush();
   return report;
 }

@@ -1,5 +1,5 @@
 // Running a validated graph: topological scheduling on a thread pool, the cache, the run
-// directory (run.json, log, outputs, artifacts), cancellation and failure handling.
+// directory (run.json, report.html, log, outputs, artifacts), cancellation and failure handling.
 #pragma once
 
 #include "graph.h"
@@ -31,6 +31,7 @@ struct RunOptions {
   bool console = true;                   // log to the terminal (and draw progress)
   bool interactive = false;              // the terminal is a TTY: progress bars instead of lines
   nlohmann::json plugins = nlohmann::json::array();  // recorded in run.json
+  std::string command_line;              // recorded in run.json and the report
 };
 
 enum class StageStatus { NotRun, Ran, Cached, Failed, Cancelled };
@@ -50,6 +51,7 @@ struct StageReport {
 struct RunReport {
   int exit_code = 0;  // 0 success, 1 a stage failed, 130 cancelled
   std::filesystem::path run_dir;
+  std::filesystem::path report;                // report.html; empty if it could not be written
   std::vector<StageReport> stages;             // in graph order
   std::vector<std::vector<ValuePtr>> outputs;  // per node, per output port (empty if not produced)
   std::vector<std::vector<std::string>> hashes;

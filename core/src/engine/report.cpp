@@ -1,0 +1,303 @@
+#include "report.h"
+
+#include "report_graph.h"
+#include "report_html.h"
+
+#include <pipe/io.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+
+namespace pipeline {
+inline namespace v0 {
+
+namespace fs = std::filesystem;
+
+const char* report_status(StageStatus status) {
+  switch (status) {
+    case StageStatus::Ran: return "ran";
+    case StageStatus::Cached: return "cached";
+    case StageStatus::Failed: return "failed";
+    case StageStatus::Cancelled: return "cancelled";
+    case StageStatus::NotRun: break;
+  }
+  return "skipped";
+}
+
+namespace {
+
+// Larger files stay on disk, linked from the page, so the page opens quickly.
+constexpr uintmax_t kMaxInlineImage = 8u << 20;
+constexpr uintmax_t kMaxMarkdown = 256u << 10;
+constexpr uintmax_t kMaxCsv = 256u << 10;
+constexpr size_t kMaxCsvRows = 200;
+
+const char* kStyle = R"(
+:root { --line: #dde1e6; --muted: #5b6570; --ran: #2e7d32; --cached: #3367c0; --failed: #c62828;
+        --skipped: #8a8f96; --cancelled: #b8660b; }
+body { margin: 0; background: #f6f7f9; color: #1d2329;
+       font: 15px/1.5 system-ui, "Segoe UI", Roboto, "DejaVu Sans", sans-serif; }
+main { max-width: 1120px; margin: 0 auto; padding: 24px 32px 64px; }
+h1 { font-size: 26px; margin: 0 0 4px; }
+h2 { font-size: 20px; margin: 36px 0 12px; padding-bottom: 4px; border-bottom: 1px solid var(--line); }
+h3 { font-size: 17px; margin: 24px 0 8px; }
+.stage h3 { margin-top: 0; }
+h4, h5, h6 { font-size: 15px; margin: 12px 0 4px; }
+a { color: #1f5fbf; }
+code, pre, figcaption { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 13px; }
+pre { background: #f0f2f5; border: 1px solid var(--line); border-radius: 4px; padding: 10px; overflow: auto;
+      white-space: pre-wrap; word-break: break-word; }
+.facts { color: var(--muted); margin: 0; }
+.tag { display: inline-block; padding: 0 8px; border-radius: 10px; color: #fff; font-size: 12px; font-weight: 600;
+       vertical-align: middle; }
+.ran { background: var(--ran); } .cached { background: var(--cached); } .failed { background: var(--failed); }
+.skipped { background: var(--skipped); } .cancelled { background: var(--cancelled); }
+.alert { margin: 16px 0; padding: 12px 16px; border: 2px solid var(--failed); border-radius: 6px; background: #fdecec; }
+.alert h2 { margin: 0 0 8px; border: 0; color: var(--failed); }
+.alert pre { background: #fff; }
+nav ol { margin: 4px 0; padding-left: 22px; }
+.stage { margin: 16px 0; padding: 14px 18px; background: #fff; border: 1px solid var(--line);
+         border-left: 6px solid var(--ran); border-radius: 4px; }
+.stage.s-cached { border-left-color: var(--cached); } .stage.s-failed { border-left-color: var(--failed); }
+.stage.s-skipped { border-left-color: var(--skipped); } .stage.s-cancelled { border-left-color: var(--cancelled); }
+dl { display: grid; grid-template-columns: max-content 1fr; gap: 2px 16px; margin: 8px 0; }
+dt { color: var(--muted); } dd { margin: 0; }
+figure { margin: 16px 0; }
+figure img { display: block; max-width: 100%; height: auto; background: #fff; border: 1px solid var(--line); }
+figcaption { color: var(--muted); margin-top: 4px; }
+.scroll { overflow-x: auto; }
+table { border-collapse: collapse; margin: 6px 0; font-size: 13px; background: #fff; }
+th, td { border: 1px solid var(--line); padding: 3px 8px; vertical-align: top; }
+th { background: #eef1f4; text-align: left; }
+.r { text-align: right; font-variant-numeric: tabular-nums; } .c { text-align: center; } .l { text-align: left; }
+.legend .tag { margin-right: 6px; }
+footer { margin-top: 40px; color: var(--muted); font-size: 13px; }
+)";
+
+std::string tag(StageStatus status) {
+  const char* s = report_status(status);
+  return fmt::format("<span class=\"tag {}\">{}</span>", s, s);
+}
+
+// A fragment id for a stage: the id itself when it is plain, made unique otherwise.
+std::string anchor(size_t index, const std::string& id) {
+  std::string out = "stage-";
+  bool plain = true;
+  for (char c : id) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+    out += ok ? c : '_';
+    plain &= ok;
+  }
+  return plain ? out : fmt::format("{}-{}", out, index);
+}
+
+std::string human_size(uintmax_t bytes) {
+  if (bytes < 1024) return fmt::format("{} B", bytes);
+  if (bytes < (1u << 20)) return fmt::format("{:.1f} KiB", bytes / 1024.0);
+  return fmt::format("{:.1f} MiB", bytes / 1048576.0);
+}
+
+std::string lower_extension(const fs::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+const char* image_mime(const std::string& ext) {
+  static const std::map<std::string, const char*> mimes = {{".svg", "image/svg+xml"}, {".png", "image/png"},
+                                                           {".jpg", "image/jpeg"},    {".jpeg", "image/jpeg"},
+                                                           {".gif", "image/gif"},     {".webp", "image/webp"}};
+  const auto it = mimes.find(ext);
+  return it == mimes.end() ? nullptr : it->second;
+}
+
+// An image as an <img> with a data: URI: an SVG inside <img> cannot run scripts or load
+// anything, so plots from any plugin are inert on the page.
+std::string image(const std::string& mime, const std::string& bytes, const std::string& alt, const std::string& caption) {
+  return fmt::format("<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n", data_uri(mime, bytes),
+                     html_escape(alt), caption);
+}
+
+// Every file a stage left in its artifact directory, in name order: images, then tables, then
+// a list of the other files (and of those too large to inline), linked relative to the page.
+std::string artifacts_html(const fs::path& run_dir, const std::string& stage_id) {
+  const fs::path dir = run_dir / "artifacts" / stage_id;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return "";
+  std::vector<fs::path> files;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_regular_file(ec)) files.push_back(it->path());
+  std::sort(files.begin(), files.end());
+
+  std::string images, tables, others;
+  for (const fs::path& file : files) {
+    const std::string name = file.lexically_relative(dir).generic_string();
+    const std::string href = "artifacts/" + url_path(stage_id) + "/" + url_path(name);
+    const std::string caption = fmt::format("<a href=\"{}\">{}</a>", html_escape(href), html_escape(name));
+    const std::string ext = lower_extension(file);
+    const uintmax_t size = fs::file_size(file, ec);
+    std::string note;
+    try {
+      if (const char* mime = image_mime(ext)) {
+        if (size <= kMaxInlineImage) {
+          images += image(mime, io::read_file(file), name, caption);
+          continue;
+        }
+        note = "too large to show inline";
+      } else if (ext == ".md" && size <= kMaxMarkdown) {
+        tables += fmt::format("<figure><div class=\"scroll\">{}</div><figcaption>{}</figcaption></figure>\n",
+                              markdown_to_html(io::read_file(file)), caption);
+        continue;
+      } else if (ext == ".csv" && size <= kMaxCsv) {
+        const Table table = io::read_csv(file);
+        if (table.rows() < kMaxCsvRows) {
+          tables += fmt::format("<figure><div class=\"scroll\">{}</div><figcaption>{}</figcaption></figure>\n",
+                                table_to_html(table), caption);
+          continue;
+        }
+        note = fmt::format("{} rows", table.rows());
+      }
+    } catch (const std::exception& e) {
+      note = std::string("not shown: ") + e.what();
+    }
+    others += fmt::format("<li>{} <span class=\"facts\">({}{}{})</span></li>\n", caption, human_size(size),
+                          note.empty() ? "" : ", ", html_escape(note));
+  }
+  std::string out = images + tables;
+  if (!others.empty()) out += "<p>Other files:</p>\n<ul>\n" + others + "</ul>\n";
+  return out;
+}
+
+std::string summary_html(const Graph& graph, const RunReport& run, const nlohmann::json& record, const std::string& toc) {
+  std::map<StageStatus, int> count;
+  for (const auto& s : run.stages) ++count[s.status];
+  const char* outcome = run.exit_code == 0 ? "ran" : run.exit_code == 130 ? "cancelled" : "failed";
+  std::string out = fmt::format("<header>\n<h1>{} <span class=\"tag {}\">{}</span></h1>\n", html_escape(graph.name), outcome,
+                                run.exit_code == 0 ? "succeeded" : outcome);
+  out += fmt::format("<p class=\"facts\">{} · total {} · {} stages: {} ran, {} cached, {} failed, {} skipped{}</p>\n",
+                     html_escape(record.value("started", "")), duration_text(run.seconds), run.stages.size(), count[StageStatus::Ran],
+                     count[StageStatus::Cached], count[StageStatus::Failed], count[StageStatus::NotRun],
+                     count[StageStatus::Cancelled] ? fmt::format(", {} cancelled", count[StageStatus::Cancelled]) : "");
+  if (run.exit_code != 0) {
+    out += "<div class=\"alert\" role=\"alert\">\n";
+    out += run.exit_code == 130 ? "<h2>The run was cancelled</h2>\n" : "<h2>The run failed</h2>\n";
+    for (size_t i = 0; i < run.stages.size(); ++i) {
+      const StageReport& s = run.stages[i];
+      if (s.status != StageStatus::Failed) continue;
+      out += fmt::format("<p>Stage <a href=\"#{}\">{}</a> ({}) failed:</p>\n<pre>{}</pre>\n", anchor(i, s.id), html_escape(s.id),
+                         html_escape(s.use), html_escape(s.error));
+    }
+    out += "<p>Stages that finished keep their outputs and artifacts; the ones after the failure did not start.</p>\n</div>\n";
+  }
+  return out + "</header>\n" + toc;
+}
+
+std::string toc_html(const RunReport& run) {
+  std::string out = "<nav>\n<h2>Contents</h2>\n<ol>\n<li><a href=\"#graph\">Pipeline graph</a></li>\n<li><a href=\"#stages\">Stages</a>\n<ol>\n";
+  for (size_t i = 0; i < run.stages.size(); ++i)
+    out += fmt::format("<li><a href=\"#{}\">{}</a> {}</li>\n", anchor(i, run.stages[i].id), html_escape(run.stages[i].id),
+                       tag(run.stages[i].status));
+  return out + "</ol>\n</li>\n<li><a href=\"#record\">Run record</a></li>\n</ol>\n</nav>\n";
+}
+
+std::string graph_html(const std::string& svg, const std::string& error) {
+  std::string out = "<section id=\"graph\">\n<h2>Pipeline graph</h2>\n";
+  if (svg.empty()) return out + fmt::format("<p>The graph could not be drawn:</p>\n<pre>{}</pre>\n</section>\n", html_escape(error));
+  out += image("image/svg+xml", svg, "the pipeline graph", "<a href=\"pipeline.svg\">pipeline.svg</a>");
+  out += "<p class=\"legend\">";
+  for (StageStatus s : {StageStatus::Ran, StageStatus::Cached, StageStatus::Failed, StageStatus::NotRun}) out += tag(s);
+  return out + "Arrows are labelled <code>output → input</code>.</p>\n</section>\n";
+}
+
+std::string stage_html(const Graph& graph, const RunReport& run, size_t i) {
+  const Node& node = graph.nodes[i];
+  const StageReport& s = run.stages[i];
+  std::string out = fmt::format("<section class=\"stage s-{}\" id=\"{}\">\n<h3>{} {}</h3>\n<dl>\n", report_status(s.status),
+                                anchor(i, s.id), html_escape(s.id), tag(s.status));
+  out += fmt::format("<dt>type</dt><dd><code>{}</code> from plugin {} {}</dd>\n", html_escape(s.use), html_escape(node.type->plugin),
+                     html_escape(node.type->version));
+  out += fmt::format("<dt>time</dt><dd>{}</dd>\n", duration_text(s.seconds));
+  if (!s.explanation.empty()) out += fmt::format("<dt>cache</dt><dd>{}</dd>\n", html_escape(s.explanation));
+  out += "</dl>\n";
+  if (s.status == StageStatus::Failed) out += fmt::format("<div class=\"alert\"><pre>{}</pre></div>\n", html_escape(s.error));
+  if (!s.warnings.empty()) {
+    out += "<p>Warnings:</p>\n<ul>\n";
+    for (const auto& w : s.warnings) out += "<li>" + html_escape(w) + "</li>\n";
+    out += "</ul>\n";
+  }
+  return out + artifacts_html(run.run_dir, s.id) + "</section>\n";
+}
+
+std::string record_html(const nlohmann::json& record) {
+  auto text = [](const nlohmann::json& j) {
+    return html_escape(j.is_string() ? j.get<std::string>() : j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  };
+  const nlohmann::json config = record.value("config", nlohmann::json::object());
+  std::string out = "<section id=\"record\">\n<h2>Run record</h2>\n<dl>\n";
+  out += fmt::format("<dt>command</dt><dd><code>{}</code></dd>\n", text(record.value("command", "")));
+  out += fmt::format("<dt>started</dt><dd>{}</dd>\n", text(record.value("started", "")));
+  out += fmt::format("<dt>pipe version</dt><dd>{}</dd>\n", text(record.value("pipe_version", "")));
+  out += fmt::format("<dt>seed</dt><dd>{}</dd>\n", text(config.value("seed", nlohmann::json())));
+  out += fmt::format("<dt>jobs</dt><dd>{}</dd>\n", text(record.value("jobs", nlohmann::json())));
+  out += fmt::format("<dt>cache</dt><dd><code>{}</code></dd>\n", text(record.value("cache", "")));
+  out += fmt::format("<dt>exit status</dt><dd>{}</dd>\n", text(record.value("exit_status", nlohmann::json())));
+  for (const auto& file : config.value("files", nlohmann::json::array()))
+    out += fmt::format("<dt>graph file</dt><dd><code>{}</code></dd>\n", text(file));
+  out += "</dl>\n<h3>Stages</h3>\n<div class=\"scroll\"><table>\n<thead><tr><th>stage</th><th>type</th><th>status</th>"
+         "<th class=\"r\">time (s)</th><th>cache hit</th><th>cache key</th></tr></thead>\n<tbody>\n";
+  for (const auto& s : record.value("stages", nlohmann::json::array()))
+    out += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td class=\"r\">{:.3f}</td><td>{}</td><td><code>{}</code></td></tr>\n",
+                       text(s.value("id", "")), text(s.value("use", "")), text(s.value("status", "")), s.value("seconds", 0.0),
+                       s.value("cached", false) ? "yes" : "no", text(s.value("key", "")));
+  out += "</tbody>\n</table></div>\n<h3>Plugins</h3>\n<div class=\"scroll\"><table>\n<thead><tr><th>plugin</th><th>version</th>"
+         "<th>file</th></tr></thead>\n<tbody>\n";
+  for (const auto& p : record.value("plugins", nlohmann::json::array()))
+    out += fmt::format("<tr><td>{}</td><td>{}</td><td><code>{}</code></td></tr>\n", text(p.value("name", "")),
+                       text(p.value("version", "")), text(p.value("file", "")));
+  out += "</tbody>\n</table></div>\n<h3>Configuration</h3>\n<p>Every parameter, defaults filled in, as in <a href=\"run.json\">run.json</a>.</p>\n";
+  return out + "<pre>" + html_escape(config.dump(2, ' ', false, nlohmann::json::error_handler_t::replace)) + "</pre>\n</section>\n";
+}
+
+}  // namespace
+
+fs::path write_report(const Graph& graph, const RunReport& run, const nlohmann::json& record) {
+  std::string svg, graph_error;
+  try {
+    svg = render_graph_svg(graph, run);
+    io::write_file_atomic(run.run_dir / "pipeline.svg", svg);
+  } catch (const std::exception& e) {
+    graph_error = e.what();
+  }
+
+  std::string page = fmt::format(R"(<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta http-equiv="Content-Security-Policy" content="default-src 'none'; img-src data:; style-src 'unsafe-inline'">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>{} — pipe run report</title>
+<style>{}</style>
+</head>
+<body>
+<main>
+)",
+                                 html_escape(graph.name), kStyle);
+  page += summary_html(graph, run, record, toc_html(run));
+  page += graph_html(svg, graph_error);
+  page += "<section id=\"stages\">\n<h2>Stages</h2>\n<p class=\"facts\">In the order of the graph: every stage after the stages it reads from.</p>\n";
+  for (size_t i = 0; i < graph.nodes.size(); ++i) page += stage_html(graph, run, i);
+  page += "</section>\n" + record_html(record);
+  page += fmt::format("<footer>Written by pipe {} beside <a href=\"run.json\">run.json</a>, <a href=\"log.txt\">log.txt</a> and "
+                      "<a href=\"artifacts/\">artifacts/</a>. Everything on this page is inline; it needs no network.</footer>\n"
+                      "</main>\n</body>\n</html>\n",
+                      PIPE_VERSION);
+  const fs::path file = run.run_dir / "report.html";
+  io::write_file_atomic(file, page);
+  return file;
+}
+
+}  // namespace v0
+}  // namespace pipeline

@@ -1,0 +1,129 @@
+#include "report_graph.h"
+
+#include "report.h"
+#include "report_html.h"
+
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+#include <gvc.h>
+
+#include <memory>
+#include <mutex>
+
+namespace pipeline {
+inline namespace v0 {
+namespace {
+
+// Graphviz keeps global state (error handler, string dictionaries): one drawing at a time.
+std::mutex graphviz_mutex;
+std::string graphviz_errors;
+
+int collect_error(char* message) {
+  graphviz_errors += message;
+  return 0;
+}
+
+struct Style {
+  const char* fill;
+  const char* border;
+  const char* extra;  // added to "rounded,filled"
+};
+
+Style style_of(StageStatus status) {
+  switch (status) {
+    case StageStatus::Ran: return {"#e3f4e6", "#2e7d32", ""};
+    case StageStatus::Cached: return {"#e4edfb", "#3367c0", ",dashed"};
+    case StageStatus::Failed: return {"#fde3e3", "#c62828", ",bold"};
+    case StageStatus::Cancelled: return {"#fff1dc", "#d9822b", ""};
+    case StageStatus::NotRun: break;
+  }
+  return {"#f1f1f1", "#9e9e9e", ",dotted"};
+}
+
+// cgraph takes char* everywhere but copies what it keeps.
+void set(void* object, const char* name, const std::string& value) {
+  std::string n = name, v = value, empty;
+  agsafeset(object, n.data(), v.data(), empty.data());
+}
+
+void set_html(Agraph_t* g, void* object, const char* name, const std::string& html) {
+  std::string text = html;
+  char* label = agstrdup_html(g, text.data());
+  set(object, name, label);
+  agstrfree(g, label);
+}
+
+}  // namespace
+
+std::string render_graph_svg(const Graph& graph, const RunReport& run) {
+  std::lock_guard<std::mutex> lock(graphviz_mutex);
+  graphviz_errors.clear();
+  agseterr(AGERR);
+  agseterrf(collect_error);
+  auto fail = [](const char* what) {
+    return Error(fmt::format("Graphviz could not {} the pipeline graph{}{}", what, graphviz_errors.empty() ? "" : ": ",
+                             graphviz_errors));
+  };
+
+  std::unique_ptr<GVC_t, int (*)(GVC_t*)> gvc(gvContext(), gvFreeContext);
+  std::string name = graph.name;
+  std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> g(agopen(name.data(), Agdirected, nullptr), agclose);
+  if (!gvc || !g) throw fail("create");
+  set(g.get(), "rankdir", "LR");
+  set(g.get(), "bgcolor", "transparent");
+  set(g.get(), "nodesep", "0.3");
+  set(g.get(), "fontname", "Helvetica");
+
+  std::vector<Agnode_t*> nodes;
+  for (size_t i = 0; i < graph.nodes.size(); ++i) {
+    const Node& node = graph.nodes[i];
+    const StageReport& stage = run.stages.at(i);
+    std::string id = node.id;
+    Agnode_t* n = agnode(g.get(), id.data(), 1);
+    nodes.push_back(n);
+    const Style style = style_of(stage.status);
+    set(n, "shape", "box");
+    set(n, "style", std::string("rounded,filled") + style.extra);
+    set(n, "fillcolor", style.fill);
+    set(n, "color", style.border);
+    set(n, "penwidth", stage.status == StageStatus::Failed ? "2.5" : "1.2");
+    set(n, "fontname", "Helvetica");
+    set(n, "margin", "0.15,0.06");
+    std::string status = report_status(stage.status);
+    if (stage.status == StageStatus::Ran || stage.status == StageStatus::Failed)
+      status += " · " + duration_text(stage.seconds);
+    set_html(g.get(), n, "label",
+             fmt::format("<B>{}</B><BR/><FONT POINT-SIZE=\"10\">{}</FONT><BR/><FONT POINT-SIZE=\"9\" COLOR=\"{}\">{}</FONT>",
+                         html_escape(node.id), html_escape(node.type->spec.name), style.border, html_escape(status)));
+  }
+  for (size_t i = 0; i < graph.nodes.size(); ++i) {
+    const Node& node = graph.nodes[i];
+    for (size_t p = 0; p < node.inputs.size(); ++p)
+      for (const Edge& e : node.inputs[p]) {
+        Agedge_t* edge = agedge(g.get(), nodes[e.node], nodes[i], nullptr, 1);
+        set(edge, "fontname", "Helvetica");
+        set(edge, "fontsize", "9");
+        set(edge, "color", "#555555");
+        set(edge, "fontcolor", "#444444");
+        set_html(g.get(), edge, "label",
+                 html_escape(graph.nodes[e.node].type->spec.outputs[e.port].name + " → " + node.type->spec.inputs[p].name));
+      }
+  }
+
+  if (gvLayout(gvc.get(), g.get(), "dot") != 0) {
+    gvFreeLayout(gvc.get(), g.get());
+    throw fail("lay out");
+  }
+  char* data = nullptr;
+  unsigned length = 0;
+  const int rendered = gvRenderData(gvc.get(), g.get(), "svg", &data, &length);
+  std::string svg = rendered == 0 && data ? std::string(data, length) : std::string();
+  gvFreeRenderData(data);
+  gvFreeLayout(gvc.get(), g.get());
+  if (svg.empty()) throw fail("render");
+  return svg;
+}
+
+}  // namespace v0
+}  // namespace pipeline
