@@ -55,7 +55,7 @@ document.getElementById('page').addEventListener('load', function () {
   for (var el of doc.querySelectorAll('*'))
     for (var a of el.attributes) if (/^on/i.test(a.name)) handlers.push(el.tagName + ' ' + a.name);
   var verdict = JSON.stringify({title: doc.title, images: doc.images.length, broken: broken, handlers: handlers,
-      scripts: doc.scripts.length, embedded: doc.querySelectorAll('iframe,object,embed,link,video,audio').length});
+      scripts: doc.querySelectorAll('script').length, embedded: doc.querySelectorAll('iframe,object,embed,link,video,audio').length});
   document.getElementById('verdict').textContent =
       'VERDICT ' + verdict.replace(/[<>&]/g, function (c) { return '\\u' + c.charCodeAt(0).toString(16).padStart(4, '0'); });
 });
