@@ -13,6 +13,8 @@ add_subdirectory(vocab)
 # pipe_engine: the host — plugin loading, graph files, validation, scheduling, cache, runs,
 # and the run report, whose pipeline graph Graphviz draws (Debian: libgraphviz-dev).
 pkg_check_modules(GRAPHVIZ REQUIRED IMPORTED_TARGET libgvc libcgraph)
+pkg_get_variable(GRAPHVIZ_LIBDIR libgvc libdir)
+pkg_get_variable(GRAPHVIZ_PLUGIN_VERSION libgvc plugins)
 file(GLOB PIPE_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
 add_library(pipe_engine STATIC ${PIPE_ENGINE_SOURCES})
 add_library(pipe::engine ALIAS pipe_engine)
@@ -21,6 +23,7 @@ target_link_libraries(pipe_engine PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfi
                                   PRIVATE PkgConfig::GRAPHVIZ)
 target_compile_definitions(pipe_engine
   PRIVATE PIPE_PLUGIN_SUBDIR="${PIPE_PLUGIN_SUBDIR}"
+          PIPE_GRAPHVIZ_PLUGIN_DIR="${GRAPHVIZ_LIBDIR}/graphviz" PIPE_GRAPHVIZ_PLUGIN_VERSION="${GRAPHVIZ_PLUGIN_VERSION}"
   PUBLIC PIPE_VERSION="${PROJECT_VERSION}")
 
 file(GLOB PIPE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -8,8 +8,11 @@
 #include <fmt/format.h>
 #include <gvc.h>
 
+#include <dlfcn.h>
+
 #include <memory>
 #include <mutex>
+#include <vector>
 
 namespace pipeline {
 inline namespace v0 {
@@ -18,6 +21,34 @@ namespace {
 // Graphviz keeps global state (error handler, string dictionaries): one drawing at a time.
 std::mutex graphviz_mutex;
 std::string graphviz_errors;
+
+// The two Graphviz plugins a drawing needs: the dot layout and the core renderers (SVG). They
+// are loaded by hand instead of through Graphviz's plugin configuration, which would also
+// bring the Pango text layout: that plugin keeps a pointer to a font name owned by the first
+// context and reads it after the context is freed (a use-after-free AddressSanitizer reports),
+// and it ties the layout to the fonts installed. Without it Graphviz sizes text from its own
+// font metrics: the same SVG on every machine.
+const lt_symlist_t* graphviz_plugins() {
+  static const std::vector<lt_symlist_t> symbols = [] {
+    std::vector<lt_symlist_t> list;
+    struct Plugin {
+      const char* name;
+      const char* symbol;
+    };
+    for (const Plugin& plugin : {Plugin{"core", "gvplugin_core_LTX_library"}, Plugin{"dot_layout", "gvplugin_dot_layout_LTX_library"}}) {
+      const std::string file =
+          fmt::format("{}/libgvplugin_{}.so.{}", PIPE_GRAPHVIZ_PLUGIN_DIR, plugin.name, PIPE_GRAPHVIZ_PLUGIN_VERSION);
+      void* library = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept for the life of the process
+      if (!library) throw Error(fmt::format("cannot load the Graphviz plugin {}: {}", file, dlerror()));
+      void* entry = dlsym(library, plugin.symbol);
+      if (!entry) throw Error(fmt::format("{} has no symbol {}", file, plugin.symbol));
+      list.push_back({plugin.symbol, entry});
+    }
+    list.push_back({nullptr, nullptr});
+    return list;
+  }();
+  return symbols.data();
+}
 
 int collect_error(char* message) {
   graphviz_errors += message;
@@ -66,7 +97,7 @@ std::string render_graph_svg(const Graph& graph, const RunReport& run) {
                              graphviz_errors));
   };
 
-  std::unique_ptr<GVC_t, int (*)(GVC_t*)> gvc(gvContext(), gvFreeContext);
+  std::unique_ptr<GVC_t, int (*)(GVC_t*)> gvc(gvContextPlugins(graphviz_plugins(), 0), gvFreeContext);
   std::string name = graph.name;
   std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> g(agopen(name.data(), Agdirected, nullptr), agclose);
   if (!gvc || !g) throw fail("create");
