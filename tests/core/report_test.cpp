@@ -191,6 +191,7 @@ TEST(Report, ArtifactsAreInlinedOrListedAndTheirNamesCannotInjectMarkup) {
   expect_no_active_markup(page);
   EXPECT_TRUE(contains(page, "<h3>x&lt;b&gt; ")) << "the stage id is escaped";
   EXPECT_TRUE(contains(page, "id=\"stage-x_b_-0\"")) << "and its fragment id is made plain";
+  EXPECT_TRUE(contains(io::read_file(r.run_dir / "pipeline.svg"), ">x&lt;b&gt;</text>")) << "and escaped in the graph";
   // The SVG is inline as inert base64 data, captioned with its escaped name and a link to the file.
   EXPECT_TRUE(contains(page, "<img src=\"" + data_uri("image/svg+xml", svg) + "\" alt=\"&lt;img src=x onerror=alert(1)&gt;.svg\">"));
   EXPECT_TRUE(contains(page, "<a href=\"artifacts/x%3Cb%3E/%3Cimg%20src%3Dx%20onerror%3Dalert%281%29%3E.svg\">"

@@ -10,6 +10,7 @@
 
 #include <dlfcn.h>
 
+#include <initializer_list>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -78,11 +79,16 @@ void set(void* object, const char* name, const std::string& value) {
   agsafeset(object, n.data(), v.data(), empty.data());
 }
 
-void set_html(Agraph_t* g, void* object, const char* name, const std::string& html) {
-  std::string text = html;
-  char* label = agstrdup_html(g, text.data());
-  set(object, name, label);
-  agstrfree(g, label);
+// A plain label, one line per string. Graphviz reads backslash escapes in labels (\N for the
+// node name, ...), so backslashes are doubled; its SVG output escapes the text for XML.
+// (HTML-like labels would allow bold ids, but Graphviz's HTML label parser leaks.)
+std::string label(std::initializer_list<std::string> lines) {
+  std::string out;
+  for (const std::string& line : lines) {
+    if (&line != lines.begin()) out += "\\n";
+    for (char c : line) out += c == '\\' ? std::string("\\\\") : std::string(1, c);
+  }
+  return out;
 }
 
 }  // namespace
@@ -121,12 +127,11 @@ std::string render_graph_svg(const Graph& graph, const RunReport& run) {
     set(n, "penwidth", stage.status == StageStatus::Failed ? "2.5" : "1.2");
     set(n, "fontname", "Helvetica");
     set(n, "margin", "0.15,0.06");
+    set(n, "fontsize", "11");
     std::string status = report_status(stage.status);
     if (stage.status == StageStatus::Ran || stage.status == StageStatus::Failed)
       status += " · " + duration_text(stage.seconds);
-    set_html(g.get(), n, "label",
-             fmt::format("<B>{}</B><BR/><FONT POINT-SIZE=\"10\">{}</FONT><BR/><FONT POINT-SIZE=\"9\" COLOR=\"{}\">{}</FONT>",
-                         html_escape(node.id), html_escape(node.type->spec.name), style.border, html_escape(status)));
+    set(n, "label", label({node.id, node.type->spec.name, status}));
   }
   for (size_t i = 0; i < graph.nodes.size(); ++i) {
     const Node& node = graph.nodes[i];
@@ -137,8 +142,7 @@ std::string render_graph_svg(const Graph& graph, const RunReport& run) {
         set(edge, "fontsize", "9");
         set(edge, "color", "#555555");
         set(edge, "fontcolor", "#444444");
-        set_html(g.get(), edge, "label",
-                 html_escape(graph.nodes[e.node].type->spec.outputs[e.port].name + " → " + node.type->spec.inputs[p].name));
+        set(edge, "label", label({graph.nodes[e.node].type->spec.outputs[e.port].name + " → " + node.type->spec.inputs[p].name}));
       }
   }
 
