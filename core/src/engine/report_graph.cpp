@@ -107,7 +107,9 @@ std::string render_graph_svg(const Graph& graph, const RunReport& run) {
   std::string name = graph.name;
   std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> g(agopen(name.data(), Agdirected, nullptr), agclose);
   if (!gvc || !g) throw fail("create");
-  set(g.get(), "rankdir", "LR");
+  // Left to right reads best for a short chain; a larger graph drawn top to bottom keeps a
+  // readable size on a page that scrolls down.
+  set(g.get(), "rankdir", graph.nodes.size() > 8 ? "TB" : "LR");
   set(g.get(), "bgcolor", "transparent");
   set(g.get(), "nodesep", "0.3");
   set(g.get(), "fontname", "Helvetica");
