@@ -14,10 +14,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::Quaterniond quat(const RigidBodyTrack& t, Eigen::Index f) {
-  return Eigen::Quaterniond(t.orientation(f, 0), t.orientation(f, 1), t.orientation(f, 2), t.orientation(f, 3));
-}
-
 void set_pose(RigidBodyTrack& t, Eigen::Index f, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
   t.position.row(f) = p.transpose();
   t.orientation.row(f) << q.w(), q.x(), q.y(), q.z();
@@ -31,6 +27,10 @@ void check_sizes(const RigidBodyTrack& t, const Eigen::VectorXd& time) {
 }
 
 }  // namespace
+
+Eigen::Quaterniond orientation_at(const RigidBodyTrack& t, Eigen::Index f) {
+  return Eigen::Quaterniond(t.orientation(f, 0), t.orientation(f, 1), t.orientation(f, 2), t.orientation(f, 3));
+}
 
 size_t fill_gaps(RigidBodyTrack& track, const Eigen::VectorXd& time, double max_gap) {
   check_sizes(track, time);
@@ -46,7 +46,7 @@ size_t fill_gaps(RigidBodyTrack& track, const Eigen::VectorXd& time, double max_
     while (end < n && !track.valid[static_cast<size_t>(end)]) ++end;
     const Eigen::Index before = f - 1, after = end;  // the valid frames around the gap
     if (before >= 0 && after < n && time(after) - time(before) <= max_gap) {
-      const Eigen::Quaterniond qa = quat(track, before), qb = quat(track, after);
+      const Eigen::Quaterniond qa = orientation_at(track, before), qb = orientation_at(track, after);
       const Eigen::Vector3d pa = track.position.row(before).transpose(), pb = track.position.row(after).transpose();
       for (Eigen::Index k = f; k < end; ++k) {
         const double s = (time(k) - time(before)) / (time(after) - time(before));
@@ -79,7 +79,7 @@ RigidBodyTrack resample(const RigidBodyTrack& track, const Eigen::VectorXd& trac
     if (!track.valid[static_cast<size_t>(a)] || !track.valid[static_cast<size_t>(b)]) continue;
     const double s = b == a ? 0.0 : (t - track_time(a)) / (track_time(b) - track_time(a));
     set_pose(out, i, (1 - s) * track.position.row(a).transpose() + s * track.position.row(b).transpose(),
-             quat(track, a).slerp(s, quat(track, b)).normalized());
+             orientation_at(track, a).slerp(s, orientation_at(track, b)).normalized());
     out.valid[static_cast<size_t>(i)] = true;
   }
   return out;
@@ -108,7 +108,7 @@ LidState lid_state(const MocapRecording& rec, const std::string& bottle_name, co
   std::vector<Eigen::Index> good;
   for (Eigen::Index f = 0; f < n; ++f) {
     if (!bottle.valid[static_cast<size_t>(f)] || !lid.valid[static_cast<size_t>(f)]) continue;
-    const Eigen::Quaterniond qb = quat(bottle, f), ql = quat(lid, f);
+    const Eigen::Quaterniond qb = orientation_at(bottle, f), ql = orientation_at(lid, f);
     const Eigen::Vector3d rel_p = qb.conjugate() * (lid.position.row(f) - bottle.position.row(f)).transpose();
     const Eigen::Quaterniond rel = qb.conjugate() * ql;
     s.distance(f) = rel_p.norm();

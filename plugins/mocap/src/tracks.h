@@ -7,11 +7,15 @@
 #include <pipe/vocab/object_state.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <string>
 #include <vector>
 
 namespace pipeline::mocap {
+
+// Frame f's orientation as stored (w x y z), not renormalised.
+Eigen::Quaterniond orientation_at(const RigidBodyTrack& track, Eigen::Index f);
 
 // Fills every run of invalid frames no longer than max_gap seconds (measured between the
 // valid frames around it) by linear interpolation of position and slerp of orientation, and

@@ -13,14 +13,6 @@
 #include <vector>
 
 namespace pipeline::mocap {
-namespace {
-
-Eigen::Quaterniond orientation(const RigidBodyTrack& t, Eigen::Index f) {
-  return Eigen::Quaterniond(t.orientation(f, 0), t.orientation(f, 1), t.orientation(f, 2), t.orientation(f, 3)).normalized();
-}
-
-}  // namespace
-
 Table wrist_trajectory(const MocapRecording& rec, const WristTrajectoryOptions& options) {
   if (!(options.rate > 0)) throw Error(fmt::format("rate must be positive, got {}", options.rate));
   if (!(options.radius > 0)) throw Error(fmt::format("radius must be positive, got {}", options.radius));
@@ -39,11 +31,11 @@ Table wrist_trajectory(const MocapRecording& rec, const WristTrajectoryOptions& 
   for (Eigen::Index f = 0; f < rec.time.size(); ++f) {
     const auto k = static_cast<size_t>(f);
     if (!wrist.valid[k] || !bottle.valid[k]) continue;
-    const Eigen::Quaterniond qb = orientation(bottle, f);
+    const Eigen::Quaterniond qb = orientation_at(bottle, f).normalized();
     if (!lid_rest && lid.valid[k])
       lid_rest = qb.conjugate() * (lid.position.row(f) - bottle.position.row(f)).transpose();
     samples.push_back({rec.time(f), qb.conjugate() * (wrist.position.row(f) - bottle.position.row(f)).transpose(),
-                       (qb.conjugate() * orientation(wrist, f)).toRotationMatrix()});
+                       (qb.conjugate() * orientation_at(wrist, f).normalized()).toRotationMatrix()});
   }
   double closest = std::numeric_limits<double>::infinity();
   size_t anchor_sample = 0;
