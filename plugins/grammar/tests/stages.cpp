@@ -243,6 +243,9 @@ TEST(GrammarStages, OnlineUpdateRaisesTheExecutedBranchAndLearnsUnparsableSequen
   const std::vector<std::string> novel = {"approach", "pinch", "twist", "unpinch", "pull"};
   auto relearnt = learning->with_sequences({novel});
   EXPECT_GT(relearnt->next(novel).probabilities.at("end"), 0);
+  // Always re-inducing needs the corpus: refused when the stage runs, not at the first success.
+  const std::string missing = error_of([&] { pipeline::testing::run_stage(online, {{"grammar", {g}}}, json{{"reinduce", true}}); });
+  EXPECT_NE(missing.find("'training'"), std::string::npos) << missing;
 }
 
 TEST(GrammarStages, SampledSentencesBecomeHoiSequencesAgain) {

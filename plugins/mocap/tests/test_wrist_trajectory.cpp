@@ -1,6 +1,8 @@
+#include "stages/mocap_stages.h"
 #include "wrist_trajectory.h"
 
 #include <pipe/error.h>
+#include <pipe/testing.h>
 
 #include <gtest/gtest.h>
 
@@ -78,4 +80,21 @@ TEST(MocapWristTrajectory, RefusesARecordingWithoutTheLid) {
   MocapRecording r = reach_twist_and_carry();
   r.bodies.pop_back();
   EXPECT_THROW(pipeline::mocap::wrist_trajectory(r, {}), pipeline::Error);
+}
+
+TEST(MocapWristTrajectory, StageNamesAnUnknownDemonstration) {
+  auto demos = std::make_shared<pipeline::Demonstrations>();
+  pipeline::Demonstration d;
+  d.id = "trial_a";
+  d.mocap = reach_twist_and_carry();
+  demos->demos.push_back(d);
+  pipeline::mocap::WristTrajectory stage;
+  const auto ok = pipeline::testing::run_stage(stage, {{"demonstrations", {demos}}}).get<pipeline::Table>("trajectory");
+  EXPECT_GT(ok->rows(), 10u);
+  try {
+    pipeline::testing::run_stage(stage, {{"demonstrations", {demos}}}, {{"demonstration", "trial_b"}});
+    FAIL() << "an unknown demonstration was accepted";
+  } catch (const pipeline::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no demonstration 'trial_b'"), std::string::npos) << e.what();
+  }
 }
