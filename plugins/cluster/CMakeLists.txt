@@ -5,6 +5,7 @@ find_package(BLAS REQUIRED)
 # The algorithms (K-means and friends, independent of the engine) ...
 add_library(pipe_cluster_kmeans STATIC
   src/kmeans.cpp
+  src/distance_kernels.cpp
   src/kmeans_common.cpp
   src/kmeans_lloyd.cpp
   src/kmeans_hamerly.cpp

@@ -1,5 +1,6 @@
 #include "kmeans.h"
 
+#include "distance_kernels.h"
 #include "kmeans_detail.h"
 #include "parallel.h"
 
@@ -34,7 +35,7 @@ double inertia(const RowMatrix& points, const RowMatrix& centroids, const Eigen:
   std::vector<double> partial(block_count(points.rows(), detail::kBlock), 0.0);
   parallel_blocks(points.rows(), detail::kBlock, threads, [&](BlockRange r) {
     double sum = 0;
-    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) sum += (points.row(i) - centroids.row(labels[i])).squaredNorm();
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) sum += squared_distance(points.row(i).data(), centroids.row(labels[i]).data(), points.cols());
     partial[r.index] = sum;
   });
   double total = 0;

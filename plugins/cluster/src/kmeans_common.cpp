@@ -1,3 +1,4 @@
+#include "distance_kernels.h"
 #include "kmeans_detail.h"
 #include "parallel.h"
 
@@ -7,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -101,27 +103,36 @@ RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts) {
   return counts.cwiseInverse().asDiagonal() * sums;
 }
 
+namespace {
+// 2 + log k local trials: 32 would take k > 10^13.
+constexpr int kMaxTrials = 32;
+}  // namespace
+
 RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng) {
-  const std::ptrdiff_t n = points.rows();
+  const std::ptrdiff_t n = points.rows(), d = points.cols();
   const int trials = 2 + static_cast<int>(std::log(static_cast<double>(clusters)));
-  RowMatrix centres(clusters, points.cols());
+  if (trials > kMaxTrials) throw Error(fmt::format("k-means: {} clusters are too many to seed", clusters));
+  const auto row = [d](const RowMatrix& m, std::ptrdiff_t i) { return m.data() + i * d; };
+  RowMatrix centres(clusters, d);
   std::uniform_int_distribution<std::ptrdiff_t> pick(0, n - 1);
   centres.row(0) = points.row(pick(rng));
 
-  // closest: squared distance of every point to its nearest chosen centre, owner: that centre.
-  Eigen::VectorXd closest(n);
+  // closest: squared distance of every point to its nearest chosen centre, owner: that centre,
+  // cumulative: running sum of closest, from which candidates are drawn.
+  Eigen::VectorXd closest(n), cumulative(n);
   Eigen::VectorXi owner = Eigen::VectorXi::Zero(n);
   parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
-    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) closest[i] = (points.row(i) - centres.row(0)).squaredNorm();
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) closest[i] = squared_distance(row(points, i), row(centres, 0), d);
   });
+  std::partial_sum(closest.data(), closest.data() + n, cumulative.data());
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  Eigen::VectorXd cumulative(n);
-  RowMatrix candidates(trials, points.cols());
+  RowMatrix candidates(trials, d);
   RowMatrix improved(n, trials);  // min(closest, distance to candidate t), per point
   const size_t blocks = block_count(n, kBlock);
   RowMatrix block_potentials(static_cast<Eigen::Index>(blocks), trials);
+  // Column j: squared distances from centre j to the candidates.
+  Eigen::MatrixXd centre_to_candidate(trials, clusters);
   for (int c = 1; c < clusters; ++c) {
-    std::partial_sum(closest.data(), closest.data() + n, cumulative.data());
     const double potential = cumulative[n - 1];
     if (!(potential > 0))
       throw Error(fmt::format("k-means: only {} distinct points, fewer than the {} clusters asked for", c, clusters));
@@ -134,29 +145,39 @@ RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threa
     // A candidate at least twice as far from a point's centre as the point itself cannot come
     // closer to the point (triangle inequality): most distances of a clustered set are skipped,
     // and the result is the same as computing them all.
-    Eigen::MatrixXd centre_to_candidate(c, trials);
     for (int j = 0; j < c; ++j)
-      for (int t = 0; t < trials; ++t) centre_to_candidate(j, t) = (centres.row(j) - candidates.row(t)).squaredNorm();
+      for (int t = 0; t < trials; ++t) centre_to_candidate(t, j) = squared_distance(row(centres, j), row(candidates, t), d);
     parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
-      Eigen::RowVectorXd sums = Eigen::RowVectorXd::Zero(trials);
+      // Locals rather than the matrices' entries: the compiler cannot otherwise tell that
+      // writing `improved` leaves them unchanged, and reloads them for every trial.
+      std::array<double, kMaxTrials> sums{};
       for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+        const double* x = row(points, i);
+        const double current = closest[i];
+        const double* to_candidate = &centre_to_candidate(0, owner[i]);
+        double* out = improved.row(i).data();
         for (int t = 0; t < trials; ++t) {
-          double d2 = closest[i];
-          if (centre_to_candidate(owner[i], t) < 4 * closest[i])
-            d2 = std::min(d2, (points.row(i) - candidates.row(t)).squaredNorm());
-          improved(i, t) = d2;
+          double d2 = current;
+          // In a few dimensions the distance costs less than a mispredicted test.
+          if (d < kWideRow || to_candidate[t] < 4 * current)
+            d2 = std::min(d2, squared_distance(x, row(candidates, t), d));
+          out[t] = d2;
+          sums[static_cast<size_t>(t)] += d2;
         }
-        sums += improved.row(i);
       }
-      block_potentials.row(static_cast<Eigen::Index>(r.index)) = sums;
+      for (int t = 0; t < trials; ++t)
+        block_potentials(static_cast<Eigen::Index>(r.index), t) = sums[static_cast<size_t>(t)];
     });
     Eigen::RowVectorXd potentials = Eigen::RowVectorXd::Zero(trials);
     for (size_t b = 0; b < blocks; ++b) potentials += block_potentials.row(static_cast<Eigen::Index>(b));
     Eigen::Index best;
     potentials.minCoeff(&best);
     centres.row(c) = candidates.row(best);
-    for (std::ptrdiff_t i = 0; i < n; ++i)
+    double running = 0;
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
       if (improved(i, best) < closest[i]) closest[i] = improved(i, best), owner[i] = c;
+      cumulative[i] = running += closest[i];
+    }
   }
   return centres;
 }

@@ -4,6 +4,7 @@
 // the nearest other one) cannot change cluster and costs nothing. When centroids move by p_j, u
 // grows by p_{a(i)} and l shrinks by the largest other movement, so the bounds stay valid.
 // Centroid sums are updated incrementally from the points that changed cluster.
+#include "distance_kernels.h"
 #include "kmeans_detail.h"
 #include "parallel.h"
 
@@ -25,7 +26,7 @@ Eigen::VectorXd half_separation(const RowMatrix& centroids) {
   Eigen::VectorXd s = Eigen::VectorXd::Constant(k, std::numeric_limits<double>::infinity());
   for (int a = 0; a < k; ++a)
     for (int b = a + 1; b < k; ++b) {
-      const double d = 0.5 * (centroids.row(a) - centroids.row(b)).norm();
+      const double d = 0.5 * std::sqrt(squared_distance(centroids.row(a).data(), centroids.row(b).data(), centroids.cols()));
       s[a] = std::min(s[a], d);
       s[b] = std::min(s[b], d);
     }
@@ -56,7 +57,7 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
         for (int j = 0; j < k; ++j)
           if (j != best) second = std::min(second, d2(i, j));
         labels[i] = static_cast<int>(best);
-        upper[i] = (points.row(i) - centroids.row(best)).norm();
+        upper[i] = std::sqrt(squared_distance(points.row(i).data(), centroids.row(best).data(), points.cols()));
         // The product loses about eps * (|x|^2 + |c|^2) to cancellation; keep the bound valid.
         const double slack = 1e-12 * (point_norms[i] + centroid_norms.maxCoeff());
         lower[i] = std::sqrt(std::max(0.0, second - slack));
@@ -109,7 +110,7 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
         lower[i] -= (a == fastest) ? second_move : max_move;
         const double bound = std::max(separation[a], lower[i]);
         if (upper[i] <= bound) continue;
-        upper[i] = (points.row(i) - centroids.row(a)).norm();
+        upper[i] = std::sqrt(squared_distance(points.row(i).data(), centroids.row(a).data(), points.cols()));
         if (upper[i] <= bound) continue;
         block_pending.push_back(i);
       }
@@ -151,7 +152,7 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
           double second = std::numeric_limits<double>::infinity();
           for (int j = 0; j < k; ++j)
             if (j != best) second = std::min(second, d2(row, j));
-          upper[i] = (points.row(i) - centroids.row(best)).norm();
+          upper[i] = std::sqrt(squared_distance(points.row(i).data(), centroids.row(best).data(), points.cols()));
           lower[i] = std::sqrt(std::max(0.0, second - 1e-12 * (point_norms[i] + largest_centroid_norm)));
           if (best != labels[i]) block_moves.push_back({i, labels[i], static_cast<int>(best)});
         }

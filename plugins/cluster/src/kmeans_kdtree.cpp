@@ -7,6 +7,7 @@
 // from all of the box (tested at the box corner furthest in the direction z - z*) is dropped;
 // once one candidate is left, the whole node goes to it in O(d). In low dimension most nodes
 // are settled high up, so a step costs far less than n * k distances.
+#include "distance_kernels.h"
 #include "kmeans_detail.h"
 #include "parallel.h"
 
@@ -55,6 +56,7 @@ class KdTree {
   }
 
   static constexpr std::ptrdiff_t kLeafSize = 16;
+  static constexpr int kMaxDepth = 64;
 
  private:
   int build(const RowMatrix& points, std::ptrdiff_t begin, std::ptrdiff_t end, int depth) {
@@ -74,7 +76,7 @@ class KdTree {
     }
     Eigen::Index axis;
     const double width = (node.high - node.low).maxCoeff(&axis);
-    if (end - begin > kLeafSize && width > 0 && depth < 64) {
+    if (end - begin > kLeafSize && width > 0 && depth < kMaxDepth) {
       // Median split on the widest side keeps the tree balanced whatever the distribution.
       const std::ptrdiff_t middle = begin + (end - begin) / 2;
       std::nth_element(order_.begin() + begin, order_.begin() + middle, order_.begin() + end,
@@ -102,57 +104,75 @@ struct Accumulator {
 class Filter {
  public:
   Filter(const RowMatrix& points, const KdTree& tree, const RowMatrix& centroids)
-      : points_(points), tree_(tree), centroids_(centroids) {}
+      : points_(points), tree_(tree), centroids_(centroids), dimension_(points.cols()) {}
 
-  void run(int node_id, std::vector<int>& candidates, Accumulator& acc) const {
+  // Longest candidate list chain a walk can need: one list per level of the tree.
+  static std::size_t scratch_size(int clusters) { return static_cast<std::size_t>(clusters) * (KdTree::kMaxDepth + 2); }
+
+  // `candidates` holds `count` centroid ids; each level writes the candidates it keeps right
+  // after its parent's list, so the walk allocates nothing.
+  void run(int node_id, int* candidates, int count, Accumulator& acc) const {
     const KdTree::Node& node = tree_.nodes()[static_cast<size_t>(node_id)];
     if (node.leaf()) {
       for (std::ptrdiff_t p = node.begin; p < node.end; ++p) {
-        const auto x = points_.row(tree_.order()[static_cast<size_t>(p)]);
-        int best = candidates.front();
+        const double* x = points_.row(tree_.order()[static_cast<size_t>(p)]).data();
+        int best = candidates[0];
         double best_d2 = std::numeric_limits<double>::infinity();
-        for (int z : candidates) {
-          const double d2 = (centroids_.row(z) - x).squaredNorm();
-          if (d2 < best_d2) best_d2 = d2, best = z;
+        for (int c = 0; c < count; ++c) {
+          const double d2 = squared_distance(centroid(candidates[c]), x, dimension_);
+          if (d2 < best_d2) best_d2 = d2, best = candidates[c];
         }
-        acc.sums.row(best) += x;
+        double* sum = acc.sums.row(best).data();
+        for (std::ptrdiff_t j = 0; j < dimension_; ++j) sum[j] += x[j];
         acc.counts[best] += 1;
       }
       return;
     }
-    const Eigen::VectorXd centre = 0.5 * (node.low + node.high);
-    int nearest = candidates.front();
+    const double *low = node.low.data(), *high = node.high.data();
+    int nearest = candidates[0];
     double nearest_d2 = std::numeric_limits<double>::infinity();
-    for (int z : candidates) {
-      const double d2 = (centroids_.row(z).transpose() - centre).squaredNorm();
-      if (d2 < nearest_d2) nearest_d2 = d2, nearest = z;
+    for (int c = 0; c < count; ++c) {
+      const double* z = centroid(candidates[c]);
+      double d2 = 0;
+      for (std::ptrdiff_t j = 0; j < dimension_; ++j) {
+        const double e = z[j] - 0.5 * (low[j] + high[j]);
+        d2 += e * e;
+      }
+      if (d2 < nearest_d2) nearest_d2 = d2, nearest = candidates[c];
     }
-    std::vector<int> kept;
-    kept.reserve(candidates.size());
-    for (int z : candidates)
-      if (z == nearest || !farther_everywhere(z, nearest, node)) kept.push_back(z);
-    if (kept.size() == 1) {
+    int* kept = candidates + count;
+    int kept_count = 0;
+    for (int c = 0; c < count; ++c)
+      if (candidates[c] == nearest || !farther_everywhere(candidates[c], nearest, node)) kept[kept_count++] = candidates[c];
+    if (kept_count == 1) {
       acc.sums.row(nearest) += node.sum.transpose();
       acc.counts[nearest] += node.count;
       return;
     }
-    run(node.left, kept, acc);
-    run(node.right, kept, acc);
+    run(node.left, kept, kept_count, acc);
+    run(node.right, kept, kept_count, acc);
   }
 
  private:
-  // Whether z is farther than z_star from every point of the node's box.
+  const double* centroid(int z) const { return centroids_.data() + z * dimension_; }
+
+  // Whether z is farther than z_star from every point of the node's box: tested at the box
+  // corner furthest in the direction z - z_star.
   bool farther_everywhere(int z, int z_star, const KdTree::Node& node) const {
-    const auto cz = centroids_.row(z).transpose();
-    const auto cs = centroids_.row(z_star).transpose();
-    const Eigen::VectorXd direction = cz - cs;
-    const Eigen::VectorXd corner = (direction.array() > 0).select(node.high, node.low);
-    return (cz - corner).squaredNorm() >= (cs - corner).squaredNorm();
+    const double *cz = centroid(z), *cs = centroid(z_star);
+    double to_z = 0, to_star = 0;
+    for (std::ptrdiff_t j = 0; j < dimension_; ++j) {
+      const double corner = cz[j] > cs[j] ? node.high[j] : node.low[j];
+      to_z += (cz[j] - corner) * (cz[j] - corner);
+      to_star += (cs[j] - corner) * (cs[j] - corner);
+    }
+    return to_z >= to_star;
   }
 
   const RowMatrix& points_;
   const KdTree& tree_;
   const RowMatrix& centroids_;
+  const std::ptrdiff_t dimension_;
 };
 
 }  // namespace
@@ -163,8 +183,6 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
   const int k = static_cast<int>(centroids.rows());
   const std::vector<int> work = tree.frontier(6);  // up to 64 subtrees, whatever the thread count
   std::vector<Accumulator> partial(work.size());
-  std::vector<int> all(static_cast<size_t>(k));
-  std::iota(all.begin(), all.end(), 0);
   for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
     if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
     const Filter filter(points, tree, centroids);
@@ -172,8 +190,9 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
       Accumulator& acc = partial[r.index];
       acc.sums = RowMatrix::Zero(k, points.cols());
       acc.counts = Eigen::VectorXd::Zero(k);
-      std::vector<int> candidates = all;
-      filter.run(work[r.index], candidates, acc);
+      std::vector<int> candidates(Filter::scratch_size(k));
+      std::iota(candidates.begin(), candidates.begin() + k, 0);
+      filter.run(work[r.index], candidates.data(), k, acc);
     });
     RowMatrix sums = RowMatrix::Zero(k, points.cols());
     Eigen::VectorXd counts = Eigen::VectorXd::Zero(k);
