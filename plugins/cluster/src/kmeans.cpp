@@ -8,8 +8,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace pipeline::cluster {
 
@@ -53,12 +55,37 @@ void validate(const RowMatrix& points, const KMeansOptions& options) {
   if (points.rows() < options.clusters)
     throw Error(fmt::format("k-means: {} points, fewer than the {} clusters asked for", points.rows(), options.clusters));
   if (points.cols() < 1) throw Error("k-means: points have no coordinates");
-  if (!points.allFinite()) {
-    for (Eigen::Index i = 0; i < points.rows(); ++i)
-      for (Eigen::Index j = 0; j < points.cols(); ++j)
-        if (!std::isfinite(points(i, j)))
-          throw Error(fmt::format("k-means: point {} coordinate {} is {}", i, j, points(i, j)));
-  }
+}
+
+// Mean per-feature variance (scikit-learn's scale for the tolerance), two passes in row order
+// over a fixed number of chunks, so the result does not depend on the thread count.
+double mean_feature_variance(const RowMatrix& points, unsigned threads) {
+  constexpr std::ptrdiff_t kPartials = 16;
+  const std::ptrdiff_t n = points.rows(), d = points.cols();
+  const std::ptrdiff_t chunk = std::max<std::ptrdiff_t>(1, (n + kPartials - 1) / kPartials);
+  std::vector<Eigen::RowVectorXd> sums(block_count(n, chunk), Eigen::RowVectorXd::Zero(d));
+  parallel_blocks(n, chunk, threads, [&](BlockRange r) {
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) sums[r.index] += points.row(i);
+  });
+  Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(d);
+  for (const auto& s : sums) mean += s;
+  mean /= static_cast<double>(n);
+  std::vector<double> squares(sums.size(), 0.0);
+  parallel_blocks(n, chunk, threads, [&](BlockRange r) {
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) squares[r.index] += squared_distance(points.row(i).data(), mean.data(), d);
+  });
+  double total = 0;
+  for (double s : squares) total += s;
+  return total / static_cast<double>(n * d);
+}
+
+// A NaN or infinity anywhere makes the variance non-finite: only then are the points scanned.
+void check_finite(const RowMatrix& points, double variance) {
+  if (std::isfinite(variance)) return;
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    for (Eigen::Index j = 0; j < points.cols(); ++j)
+      if (!std::isfinite(points(i, j))) throw Error(fmt::format("k-means: point {} coordinate {} is {}", i, j, points(i, j)));
+  throw Error("k-means: coordinates too large, their squares overflow");
 }
 
 }  // namespace
@@ -69,15 +96,14 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
   if (method == KMeansMethod::Automatic)
     method = points.cols() <= options.kdtree_max_dimension ? KMeansMethod::KdTree : KMeansMethod::Hamerly;
 
-  const Eigen::VectorXd point_norms = points.rowwise().squaredNorm();
-  // scikit-learn's convention: the tolerance is relative to the data's mean per-feature variance.
-  const Eigen::RowVectorXd mean = points.colwise().mean();  // evaluated once, not per row
-  const double variance =
-      (points.rowwise() - mean).colwise().squaredNorm().mean() / static_cast<double>(points.rows());
   detail::RunSettings settings;
+  settings.threads = std::max(1u, options.threads);
+  // scikit-learn's convention: the tolerance is relative to the data's mean per-feature variance.
+  const double variance = mean_feature_variance(points, settings.threads);
+  check_finite(points, variance);
+  const Eigen::VectorXd point_norms = points.rowwise().squaredNorm();
   settings.max_iterations = options.max_iterations;
   settings.shift_tolerance = options.tolerance * variance;
-  settings.threads = std::max(1u, options.threads);
   settings.check_cancelled = options.check_cancelled ? &options.check_cancelled : nullptr;
 
   std::shared_ptr<const detail::KdTree> tree;
@@ -92,11 +118,12 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
   best.method = method;
   for (int r = 0; r < options.restarts; ++r) {
     std::mt19937_64 rng(seeds[static_cast<size_t>(r)]);
-    RowMatrix initial = detail::kmeans_plus_plus(points, options.clusters, settings.threads, rng);
+    Eigen::VectorXi nearest_seed;
+    RowMatrix initial = detail::kmeans_plus_plus(points, options.clusters, settings.threads, rng, &nearest_seed);
     detail::RunResult run;
     switch (method) {
       case KMeansMethod::Lloyd: run = detail::run_lloyd(points, point_norms, std::move(initial), settings); break;
-      case KMeansMethod::Hamerly: run = detail::run_hamerly(points, point_norms, std::move(initial), settings); break;
+      case KMeansMethod::Hamerly: run = detail::run_hamerly(points, point_norms, std::move(initial), nearest_seed, settings); break;
       default: run = detail::run_kdtree(points, point_norms, *tree, std::move(initial), settings); break;
     }
     best.empty_cluster_repairs += run.repairs;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace pipeline::cluster::detail {
@@ -32,6 +33,23 @@ void assign_all(const RowMatrix& points, const Eigen::VectorXd& point_norms, con
   const std::ptrdiff_t n = points.rows();
   labels.resize(n);
   distance_sq.resize(n);
+  const std::ptrdiff_t d = points.cols();
+  if (d < kWideRow) {
+    // In a few dimensions a direct loop costs less than the product and its n x k result.
+    parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
+      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+        int best = 0;
+        double best_d2 = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < centroids.rows(); ++j) {
+          const double d2 = squared_distance(points.row(i).data(), centroids.row(j).data(), d);
+          if (d2 < best_d2) best_d2 = d2, best = j;
+        }
+        labels[i] = best;
+        distance_sq[i] = best_d2;
+      }
+    });
+    return;
+  }
   const Eigen::VectorXd centroid_norms = centroids.rowwise().squaredNorm();
   // The product runs on the BLAS library's own threads; the per-row minimum on ours.
   constexpr std::ptrdiff_t kRowsPerProduct = 8192;
@@ -108,7 +126,8 @@ namespace {
 constexpr int kMaxTrials = 32;
 }  // namespace
 
-RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng) {
+RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng,
+                           Eigen::VectorXi* nearest) {
   const std::ptrdiff_t n = points.rows(), d = points.cols();
   const int trials = 2 + static_cast<int>(std::log(static_cast<double>(clusters)));
   if (trials > kMaxTrials) throw Error(fmt::format("k-means: {} clusters are too many to seed", clusters));
@@ -179,6 +198,7 @@ RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threa
       cumulative[i] = running += closest[i];
     }
   }
+  if (nearest) *nearest = std::move(owner);
   return centres;
 }
 

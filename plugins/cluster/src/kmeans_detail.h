@@ -40,9 +40,11 @@ int repair_empty_clusters(const RowMatrix& points, Eigen::VectorXi& labels, Eige
 RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts);
 
 // Greedy k-means++ (Arthur & Vassilvitskii 2007, with 2 + log k local trials per centre as in
-// scikit-learn), with distances the triangle inequality rules out skipped. Throws pipeline::Error
-// when fewer than k distinct points exist.
-RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng);
+// scikit-learn), with distances the triangle inequality rules out skipped. When `nearest` is
+// given, it receives the index of every point's nearest centre, known along the way. Throws
+// pipeline::Error when fewer than k distinct points exist.
+RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng,
+                           Eigen::VectorXi* nearest = nullptr);
 
 // One restart from the given initial centroids.
 struct RunResult {
@@ -63,8 +65,9 @@ struct RunSettings {
 
 RunResult run_lloyd(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
                     const RunSettings& settings);
+// start_labels: any labelling to search from; the nearest initial centroid makes it fast.
 RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
-                      const RunSettings& settings);
+                      const Eigen::VectorXi& start_labels, const RunSettings& settings);
 
 class KdTree;
 // The kd-tree is built once per fit and shared by the restarts.

@@ -3,6 +3,11 @@
 // to every other centroid; a point whose u is below max(l, half the distance from its centroid to
 // the nearest other one) cannot change cluster and costs nothing. When centroids move by p_j, u
 // grows by p_{a(i)} and l shrinks by the largest other movement, so the bounds stay valid.
+//
+// A point the bounds cannot settle is searched against the other centroids one distance at a
+// time, skipping every centroid c_j at least 2u from its own (the triangle inequality puts c_j
+// at least u from the point: Elkan 2003, lemma 1). With force frames of a few thousand
+// coordinates that leaves a handful of the k distances a matrix product would compute.
 // Centroid sums are updated incrementally from the points that changed cluster.
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
@@ -20,64 +25,88 @@ struct Move {
   int from, to;
 };
 
-// Half the distance from every centroid to its nearest other centroid.
-Eigen::VectorXd half_separation(const RowMatrix& centroids) {
+// Distances between every pair of centroids.
+RowMatrix centroid_distances(const RowMatrix& centroids) {
   const int k = static_cast<int>(centroids.rows());
-  Eigen::VectorXd s = Eigen::VectorXd::Constant(k, std::numeric_limits<double>::infinity());
+  RowMatrix between = RowMatrix::Zero(k, k);
   for (int a = 0; a < k; ++a)
-    for (int b = a + 1; b < k; ++b) {
-      const double d = 0.5 * std::sqrt(squared_distance(centroids.row(a).data(), centroids.row(b).data(), centroids.cols()));
-      s[a] = std::min(s[a], d);
-      s[b] = std::min(s[b], d);
-    }
-  return s;
+    for (int b = a + 1; b < k; ++b)
+      between(a, b) = between(b, a) =
+          std::sqrt(squared_distance(centroids.row(a).data(), centroids.row(b).data(), centroids.cols()));
+  return between;
 }
+
+class Bounds {
+ public:
+  Bounds(const RowMatrix& points, const RowMatrix& centroids, const RowMatrix& between, Eigen::VectorXi& labels,
+         Eigen::VectorXd& upper, Eigen::VectorXd& lower)
+      : points_(points), centroids_(centroids), between_(between), labels_(labels), upper_(upper), lower_(lower) {}
+
+  // The nearest centroid of point i, given u, its exact distance to its labelled centroid.
+  // Leaves exact upper and valid lower bounds for the point.
+  int search(std::ptrdiff_t i, double u) const {
+    const std::ptrdiff_t d = points_.cols();
+    const int a = labels_[i];
+    const double* x = points_.row(i).data();
+    int best = a;
+    double best_distance = u, second = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < centroids_.rows(); ++j) {
+      if (j == a) continue;
+      const double apart = between_(a, j);
+      if (apart >= 2 * u) {
+        second = std::min(second, apart - u);  // |x - c_j| >= |c_a - c_j| - |x - c_a|
+        continue;
+      }
+      const double distance = std::sqrt(squared_distance(x, centroids_.row(j).data(), d));
+      if (distance < best_distance) {
+        second = std::min(second, best_distance);
+        best_distance = distance, best = j;
+      } else {
+        second = std::min(second, distance);
+      }
+    }
+    upper_[i] = best_distance;
+    lower_[i] = second;
+    return best;
+  }
+
+  double distance_to_own(std::ptrdiff_t i) const {
+    return std::sqrt(squared_distance(points_.row(i).data(), centroids_.row(labels_[i]).data(), points_.cols()));
+  }
+
+ private:
+  const RowMatrix& points_;
+  const RowMatrix& centroids_;
+  const RowMatrix& between_;
+  Eigen::VectorXi& labels_;
+  Eigen::VectorXd& upper_;
+  Eigen::VectorXd& lower_;
+};
 
 }  // namespace
 
 RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
-                      const RunSettings& settings) {
+                      const Eigen::VectorXi& start_labels, const RunSettings& settings) {
   RunResult run;
   const std::ptrdiff_t n = points.rows();
   const int k = static_cast<int>(centroids.rows());
   if (k == 1) return run_lloyd(points, point_norms, std::move(centroids), settings);
 
-  // Initial assignment with all distances, through the matrix product.
-  Eigen::VectorXi labels(n);
+  Eigen::VectorXi labels = start_labels;
   Eigen::VectorXd upper(n), lower(n);
-  {
-    const Eigen::VectorXd centroid_norms = centroids.rowwise().squaredNorm();
-    RowMatrix d2;
-    squared_distances(points, point_norms, 0, n, centroids, centroid_norms, d2);
-    parallel_blocks(n, kBlock, settings.threads, [&](BlockRange r) {
-      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
-        Eigen::Index best;
-        d2.row(i).minCoeff(&best);
-        double second = std::numeric_limits<double>::infinity();
-        for (int j = 0; j < k; ++j)
-          if (j != best) second = std::min(second, d2(i, j));
-        labels[i] = static_cast<int>(best);
-        upper[i] = std::sqrt(squared_distance(points.row(i).data(), centroids.row(best).data(), points.cols()));
-        // The product loses about eps * (|x|^2 + |c|^2) to cancellation; keep the bound valid.
-        const double slack = 1e-12 * (point_norms[i] + centroid_norms.maxCoeff());
-        lower[i] = std::sqrt(std::max(0.0, second - slack));
-      }
-    });
-  }
+  RowMatrix between = centroid_distances(centroids);
+  const Bounds bounds(points, centroids, between, labels, upper, lower);
+  // Initial assignment: the search from the given labels (any labels are correct; the nearest
+  // seed, which k-means++ already knows, makes the search short).
+  parallel_blocks(n, kBlock, settings.threads, [&](BlockRange r) {
+    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) labels[i] = bounds.search(i, bounds.distance_to_own(i));
+  });
   RowMatrix sums;
   Eigen::VectorXd counts;
   cluster_sums(points, labels, k, settings.threads, sums, counts);
 
-  // Unsettled points are gathered kGather at a time; kGather is a multiple of kBlock, so the move
-  // lists of one gather fill consecutive slots of `moves`.
-  constexpr std::ptrdiff_t kGather = 32 * kBlock;
-  const size_t blocks = block_count(n, kBlock);
-  std::vector<std::vector<std::ptrdiff_t>> pending(blocks);
-  std::vector<std::vector<Move>> moves(blocks);
-  std::vector<size_t> move_counts(blocks, 0);
-  RowMatrix gathered, d2;
-  Eigen::VectorXd gathered_norms;
-  for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
+  std::vector<std::vector<Move>> moves(block_count(n, kBlock));
+  for (run.iterations = 1;; ++run.iterations) {
     if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
     if ((counts.array() == 0).any()) {
       Eigen::VectorXd distance_sq = upper.array().square();
@@ -88,82 +117,40 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
     RowMatrix updated = means(sums, counts);
     const Eigen::VectorXd movement = (updated - centroids).rowwise().norm();
     centroids = std::move(updated);
-    const double shift = movement.squaredNorm();
-    if (shift <= settings.shift_tolerance) {
-      run.converged = true;
-      break;
-    }
+    const bool centroids_settled = movement.squaredNorm() <= settings.shift_tolerance;
     Eigen::Index fastest;
     const double max_move = movement.maxCoeff(&fastest);
     double second_move = 0;
     for (int j = 0; j < k; ++j)
       if (j != fastest) second_move = std::max(second_move, movement[j]);
-    const Eigen::VectorXd separation = half_separation(centroids);
+    between = centroid_distances(centroids);
+    Eigen::VectorXd separation(k);  // half the distance to the nearest other centroid
+    for (int a = 0; a < k; ++a) {
+      between(a, a) = std::numeric_limits<double>::infinity();
+      separation[a] = 0.5 * between.row(a).minCoeff();
+      between(a, a) = 0;
+    }
 
-    // Pass 1: update the bounds; points they cannot settle wait for pass 2.
+    // Assignment against the moved centroids; labels stay consistent with the returned ones.
     parallel_blocks(n, kBlock, settings.threads, [&](BlockRange r) {
-      std::vector<std::ptrdiff_t>& block_pending = pending[r.index];
-      block_pending.clear();
+      std::vector<Move>& block_moves = moves[r.index];
+      block_moves.clear();
       for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
         const int a = labels[i];
         upper[i] += movement[a];
         lower[i] -= (a == fastest) ? second_move : max_move;
         const double bound = std::max(separation[a], lower[i]);
         if (upper[i] <= bound) continue;
-        upper[i] = std::sqrt(squared_distance(points.row(i).data(), centroids.row(a).data(), points.cols()));
+        upper[i] = bounds.distance_to_own(i);
         if (upper[i] <= bound) continue;
-        block_pending.push_back(i);
+        const int best = bounds.search(i, upper[i]);
+        if (best != a) block_moves.push_back({i, a, best});
       }
     });
-    // Pass 2: the unsettled points against all centroids, gathered into one matrix product.
-    std::vector<std::ptrdiff_t> unsettled;
-    for (const auto& block_pending : pending) unsettled.insert(unsettled.end(), block_pending.begin(), block_pending.end());
-    const Eigen::VectorXd centroid_norms = centroids.rowwise().squaredNorm();
-    const double largest_centroid_norm = centroid_norms.maxCoeff();
-    for (size_t& m : move_counts) m = 0;
-    for (std::ptrdiff_t begin = 0; begin < static_cast<std::ptrdiff_t>(unsettled.size()); begin += kGather) {
-      const std::ptrdiff_t end = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(unsettled.size()), begin + kGather);
-      const std::ptrdiff_t first = unsettled[static_cast<size_t>(begin)];
-      const std::ptrdiff_t span = unsettled[static_cast<size_t>(end - 1)] - first + 1;
-      // Mostly unsettled stretches are multiplied in place; copying them would cost more than
-      // the distances to the few settled points among them.
-      const bool in_place = 2 * (end - begin) >= span;
-      if (in_place) {
-        squared_distances(points, point_norms, first, first + span, centroids, centroid_norms, d2);
-      } else {
-        gathered.resize(end - begin, points.cols());
-        gathered_norms.resize(end - begin);
-        parallel_blocks(end - begin, kBlock, settings.threads, [&](BlockRange r) {
-          for (std::ptrdiff_t g = r.begin; g < r.end; ++g) {
-            gathered.row(g) = points.row(unsettled[static_cast<size_t>(begin + g)]);
-            gathered_norms[g] = point_norms[unsettled[static_cast<size_t>(begin + g)]];
-          }
-        });
-        squared_distances(gathered, gathered_norms, 0, end - begin, centroids, centroid_norms, d2);
-      }
-      parallel_blocks(end - begin, kBlock, settings.threads, [&](BlockRange r) {
-        std::vector<Move>& block_moves = moves[static_cast<size_t>(begin / kBlock) + r.index];
-        block_moves.clear();
-        for (std::ptrdiff_t g = r.begin; g < r.end; ++g) {
-          const std::ptrdiff_t i = unsettled[static_cast<size_t>(begin + g)];
-          const std::ptrdiff_t row = in_place ? i - first : g;
-          Eigen::Index best;
-          d2.row(row).minCoeff(&best);
-          double second = std::numeric_limits<double>::infinity();
-          for (int j = 0; j < k; ++j)
-            if (j != best) second = std::min(second, d2(row, j));
-          upper[i] = std::sqrt(squared_distance(points.row(i).data(), centroids.row(best).data(), points.cols()));
-          lower[i] = std::sqrt(std::max(0.0, second - 1e-12 * (point_norms[i] + largest_centroid_norm)));
-          if (best != labels[i]) block_moves.push_back({i, labels[i], static_cast<int>(best)});
-        }
-        move_counts[static_cast<size_t>(begin / kBlock) + r.index] = block_moves.size();
-      });
-    }
     // Applied in point order, so the sums do not depend on the thread schedule.
     size_t changed = 0;
-    for (size_t b = 0; b < moves.size(); ++b)
-      for (size_t c = 0; c < move_counts[b]; ++c) {
-        const Move& m = moves[b][c];
+    for (const auto& block_moves : moves)
+      for (const Move& m : block_moves) {
         labels[m.point] = m.to;
         sums.row(m.from) -= points.row(m.point);
         sums.row(m.to) += points.row(m.point);
@@ -171,14 +158,15 @@ RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norm
         counts[m.to] += 1;
         ++changed;
       }
-    if (changed == 0) {
+    if (centroids_settled || changed == 0) {
       run.converged = true;
       break;
     }
+    if (run.iterations == settings.max_iterations) break;
   }
-  run.iterations = std::min(run.iterations, settings.max_iterations);
+  run.labels = std::move(labels);
   run.centroids = std::move(centroids);
-  finish(points, point_norms, settings.threads, run);
+  run.inertia = inertia(points, run.centroids, run.labels, settings.threads);
   return run;
 }
 

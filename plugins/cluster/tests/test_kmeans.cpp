@@ -117,7 +117,8 @@ TEST(KMeans, AcceleratedSchemesReachLloydsFixedPoint) {
     settings.max_iterations = 500;
     settings.threads = 2;
     const auto lloyd = detail::run_lloyd(points, norms, initial, settings);
-    const auto hamerly = detail::run_hamerly(points, norms, initial, settings);
+    // Searched from arbitrary labels: the starting labelling only affects speed.
+    const auto hamerly = detail::run_hamerly(points, norms, initial, Eigen::VectorXi::Zero(points.rows()), settings);
     const auto tree = detail::build_kdtree(points);
     const auto filtering = detail::run_kdtree(points, norms, *tree, initial, settings);
     EXPECT_TRUE(lloyd.converged);
