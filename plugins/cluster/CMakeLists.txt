@@ -7,6 +7,7 @@ add_library(pipe_cluster_kmeans STATIC
   src/kmeans.cpp
   src/distance_kernels.cpp
   src/kmeans_common.cpp
+  src/kmeans_seeding.cpp
   src/kmeans_lloyd.cpp
   src/kmeans_hamerly.cpp
   src/kmeans_kdtree.cpp

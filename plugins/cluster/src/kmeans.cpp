@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <random>
 #include <vector>
 
@@ -104,7 +105,6 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
   const Eigen::VectorXd point_norms = points.rowwise().squaredNorm();
   settings.max_iterations = options.max_iterations;
   settings.shift_tolerance = options.tolerance * variance;
-  settings.check_cancelled = options.check_cancelled ? &options.check_cancelled : nullptr;
 
   std::shared_ptr<const detail::KdTree> tree;
   if (method == KMeansMethod::KdTree) tree = detail::build_kdtree(points);
@@ -114,18 +114,46 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
   std::vector<uint64_t> seeds(static_cast<size_t>(options.restarts));
   for (auto& s : seeds) s = master();
 
+  // Restarts run side by side, one thread each: their loops are too short to share threads
+  // well (thread start-up on a busy machine costs more than a seeding step), and each restart
+  // gives the same result whichever thread runs it. Lloyd's products have BLAS's own threads,
+  // so its restarts stay one after another.
+  const unsigned side_by_side =
+      method == KMeansMethod::Lloyd ? 1u : std::min<unsigned>(settings.threads, static_cast<unsigned>(options.restarts));
+  detail::RunSettings restart_settings = settings;
+  restart_settings.threads = std::max(1u, settings.threads / side_by_side);
+  std::mutex callback_mutex;  // the caller's callbacks see one thread at a time
+  const std::function<void()> check_cancelled = [&] {
+    std::lock_guard<std::mutex> lock(callback_mutex);
+    options.check_cancelled();
+  };
+  if (options.check_cancelled) restart_settings.check_cancelled = &check_cancelled;
+  int finished = 0;
+
+  std::vector<std::mt19937_64> generators(seeds.begin(), seeds.end());
+  std::vector<detail::Seeds> initial = detail::seed_restarts(points, options.clusters, settings.threads, generators,
+                                                             restart_settings.check_cancelled);
+  std::vector<detail::RunResult> runs(static_cast<size_t>(options.restarts));
+  parallel_blocks(options.restarts, 1, side_by_side, [&](BlockRange block) {
+    const size_t r = block.index;
+    RowMatrix& centres = initial[r].centres;
+    switch (method) {
+      case KMeansMethod::Lloyd: runs[r] = detail::run_lloyd(points, point_norms, std::move(centres), restart_settings); break;
+      case KMeansMethod::Hamerly:
+        runs[r] = detail::run_hamerly(points, point_norms, std::move(centres), initial[r].nearest, restart_settings);
+        break;
+      default: runs[r] = detail::run_kdtree(points, point_norms, *tree, std::move(centres), restart_settings); break;
+    }
+    if (options.progress) {
+      std::lock_guard<std::mutex> lock(callback_mutex);
+      options.progress(static_cast<double>(++finished) / options.restarts);
+    }
+  });
+
   KMeansResult best;
   best.method = method;
-  for (int r = 0; r < options.restarts; ++r) {
-    std::mt19937_64 rng(seeds[static_cast<size_t>(r)]);
-    Eigen::VectorXi nearest_seed;
-    RowMatrix initial = detail::kmeans_plus_plus(points, options.clusters, settings.threads, rng, &nearest_seed);
-    detail::RunResult run;
-    switch (method) {
-      case KMeansMethod::Lloyd: run = detail::run_lloyd(points, point_norms, std::move(initial), settings); break;
-      case KMeansMethod::Hamerly: run = detail::run_hamerly(points, point_norms, std::move(initial), nearest_seed, settings); break;
-      default: run = detail::run_kdtree(points, point_norms, *tree, std::move(initial), settings); break;
-    }
+  for (size_t r = 0; r < runs.size(); ++r) {
+    detail::RunResult& run = runs[r];
     best.empty_cluster_repairs += run.repairs;
     if (r == 0 || run.inertia < best.inertia) {
       best.centroids = std::move(run.centroids);
@@ -133,9 +161,8 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
       best.inertia = run.inertia;
       best.iterations = run.iterations;
       best.converged = run.converged;
-      best.best_restart = r;
+      best.best_restart = static_cast<int>(r);
     }
-    if (options.progress) options.progress(static_cast<double>(r + 1) / options.restarts);
   }
   return best;
 }

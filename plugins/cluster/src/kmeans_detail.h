@@ -46,6 +46,17 @@ RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts);
 RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng,
                            Eigen::VectorXi* nearest = nullptr);
 
+// The initial centres of one restart and every point's nearest one among them.
+struct Seeds {
+  RowMatrix centres;
+  Eigen::VectorXi nearest;
+};
+
+// Greedy k-means++ for several restarts, restart r drawing from rngs[r]; the same centres as
+// kmeans_plus_plus with that generator, at a fraction of the memory traffic.
+std::vector<Seeds> seed_restarts(const RowMatrix& points, int clusters, unsigned threads,
+                                 std::vector<std::mt19937_64>& rngs, const std::function<void()>* check_cancelled);
+
 // One restart from the given initial centroids.
 struct RunResult {
   RowMatrix centroids;
