@@ -8,6 +8,7 @@ add_library(pipe_cluster_kmeans STATIC
   src/distance_kernels.cpp
   src/kmeans_common.cpp
   src/kmeans_seeding.cpp
+  src/kmeans_seeding_blocks.cpp
   src/kmeans_lloyd.cpp
   src/kmeans_hamerly.cpp
   src/kmeans_kdtree.cpp
@@ -34,5 +35,5 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_cluster_kmeans SOURCES tests/test_kmeans.cpp LIBRARIES pipe_cluster_kmeans)
   pipe_add_test(test_cluster_force_types SOURCES tests/test_force_types.cpp LIBRARIES pipe_cluster_lib)
   pipe_add_test(test_cluster_stages SOURCES tests/test_stages.cpp LIBRARIES pipe_cluster_lib pipe::testing)
-  pipe_add_test(test_cluster_vocab_codecs SOURCES tests/test_vocab_codecs.cpp LIBRARIES pipe::vocab)
+  pipe_add_test(test_cluster_vocab_codecs SOURCES tests/test_vocab_codecs.cpp LIBRARIES pipe::vocab pipe::testing)
 endif()

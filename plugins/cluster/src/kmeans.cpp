@@ -122,6 +122,7 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
       method == KMeansMethod::Lloyd ? 1u : std::min<unsigned>(settings.threads, static_cast<unsigned>(options.restarts));
   detail::RunSettings restart_settings = settings;
   restart_settings.threads = std::max(1u, settings.threads / side_by_side);
+  restart_settings.labels = false;
   std::mutex callback_mutex;  // the caller's callbacks see one thread at a time
   const std::function<void()> check_cancelled = [&] {
     std::lock_guard<std::mutex> lock(callback_mutex);
@@ -163,6 +164,10 @@ KMeansResult kmeans(const RowMatrix& points, const KMeansOptions& options) {
       best.converged = run.converged;
       best.best_restart = static_cast<int>(r);
     }
+  }
+  if (best.labels.size() == 0) {
+    Eigen::VectorXd distance_sq;
+    detail::assign_all(points, point_norms, best.centroids, settings.threads, best.labels, distance_sq);
   }
   return best;
 }

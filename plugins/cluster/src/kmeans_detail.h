@@ -57,6 +57,12 @@ struct Seeds {
 std::vector<Seeds> seed_restarts(const RowMatrix& points, int clusters, unsigned threads,
                                  std::vector<std::mt19937_64>& rngs, const std::function<void()>* check_cancelled);
 
+// The same for points of fewer than kWideRow coordinates, pruning whole blocks of nearby points;
+// the draws are the same in distribution, not in order (seed_restarts calls it).
+std::vector<Seeds> seed_restarts_in_blocks(const RowMatrix& points, int clusters, unsigned threads,
+                                           std::vector<std::mt19937_64>& rngs,
+                                           const std::function<void()>* check_cancelled);
+
 // One restart from the given initial centroids.
 struct RunResult {
   RowMatrix centroids;
@@ -72,6 +78,9 @@ struct RunSettings {
   double shift_tolerance = 0;  // absolute, on the summed squared centroid shift
   unsigned threads = 1;
   const std::function<void()>* check_cancelled = nullptr;
+  // Whether the run must label every point; kmeans() labels only the best restart's when the
+  // scheme knows its inertia without labels (the kd-tree's node sums).
+  bool labels = true;
 };
 
 RunResult run_lloyd(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,

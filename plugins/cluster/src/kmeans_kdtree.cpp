@@ -22,6 +22,7 @@ class KdTree {
   struct Node {
     Eigen::VectorXd low, high, sum;
     double count = 0;
+    double scatter = 0;  // sum of squared distances of the node's points to their mean
     std::ptrdiff_t begin = 0, end = 0;  // into order
     int left = -1, right = -1;
     bool leaf() const { return left < 0; }
@@ -74,6 +75,9 @@ class KdTree {
       node.high = node.high.cwiseMax(x);
       node.sum += x;
     }
+    const Eigen::VectorXd mean = node.sum / node.count;
+    for (std::ptrdiff_t i = begin; i < end; ++i)
+      node.scatter += squared_distance(points.row(order_[static_cast<size_t>(i)]).data(), mean.data(), points.cols());
     Eigen::Index axis;
     const double width = (node.high - node.low).maxCoeff(&axis);
     if (end - begin > kLeafSize && width > 0 && depth < kMaxDepth) {
@@ -99,6 +103,7 @@ namespace {
 struct Accumulator {
   RowMatrix sums;
   Eigen::VectorXd counts;
+  double inertia = 0;
 };
 
 class Filter {
@@ -125,6 +130,7 @@ class Filter {
         double* sum = acc.sums.row(best).data();
         for (std::ptrdiff_t j = 0; j < dimension_; ++j) sum[j] += x[j];
         acc.counts[best] += 1;
+        acc.inertia += best_d2;
       }
       return;
     }
@@ -147,6 +153,14 @@ class Filter {
     if (kept_count == 1) {
       acc.sums.row(nearest) += node.sum.transpose();
       acc.counts[nearest] += node.count;
+      // Sum of |x - c|^2 = scatter about the mean + count |mean - c|^2: no cancellation.
+      const double* c = centroid(nearest);
+      double offset = 0;
+      for (std::ptrdiff_t j = 0; j < dimension_; ++j) {
+        const double e = node.sum[j] / node.count - c[j];
+        offset += e * e;
+      }
+      acc.inertia += node.scatter + node.count * offset;
       return;
     }
     run(node.left, kept, kept_count, acc);
@@ -183,32 +197,41 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
   const int k = static_cast<int>(centroids.rows());
   const std::vector<int> work = tree.frontier(6);  // up to 64 subtrees, whatever the thread count
   std::vector<Accumulator> partial(work.size());
-  for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
-    if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
+  // One filtering pass: per-centroid sums, counts and the inertia of the nearest-centroid
+  // assignment, reduced in subtree order.
+  const auto walk = [&](Accumulator& total) {
     const Filter filter(points, tree, centroids);
     parallel_blocks(static_cast<std::ptrdiff_t>(work.size()), 1, settings.threads, [&](BlockRange r) {
       Accumulator& acc = partial[r.index];
       acc.sums = RowMatrix::Zero(k, points.cols());
       acc.counts = Eigen::VectorXd::Zero(k);
+      acc.inertia = 0;
       std::vector<int> candidates(Filter::scratch_size(k));
       std::iota(candidates.begin(), candidates.begin() + k, 0);
       filter.run(work[r.index], candidates.data(), k, acc);
     });
-    RowMatrix sums = RowMatrix::Zero(k, points.cols());
-    Eigen::VectorXd counts = Eigen::VectorXd::Zero(k);
+    total.sums = RowMatrix::Zero(k, points.cols());
+    total.counts = Eigen::VectorXd::Zero(k);
+    total.inertia = 0;
     for (const Accumulator& acc : partial) {
-      sums += acc.sums;
-      counts += acc.counts;
+      total.sums += acc.sums;
+      total.counts += acc.counts;
+      total.inertia += acc.inertia;
     }
-    if ((counts.array() == 0).any()) {
+  };
+  Accumulator total;
+  for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
+    if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
+    walk(total);
+    if ((total.counts.array() == 0).any()) {
       // Rare: fall back to explicit labels to find the points farthest from their centroid.
       Eigen::VectorXi labels;
       Eigen::VectorXd distance_sq;
       assign_all(points, point_norms, centroids, settings.threads, labels, distance_sq);
-      cluster_sums(points, labels, k, settings.threads, sums, counts);
-      run.repairs += repair_empty_clusters(points, labels, distance_sq, sums, counts);
+      cluster_sums(points, labels, k, settings.threads, total.sums, total.counts);
+      run.repairs += repair_empty_clusters(points, labels, distance_sq, total.sums, total.counts);
     }
-    RowMatrix updated = means(sums, counts);
+    RowMatrix updated = means(total.sums, total.counts);
     const double shift = (updated - centroids).squaredNorm();
     centroids = std::move(updated);
     if (shift <= settings.shift_tolerance) {
@@ -217,8 +240,12 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
     }
   }
   run.iterations = std::min(run.iterations, settings.max_iterations);
+  if (!settings.labels) {
+    walk(total);  // the inertia of the final centroids, without labelling every point
+    run.inertia = total.inertia;
+  }
   run.centroids = std::move(centroids);
-  finish(points, point_norms, settings.threads, run);
+  if (settings.labels) finish(points, point_norms, settings.threads, run);
   return run;
 }
 

@@ -130,15 +130,10 @@ std::vector<Seeds> seed_restarts(const RowMatrix& points, int clusters, unsigned
                                  std::vector<std::mt19937_64>& rngs, const std::function<void()>* check_cancelled) {
   const int trials = 2 + static_cast<int>(std::log(static_cast<double>(clusters)));
   if (trials > kMaxTrials) throw Error(fmt::format("k-means: {} clusters are too many to seed", clusters));
+  // Short rows make the scan compute-bound: nothing to share, but whole blocks of points can be
+  // ruled out at once.
+  if (points.cols() < kWideRow) return seed_restarts_in_blocks(points, clusters, threads, rngs, check_cancelled);
   std::vector<Seeds> seeds(rngs.size());
-  if (points.cols() < kWideRow) {
-    // Short rows make the scan compute-bound: nothing to share, and the restarts' scratch would
-    // crowd each other out of the cache. Restarts are seeded side by side, one thread each.
-    parallel_blocks(static_cast<std::ptrdiff_t>(rngs.size()), 1, threads, [&](BlockRange b) {
-      seed_group(points, clusters, 1, &rngs[b.index], 1, check_cancelled, &seeds[b.index]);
-    });
-    return seeds;
-  }
   const double per_restart = static_cast<double>(points.rows()) * trials * sizeof(double);
   const std::size_t together =
       static_cast<std::size_t>(std::clamp(kScratchBytes / per_restart, 1.0, static_cast<double>(std::max<size_t>(1, rngs.size()))));

@@ -1,6 +1,6 @@
 // Round trips of the vocabulary types this plugin pair owns, through the codecs the host uses.
 #include <pipe/error.h>
-#include <pipe/io.h>
+#include <pipe/testing.h>
 #include <pipe/vocab/decision_problem.h>
 #include <pipe/vocab/force_clustering.h>
 #include <pipe/vocab/force_types.h>
@@ -10,35 +10,10 @@
 
 #include "test_env.h"
 
-#include <fstream>
-#include <map>
-
 namespace pipeline {
 namespace {
 
-struct CaptureRegistry : Registry {
-  std::map<std::string, ValueTypeInfo> types;
-  void add_stage(StageFactory) override {}
-  void add_value_type(ValueTypeInfo info) override { types[info.name] = std::move(info); }
-};
-
-const Codec& codec(const std::string& type) {
-  static CaptureRegistry registry = [] {
-    CaptureRegistry r;
-    vocab::register_all(r);
-    return r;
-  }();
-  const auto it = registry.types.find(type);
-  if (it == registry.types.end() || !it->second.codec) throw Error("no codec for " + type);
-  return *it->second.codec;
-}
-
-template <class T>
-std::shared_ptr<const T> round_trip(const T& value, const std::filesystem::path& dir) {
-  const Codec& c = codec(T::kTypeName);
-  c.write(value, dir);
-  return std::dynamic_pointer_cast<const T>(c.read(dir, c.version));
-}
+using pipeline::testing::round_trip;
 
 TEST(VocabCodecs, ForceTypesAndClusteringRoundTrip) {
   pipe_test::TempDir tmp;
@@ -80,12 +55,12 @@ TEST(VocabCodecs, ForceTypesAndClusteringRoundTrip) {
   EXPECT_EQ(cb->iterations, 7);
   EXPECT_TRUE(cb->converged);
 
-  // A label outside the centroids is refused, naming the file and row.
-  std::filesystem::remove(tmp / "clustering" / "labels_0.npy");
-  io::write_npy_vector(tmp / "clustering" / "labels_0.npy", Eigen::VectorXd::Constant(3, 9));
+  // A label outside the centroids is refused on reading, naming the file and row.
+  ForceClustering corrupted = c;
+  corrupted.labels = {Eigen::VectorXi::Constant(3, 9)};
   try {
-    codec("ForceClustering").read(tmp / "clustering", 1);
-    FAIL();
+    round_trip(corrupted, tmp / "corrupted");
+    FAIL() << "a label outside the centroids was read back";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("labels_0.npy: row 0"), std::string::npos) << e.what();
   }
