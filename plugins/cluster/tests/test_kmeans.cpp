@@ -11,6 +11,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <vector>
 
 namespace pipeline::cluster {
 namespace {
@@ -132,24 +133,27 @@ TEST(KMeans, AcceleratedSchemesReachLloydsFixedPoint) {
 TEST(KMeans, DeterministicForASeedWhateverTheThreadCount) {
   Eigen::VectorXi truth;
   RowMatrix centres;
-  const RowMatrix points = blobs(6, 500, 30, 3.0, 9, truth, centres);
-  for (KMeansMethod method : kAllMethods) {
-    KMeansOptions options;
-    options.clusters = 6;
-    options.restarts = 4;
-    options.method = method;
-    options.seed = 42;
-    options.threads = 1;
-    const KMeansResult one = kmeans(points, options);
-    options.threads = 3;
-    const KMeansResult three = kmeans(points, options);
-    EXPECT_EQ(one.labels, three.labels);
-    EXPECT_EQ(one.centroids, three.centroids);  // bit-identical
-    EXPECT_EQ(one.inertia, three.inertia);
-    EXPECT_EQ(one.best_restart, three.best_restart);
-    options.seed = 43;
-    const KMeansResult other = kmeans(points, options);
-    EXPECT_TRUE(other.inertia != one.inertia || other.centroids != one.centroids);
+  // 3-D is seeded through blocks of neighbours, 30-D through the scan shared by all restarts.
+  for (int dimension : {3, 30}) {
+    const RowMatrix points = blobs(6, 500, dimension, 3.0, 9, truth, centres);
+    for (KMeansMethod method : kAllMethods) {
+      KMeansOptions options;
+      options.clusters = 6;
+      options.restarts = 4;
+      options.method = method;
+      options.seed = 42;
+      options.threads = 1;
+      const KMeansResult one = kmeans(points, options);
+      options.threads = 3;
+      const KMeansResult three = kmeans(points, options);
+      EXPECT_EQ(one.labels, three.labels) << to_string(method) << " d=" << dimension;
+      EXPECT_EQ(one.centroids, three.centroids);  // bit-identical
+      EXPECT_EQ(one.inertia, three.inertia);
+      EXPECT_EQ(one.best_restart, three.best_restart);
+      options.seed = 43;
+      const KMeansResult other = kmeans(points, options);
+      EXPECT_TRUE(other.inertia != one.inertia || other.centroids != one.centroids);
+    }
   }
 }
 
@@ -285,6 +289,32 @@ TEST(KMeansPlusPlus, SkippingDistancesChangesNothing) {
   for (uint64_t seed : {1u, 2u, 3u}) {
     std::mt19937_64 a(seed), b(seed);
     EXPECT_EQ(detail::kmeans_plus_plus(points, 12, 2, a), plain_kmeans_plus_plus(points, 12, b)) << seed;
+  }
+}
+
+TEST(KMeansPlusPlus, KnowsEveryPointsNearestCentre) {
+  // 3-D goes through blocks of neighbours (whole blocks skipped), 20-D through the full scan.
+  for (int dimension : {3, 20}) {
+    Eigen::VectorXi truth;
+    RowMatrix centres;
+    const RowMatrix points = blobs(12, 300, dimension, 2.0, 4, truth, centres);
+    std::vector<std::mt19937_64> generators{std::mt19937_64(5), std::mt19937_64(6), std::mt19937_64(7)};
+    const std::vector<detail::Seeds> seeds = detail::seed_restarts(points, 12, 2, generators, nullptr);
+    ASSERT_EQ(seeds.size(), 3u);
+    for (const detail::Seeds& s : seeds) {
+      for (int c = 0; c < 12; ++c) {
+        bool is_a_point = false;
+        for (Eigen::Index i = 0; i < points.rows() && !is_a_point; ++i) is_a_point = points.row(i) == s.centres.row(c);
+        EXPECT_TRUE(is_a_point) << "d=" << dimension << " centre " << c;
+        for (int other = 0; other < c; ++other) EXPECT_NE(s.centres.row(c), s.centres.row(other));
+      }
+      for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        const double own = (points.row(i) - s.centres.row(s.nearest[i])).squaredNorm();
+        const double nearest = (s.centres.rowwise() - points.row(i)).rowwise().squaredNorm().minCoeff();
+        ASSERT_LE(own, nearest * (1 + 1e-12)) << "d=" << dimension << " point " << i;
+      }
+    }
+    EXPECT_NE(seeds[0].centres, seeds[1].centres);
   }
 }
 
