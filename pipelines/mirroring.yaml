@@ -116,7 +116,7 @@ stages:
     use: baxter.execute
     in: {robot: robot.robot, world: world.world, plan: plan.plan}
     with: {bottle: mirroring/3, trials: 26}
-  wrist: {use: mocap.wrist_trajectory, in: {demonstrations: align.demonstrations}}
+  wrist: {use: mocap.wrist_trajectory, in: {demonstrations: align.demonstrations, hands: poses.poses}}
   baseline_path1:
     use: baxter.trajectory_baseline
     in: {robot: robot.robot, world: world.world, wrist: wrist.trajectory}

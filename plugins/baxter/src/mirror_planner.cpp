@@ -4,9 +4,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 namespace pipeline::baxter {
 
@@ -64,11 +66,44 @@ std::vector<RepairedUnit> repair_state_discontinuities(const std::vector<HoiUnit
   return out;
 }
 
+PrimitiveEffect primitive_effect(const Primitive& primitive) {
+  PrimitiveEffect e;
+  for (const MotionStep& s : primitive.steps) {
+    if (s.kind == MotionStep::Kind::Translate) e.rise += s.translation.z();
+    if (s.kind == MotionStep::Kind::Rotate) e.turn += s.angle;
+    if (s.kind == MotionStep::Kind::Gripper) e.gripper = s.close ? 1 : -1;
+  }
+  return e;
+}
+
+bool causes_state_change(const PrimitiveEffect& e, double delta_distance, double delta_angle) {
+  if (delta_distance == 0 && delta_angle == 0) return true;
+  return e.turn * delta_angle > 0 || e.rise * delta_distance > 0;
+}
+
+double state_spacing(const Eigen::VectorXd& values) {
+  std::vector<double> v(values.data(), values.data() + values.size());
+  std::sort(v.begin(), v.end());
+  double spacing = std::numeric_limits<double>::infinity();
+  for (size_t i = 1; i < v.size(); ++i)
+    if (v[i] - v[i - 1] > 1e-9) spacing = std::min(spacing, v[i] - v[i - 1]);
+  return spacing;
+}
+
+int steps_for_change(const PrimitiveEffect& e, double delta_distance, double delta_angle, const Eigen::Vector2d& bin_width) {
+  double bins = 0;
+  if (e.rise * delta_distance > 0 && std::isfinite(bin_width(0))) bins = std::max(bins, std::abs(delta_distance) / bin_width(0));
+  if (e.turn * delta_angle > 0 && std::isfinite(bin_width(1))) bins = std::max(bins, std::abs(delta_angle) / bin_width(1));
+  return std::max(1, static_cast<int>(std::lround(bins)));
+}
+
 MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& sim, const HoiSequences* corpus,
-                            const MirrorOptions& o) {
+                            const RobotPrimitives* robot, const MirrorOptions& o) {
   if (parse.sequences.empty() || o.sequence >= parse.sequences.size() || parse.sequences[o.sequence].empty())
     throw Error("input 'parse': the parse tree has no hoi units");
   if (sim.primitives.empty()) throw Error("input 'primitive_forces': no simulated primitives");
+  if (!robot && (o.match_state_change || o.grasp_before_contact))
+    throw Error("the mirroring planner needs the robot's primitives to match state changes or insert grasps");
   const Eigen::Index vertices = parse.force_means.cols();
   if (sim.vertices.rows() != vertices)
     throw Error(fmt::format(
@@ -80,6 +115,8 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
   r.units = repair_state_discontinuities(parse.sequences[o.sequence], corpus_sequences, parse.state_values,
                                          "input 'parse'");
   std::vector<Eigen::VectorXd> q;
+  std::vector<PrimitiveEffect> effects;
+  std::string close_name;
   for (const auto& p : sim.primitives) {
     Eigen::VectorXd m = p.magnitude;
     if (m.size() == 0 && p.force.rows() > 0) m = p.force.rowwise().norm();
@@ -89,29 +126,74 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
                               p.primitive, m.size(), vertices));
     q.push_back(force_distribution(m, o.epsilon, fmt::format("input 'primitive_forces', primitive '{}'", p.primitive)));
     r.primitive_names.push_back(p.primitive);
+    if (robot) {
+      const Primitive* motion = robot->find(p.primitive);
+      if (!motion)
+        throw Error(fmt::format("input 'primitive_forces': primitive '{}' is not in the robot's dictionary (input 'robot')",
+                                p.primitive));
+      effects.push_back(primitive_effect(*motion));
+    }
+  }
+  if (o.grasp_before_contact) {
+    for (const Primitive& p : robot->primitives)
+      if (close_name.empty() && primitive_effect(p).gripper > 0) close_name = p.name;
+    if (close_name.empty())
+      throw Error("input 'robot': no primitive of the dictionary closes the gripper, so none can grasp before the others");
   }
   r.kl.resize(static_cast<Eigen::Index>(r.units.size()), static_cast<Eigen::Index>(q.size()));
+  const Eigen::Vector2d bin_width(state_spacing(parse.state_values.col(0)), state_spacing(parse.state_values.col(1)));
+  bool holding = false;
   for (size_t i = 0; i < r.units.size(); ++i) {
-    const int k = r.units[i].unit.force_type;
+    const HoiUnit& unit = r.units[i].unit;
+    const int k = unit.force_type;
     if (k < 0 || k >= parse.force_means.rows())
       throw Error(fmt::format("input 'parse': hoi unit {} has force type {}, but there are {} force means", i, k,
                               parse.force_means.rows()));
     const Eigen::VectorXd p =
         force_distribution(parse.force_means.row(k).transpose(), o.epsilon, fmt::format("input 'parse', F_{}", k));
-    size_t best = 0;
-    for (size_t m = 0; m < q.size(); ++m) {
-      r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(m)) = kl_divergence(p, q[m]);
-      if (r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(m)) <
-          r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(best)))
-        best = m;
+    double delta_distance = 0, delta_angle = 0;
+    if (o.match_state_change) {
+      const auto& s = parse.state_values;
+      if (unit.pre_state < 0 || unit.post_state < 0 || unit.pre_state >= s.rows() || unit.post_state >= s.rows())
+        throw Error(fmt::format("input 'parse': hoi unit {} names a state outside the {} state values", i, s.rows()));
+      delta_distance = s(unit.post_state, 0) - s(unit.pre_state, 0);
+      delta_angle = s(unit.post_state, 1) - s(unit.pre_state, 1);
     }
+    const auto row = static_cast<Eigen::Index>(i);
+    std::optional<size_t> best, best_admissible;
+    for (size_t m = 0; m < q.size(); ++m) {
+      const auto col = static_cast<Eigen::Index>(m);
+      r.kl(row, col) = kl_divergence(p, q[m]);
+      if (!best || r.kl(row, col) < r.kl(row, static_cast<Eigen::Index>(*best))) best = m;
+      const bool admissible = !o.match_state_change || causes_state_change(effects[m], delta_distance, delta_angle);
+      if (admissible && (!best_admissible || r.kl(row, col) < r.kl(row, static_cast<Eigen::Index>(*best_admissible))))
+        best_admissible = m;
+    }
+    // A unit whose change no primitive can cause keeps the plain argmin of eq. 8.
+    const size_t chosen = best_admissible.value_or(*best);
+    r.chosen.push_back(chosen);
+    r.admissible_found.push_back(best_admissible.has_value());
+    const int gripper = effects.empty() ? 0 : effects[chosen].gripper;
+    if (o.grasp_before_contact && gripper == 0 && !holding) {
+      PlanStep grasp;
+      grasp.action = close_name;
+      grasp.origin = "repair:grasp";
+      grasp.hoi = static_cast<int>(i);
+      grasp.force_type = k;
+      r.plan.steps.push_back(grasp);
+      holding = true;
+    }
+    if (gripper != 0) holding = gripper > 0;
     PlanStep step;
-    step.action = r.primitive_names[best];
+    step.action = r.primitive_names[chosen];
     step.origin = r.units[i].inserted ? "repair:state" : "hoi";
     step.hoi = static_cast<int>(i);
     step.force_type = k;
-    step.kl = r.kl(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(best));
-    r.plan.steps.push_back(step);
+    step.kl = r.kl(row, static_cast<Eigen::Index>(chosen));
+    const int repeats = o.match_state_change && best_admissible
+                            ? steps_for_change(effects[chosen], delta_distance, delta_angle, bin_width)
+                            : 1;
+    for (int n = 0; n < repeats; ++n) r.plan.steps.push_back(step);
   }
   return r;
 }

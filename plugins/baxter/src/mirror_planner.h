@@ -34,19 +34,50 @@ std::vector<RepairedUnit> repair_state_discontinuities(const std::vector<HoiUnit
                                                        const std::vector<std::vector<HoiUnit>>& corpus,
                                                        const Eigen::MatrixX2d& state_values, const std::string& what);
 
+// What a primitive does to the lid, from its motion steps: net rise (m, base z), net turn (rad,
+// + = counter-clockwise seen from above) and the gripper command (+1 close, -1 open, 0 none).
+struct PrimitiveEffect {
+  double rise = 0, turn = 0;
+  int gripper = 0;
+};
+PrimitiveEffect primitive_effect(const Primitive& primitive);
+
+// Whether a primitive can cause a unit's state change (Delta d, Delta theta of the normalised
+// state values): a turn of the same sign, or a rise or descent of the sign of Delta d. Every
+// primitive can serve a unit without a state change.
+bool causes_state_change(const PrimitiveEffect& effect, double delta_distance, double delta_angle);
+
+// A primitive is one small step: a unit whose change spans several state bins takes one step per
+// bin it crosses, in the component the primitive changes (at least one). `bin_width` holds the
+// spacing of the quantised d and theta values (state_spacing); an infinite width counts nothing.
+double state_spacing(const Eigen::VectorXd& quantised_values);
+int steps_for_change(const PrimitiveEffect& effect, double delta_distance, double delta_angle,
+                     const Eigen::Vector2d& bin_width);
+
 struct MirrorResult {
-  RobotPlan plan;
+  RobotPlan plan;      // the chosen primitive of every unit, with the grasps inserted before them
   Eigen::MatrixXd kl;  // hoi unit (after repair) x primitive: KL(P(F_k) || P(F_m^sim)), the paper's Fig. 8b
   std::vector<std::string> primitive_names;
   std::vector<RepairedUnit> units;
+  std::vector<size_t> chosen;          // per unit, the index of its primitive in primitive_names
+  std::vector<bool> admissible_found;  // per unit, false when no primitive could cause its state change
 };
 
 struct MirrorOptions {
   double epsilon = 1e-6;
   size_t sequence = 0;  // which sequence of the parse input is the parse tree
+  // Take the argmin of eq. 8 only over primitives that can cause the unit's state change (see
+  // causes_state_change), repeated once per state bin the change crosses (steps_for_change): the
+  // glove senses normal pressure only, so P(F_k) of a twist looks like that of a hold, and a
+  // clockwise turn like a counter-clockwise one.
+  bool match_state_change = true;
+  // The simulated responses are those of primitives started from a closed grasp (the fem plugin
+  // grasps first): close the gripper before such a primitive when it is open.
+  bool grasp_before_contact = true;
 };
 
+// `robot` gives the primitives' motions; it is needed when either option above is on.
 MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& primitives, const HoiSequences* corpus,
-                            const MirrorOptions& options);
+                            const RobotPrimitives* robot, const MirrorOptions& options);
 
 }  // namespace pipeline::baxter

@@ -142,7 +142,13 @@ void TrajectoryBuilder::add(const Primitive& p, const std::string& label) {
       }
       case MotionStep::Kind::Translate: {
         Eigen::Isometry3d target = arm_.tool(state_.q);
+        const double z = target.translation().z(), z0 = grasp_pose_.translation().z();
         target.translation() += s.translation;
+        // A closed gripper below the grasp height is pressing on the cap, which has given all it
+        // will: pressing again holds the press (one step deep) instead of driving the fingers
+        // down along the cap.
+        if (state_.closed && z < z0 && s.translation.z() < 0)
+          target.translation().z() = std::min(z, std::max(target.translation().z(), z0 + s.translation.z()));
         auto path = cartesian_path(arm_, state_.q, target, fmt::format("{} (translate)", label));
         std::vector<Joints> via;
         for (size_t i = 9; i < path.size(); i += 10) via.push_back(path[i]);

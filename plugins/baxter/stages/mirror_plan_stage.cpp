@@ -6,6 +6,7 @@
 #include <pipe/vocab/forces.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace pipeline::baxter {
 namespace {
@@ -19,9 +20,7 @@ void plot_kl(const std::filesystem::path& file, const MirrorResult& r) {
   for (size_t i = 0; i < r.units.size(); ++i) {
     units.push_back(static_cast<double>(i));
     const auto row = static_cast<Eigen::Index>(i);
-    Eigen::Index best = 0;
-    r.kl.row(row).minCoeff(&best);
-    chosen.push_back(r.kl(row, best));
+    chosen.push_back(r.kl(row, static_cast<Eigen::Index>(r.chosen[i])));
     ticks.push_back(fmt::format("{}{}", r.units[i].unit.symbol(), r.units[i].inserted ? "*" : ""));
   }
   for (size_t m = 0; m < r.primitive_names.size(); ++m) {
@@ -43,7 +42,10 @@ struct MirrorPlanStage : Stage {
               "surface vertices and smoothed by a uniform mixture (epsilon per vertex) so that zero entries have a "
               "finite divergence. State-space discontinuities (a unit's post-state differs from the next pre-state) "
               "are bridged first by the force type whose mean state change is nearest in L2 (eq. 11). Emits the KL "
-              "matrix of every hoi against every primitive (Fig. 8b).") {}
+              "matrix of every hoi against every primitive (Fig. 8b). Two additions of ours, each a parameter: the "
+              "argmin runs over the primitives that can cause the unit's state change (the glove senses pressure, not "
+              "the tangential force of a twist, so eq. 8 alone cannot tell a twist from a hold or its direction), and "
+              "the gripper closes before a primitive whose response was simulated from a grasp.") {}
   Input<HoiSequences> parse = input<HoiSequences>("parse", "The sampled parse tree as hoi units, with F_k and state values.");
   Input<PrimitiveForces> primitive_forces = input<PrimitiveForces>("primitive_forces", "Simulated force responses F_m^sim.");
   Input<RobotPrimitives> robot = input<RobotPrimitives>("robot", "The primitive dictionary the plan names.");
@@ -54,6 +56,11 @@ struct MirrorPlanStage : Stage {
   Output<Table> kl_table = output<Table>("kl_table", "The KL matrix with the units' force types and origins.");
   Param<double> epsilon = param("epsilon", 1e-6, "Smoothing mass per vertex added to both distributions.").range(1e-12, 1e-2);
   Param<int64_t> sequence = param("sequence", int64_t{0}, "Which sequence of 'parse' is the parse tree.").min(0);
+  Param<bool> match_state_change = param("match_state_change", true,
+      "Choose among the primitives whose motion can cause the unit's change of d or theta (a turn of its sign, a "
+      "rise or descent); false: eq. 8 over all primitives.");
+  Param<bool> grasp_before_contact = param("grasp_before_contact", true,
+      "Close the gripper before a primitive when it is open: the simulated responses start from a grasp.");
 
   void run(Context& ctx) const override {
     auto forces = ctx.get(primitive_forces);
@@ -69,20 +76,21 @@ struct MirrorPlanStage : Stage {
     o.epsilon = ctx.param(epsilon);
     o.sequence = static_cast<size_t>(ctx.param(sequence));
     auto c = ctx.has(corpus) ? ctx.get(corpus) : nullptr;
-    MirrorResult r = plan_mirroring(*ctx.get(parse), *forces, c.get(), o);
-    auto dictionary = ctx.get(robot);
-    for (size_t i = 0; i < r.primitive_names.size(); ++i)
-      if (!dictionary->find(r.primitive_names[i]))
-        throw Error(fmt::format("input 'primitive_forces': primitive '{}' is not in the robot's dictionary (input 'robot')",
-                                r.primitive_names[i]));
+    o.match_state_change = ctx.param(match_state_change);
+    o.grasp_before_contact = ctx.param(grasp_before_contact);
+    MirrorResult r = plan_mirroring(*ctx.get(parse), *forces, c.get(), ctx.get(robot).get(), o);
+    for (size_t i = 0; i < r.units.size(); ++i)
+      if (!r.admissible_found[i])
+        ctx.log().warn("hoi unit {} ({}): no primitive can cause its state change; kept the plain argmin {}", i,
+                       r.units[i].unit.symbol(), r.primitive_names[r.chosen[i]]);
     Table t;
     std::vector<double> unit, type;
     std::vector<std::string> origin, chosen;
     for (size_t i = 0; i < r.units.size(); ++i) {
       unit.push_back(static_cast<double>(i));
       type.push_back(r.units[i].unit.force_type);
-      origin.push_back(r.plan.steps[i].origin);
-      chosen.push_back(r.plan.steps[i].action);
+      origin.push_back(r.units[i].inserted ? "repair:state" : "hoi");
+      chosen.push_back(r.primitive_names[r.chosen[i]]);
     }
     t.add("hoi", unit).add("force_type", type).add("origin", origin).add("chosen", chosen);
     for (size_t m = 0; m < r.primitive_names.size(); ++m) {
@@ -91,7 +99,8 @@ struct MirrorPlanStage : Stage {
     }
     size_t repaired = 0;
     for (const auto& u : r.units) repaired += u.inserted;
-    ctx.log().info("{} hoi units ({} inserted by the state repair) -> {} primitives", r.units.size(), repaired, r.plan.steps.size());
+    ctx.log().info("{} hoi units ({} inserted by the state repair) -> {} primitives: {}", r.units.size(), repaired,
+                   r.plan.steps.size(), fmt::join(r.plan.actions(), " "));
     plot_kl(ctx.artifacts() / "kl.svg", r);
     ctx.set(kl, Matrix{r.kl});
     ctx.set(kl_table, std::move(t));

@@ -29,6 +29,14 @@ PrimitiveForces four_vertex_primitives() {
   return f;
 }
 
+// Eq. 8 alone, as the paper states it.
+MirrorOptions plain() {
+  MirrorOptions o;
+  o.match_state_change = false;
+  o.grasp_before_contact = false;
+  return o;
+}
+
 HoiSequences parse_of(std::vector<HoiUnit> units) {
   HoiSequences h;
   h.sequences = {units};
@@ -43,7 +51,7 @@ HoiSequences parse_of(std::vector<HoiUnit> units) {
 
 TEST(BaxterMirror, KlSelectsTheFunctionallyEquivalentPrimitive) {
   const HoiSequences parse = parse_of({{0, 0, 1}, {1, 1, 2}, {2, 2, 2}});
-  MirrorResult r = plan_mirroring(parse, four_vertex_primitives(), nullptr, MirrorOptions{});
+  MirrorResult r = plan_mirroring(parse, four_vertex_primitives(), nullptr, nullptr, plain());
   ASSERT_EQ(r.kl.rows(), 3);
   ASSERT_EQ(r.kl.cols(), 3);
   EXPECT_EQ(r.plan.actions(), (std::vector<std::string>{"a6", "a8", "a9"}));
@@ -63,7 +71,7 @@ TEST(BaxterMirror, StateDiscontinuityIsBridgedByTheNearestStateChange) {
   const HoiSequences parse = parse_of({{0, 0, 1}, {2, 1, 3}});
   HoiSequences corpus = parse_of({{0, 0, 1}, {1, 1, 2}, {2, 1, 3}});
   corpus.sequences.push_back({{0, 2, 0}});
-  MirrorResult r = plan_mirroring(parse, four_vertex_primitives(), &corpus, MirrorOptions{});
+  MirrorResult r = plan_mirroring(parse, four_vertex_primitives(), &corpus, nullptr, plain());
   ASSERT_EQ(r.units.size(), 3u);
   EXPECT_TRUE(r.units[1].inserted);
   EXPECT_EQ(r.units[1].unit.pre_state, 1);
@@ -73,10 +81,53 @@ TEST(BaxterMirror, StateDiscontinuityIsBridgedByTheNearestStateChange) {
   EXPECT_EQ(r.plan.steps[1].action, "a8");
 }
 
+TEST(BaxterMirror, StateChangeDecidesWhatPressureCannot) {
+  // A twist and a hold press the same vertices; only the unit's change of theta tells them
+  // apart, and its sign the direction.
+  PrimitiveForces f = four_vertex_primitives();
+  f.primitives.clear();
+  auto add = [&](const char* name, Eigen::Vector4d m) {
+    PrimitiveForce p;
+    p.primitive = name;
+    p.magnitude = m;
+    f.primitives.push_back(p);
+  };
+  add("a7", Eigen::Vector4d(0, 0.3, 3, 3));
+  add("a8", Eigen::Vector4d(0, 0.3, 3, 3.1));
+  add("a10", Eigen::Vector4d(0, 0.1, 3, 3));  // the closest to F_1
+  add("a5", Eigen::Vector4d(0, 0.1, 2, 2));
+  // States: 0 (0, 0), 1 (0.1, 0), 2 (0.1, 0.5), 3 (0.1, 1.0).
+  const HoiSequences parse = parse_of({{0, 1, 1}, {1, 1, 2}, {2, 1, 2}, {2, 1, 1}, {1, 1, 3}});
+  MirrorOptions o = plain();
+  o.match_state_change = true;
+  MirrorResult r = plan_mirroring(parse, f, nullptr, &test_robot(), o);
+  EXPECT_EQ(r.plan.actions(), (std::vector<std::string>{"a5", "a8", "a10", "a7", "a8", "a8"}))
+      << "d up: the rise; theta up: counter-clockwise; no change: the nearest; theta down: clockwise; "
+         "theta up by two bins: two turns";
+  EXPECT_EQ(plan_mirroring(parse, f, nullptr, &test_robot(), plain()).plan.actions(),
+            (std::vector<std::string>{"a10", "a10", "a10", "a10", "a10"}))
+      << "eq. 8 alone picks the nearest distribution whatever the state change";
+  EXPECT_THROW(plan_mirroring(parse, f, nullptr, nullptr, o), Error) << "the motions come from the robot";
+}
+
+TEST(BaxterMirror, GripperClosesBeforeAPrimitiveSimulatedFromAGrasp) {
+  const HoiSequences parse = parse_of({{0, 0, 0}, {0, 1, 0}, {0, 2, 0}, {0, 0, 0}});
+  MirrorOptions o = plain();
+  o.grasp_before_contact = true;
+  MirrorResult r = plan_mirroring(parse, four_vertex_primitives(), nullptr, &test_robot(), o);
+  // a9 releases the lid, so the second press needs a grasp again.
+  EXPECT_EQ(r.plan.actions(), (std::vector<std::string>{"a10", "a6", "a8", "a9", "a10", "a6"}));
+  EXPECT_EQ(r.plan.steps[0].origin, "repair:grasp");
+  EXPECT_EQ(r.plan.steps[0].hoi, 0);
+  EXPECT_EQ(r.plan.steps[4].origin, "repair:grasp");
+  EXPECT_EQ(r.plan.steps[4].hoi, 3);
+  EXPECT_EQ(r.chosen.size(), 4u) << "one choice per unit; the grasps are not units";
+}
+
 TEST(BaxterMirror, BadInputIsNamed) {
   HoiSequences empty = parse_of({});
   try {
-    plan_mirroring(empty, four_vertex_primitives(), nullptr, MirrorOptions{});
+    plan_mirroring(empty, four_vertex_primitives(), nullptr, nullptr, plain());
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("parse tree has no hoi units"), std::string::npos);
@@ -84,7 +135,7 @@ TEST(BaxterMirror, BadInputIsNamed) {
   PrimitiveForces other = four_vertex_primitives();
   other.vertices = Eigen::MatrixX3d::Zero(5, 3);
   try {
-    plan_mirroring(parse_of({{0, 0, 1}}), other, nullptr, MirrorOptions{});
+    plan_mirroring(parse_of({{0, 0, 1}}), other, nullptr, nullptr, plain());
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("different vertex sets"), std::string::npos);

@@ -127,7 +127,11 @@ TEST(BaxterStages, MirrorPlanToTrajectory) {
   add_primitive("a8", Eigen::Vector3d(0, 1, 4));
   auto r = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}});
   auto plan = r.get<RobotPlan>("plan");
-  EXPECT_EQ(plan->actions(), (std::vector<std::string>{"a6", "a8"}));
+  EXPECT_EQ(plan->actions(), (std::vector<std::string>{"a10", "a8", "a8"}))
+      << "both units turn the lid: the turn, after closing on it";
+  auto plain = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}},
+                         {{"match_state_change", false}, {"grasp_before_contact", false}});
+  EXPECT_EQ(plain.get<RobotPlan>("plan")->actions(), (std::vector<std::string>{"a6", "a8"})) << "eq. 8 alone";
   EXPECT_EQ(r.get<Matrix>("kl")->data.rows(), 2);
   auto traj = run_stage(*make("baxter.trajectory"), {{"robot", {robot}}, {"plan", {plan}}, {"world", {world}}})
                   .get<JointTrajectory>("trajectory");

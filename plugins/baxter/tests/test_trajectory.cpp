@@ -108,6 +108,24 @@ TEST(BaxterTrajectory, JoinedPrimitivesAreSmoothAndRespectVelocityLimits) {
   EXPECT_LT((moved - Eigen::Vector3d(0.01, 0.01, 0.01)).norm(), 5e-4);
 }
 
+TEST(BaxterTrajectory, PressingAgainHoldsThePressInsteadOfDrivingDownTheCap) {
+  RobotPrimitives r = robot();
+  ArmModel arm(r.arm);
+  IkOptions o;
+  o.max_iterations = 1000;
+  const Joints start = solve_ik(arm, grasp_pose(), arm.natural_pose(), o).q;
+  auto z_after = [&](std::vector<const char*> primitives, bool closed) {
+    TrajectoryBuilder b(r, grasp_pose(), {start, closed});
+    for (const char* p : primitives) b.add(p, "test");
+    JointTrajectory t = b.build();
+    return arm.tool(t.positions.bottomRows(1).transpose()).translation().z() - grasp_pose().translation().z();
+  };
+  EXPECT_NEAR(z_after({"a6", "a6", "a6"}, true), -0.01, 5e-4) << "closed on the cap: one press deep";
+  EXPECT_NEAR(z_after({"a6", "a6", "a5"}, true), 0.0, 5e-4) << "lifting from the press";
+  EXPECT_NEAR(z_after({"a6", "a6", "a6"}, false), -0.03, 5e-4) << "an open gripper moves freely";
+  EXPECT_NEAR(z_after({"push", "neutral"}, false), 0.0, 5e-4) << "the atomic push and its release";
+}
+
 TEST(BaxterTrajectory, RotationPastTheJointLimitReturnsToTheNaturalPoseFirst) {
   RobotPrimitives r = robot();
   ArmModel arm(r.arm);

@@ -118,3 +118,42 @@ TEST(GloveSimulator, StreamFilesRoundTrip) {
   EXPECT_EQ(back.segments[3].action, d.glove.segments[3].action);
   EXPECT_EQ(back.segments[3].t_end, d.glove.segments[3].t_end);
 }
+
+TEST(GloveSimulator, PushAndTwistHoldsTheRimWithTheFingertipsWhileThePalmPresses) {
+  // As in the real twist windows: palm and the thumb, index and middle distal sensors loaded
+  // together; during the push before it only the palm.
+  Fixture f;
+  const SimulatedDemo d = f.run("bottle1", "push_twist", 5);
+  auto force = [&](Eigen::Index frame, int sensor) {
+    return f.cal.sensors[static_cast<size_t>(sensor)].firmware.force(d.glove.voltages(frame, sensor));
+  };
+  auto palm = [&](Eigen::Index frame) {
+    double total = 0;
+    for (int k = 10; k < 26; ++k) total += force(frame, k);
+    return total;
+  };
+  auto tips = [&](Eigen::Index frame) {
+    int loaded = 0;
+    for (int k : {1, 3, 5}) loaded += force(frame, k) > 2.0;
+    return loaded;
+  };
+  int twists = 0;
+  for (const auto& s : d.glove.segments) {
+    const auto begin = static_cast<Eigen::Index>(std::ceil(s.t_begin * 40)), end = static_cast<Eigen::Index>(s.t_end * 40);
+    if (s.action == "twist") {
+      ++twists;
+      const Eigen::Index mid = (begin + end) / 2;
+      EXPECT_GT(palm(mid), 30.0) << "twist at " << s.t_begin;
+      EXPECT_EQ(tips(mid), 3) << "twist at " << s.t_begin << ": thumb, index and middle hold the rim";
+    }
+    if (s.action == "push") {
+      double most = 0;
+      for (Eigen::Index f = begin; f < end; ++f) {
+        most = std::max(most, palm(f));
+        EXPECT_EQ(tips(f), 0) << "push at " << s.t_begin << ": the palm alone";
+      }
+      EXPECT_GT(most, 30.0) << "push at " << s.t_begin;
+    }
+  }
+  EXPECT_GE(twists, 2);
+}

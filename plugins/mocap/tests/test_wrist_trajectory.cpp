@@ -76,6 +76,63 @@ TEST(MocapWristTrajectory, AnchorsOnTheClosedCapKeepsTheManipulationAndFollowsTh
   EXPECT_NEAR(yaw.front(), 0.0, 1e-9);
 }
 
+// The hand of reach_twist_and_carry closing halfway through the press and opening as it
+// carries the lid away (mean index and middle flexion 0 or 2 rad).
+pipeline::HandPoseSeries closing_hand(const MocapRecording& r) {
+  pipeline::HandPoseSeries h;
+  h.id = r.id;
+  h.time = r.time;
+  h.joint_angles = Eigen::MatrixXd::Zero(r.time.size(), pipeline::GloveLayout::kJoints);
+  for (Eigen::Index f = 150; f < 300; ++f)
+    for (int j : {4, 5, 6, 8, 9, 10}) h.joint_angles(f, j) = 2.0 / 3;
+  return h;
+}
+
+TEST(MocapWristTrajectory, HandPosesGiveTheGripAndAnchorWhereTheHandCloses) {
+  const MocapRecording r = reach_twist_and_carry();
+  const pipeline::HandPoseSeries hand = closing_hand(r);
+  pipeline::mocap::WristTrajectoryOptions o;
+  o.radius = 0.05;
+  const pipeline::Table t = pipeline::mocap::wrist_trajectory(r, o, &hand);
+  ASSERT_TRUE(t.has("grip"));
+  const auto &grip = t.numbers("grip"), &z = t.numbers("z");
+  const auto first = std::find(grip.begin(), grip.end(), 1.0);
+  ASSERT_NE(first, grip.end());
+  const size_t closes = static_cast<size_t>(first - grip.begin());
+  // The robot's fingers must take hold where the hand's did: there the trajectory is zero, and the
+  // rest of the press (to 5 mm below the hand's start) goes on below it.
+  EXPECT_NEAR(z[closes], 0.0, 3e-4);  // within one 20 Hz sample of the press
+  EXPECT_NEAR(*std::min_element(z.begin(), z.end()), -0.0025, 2e-4) << "z at the close " << z[closes];
+  // Closed for the 1.5 s from frame 150 to 300 in one stretch, open before and after.
+  const size_t closed = static_cast<size_t>(std::count(grip.begin(), grip.end(), 1.0));
+  EXPECT_TRUE(std::all_of(first, first + static_cast<std::ptrdiff_t>(closed), [](double g) { return g == 1.0; }));
+  EXPECT_GT(closes, 0u);
+  EXPECT_LT(closes + closed, t.rows());
+  EXPECT_NEAR(static_cast<double>(closed), 30.0, 1.0);  // 1.5 s at 20 Hz
+  EXPECT_FALSE(pipeline::mocap::wrist_trajectory(r, o).has("grip")) << "no hand poses, no grip column";
+}
+
+TEST(MocapWristTrajectory, StageNamesDemonstrationsWithoutHandPoses) {
+  auto demos = std::make_shared<pipeline::Demonstrations>();
+  pipeline::Demonstration d;
+  d.id = "demo";
+  d.mocap = reach_twist_and_carry();
+  demos->demos.push_back(d);
+  auto hands = std::make_shared<pipeline::HandPoses>();
+  hands->recordings.push_back(closing_hand(d.mocap));
+  pipeline::mocap::WristTrajectory stage;
+  const auto t = pipeline::testing::run_stage(stage, {{"demonstrations", {demos}}, {"hands", {hands}}})
+                     .get<pipeline::Table>("trajectory");
+  EXPECT_TRUE(t->has("grip"));
+  hands->recordings.front().id = "another";
+  try {
+    pipeline::testing::run_stage(stage, {{"demonstrations", {demos}}, {"hands", {hands}}});
+    FAIL() << "hand poses of another demonstration were accepted";
+  } catch (const pipeline::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no hand poses of demonstration 'demo'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MocapWristTrajectory, RefusesARecordingWithoutTheLid) {
   MocapRecording r = reach_twist_and_carry();
   r.bodies.pop_back();

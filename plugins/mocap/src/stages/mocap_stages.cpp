@@ -122,8 +122,16 @@ void WristTrajectory::run(Context& ctx) const {
                            : fmt::format("input 'demonstrations' has no demonstration '{}'", id));
   WristTrajectoryOptions options;
   options.wrist = ctx.param(wrist), options.bottle = ctx.param(bottle), options.lid = ctx.param(lid);
-  options.rate = ctx.param(rate), options.radius = ctx.param(radius);
-  Table table = wrist_trajectory(chosen->mocap, options);
+  options.rate = ctx.param(rate), options.radius = ctx.param(radius), options.grip_flexion = ctx.param(grip_flexion);
+  const HandPoseSeries* hand = nullptr;
+  std::shared_ptr<const HandPoses> poses;
+  if (ctx.has(hands)) {
+    poses = ctx.get(hands);
+    for (const HandPoseSeries& h : poses->recordings)
+      if (h.id == chosen->id) hand = &h;
+    if (!hand) throw Error(fmt::format("input 'hands' has no hand poses of demonstration '{}'", chosen->id));
+  }
+  Table table = wrist_trajectory(chosen->mocap, options, hand);
   ctx.log().info("{}: {} wrist samples over {:.1f} s", chosen->id, table.rows(), table.numbers("time").back());
   ctx.set(trajectory, std::move(table));
 }

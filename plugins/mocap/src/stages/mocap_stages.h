@@ -78,15 +78,18 @@ struct WristTrajectory : Stage {
               "The demonstrator's wrist trajectory relative to the bottle, for the mirroring paper's trajectory-only "
               "baseline (section 4.4, baxter.trajectory_baseline): position in the bottle's frame, zero where the "
               "wrist comes closest to the closed lid (the hand is on the cap there), within `radius` of that point, and the "
-              "wrist's heading about the bottle's axis, resampled to `rate`. No force information.") {}
+              "wrist's heading about the bottle's axis, resampled to `rate`; with the hand poses, whether the hand is closed. No "
+              "force information.") {}
   Input<Demonstrations> demonstrations = input<Demonstrations>("demonstrations", "Aligned demonstrations (mocap.align).");
+  Input<HandPoses> hands = optional_input<HandPoses>("hands", "Hand poses of the demonstrations (glove.hand_pose): adds the column grip.");
   Param<std::string> demonstration = param("demonstration", "", "Id of the demonstration to follow (empty: the first).");
   Param<std::string> wrist = param("wrist", "wrist", "Rigid body of the wrist.");
   Param<std::string> bottle = param("bottle", "bottle", "Rigid body of the bottle.");
   Param<std::string> lid = param("lid", "lid", "Rigid body of the lid.");
   Param<double> rate = param("rate", 20.0, "Samples per second of the output.").range(0.1, 1000).unit("Hz");
   Param<double> radius = param("radius", 0.08, "Keep the samples this close to the cap: the manipulation, not the reach.").range(0.001, 10).unit("m");
-  Output<Table> trajectory = output<Table>("trajectory", "Columns time (s), x, y, z (m), yaw (rad).");
+  Param<double> grip_flexion = param("grip_flexion", 1.5, "Mean index and middle flexion (MCP + PIP + DIP) above which the hand counts as closed.").range(0.1, 4.5).unit("rad");
+  Output<Table> trajectory = output<Table>("trajectory", "Columns time (s), x, y, z (m), yaw (rad); grip (0/1) with 'hands'.");
   void run(Context& ctx) const override;
 };
 
