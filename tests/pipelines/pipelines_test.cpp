@@ -32,14 +32,19 @@ std::set<std::string> stages_with_status(const std::string& output, const std::s
 }
 
 // Rows of an evaluation table: (method, bottle) -> trials.
-std::map<std::pair<std::string, std::string>, double> trials_per_cell(const fs::path& table_csv) {
+// One column of a results table by (method, bottle).
+std::map<std::pair<std::string, std::string>, double> per_cell(const fs::path& table_csv, const std::string& column) {
   const pipeline::Table t = pipeline::io::read_csv(table_csv);
   std::map<std::pair<std::string, std::string>, double> cells;
   const auto& method = t.strings("method");
   const auto& bottle = t.strings("bottle");
-  const auto& trials = t.numbers("trials");
-  for (size_t i = 0; i < t.rows(); ++i) cells[{method[i], bottle[i]}] = trials[i];
+  const auto& values = t.numbers(column);
+  for (size_t i = 0; i < t.rows(); ++i) cells[{method[i], bottle[i]}] = values[i];
   return cells;
+}
+
+std::map<std::pair<std::string, std::string>, double> trials_per_cell(const fs::path& table_csv) {
+  return per_cell(table_csv, "trials");
 }
 
 }  // namespace
@@ -100,6 +105,13 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
       ASSERT_NE(it, cells.end()) << method << " on " << bottle;
       EXPECT_EQ(it->second, 26) << method << " on " << bottle;
     }
+  // The paper's finding: force-based mirroring opens the push-to-open bottles (1 and 2) far more
+  // often than the trajectory alone, which cannot press; the bottle without a lock opens either way.
+  const auto rate = per_cell(dir / "cold" / "outputs" / "table1" / "table.csv", "rate");
+  for (const std::string bottle : {"mirroring/1", "mirroring/2"})
+    EXPECT_GT(rate.at({"mirroring", bottle}), rate.at({"baseline", bottle}) + 0.3) << bottle;
+  for (const std::string method : {"mirroring", "baseline"}) EXPECT_GE(rate.at({method, "mirroring/3"}), 0.5) << method;
+
   // The figures of the paper's results are plots in the run.
   for (const char* plot : {"learning/rewards.svg", "learning/q_table.svg", "force_types/force_types.svg",
                            "plan/kl.svg", "grammar_drawing/grammar.svg"})
