@@ -4,6 +4,7 @@
 #include <pipe/context.h>
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/parallel.h>
 #include <pipe/plot.h>
 #include <pipe/plugin.h>
 #include <pipe/registry.h>

@@ -5,6 +5,7 @@
 #include "shapes.h"
 
 #include <pipe/error.h>
+#include <pipe/parallel.h>
 
 #include <fmt/format.h>
 
@@ -12,6 +13,8 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 
@@ -102,21 +105,25 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
                                 "forces can be mapped to the surface's vertices",
                                 mesh.name));
   const ElasticBody body(mesh, NeoHookean::from_young_poisson(setup.young_modulus, setup.poisson_ratio));
-  StaticSolver solver(body);
-  solver.set_external_force(gravity_load(body, setup.density, setup.gravity));
 
   // The object: base fixed, extent at the grasp height.
   const Eigen::Vector3d lo = mesh.vertices.colwise().minCoeff(), hi = mesh.vertices.colwise().maxCoeff();
   const double height = hi.z() - lo.z();
   const double grip = setup.grip_height > 0 ? setup.grip_height : 0.6 * height;
   if (grip > height) throw Error(fmt::format("grip_height {} m exceeds the object's height {} m", grip, height));
-  int fixed = 0;
+  std::vector<Eigen::Index> base;
   for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v)
-    if (mesh.vertices(v, 2) <= lo.z() + setup.base_band) {
-      for (int a = 0; a < 3; ++a) solver.prescribe(3 * v + a, mesh.vertices(v, a));
-      ++fixed;
-    }
-  if (fixed < 3) throw Error(fmt::format("base_band {} m fixes only {} vertices of '{}'", setup.base_band, fixed, mesh.name));
+    if (mesh.vertices(v, 2) <= lo.z() + setup.base_band) base.push_back(v);
+  if (base.size() < 3)
+    throw Error(fmt::format("base_band {} m fixes only {} vertices of '{}'", setup.base_band, base.size(), mesh.name));
+  // One solver per simulation running at a time: a solver holds its factorisation.
+  auto make_solver = [&] {
+    auto solver = std::make_unique<StaticSolver>(body);
+    solver->set_external_force(gravity_load(body, setup.density, setup.gravity));
+    for (Eigen::Index v : base)
+      for (int a = 0; a < 3; ++a) solver->prescribe(3 * v + a, mesh.vertices(v, a));
+    return solver;
+  };
 
   const ParallelGripper& gripper = setup.gripper;
   const double dhat = setup.contact.dhat;
@@ -154,7 +161,8 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   Eigen::VectorXd grasped = body.rest_positions();
   std::vector<RigidPose> poses = gripper_poses(state, gripper);
   {
-    ContactSimulation sim(mesh, solver, fields, poses, setup.contact);
+    const auto solver = make_solver();
+    ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
     sim.settle(grasped);
     for (int k = 1; k <= setup.steps; ++k) {
       GripperState next = state;
@@ -169,10 +177,16 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   out.mesh_name = mesh.name;
   out.vertices = mesh.vertices.topRows(mesh.surface_vertex_count);
   const auto dictionary = primitive_dictionary(setup);
-  for (size_t m = 0; m < dictionary.size(); ++m) {
-    const PrimitiveMotion& motion = dictionary[m];
+  // The primitives start from the same grasp and do not interact: they run in parallel, each
+  // with its own solver, and land in dictionary order.
+  std::vector<PrimitiveForce> results(dictionary.size());
+  std::mutex report_mutex;
+  size_t done = 0;
+  parallel_blocks(static_cast<std::ptrdiff_t>(dictionary.size()), 1, setup.threads, [&](const BlockRange& block) {
+    const PrimitiveMotion& motion = dictionary[block.index];
+    const auto solver = make_solver();
     Eigen::VectorXd x = grasped;
-    ContactSimulation sim(mesh, solver, fields, poses, setup.contact);
+    ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
     StepStats total;
     for (int k = 1; k <= setup.steps; ++k) {
       const double s = static_cast<double>(k) / setup.steps;
@@ -187,7 +201,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
       total.force_scale = stats.force_scale;
     }
     const Eigen::VectorXd f = sim.contact_forces(x);
-    PrimitiveForce p;
+    PrimitiveForce& p = results[block.index];
     p.primitive = motion.name;
     p.description = motion.description;
     for (Eigen::Index v = 0; v < body.vertex_count(); ++v) {
@@ -199,9 +213,10 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     p.magnitude = p.force.rowwise().norm();
     p.iterations = total.newton_iterations;
     p.relative_residual = total.force_scale > 0 ? total.residual / total.force_scale : total.residual;
-    out.primitives.push_back(std::move(p));
-    if (report) report(m + 1, dictionary.size());
-  }
+    std::lock_guard<std::mutex> lock(report_mutex);
+    if (report) report(++done, dictionary.size());
+  });
+  out.primitives = std::move(results);
   return out;
 }
 

@@ -41,6 +41,7 @@ struct PrimitiveSetup {
   double gripper_step = 3e-4;      // m each pad moves, a9, a10
   int steps = 2;                   // quasi-static steps per primitive
   double voxel_size = 2.5e-4;      // m, level-set resolution
+  unsigned threads = 1;            // primitives simulated at the same time
   ContactOptions contact;
 };
 
@@ -58,7 +59,8 @@ std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& setup);
 // Grasps the object (its base fixed) from above and simulates each primitive from that grasp.
 // `surface_faces` are the triangles of the surface the mesh was made from (needed only when the
 // mesher added surface vertices, see surface_forces; may be empty otherwise). `report`
-// (optional) is called after each primitive with its index and count.
+// (optional) is called after each primitive with how many are done and the count, one call at a
+// time. The result does not depend on `setup.threads`.
 PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
                                     const PrimitiveSetup& setup,
                                     const std::function<void(size_t, size_t)>& report = {});

@@ -56,6 +56,7 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
   setup.contact.newton.relative_tolerance = ctx.param(relative_tolerance);
   setup.contact.newton.max_iterations = ctx.param(max_iterations);
   setup.contact.newton.check_cancelled = [&ctx] { ctx.check_cancelled(); };
+  setup.threads = ctx.threads();
 
   PrimitiveForces result = simulate_primitives(*object, surface_faces, setup, [&ctx](size_t done, size_t total) {
     ctx.progress(static_cast<double>(done) / static_cast<double>(total), fmt::format("primitive {} of {}", done, total));

@@ -50,6 +50,14 @@ TEST(FemPrimitives, TenPrimitivesOnACylinder) {
   // Turning the gripper twists the lid the same way.
   EXPECT_LT(by["a7"]->total_torque.z(), -1e-4);
   EXPECT_GT(by["a8"]->total_torque.z(), 1e-4);
+  // Simulated two at a time, the primitives give the very same forces, in the same order.
+  setup.threads = 2;
+  const PrimitiveForces parallel = simulate_primitives(mesh, lid.faces, setup);
+  ASSERT_EQ(parallel.primitives.size(), result.primitives.size());
+  for (size_t m = 0; m < result.primitives.size(); ++m) {
+    EXPECT_EQ(parallel.primitives[m].primitive, result.primitives[m].primitive);
+    EXPECT_EQ(parallel.primitives[m].force, result.primitives[m].force) << result.primitives[m].primitive;
+  }
 }
 
 TEST(FemPrimitives, ObjectWiderThanTheStrokeIsAnError) {
