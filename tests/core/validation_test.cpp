@@ -189,6 +189,40 @@ stages:
   EXPECT_EQ(x->params["offset"], 1.0);  // kept from the parent
 }
 
+TEST(Validation, ExtendsDropsAnInheritedInputOrParameter) {
+  pipe_test::TempDir dir;
+  io::write_file_atomic(dir / "base.yaml", R"(pipeline: base
+stages:
+  x: {use: test.source, with: {n: 2, offset: 1}}
+  f: {use: test.fail, in: {in: x.out}}
+)");
+  // A variant can cut a connection of its parent (an input its own data replaces) and return a
+  // parameter to the stage's default.
+  io::write_file_atomic(dir / "variant.yaml", R"(pipeline: variant
+extends: base.yaml
+stages:
+  x: {with: {offset: ~}}
+  f: {in: {in: ~}}
+)");
+  Diagnostics d;
+  PipelineDecl decl = load_pipeline(dir / "variant.yaml", d);
+  ASSERT_TRUE(d.empty()) << d.str();
+  EXPECT_EQ(decl.find("f")->in.count("in"), 0u);
+  EXPECT_EQ(decl.find("x")->with.count("offset"), 0u);
+  EXPECT_EQ(decl.find("x")->with.count("n"), 1u);
+  auto registry = pipe_test::make_test_registry();
+  Graph g = build_graph(decl, *registry);
+  EXPECT_EQ(g.find("x")->params["offset"], 0.0) << "the stage's default";
+
+  // Dropping what no parent set is a mistake worth naming.
+  io::write_file_atomic(dir / "wrong.yaml", "pipeline: wrong\nextends: base.yaml\nstages:\n  g: {use: test.fail, in: {in: ~}}\n");
+  Diagnostics d2;
+  load_pipeline(dir / "wrong.yaml", d2);
+  EXPECT_NE(d2.str().find("wrong.yaml:4:28: error: input 'in' of stage 'g' is dropped (~) but no parent graph connects it"),
+            std::string::npos)
+      << d2.str();
+}
+
 TEST(Validation, ExtendsLoopIsAnError) {
   pipe_test::TempDir dir;
   io::write_file_atomic(dir / "a.yaml", "extends: b.yaml\nstages: {}\n");

@@ -127,6 +127,15 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
   ASSERT_EQ(changed.exit_code, 0) << changed.output;
   EXPECT_EQ(stages_with_status(changed.output, "ran"), (std::set<std::string>{"mirror_bottle1", "table1"}))
       << changed.output;
+
+  // The same recordings read from a directory, as a user's own would be: the readers make what
+  // they made from the simulator's directory, so everything after them comes from the cache.
+  const std::string recordings = (dir / "cold" / "artifacts" / "simulate" / "recordings").string();
+  const auto own = pipe_test::run_pipe("run " + (pipelines_dir() / "mirroring-recordings.yaml").string() + cache +
+                                       " --out " + (dir / "own").string() + " --set glove.path=" + recordings +
+                                       " --set vicon.path=" + recordings);
+  ASSERT_EQ(own.exit_code, 0) << own.output;
+  EXPECT_EQ(stages_with_status(own.output, "ran"), (std::set<std::string>{"glove", "vicon"})) << own.output;
 }
 
 TEST(Pipelines, TopDownCompatibilityRunsOnTheRealRecordings) {

@@ -78,7 +78,10 @@ StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::No
         d.error(mark_of(v, file), "'with' takes a map of parameter values");
         continue;
       }
-      for (const auto& [pk, pv] : entries(v, file, "parameter", d)) s.with[pk.Scalar()] = ParamInput{pv, mark_of(pk, file), base_dir};
+      for (const auto& [pk, pv] : entries(v, file, "parameter", d)) {
+        if (pv.IsNull()) s.dropped_params[pk.Scalar()] = mark_of(pk, file);
+        else s.with[pk.Scalar()] = ParamInput{pv, mark_of(pk, file), base_dir};
+      }
     } else if (key == "in") {
       if (v.IsNull()) continue;
       if (!v.IsMap()) {
@@ -86,6 +89,10 @@ StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::No
         continue;
       }
       for (const auto& [ik, iv] : entries(v, file, "input", d)) {
+        if (iv.IsNull()) {
+          s.dropped_inputs[ik.Scalar()] = mark_of(ik, file);
+          continue;
+        }
         std::vector<InputRef> refs;
         parse_input_refs(iv, file, refs, d);
         s.in[ik.Scalar()] = std::move(refs);
@@ -106,6 +113,8 @@ void merge_stage(StageDecl& base, StageDecl&& over) {
     base.with.clear();
   }
   base.mark = over.mark;
+  for (const auto& [k, m] : over.dropped_params) base.with.erase(k);
+  for (const auto& [k, m] : over.dropped_inputs) base.in.erase(k), base.in_marks.erase(k);
   for (auto& [k, v] : over.with) base.with[k] = std::move(v);
   for (auto& [k, v] : over.in) base.in[k] = std::move(v);
   for (auto& [k, v] : over.in_marks) base.in_marks[k] = v;
@@ -178,6 +187,10 @@ PipelineDecl parse_document(const YAML::Node& root, const std::string& file, con
         if (existing != p.stages.end()) merge_stage(*existing, std::move(decl));
         else {
           if (decl.use.empty()) d.error(sm, fmt::format("stage '{}' has no 'use:' naming its stage type", id));
+          for (const auto& [k, m] : decl.dropped_inputs)
+            d.error(m, fmt::format("input '{}' of stage '{}' is dropped (~) but no parent graph connects it", k, id));
+          for (const auto& [k, m] : decl.dropped_params)
+            d.error(m, fmt::format("parameter '{}' of stage '{}' is dropped (~) but no parent graph sets it", k, id));
           p.stages.push_back(std::move(decl));
         }
       }

@@ -38,6 +38,8 @@ struct StageDecl {
   std::map<std::string, ParamInput> with;
   std::map<std::string, std::vector<InputRef>> in;
   std::map<std::string, Mark> in_marks;
+  // `port: ~` under `in:` and `name: ~` under `with:`: drop what a parent graph set.
+  std::map<std::string, Mark> dropped_inputs, dropped_params;
 };
 
 struct PipelineDecl {
