@@ -2,9 +2,9 @@
 
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
 
 #include <pipe/error.h>
+#include <pipe/parallel.h>
 
 #include <fmt/format.h>
 

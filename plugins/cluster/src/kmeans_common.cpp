@@ -1,8 +1,8 @@
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
 
 #include <pipe/error.h>
+#include <pipe/parallel.h>
 
 #include <cblas.h>
 #include <fmt/format.h>

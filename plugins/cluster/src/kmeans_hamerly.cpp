@@ -11,7 +11,8 @@
 // Centroid sums are updated incrementally from the points that changed cluster.
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
+
+#include <pipe/parallel.h>
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,8 @@
 // are settled high up, so a step costs far less than n * k distances.
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
+
+#include <pipe/parallel.h>
 
 #include <algorithm>
 #include <limits>

@@ -5,9 +5,9 @@
 // it would do alone, so its centres do not depend on how many restarts share the scan.
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
 
 #include <pipe/error.h>
+#include <pipe/parallel.h>
 
 #include <fmt/format.h>
 

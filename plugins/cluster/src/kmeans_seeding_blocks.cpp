@@ -7,9 +7,9 @@
 // points; the candidate that lowers the potential most is kept.
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
 
 #include <pipe/error.h>
+#include <pipe/parallel.h>
 
 #include <fmt/format.h>
 
