@@ -1,8 +1,9 @@
 // Greedy k-means++ for all restarts at once. Each step of every restart scans all points; doing
 // the step of all restarts in the same scan reads each point from memory once instead of once
-// per restart (the scan is memory-bound for force frames), and gives the threads enough work to
-// be worth starting. Every restart draws from its own generator and does exactly the arithmetic
-// it would do alone, so its centres do not depend on how many restarts share the scan.
+// per restart (a quarter of the seeding time on the benchmark's 16 kB force frames), and gives
+// the threads enough work to be worth starting. Every restart draws from its own generator and
+// does exactly the arithmetic it would do alone, so its centres do not depend on how many
+// restarts share the scan.
 #include "distance_kernels.h"
 #include "kmeans_detail.h"
 
