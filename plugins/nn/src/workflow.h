@@ -7,6 +7,7 @@
 #include "planner.h"
 #include "samples.h"
 
+#include <string>
 #include <vector>
 
 namespace pipeline::nn {
@@ -19,18 +20,42 @@ Eigen::MatrixXd autoencoder_rows(const HumanSamples& human, const std::vector<in
 PlannerSamples planner_samples(const Autoencoder& autoencoder, const HumanSamples& human,
                                const std::vector<int64_t>& windows);
 
+// What the embodiment mapping regresses on (eq. 9). A robot post-condition of an (action, next
+// action) cell is "equivalent" to every human post-condition of that cell, so eq. 9 averaged over
+// the random one-to-one pairing is, up to a constant, the squared distance to the cell's mean
+// embedding: `CellMean` trains on that mean and `Paired` on the random partner, as the original
+// code does. On the shared data 60 % of the embedding's variance lies within cells, so a partner
+// is mostly noise that a 256-unit network learns by heart.
+enum class EmbodimentTargets { CellMean, Paired };
+EmbodimentTargets parse_embodiment_targets(const std::string& name);
+
 // Robot/human pairs for the embodiment mapping and their split (indices into the pair list).
 struct EmbodimentData {
   Pairing pairing;
   Split split;
-  Eigen::MatrixXd robot;  // one row per pair: the robot post-condition state
-  Eigen::MatrixXd code;   // one row per pair: the paired human embedding
+  Eigen::MatrixXd robot;      // one row per pair: the robot post-condition state
+  Eigen::MatrixXd code;       // one row per pair: the paired human embedding
+  Eigen::MatrixXd cell_mean;  // one row per pair: the mean embedding of its cell (see embodiment_data)
   std::vector<int> current, next;
+  const Eigen::MatrixXd& targets(EmbodimentTargets t) const { return t == EmbodimentTargets::CellMean ? cell_mean : code; }
 };
 // Pairs robot samples with human windows of the same (action, next action); `human_windows`
-// restricts the candidates (e.g. to the autoencoder's training windows).
+// restricts the candidates (e.g. to the autoencoder's training windows). A cell's mean embedding
+// leaves out the partners of test pairs, so no test target reaches training; a cell whose every
+// window is such a partner (only test pairs then) averages those partners.
 EmbodimentData embodiment_data(const Autoencoder& autoencoder, const HumanSamples& human,
                                const std::vector<int64_t>& human_windows, const RobotSamples& robot,
                                double test_fraction, double validation_fraction, uint64_t seed);
+
+// Held-out figures of a mapping on the pairs `rows`, each against a constant predictor fitted on
+// the training pairs' targets of the same kind (their mean, the best constant in squared error).
+struct EmbodimentScores {
+  double residual = 0;           // mean squared distance to the paired human embeddings
+  double constant_residual = 0;  // ... of the mean paired embedding of the training pairs
+  double cell_mean_residual = 0;           // mean squared distance to the pairs' cell means
+  double cell_mean_constant_residual = 0;  // ... of the mean cell-mean target of the training pairs
+};
+EmbodimentScores embodiment_scores(const Eigen::MatrixXd& mapped, const EmbodimentData& data,
+                                   const std::vector<int64_t>& rows);
 
 }  // namespace pipeline::nn

@@ -18,6 +18,7 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 
 namespace pipeline::nn {
@@ -106,55 +107,94 @@ TEST_F(NnAcceptance, NextActionAccuracyThroughTheEmbedding) {
   EXPECT_GT(mean.network, mean.pca_lr - 0.06);
 }
 
-// Fails on the shared data (held-out residual 0.113 against 0.092 for the constant predictor on
-// split 0): the robot's 7 numbers do not yet predict the paired human embedding; kept disabled
-// and reported rather than weakened.
-TEST_F(NnAcceptance, DISABLED_EmbodimentResidualBelowAConstantPredictor) {
+// Eq. 9 on held-out robot/human pairs of two splits. The residual is measured against each test
+// robot sample's paired human embedding, exactly as before the mapping was trained on cell means,
+// and compared with the best constant of either kind of training target; it must also beat the
+// constant against the cell means, and mapped robot states must tell the planner more than the
+// current action alone does.
+TEST_F(NnAcceptance, EmbodimentResidualBelowAConstantPredictor) {
   const HumanSamples& h = *human_;
-  const uint64_t seed = 0;
-  const Split s = split_indices(h.size(), 0.2, 0.2, seed);
-  AutoencoderOptions ao;
-  ao.seed = 100 + seed;
-  ao.training.learning_rate = 3e-3;
-  ao.training.max_epochs = 1500;
-  ao.training.patience = 100;
-  const Autoencoder encoder(
-      train_autoencoder(autoencoder_rows(h, s.train, true), autoencoder_rows(h, s.validation, true), ao).network);
-  PlannerOptions po;
-  po.seed = 200 + seed;
-  po.training.learning_rate = 3e-3;
-  po.training.max_epochs = 3000;
-  po.training.patience = 150;
-  const Planner planner(train_planner(planner_samples(encoder, h, s.train), planner_samples(encoder, h, s.validation), po).network);
-  {
-      // Embodiment mapping on the shared robot trials, paired with these human embeddings.
-      const RobotSamples robot = read_robot_trials(pipe_test::openbottle_dir() / "robot", "success");
-      std::vector<int64_t> all(h.size());
-      for (size_t i = 0; i < h.size(); ++i) all[i] = static_cast<int64_t>(i);
-      const EmbodimentData d = embodiment_data(encoder, h, all, robot, 0.2, 0.2, seed);
-      EXPECT_TRUE(d.pairing.unmatched.empty());
-      EXPECT_GT(d.pairing.robot.size(), 260u);
-      EmbodimentOptions eo;
-      eo.seed = 500;
-      eo.training.learning_rate = 1e-3;
-      eo.training.batch_size = 32;
-      eo.training.max_epochs = 3000;
-      eo.training.patience = 200;
-      const Embodiment mapping(train_embodiment(select_rows(d.robot, d.split.train), select_rows(d.code, d.split.train),
-                                                select_rows(d.robot, d.split.validation),
-                                                select_rows(d.code, d.split.validation), eo)
-                                   .network);
-      const Eigen::MatrixXd target = select_rows(d.code, d.split.test);
-      const Eigen::MatrixXd mapped = mapping.map(select_rows(d.robot, d.split.test));
-      const double residual = (mapped - target).array().square().mean();
-      const double constant =
-          (target.rowwise() - select_rows(d.code, d.split.train).colwise().mean()).array().square().mean();
-      const std::vector<int> cur = select(d.current, d.split.test), nxt = select(d.next, d.split.test);
-      const double chain = accuracy(nxt, planner.predict(mapped, cur));
-      std::cout << "embodiment: held-out residual " << residual << " vs constant predictor " << constant
-                << "; next-action accuracy of mapped robot states " << chain << " (" << nxt.size() << " pairs)\n";
-      EXPECT_LT(residual, constant);
+  const RobotSamples robot = read_robot_trials(pipe_test::openbottle_dir() / "robot", "success");
+  for (uint64_t seed : {0, 1}) {
+    const Split s = split_indices(h.size(), 0.2, 0.2, seed);
+    AutoencoderOptions ao;
+    ao.seed = 100 + seed;
+    ao.training.learning_rate = 3e-3;
+    ao.training.max_epochs = 1500;
+    ao.training.patience = 100;
+    const Autoencoder encoder(
+        train_autoencoder(autoencoder_rows(h, s.train, true), autoencoder_rows(h, s.validation, true), ao).network);
+    PlannerOptions po;
+    po.seed = 200 + seed;
+    po.training.learning_rate = 3e-3;
+    po.training.max_epochs = 3000;
+    po.training.patience = 150;
+    const Planner planner(
+        train_planner(planner_samples(encoder, h, s.train), planner_samples(encoder, h, s.validation), po).network);
+
+    std::vector<int64_t> all(h.size());
+    for (size_t i = 0; i < h.size(); ++i) all[i] = static_cast<int64_t>(i);
+    const EmbodimentData d = embodiment_data(encoder, h, all, robot, 0.2, 0.2, seed);
+    EXPECT_TRUE(d.pairing.unmatched.empty());
+    EXPECT_GT(d.pairing.robot.size(), 260u);
+    // No test pair's human partner contributes to a training target.
+    for (int64_t p : d.split.test) {
+      Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(d.code.cols());
+      int n = 0;
+      for (size_t i = 0; i < h.size(); ++i) {
+        const bool partner = std::any_of(d.split.test.begin(), d.split.test.end(),
+                                         [&](int64_t q) { return d.pairing.human[static_cast<size_t>(q)] == static_cast<int64_t>(i); });
+        if (!partner && h.current[i] == d.current[static_cast<size_t>(p)] && h.next[i] == d.next[static_cast<size_t>(p)]) {
+          sum += encoder.encode(h.post.row(static_cast<Eigen::Index>(i))).row(0);
+          ++n;
+        }
+      }
+      ASSERT_GT(n, 0);
+      EXPECT_LT((d.cell_mean.row(p) - sum / n).cwiseAbs().maxCoeff(), 1e-6);
     }
+
+    // The stage's defaults: cell-mean targets, the original code's L2 penalty of 1e-3.
+    EmbodimentOptions eo;
+    eo.seed = 500 + seed;
+    eo.training.learning_rate = 1e-3;
+    eo.training.weight_decay = 1e-3;
+    eo.training.batch_size = 32;
+    eo.training.max_epochs = 3000;
+    eo.training.patience = 200;
+    const Embodiment mapping(train_embodiment(select_rows(d.robot, d.split.train), select_rows(d.cell_mean, d.split.train),
+                                              select_rows(d.robot, d.split.validation),
+                                              select_rows(d.cell_mean, d.split.validation), eo)
+                                 .network);
+    const Eigen::MatrixXd mapped = mapping.map(select_rows(d.robot, d.split.test));
+    const auto residual_to = [&](const Eigen::MatrixXd& targets, const Eigen::RowVectorXd& prediction) {
+      return (select_rows(targets, d.split.test).rowwise() - prediction).array().square().mean();
+    };
+    const Eigen::MatrixXd paired_test = select_rows(d.code, d.split.test), cell_test = select_rows(d.cell_mean, d.split.test);
+    const double residual = (mapped - paired_test).array().square().mean();
+    const double cell_residual = (mapped - cell_test).array().square().mean();
+    const Eigen::RowVectorXd paired_constant = select_rows(d.code, d.split.train).colwise().mean();
+    const Eigen::RowVectorXd cell_constant = select_rows(d.cell_mean, d.split.train).colwise().mean();
+    const double constant = std::min(residual_to(d.code, paired_constant), residual_to(d.code, cell_constant));
+    const double cell_constant_residual = residual_to(d.cell_mean, cell_constant);
+
+    const std::vector<int> cur = select(d.current, d.split.test), nxt = select(d.next, d.split.test);
+    const double chain = accuracy(nxt, planner.predict(mapped, cur));
+    const double current_only = accuracy(nxt, current_action_baseline(select(h.current, s.train), select(h.next, s.train), cur));
+    std::cout << "embodiment, split " << seed << ": held-out residual " << residual << " vs constant predictor "
+              << constant << "; against cell means " << cell_residual << " vs " << cell_constant_residual
+              << "; next-action accuracy of mapped robot states " << chain << ", current action alone " << current_only
+              << " (" << nxt.size() << " pairs)\n";
+    EXPECT_LT(residual, constant) << "split " << seed;
+    EXPECT_LT(cell_residual, 0.75 * cell_constant_residual) << "split " << seed;
+    EXPECT_GT(chain, current_only) << "split " << seed;
+
+    // The stage's scores are these figures.
+    const EmbodimentScores scores = embodiment_scores(mapped, d, d.split.test);
+    EXPECT_NEAR(scores.residual, residual, 1e-12);
+    EXPECT_NEAR(scores.cell_mean_residual, cell_residual, 1e-12);
+    EXPECT_NEAR(scores.cell_mean_constant_residual, cell_constant_residual, 1e-12);
+    EXPECT_NEAR(scores.constant_residual, residual_to(d.code, paired_constant), 1e-12);
+  }
 }
 
 }  // namespace

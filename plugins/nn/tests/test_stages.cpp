@@ -67,7 +67,26 @@ TEST(NnStages, TrainAllThreeAndMakeTheBottomUpTerm) {
        {"planner", {planner.get<NextActionPlanner>("planner")}},
        {"robot", {robot}}},
       quick, 1, artifacts / "embodiment");
-  EXPECT_GT(embodiment.get<Json>("metrics")->json["pairs"]["test"].get<int>(), 40);
+  const auto& em = embodiment.get<Json>("metrics")->json;
+  EXPECT_GT(em["pairs"]["test"].get<int>(), 40);
+  EXPECT_EQ(em["targets"], "cell_mean");
+  for (const char* figure : {"residual", "constant_predictor_residual", "cell_mean_residual",
+                             "cell_mean_constant_predictor_residual", "mapped_next_action_accuracy",
+                             "current_action_next_action_accuracy"})
+    EXPECT_TRUE(em.contains(figure)) << figure;
+  // A cell mean lies closer to the overall mean than single windows do.
+  EXPECT_LT(em["cell_mean_constant_predictor_residual"].get<double>(), em["constant_predictor_residual"].get<double>());
+  const ::pipeline::testing::Inputs embodiment_inputs = {{"windows", {windows}},
+                                                         {"autoencoder", {planner.get<TactileAutoencoder>("embedding")}},
+                                                         {"planner", {planner.get<NextActionPlanner>("planner")}},
+                                                         {"robot", {robot}}};
+  nlohmann::json paired = quick;
+  paired["targets"] = "paired";
+  EXPECT_EQ(::pipeline::testing::run_stage(embodiment_stage, embodiment_inputs, paired).get<Json>("metrics")->json["targets"],
+            "paired");
+  paired["targets"] = "nearest";
+  EXPECT_THAT([&] { ::pipeline::testing::run_stage(embodiment_stage, embodiment_inputs, paired); },
+              ThrowsMessage<Error>(HasSubstr("targets")));
 
   MakeBottomUp bottom_up;
   const auto term = ::pipeline::testing::run_stage(bottom_up, {{"planner", {planner.get<NextActionPlanner>("planner")}},

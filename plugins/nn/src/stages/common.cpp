@@ -13,7 +13,7 @@ namespace pipeline::nn {
 TrainingStage::TrainingStage(std::string name, std::string doc, Defaults d)
     : Stage(std::move(name), std::move(doc)),
       learning_rate(param("learning_rate", d.learning_rate, "Adam step size.").range(1e-6, 1.0)),
-      weight_decay(param("weight_decay", 0.0, "Adam L2 penalty on all parameters.").range(0, 1)),
+      weight_decay(param("weight_decay", d.weight_decay, "Adam L2 penalty on all parameters.").range(0, 1)),
       batch_size(param<int64_t>("batch_size", d.batch_size, "Minibatch size.").range(1, 100000)),
       max_epochs(param<int64_t>("max_epochs", d.max_epochs, "Cap on passes over the training set.").range(1, 1000000)),
       patience(param<int64_t>("patience", d.patience, "Stop after this many epochs without a better validation loss.")

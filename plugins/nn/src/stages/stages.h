@@ -22,6 +22,7 @@ class TrainingStage : public Stage {
     int64_t batch_size;
     int64_t max_epochs;
     int64_t patience;
+    double weight_decay = 0.0;
   };
   TrainingStage(std::string name, std::string doc, Defaults d);
 
@@ -90,6 +91,11 @@ struct TrainEmbodiment : TrainingStage {
   Output<Table> loss_curve = output<Table>("loss_curve", "Training and validation loss per epoch.");
   Param<std::vector<int64_t>> hidden = param<std::vector<int64_t>>("hidden", {256}, "Hidden widths (paper: 7 -> 256 -> 8).").range(1, 4096);
   Param<std::string> activation = param("activation", "relu", "Non-linearity of hidden layers.").choices({"sigmoid", "tanh", "relu"});
+  Param<std::string> targets =
+      param("targets", "cell_mean",
+            "Regression target of a robot sample: the mean embedding of the human windows of its (action, next "
+            "action) cell, or one randomly paired window of that cell as in the original code.")
+          .choices({"cell_mean", "paired"});
   void run(Context& ctx) const override;
 };
 

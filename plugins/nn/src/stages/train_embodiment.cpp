@@ -1,4 +1,5 @@
 #include "actions.h"
+#include "baselines.h"
 #include "common.h"
 #include "embodiment.h"
 #include "workflow.h"
@@ -13,11 +14,14 @@ TrainEmbodiment::TrainEmbodiment()
     : TrainingStage("nn.train_embodiment",
                     "Learns the embodiment mapping s_h = phi_hat(s_r) (feeling-the-force paper, section IV-C c, Fig. 7c, "
                     "eq. 9): a network 7 -> 256 -> 8 from the robot's wrist wrench and gripper reading at an action's "
-                    "post-condition to the autoencoder embedding of a human post-condition of the same action and "
-                    "next action, paired one-to-one per (action, next action) cell. Pairs are split into train, "
-                    "validation and test; reports the test residual against a constant predictor (the mean training "
-                    "target) and the planner's next-action accuracy on mapped robot test states.",
-                    {1e-3, 32, 5000, 200}) {}
+                    "post-condition to the autoencoder embedding of the human post-conditions of the same action and "
+                    "next action. Robot samples are paired one-to-one with human windows per (action, next action) "
+                    "cell and the pairs split into train, validation and test; by default each pair is trained "
+                    "towards its cell's mean embedding (eq. 9 in expectation over the pairing), with the original "
+                    "code's L2 penalty. Reports the test residual against the paired human embeddings and against "
+                    "the cell means, each beside a constant predictor (the mean training target), and the planner's "
+                    "next-action accuracy on mapped robot test states.",
+                    {1e-3, 32, 5000, 200, 1e-3}) {}
 
 void TrainEmbodiment::run(Context& ctx) const {
   const TorchThreads threads(ctx);
@@ -42,9 +46,10 @@ void TrainEmbodiment::run(Context& ctx) const {
   options.seed = ctx.rng()();
 
   const auto& s = data.split;
+  const Eigen::MatrixXd& target = data.targets(parse_embodiment_targets(ctx.param(targets)));
   const auto start = std::chrono::steady_clock::now();
-  EmbodimentResult result = train_embodiment(select_rows(data.robot, s.train), select_rows(data.code, s.train),
-                                             select_rows(data.robot, s.validation), select_rows(data.code, s.validation),
+  EmbodimentResult result = train_embodiment(select_rows(data.robot, s.train), select_rows(target, s.train),
+                                             select_rows(data.robot, s.validation), select_rows(target, s.validation),
                                              options, epoch_reporter(ctx, options.training.max_epochs, "embodiment"));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -56,22 +61,28 @@ void TrainEmbodiment::run(Context& ctx) const {
                       {"best_epoch", result.curve.best_epoch + 1},
                       {"stopped_early", result.curve.stopped_early},
                       {"training_seconds", seconds},
+                      {"targets", ctx.param(targets)},
                       {"validation_residual", result.curve.best_validation()}};
   const auto& evaluated = s.test.empty() ? s.validation : s.test;
   m["evaluated_on"] = s.test.empty() ? "validation" : "test";
-  const Eigen::MatrixXd robot_test = select_rows(data.robot, evaluated), code_test = select_rows(data.code, evaluated);
-  const Eigen::MatrixXd mapped = trained.map(robot_test);
-  const Eigen::RowVectorXd constant = select_rows(data.code, s.train).colwise().mean();
-  m["residual"] = (mapped - code_test).array().square().mean();
-  m["constant_predictor_residual"] = (code_test.rowwise() - constant).array().square().mean();
+  const Eigen::MatrixXd mapped = trained.map(select_rows(data.robot, evaluated));
+  const EmbodimentScores scores = embodiment_scores(mapped, data, evaluated);
+  m["residual"] = scores.residual;
+  m["constant_predictor_residual"] = scores.constant_residual;
+  m["cell_mean_residual"] = scores.cell_mean_residual;
+  m["cell_mean_constant_predictor_residual"] = scores.cell_mean_constant_residual;
   const std::vector<int> current = select(data.current, evaluated), next = select(data.next, evaluated);
   m["mapped_next_action_accuracy"] = accuracy(next, planner_network.predict(mapped, current));
-  m["human_code_next_action_accuracy"] = accuracy(next, planner_network.predict(code_test, current));
+  m["current_action_next_action_accuracy"] =
+      accuracy(next, current_action_baseline(human.current, human.next, current));
+  m["human_code_next_action_accuracy"] =
+      accuracy(next, planner_network.predict(select_rows(data.code, evaluated), current));
   result.network.description["training"]["metrics"] = m;
-  ctx.log().info("embodiment: {} epochs in {:.1f} s, test residual {:.4g} (constant predictor {:.4g}), next-action "
-                 "accuracy of mapped states {:.3f}",
-                 m["epochs"].get<size_t>(), seconds, m["residual"].get<double>(),
-                 m["constant_predictor_residual"].get<double>(), m["mapped_next_action_accuracy"].get<double>());
+  ctx.log().info("embodiment: {} epochs in {:.1f} s, test residual {:.4g} (constant predictor {:.4g}), against cell "
+                 "means {:.4g} ({:.4g}), next-action accuracy of mapped states {:.3f}",
+                 m["epochs"].get<size_t>(), seconds, scores.residual, scores.constant_residual,
+                 scores.cell_mean_residual, scores.cell_mean_constant_residual,
+                 m["mapped_next_action_accuracy"].get<double>());
   write_loss_artifacts(ctx, result.curve, "embodiment mapping: mean squared residual in the embedding");
 
   auto value = std::make_shared<EmbodimentMapping>();
