@@ -45,6 +45,7 @@ EmbodimentOptions embodiment_options() {
   o.training.batch_size = 32;
   o.training.max_epochs = 5000;
   o.training.patience = 200;
+  o.training.weight_decay = 1e-3;
   return o;
 }
 
@@ -63,9 +64,10 @@ Trained& trained() {
     std::vector<int64_t> all(t.human.size());
     for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int64_t>(i);
     t.pairs = embodiment_data(ae, t.human, all, t.robot, 0.2, 0.2, 0);
-    t.embodiment = train_embodiment(select_rows(t.pairs.robot, t.pairs.split.train), select_rows(t.pairs.code, t.pairs.split.train),
+    t.embodiment = train_embodiment(select_rows(t.pairs.robot, t.pairs.split.train),
+                                    select_rows(t.pairs.cell_mean, t.pairs.split.train),
                                     select_rows(t.pairs.robot, t.pairs.split.validation),
-                                    select_rows(t.pairs.code, t.pairs.split.validation), embodiment_options());
+                                    select_rows(t.pairs.cell_mean, t.pairs.split.validation), embodiment_options());
     return t;
   }();
   return t;
@@ -109,8 +111,8 @@ void BM_TrainEmbodiment(benchmark::State& state) {
   const auto& p = t.pairs;
   size_t epochs = 0;
   for (auto _ : state)
-    epochs = train_embodiment(select_rows(p.robot, p.split.train), select_rows(p.code, p.split.train),
-                              select_rows(p.robot, p.split.validation), select_rows(p.code, p.split.validation),
+    epochs = train_embodiment(select_rows(p.robot, p.split.train), select_rows(p.cell_mean, p.split.train),
+                              select_rows(p.robot, p.split.validation), select_rows(p.cell_mean, p.split.validation),
                               embodiment_options())
                  .curve.train.size();
   state.counters["epochs"] = static_cast<double>(epochs);

@@ -87,7 +87,9 @@ struct TrainEmbodiment : TrainingStage {
   Input<NextActionPlanner> planner = input<NextActionPlanner>("planner", "Evaluates mapped robot states (metrics only).");
   Input<Table> robot = input<Table>("robot", "Robot samples as nn.read_robot writes them.");
   Output<EmbodimentMapping> mapping = output<EmbodimentMapping>("mapping", "The trained embodiment mapping.");
-  Output<Json> metrics = output<Json>("metrics", "Test residual against a constant predictor, next-action accuracy of mapped states.");
+  Output<Json> metrics = output<Json>("metrics",
+                                      "Test residuals (against paired windows and cell means) beside constant "
+                                      "predictors; next-action accuracy of mapped states and of the current action alone.");
   Output<Table> loss_curve = output<Table>("loss_curve", "Training and validation loss per epoch.");
   Param<std::vector<int64_t>> hidden = param<std::vector<int64_t>>("hidden", {256}, "Hidden widths (paper: 7 -> 256 -> 8).").range(1, 4096);
   Param<std::string> activation = param("activation", "relu", "Non-linearity of hidden layers.").choices({"sigmoid", "tanh", "relu"});

@@ -44,6 +44,8 @@ struct PIPE_VOCAB_API NextActionPlanner : Value {
 };
 
 // Robot state (Fx, Fy, Fz, Tx, Ty, Tz, gripper) -> human embedding: forward(x: N x 7) -> N x embedding.
+// Units as in robot/*.csv: N, N m, and the gripper's raw position register (0..255; 12 open, about
+// 98-137 closed on a cap), not the original code's reading / 255.
 struct PIPE_VOCAB_API EmbodimentMapping : Value {
   PIPE_VALUE_TYPE("EmbodimentMapping");
   ~EmbodimentMapping() override;
