@@ -24,7 +24,7 @@ PlannerSamples planner_samples(const Autoencoder& autoencoder, const HumanSample
 // action) cell is "equivalent" to every human post-condition of that cell, so eq. 9 averaged over
 // the random one-to-one pairing is, up to a constant, the squared distance to the cell's mean
 // embedding: `CellMean` trains on that mean and `Paired` on the random partner, as the original
-// code does. On the shared data 60 % of the embedding's variance lies within cells, so a partner
+// code does. On the shared data about 60 % of the embedding's variance lies within cells, so a partner
 // is mostly noise that a 256-unit network learns by heart.
 enum class EmbodimentTargets { CellMean, Paired };
 EmbodimentTargets parse_embodiment_targets(const std::string& name);
