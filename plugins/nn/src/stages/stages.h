@@ -22,6 +22,7 @@ class TrainingStage : public Stage {
     int64_t batch_size;
     int64_t max_epochs;
     int64_t patience;
+    double weight_decay = 0.0;
   };
   TrainingStage(std::string name, std::string doc, Defaults d);
 
@@ -86,10 +87,17 @@ struct TrainEmbodiment : TrainingStage {
   Input<NextActionPlanner> planner = input<NextActionPlanner>("planner", "Evaluates mapped robot states (metrics only).");
   Input<Table> robot = input<Table>("robot", "Robot samples as nn.read_robot writes them.");
   Output<EmbodimentMapping> mapping = output<EmbodimentMapping>("mapping", "The trained embodiment mapping.");
-  Output<Json> metrics = output<Json>("metrics", "Test residual against a constant predictor, next-action accuracy of mapped states.");
+  Output<Json> metrics = output<Json>("metrics",
+                                      "Test residuals (against paired windows and cell means) beside constant "
+                                      "predictors; next-action accuracy of mapped states and of the current action alone.");
   Output<Table> loss_curve = output<Table>("loss_curve", "Training and validation loss per epoch.");
   Param<std::vector<int64_t>> hidden = param<std::vector<int64_t>>("hidden", {256}, "Hidden widths (paper: 7 -> 256 -> 8).").range(1, 4096);
   Param<std::string> activation = param("activation", "relu", "Non-linearity of hidden layers.").choices({"sigmoid", "tanh", "relu"});
+  Param<std::string> targets =
+      param("targets", "cell_mean",
+            "Regression target of a robot sample: the mean embedding of the human windows of its (action, next "
+            "action) cell, or one randomly paired window of that cell as in the original code.")
+          .choices({"cell_mean", "paired"});
   void run(Context& ctx) const override;
 };
 
