@@ -284,7 +284,7 @@ Eigen::VectorXd SimulatedBottle::observation() const {
   Eigen::VectorXd o = Eigen::VectorXd::Zero(7);
   if (log_.empty()) return o;
   o.head<6>() = log_.back().wrench;
-  o[6] = log_.back().gripper / 255.0;
+  o[6] = log_.back().gripper;
   return o;
 }
 

@@ -178,7 +178,7 @@ Eigen::VectorXd BaxterRosExecutor::observation() const {
     std::lock_guard<std::mutex> lock(state_->mutex);
     o.head<6>() = state_->wrench;
   }
-  o(6) = gripper_reading_now() / 255.0;
+  o(6) = gripper_reading_now();
   return o;
 }
 

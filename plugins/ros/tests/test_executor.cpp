@@ -208,7 +208,7 @@ TEST_F(RosExecutor, EveryCommandArrivesInOrderAtTheCommandedRate) {
   while (Clock::now() < settled && e->observation()(2) != -20.0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const Eigen::VectorXd o = e->observation();
   EXPECT_EQ(o(2), -20.0);             // Fz of the gripping robot
-  EXPECT_DOUBLE_EQ(o(6), 255 / 255.0);  // gripper reading, closed
+  EXPECT_DOUBLE_EQ(o(6), 255.0);  // gripper reading, closed, in the recordings' units
   Eigen::Matrix<double, 1, 7> last = t.positions.row(119);
   while (Clock::now() < settled && (e->joints().transpose() - last).cwiseAbs().maxCoeff() > 0)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -44,7 +44,8 @@ class PIPE_VOCAB_API Executor {
   virtual Eigen::Isometry3d grasp_pose() const = 0;
   // Executes the trajectory (starting at joints()), appending one sample per step to log().
   virtual void run(const JointTrajectory& trajectory) = 0;
-  // The robot's haptic observation (Fx..Tz, gripper / 255), the papers' 7 numbers.
+  // The robot's haptic observation, the papers' 7 numbers: Fx..Tz (N, N m) and the gripper reading
+  // in the recordings' units (robot/*.csv: 12 open, about 100-140 closed on a cap).
   virtual Eigen::VectorXd observation() const = 0;
   virtual const std::vector<SensorSample>& log() const = 0;
   // Whether the lid is off. A real backend asks the operator (the original's verdict).

@@ -26,7 +26,8 @@ struct PIPE_VOCAB_API TopDownTerm : Value {
 
 // p(next action | robot haptic observation, current action), from the embodiment mapping and
 // the bottom-up action planner. The observation is the robot state the papers use:
-// Fx, Fy, Fz, Tx, Ty, Tz of the wrist sensor and the gripper opening (7 numbers).
+// Fx, Fy, Fz, Tx, Ty, Tz of the wrist sensor and the gripper reading in the recordings' units
+// (robot/*.csv: 12 open, about 100-140 closed on a cap), as Executor::observation gives them.
 struct PIPE_VOCAB_API BottomUpTerm : Value {
   PIPE_VALUE_TYPE("BottomUpTerm");
   ~BottomUpTerm() override;
