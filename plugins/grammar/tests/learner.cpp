@@ -106,11 +106,25 @@ TEST(GrammarTuLearner, DeterministicOnTheSharedCorpus) {
   EXPECT_EQ(first, second);
 }
 
+TEST(GrammarTuLearner, RestartsAreDeterministicForASeedAndNeverWorse) {
+  const pipeline::Corpus c = shared_corpus();
+  pg::TuLearnerOptions options;
+  const double searched = pg::score_grammar(pg::learn_tu(c, options).grammar, c).score_b;
+  options.restarts = 8;
+  options.seed = 7;
+  const pg::TuLearnerResult first = pg::learn_tu(c, options);
+  EXPECT_EQ(pg::format_jaog_grammar(first.grammar), pg::format_jaog_grammar(pg::learn_tu(c, options).grammar));
+  EXPECT_GE(pg::score_grammar(first.grammar, c).score_b, searched);
+}
+
 TEST(GrammarTuLearner, SharedCorpusAcceptance) {
   pipeline::Corpus c = shared_corpus();
   pg::rename_symbols(c, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
-  pg::TuLearnerOptions options;
-  options.beam_size = 8;  // the plugin's default
+  pg::TuLearnerOptions options;  // the plugin's defaults: beam 8, 32 restarts over the 3 best fragments
+  options.beam_size = 8;
+  options.restarts = 32;
+  options.restart_choices = 3;
+  options.seed = 1;
   const pg::TuLearnerResult r = pg::learn_tu(c, options);
   pipeline::AndOrGrammar jaog = pg::read_jaog_grammar(grammar_dir() / "grammar.txt");
   pg::rename_symbols(jaog, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
@@ -124,14 +138,14 @@ TEST(GrammarTuLearner, SharedCorpusAcceptance) {
   EXPECT_EQ(ours.unparsed, 0u);
   EXPECT_EQ(shared.unparsed, 0u);
   EXPECT_EQ(robot.unparsed, 0u);
-  // The target is Score_B >= both shared jAOG grammars. We reach -305.39 against -304.76
-  // (grammar.txt) and -304.39 (earley_parser_input.txt): within 1.0, not above. This bounds
-  // the shortfall so that a regression shows; see the plugin README.
-  EXPECT_GE(ours.score_b, shared.score_b - 1.0);
-  EXPECT_GE(ours.score_b, robot.score_b - 1.5);
+  // The learner's own objective is at least that of both shared jAOG grammars, same code.
+  EXPECT_GE(ours.score_b, shared.score_b);
+  EXPECT_GE(ours.score_b, robot.score_b);
   EXPECT_GT(ours.score_b, memo.score_b);
-  // Not a memorising grammar: fewer And nodes than distinct sentences, and it generalises.
+  // Not a memorising grammar: it learned fragments, and it generalises, putting probability on
+  // sentences outside the corpus (less likelihood on the corpus than the memorising grammar).
   EXPECT_GT(r.fragments, 3);
+  EXPECT_LT(ours.log_likelihood, memo.log_likelihood - 1.0);
   EXPECT_NEAR(ours.score_b - memo.score_b, r.total_gain, 0.05 * std::fabs(r.total_gain));
   for (const auto& [name, s] : std::vector<std::pair<std::string, pg::GrammarScores>>{
            {"ours", ours}, {"grammar.txt", shared}, {"earley_parser_input.txt", robot}, {"memorising", memo}})

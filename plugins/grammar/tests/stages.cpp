@@ -78,13 +78,22 @@ TEST(GrammarStages, TopDownTermMatchesPredictNext) {
 TEST(GrammarStages, InduceIsDeterministicAndParsesEverySentence) {
   pg::InduceStage induce;
   const auto corpus = shared_corpus();
+  // The restarts draw from the stage's seed: the same seed gives the same grammar.
   auto a = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json::object(), 1);
-  auto b = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json::object(), 2);
+  auto b = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json::object(), 1);
   EXPECT_EQ(pg::format_jaog_grammar(*a.get<pipeline::AndOrGrammar>("grammar")),
             pg::format_jaog_grammar(*b.get<pipeline::AndOrGrammar>("grammar")));
   const json report = a.get<pipeline::Json>("report")->json;
   EXPECT_EQ(report["scores"]["unparsed"], 0);
   EXPECT_GT(report["scores"]["score_b"].get<double>(), report["memorising_scores"]["score_b"].get<double>());
+  // Without restarts the search uses no randomness at all: any seed gives the same grammar.
+  auto c = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json{{"restarts", 0}}, 1);
+  auto d = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json{{"restarts", 0}}, 2);
+  EXPECT_EQ(pg::format_jaog_grammar(*c.get<pipeline::AndOrGrammar>("grammar")),
+            pg::format_jaog_grammar(*d.get<pipeline::AndOrGrammar>("grammar")));
+  // The restarts only ever replace the searched grammar by one of higher Score_B.
+  EXPECT_GE(report["scores"]["score_b"].get<double>(),
+            c.get<pipeline::Json>("report")->json["scores"]["score_b"].get<double>());
 }
 
 TEST(GrammarStages, UpdateShiftsTheUsedOrBranchCounts) {

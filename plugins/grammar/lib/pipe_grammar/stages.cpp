@@ -60,7 +60,7 @@ void attach_hoi(AndOrGrammar& g) {
   }
 }
 
-TuLearnerOptions tu_options(const Context& ctx, const InduceStage& s) {
+TuLearnerOptions tu_options(Context& ctx, const InduceStage& s) {
   TuLearnerOptions o;
   o.alpha = ctx.param(s.alpha);
   o.dl1 = ctx.param(s.dl1);
@@ -69,6 +69,9 @@ TuLearnerOptions tu_options(const Context& ctx, const InduceStage& s) {
   o.context_range = static_cast<int>(ctx.param(s.context_range));
   o.beam_size = static_cast<int>(ctx.param(s.beam_size));
   o.charge_and_node = ctx.param(s.charge_and_node);
+  o.restarts = static_cast<int>(ctx.param(s.restarts));
+  o.restart_choices = static_cast<int>(ctx.param(s.restart_choices));
+  o.seed = ctx.rng()();
   return o;
 }
 
@@ -162,8 +165,9 @@ InduceStage::InduceStage()
             "Induces a T-AOG from a corpus with the learner of Tu et al. (NIPS 2013) that both papers use "
             "(feeling-the-force eq. 6, mirroring eq. 6), as the learning notes specify it: greedy And-Or fragments from "
             "biclusters of the bigram matrix, corpus rewriting, attachment to earlier Or nodes, deterministic tie rules, "
-            "both orders scored, and jAOG's learner beam; or with an ADIOS-style learner (learner: adios). Reports "
-            "Score_A and Score_B of the result and of the memorising grammar.") {}
+            "both orders scored, jAOG's learner beam, then seeded random restarts that keep the grammar of highest "
+            "Score_B; or with an ADIOS-style learner (learner: adios). Reports Score_A and Score_B of the result and of "
+            "the memorising grammar.") {}
 
 void InduceStage::run(Context& ctx) const {
   const auto c = ctx.get(corpus);
@@ -194,6 +198,7 @@ void InduceStage::run(Context& ctx) const {
   ctx.set(report, Json(nlohmann::json{{"learner", ctx.param(learner)},
                                       {"fragments", r.fragments},
                                       {"attachments", r.attachments},
+                                      {"winning_restart", r.restart},
                                       {"total_gain", r.total_gain},
                                       {"trace", r.trace},
                                       {"scores", scores_json(learned)},

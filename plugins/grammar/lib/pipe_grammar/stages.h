@@ -75,6 +75,11 @@ struct InduceStage : Stage {
   Param<int64_t> context_range = param<int64_t>("context_range", 5, "tu: symbols on each side that form a context (K).").range(0, 100);
   Param<int64_t> beam_size = param<int64_t>("beam_size", 8, "tu: learners kept in the learner beam; 1 is jAOG's default greedy search.").range(1, 64);
   Param<bool> charge_and_node = param("charge_and_node", false, "tu: charge the new And node's own two child slots in the prior (jAOG does not).");
+  Param<int64_t> restarts = param<int64_t>("restarts", 32,
+                                           "tu: seeded random restarts after the beam search; each learns one of the "
+                                           "restart_choices best fragments per round, and the grammar of highest Score_B wins. 0: off.")
+                                .range(0, 10000);
+  Param<int64_t> restart_choices = param<int64_t>("restart_choices", 3, "tu: fragments a restart picks from (uniformly) in each round.").range(1, 100);
   Param<double> adios_eta = param("adios_eta", 0.65, "adios: minimum P_R and P_L inside a pattern; maximum continuation ratio at its ends.").range(0, 1);
   Param<int64_t> adios_min_count = param<int64_t>("adios_min_count", 2, "adios: occurrences a pattern or window needs.").range(1, 1000000);
   Param<int64_t> adios_max_length = param<int64_t>("adios_max_length", 4, "adios: longest pattern or generalisation window.").range(2, 50);

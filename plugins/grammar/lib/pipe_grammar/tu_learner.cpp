@@ -1,5 +1,7 @@
 #include "tu_learner.h"
 
+#include "scores.h"
+
 #include <pipe/error.h>
 
 #include <fmt/format.h>
@@ -8,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <random>
 #include <set>
 
 namespace pipeline::grammar {
@@ -675,13 +678,40 @@ TuLearnerResult learn_with_beam(const Corpus& corpus, const TuLearnerOptions& op
   return beam.front().run();
 }
 
+// Restarts of the greedy search along randomly chosen near-best fragments; the best of `first`
+// and the restarts by Score_B. Strictly better wins, so ties keep the earlier grammar.
+TuLearnerResult learn_with_restarts(const Corpus& corpus, const TuLearnerOptions& options, TuLearnerResult first) {
+  const ScoreWeights weights{options.alpha, options.dl1, options.dl2};
+  TuLearnerResult best = std::move(first);
+  double best_score = score_grammar(best.grammar, corpus, weights).score_b;
+  std::mt19937_64 rng(options.seed);
+  for (int r = 0; r < options.restarts; ++r) {
+    Learner learner(corpus, options);
+    for (size_t n; (n = learner.options_this_round()) > 0;) {
+      const size_t k = std::min(n, static_cast<size_t>(options.restart_choices));
+      learner.step_with(std::uniform_int_distribution<size_t>(0, k - 1)(rng));
+    }
+    TuLearnerResult candidate = learner.run();
+    const double score = score_grammar(candidate.grammar, corpus, weights).score_b;
+    if (score > best_score && !same(score, best_score)) {
+      best_score = score;
+      best = std::move(candidate);
+      best.restart = r;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 TuLearnerResult learn_tu(const Corpus& corpus, const TuLearnerOptions& options) {
   if (corpus.sentences.empty()) throw Error("grammar induction: the corpus has no sentences");
   if (options.beam_size < 1) throw Error("grammar induction: beam_size must be at least 1");
-  if (options.beam_size > 1) return learn_with_beam(corpus, options);
-  return Learner(corpus, options).run();
+  if (options.restarts < 0) throw Error("grammar induction: restarts must be >= 0");
+  if (options.restart_choices < 1) throw Error("grammar induction: restart_choices must be at least 1");
+  TuLearnerResult searched = options.beam_size > 1 ? learn_with_beam(corpus, options) : Learner(corpus, options).run();
+  if (options.restarts == 0) return searched;
+  return learn_with_restarts(corpus, options, std::move(searched));
 }
 
 AndOrGrammar memorising_grammar(const Corpus& corpus) {

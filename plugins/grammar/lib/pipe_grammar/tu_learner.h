@@ -4,6 +4,8 @@
 // with the largest gain in log posterior, rewrite the corpus, attach the new And node to earlier
 // Or nodes where that gains, re-reduce upward, and stop when no fragment gains.
 //
+// Beyond the notes: optional seeded random restarts that keep the grammar of highest Score_B.
+//
 // Unlike jAOG it is deterministic (no random seed order, no hash order), breaks every tie by
 // the rules of notes section 10, and scores "x then y" and "y then x" as different fragments.
 #pragma once
@@ -28,6 +30,14 @@ struct TuLearnerOptions {
   bool climb_from_every_cell = false;
   // Learners kept in jAOG's learner beam (notes, section 7); 1 is plain greedy search.
   int beam_size = 1;
+  // Seeded random restarts after the search above: greedy runs that in each round learn one of
+  // the `restart_choices` best fragments (uniformly, from `seed`) instead of the best. The grammar
+  // of highest Score_B (score_grammar, the same code that scores any other grammar) is returned.
+  // The gains are estimates (K-context approximation, conflicts overcounted), so the greedy path
+  // can end in a poor local optimum of Score_B; restarts search other paths. 0 keeps jAOG's search.
+  int restarts = 0;
+  int restart_choices = 3;
+  unsigned long long seed = 0;
   int max_rounds = 10000;
   int max_climb_steps = 10000;
 };
@@ -36,6 +46,7 @@ struct TuLearnerResult {
   AndOrGrammar grammar;
   double total_gain = 0;                 // jAOG's "total posterior gain"
   int fragments = 0, attachments = 0;
+  int restart = -1;                      // the restart that produced the grammar; -1: the beam search
   std::vector<std::string> trace;        // one line per accepted step
 };
 
