@@ -1,10 +1,13 @@
 // The top-down planning term's cost: the next-action distribution after every prefix of all 65
 // shared demonstrations, computed incrementally (one Earley pass per sentence, one scan per word).
-// Goal: under 10 us per sentence on one core. Run: build/bench/bench_grammar
+// Goal: under 10 us per sentence on one core. Also the cost of inducing the grammar from the 65
+// sentences with the plugin's defaults (beam 8, 32 restarts) and with the beam alone.
+// Run: build/bench/bench_grammar
 #include <pipe_grammar/earley.h>
 #include <pipe_grammar/jaog_format.h>
 #include <pipe_grammar/pcfg_format.h>
 #include <pipe_grammar/span_chart.h>
+#include <pipe_grammar/tu_learner.h>
 
 #include <benchmark/benchmark.h>
 
@@ -74,8 +77,22 @@ void BM_ViterbiParse_EarleyInputGrammar(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * d.sentences.size()));
 }
 
+// Induction on the shared corpus; the argument is the number of restarts.
+void BM_InduceSharedCorpus(benchmark::State& state) {
+  const std::string dir = PIPE_GRAMMAR_DATA_DIR;
+  const pipeline::Corpus corpus = pg::read_jaog_corpus(dir + "/sentences.txt");
+  pg::TuLearnerOptions options;
+  options.beam_size = 8;
+  options.restarts = static_cast<int>(state.range(0));
+  options.seed = 1;
+  size_t nodes = 0;
+  for (auto _ : state) nodes += pg::learn_tu(corpus, options).grammar.nodes.size();
+  benchmark::DoNotOptimize(nodes);
+}
+
 }  // namespace
 
+BENCHMARK(BM_InduceSharedCorpus)->Arg(0)->Arg(32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NextActionAllPrefixes_EarleyInputGrammar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NextActionAllPrefixes_JaogGrammar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ViterbiParse_EarleyInputGrammar)->Unit(benchmark::kMillisecond);
