@@ -1,13 +1,16 @@
+#include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
 
 #include <pipe/error.h>
+#include <pipe/parallel.h>
 
 #include <cblas.h>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace pipeline::cluster::detail {
@@ -30,6 +33,23 @@ void assign_all(const RowMatrix& points, const Eigen::VectorXd& point_norms, con
   const std::ptrdiff_t n = points.rows();
   labels.resize(n);
   distance_sq.resize(n);
+  const std::ptrdiff_t d = points.cols();
+  if (d < kWideRow) {
+    // In a few dimensions a direct loop costs less than the product and its n x k result.
+    parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
+      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
+        int best = 0;
+        double best_d2 = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < centroids.rows(); ++j) {
+          const double d2 = squared_distance(points.row(i).data(), centroids.row(j).data(), d);
+          if (d2 < best_d2) best_d2 = d2, best = j;
+        }
+        labels[i] = best;
+        distance_sq[i] = best_d2;
+      }
+    });
+    return;
+  }
   const Eigen::VectorXd centroid_norms = centroids.rowwise().squaredNorm();
   // The product runs on the BLAS library's own threads; the per-row minimum on ours.
   constexpr std::ptrdiff_t kRowsPerProduct = 8192;
@@ -99,66 +119,6 @@ int repair_empty_clusters(const RowMatrix& points, Eigen::VectorXi& labels, Eige
 
 RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts) {
   return counts.cwiseInverse().asDiagonal() * sums;
-}
-
-RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng) {
-  const std::ptrdiff_t n = points.rows();
-  const int trials = 2 + static_cast<int>(std::log(static_cast<double>(clusters)));
-  RowMatrix centres(clusters, points.cols());
-  std::uniform_int_distribution<std::ptrdiff_t> pick(0, n - 1);
-  centres.row(0) = points.row(pick(rng));
-
-  // closest: squared distance of every point to its nearest chosen centre, owner: that centre.
-  Eigen::VectorXd closest(n);
-  Eigen::VectorXi owner = Eigen::VectorXi::Zero(n);
-  parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
-    for (std::ptrdiff_t i = r.begin; i < r.end; ++i) closest[i] = (points.row(i) - centres.row(0)).squaredNorm();
-  });
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  Eigen::VectorXd cumulative(n);
-  RowMatrix candidates(trials, points.cols());
-  RowMatrix improved(n, trials);  // min(closest, distance to candidate t), per point
-  const size_t blocks = block_count(n, kBlock);
-  RowMatrix block_potentials(static_cast<Eigen::Index>(blocks), trials);
-  for (int c = 1; c < clusters; ++c) {
-    std::partial_sum(closest.data(), closest.data() + n, cumulative.data());
-    const double potential = cumulative[n - 1];
-    if (!(potential > 0))
-      throw Error(fmt::format("k-means: only {} distinct points, fewer than the {} clusters asked for", c, clusters));
-    for (int t = 0; t < trials; ++t) {
-      const double target = unit(rng) * potential;
-      const std::ptrdiff_t i =
-          std::min<std::ptrdiff_t>(std::upper_bound(cumulative.data(), cumulative.data() + n, target) - cumulative.data(), n - 1);
-      candidates.row(t) = points.row(i);
-    }
-    // A candidate at least twice as far from a point's centre as the point itself cannot come
-    // closer to the point (triangle inequality): most distances of a clustered set are skipped,
-    // and the result is the same as computing them all.
-    Eigen::MatrixXd centre_to_candidate(c, trials);
-    for (int j = 0; j < c; ++j)
-      for (int t = 0; t < trials; ++t) centre_to_candidate(j, t) = (centres.row(j) - candidates.row(t)).squaredNorm();
-    parallel_blocks(n, kBlock, threads, [&](BlockRange r) {
-      Eigen::RowVectorXd sums = Eigen::RowVectorXd::Zero(trials);
-      for (std::ptrdiff_t i = r.begin; i < r.end; ++i) {
-        for (int t = 0; t < trials; ++t) {
-          double d2 = closest[i];
-          if (centre_to_candidate(owner[i], t) < 4 * closest[i])
-            d2 = std::min(d2, (points.row(i) - candidates.row(t)).squaredNorm());
-          improved(i, t) = d2;
-        }
-        sums += improved.row(i);
-      }
-      block_potentials.row(static_cast<Eigen::Index>(r.index)) = sums;
-    });
-    Eigen::RowVectorXd potentials = Eigen::RowVectorXd::Zero(trials);
-    for (size_t b = 0; b < blocks; ++b) potentials += block_potentials.row(static_cast<Eigen::Index>(b));
-    Eigen::Index best;
-    potentials.minCoeff(&best);
-    centres.row(c) = candidates.row(best);
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-      if (improved(i, best) < closest[i]) closest[i] = improved(i, best), owner[i] = c;
-  }
-  return centres;
 }
 
 void finish(const RowMatrix& points, const Eigen::VectorXd& point_norms, unsigned threads, RunResult& run) {

@@ -40,9 +40,28 @@ int repair_empty_clusters(const RowMatrix& points, Eigen::VectorXi& labels, Eige
 RowMatrix means(const RowMatrix& sums, const Eigen::VectorXd& counts);
 
 // Greedy k-means++ (Arthur & Vassilvitskii 2007, with 2 + log k local trials per centre as in
-// scikit-learn), with distances the triangle inequality rules out skipped. Throws pipeline::Error
-// when fewer than k distinct points exist.
-RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng);
+// scikit-learn), with distances the triangle inequality rules out skipped. When `nearest` is
+// given, it receives the index of every point's nearest centre, known along the way. Throws
+// pipeline::Error when fewer than k distinct points exist.
+RowMatrix kmeans_plus_plus(const RowMatrix& points, int clusters, unsigned threads, std::mt19937_64& rng,
+                           Eigen::VectorXi* nearest = nullptr);
+
+// The initial centres of one restart and every point's nearest one among them.
+struct Seeds {
+  RowMatrix centres;
+  Eigen::VectorXi nearest;
+};
+
+// Greedy k-means++ for several restarts, restart r drawing from rngs[r]; the same centres as
+// kmeans_plus_plus with that generator, at a fraction of the memory traffic.
+std::vector<Seeds> seed_restarts(const RowMatrix& points, int clusters, unsigned threads,
+                                 std::vector<std::mt19937_64>& rngs, const std::function<void()>* check_cancelled);
+
+// The same for points of fewer than kWideRow coordinates, pruning whole blocks of nearby points;
+// the draws are the same in distribution, not in order (seed_restarts calls it).
+std::vector<Seeds> seed_restarts_in_blocks(const RowMatrix& points, int clusters, unsigned threads,
+                                           std::vector<std::mt19937_64>& rngs,
+                                           const std::function<void()>* check_cancelled);
 
 // One restart from the given initial centroids.
 struct RunResult {
@@ -59,12 +78,16 @@ struct RunSettings {
   double shift_tolerance = 0;  // absolute, on the summed squared centroid shift
   unsigned threads = 1;
   const std::function<void()>* check_cancelled = nullptr;
+  // Whether the run must label every point; kmeans() labels only the best restart's when the
+  // scheme knows its inertia without labels (the kd-tree's node sums).
+  bool labels = true;
 };
 
 RunResult run_lloyd(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
                     const RunSettings& settings);
+// start_labels: any labelling to search from; the nearest initial centroid makes it fast.
 RunResult run_hamerly(const RowMatrix& points, const Eigen::VectorXd& point_norms, RowMatrix centroids,
-                      const RunSettings& settings);
+                      const Eigen::VectorXi& start_labels, const RunSettings& settings);
 
 class KdTree;
 // The kd-tree is built once per fit and shared by the restarts.

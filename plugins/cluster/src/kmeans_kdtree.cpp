@@ -7,8 +7,10 @@
 // from all of the box (tested at the box corner furthest in the direction z - z*) is dropped;
 // once one candidate is left, the whole node goes to it in O(d). In low dimension most nodes
 // are settled high up, so a step costs far less than n * k distances.
+#include "distance_kernels.h"
 #include "kmeans_detail.h"
-#include "parallel.h"
+
+#include <pipe/parallel.h>
 
 #include <algorithm>
 #include <limits>
@@ -21,6 +23,7 @@ class KdTree {
   struct Node {
     Eigen::VectorXd low, high, sum;
     double count = 0;
+    double scatter = 0;  // sum of squared distances of the node's points to their mean
     std::ptrdiff_t begin = 0, end = 0;  // into order
     int left = -1, right = -1;
     bool leaf() const { return left < 0; }
@@ -55,6 +58,7 @@ class KdTree {
   }
 
   static constexpr std::ptrdiff_t kLeafSize = 16;
+  static constexpr int kMaxDepth = 64;
 
  private:
   int build(const RowMatrix& points, std::ptrdiff_t begin, std::ptrdiff_t end, int depth) {
@@ -72,9 +76,12 @@ class KdTree {
       node.high = node.high.cwiseMax(x);
       node.sum += x;
     }
+    const Eigen::VectorXd mean = node.sum / node.count;
+    for (std::ptrdiff_t i = begin; i < end; ++i)
+      node.scatter += squared_distance(points.row(order_[static_cast<size_t>(i)]).data(), mean.data(), points.cols());
     Eigen::Index axis;
     const double width = (node.high - node.low).maxCoeff(&axis);
-    if (end - begin > kLeafSize && width > 0 && depth < 64) {
+    if (end - begin > kLeafSize && width > 0 && depth < kMaxDepth) {
       // Median split on the widest side keeps the tree balanced whatever the distribution.
       const std::ptrdiff_t middle = begin + (end - begin) / 2;
       std::nth_element(order_.begin() + begin, order_.begin() + middle, order_.begin() + end,
@@ -97,62 +104,90 @@ namespace {
 struct Accumulator {
   RowMatrix sums;
   Eigen::VectorXd counts;
+  double inertia = 0;
 };
 
 class Filter {
  public:
   Filter(const RowMatrix& points, const KdTree& tree, const RowMatrix& centroids)
-      : points_(points), tree_(tree), centroids_(centroids) {}
+      : points_(points), tree_(tree), centroids_(centroids), dimension_(points.cols()) {}
 
-  void run(int node_id, std::vector<int>& candidates, Accumulator& acc) const {
+  // Longest candidate list chain a walk can need: one list per level of the tree.
+  static std::size_t scratch_size(int clusters) { return static_cast<std::size_t>(clusters) * (KdTree::kMaxDepth + 2); }
+
+  // `candidates` holds `count` centroid ids; each level writes the candidates it keeps right
+  // after its parent's list, so the walk allocates nothing.
+  void run(int node_id, int* candidates, int count, Accumulator& acc) const {
     const KdTree::Node& node = tree_.nodes()[static_cast<size_t>(node_id)];
     if (node.leaf()) {
       for (std::ptrdiff_t p = node.begin; p < node.end; ++p) {
-        const auto x = points_.row(tree_.order()[static_cast<size_t>(p)]);
-        int best = candidates.front();
+        const double* x = points_.row(tree_.order()[static_cast<size_t>(p)]).data();
+        int best = candidates[0];
         double best_d2 = std::numeric_limits<double>::infinity();
-        for (int z : candidates) {
-          const double d2 = (centroids_.row(z) - x).squaredNorm();
-          if (d2 < best_d2) best_d2 = d2, best = z;
+        for (int c = 0; c < count; ++c) {
+          const double d2 = squared_distance(centroid(candidates[c]), x, dimension_);
+          if (d2 < best_d2) best_d2 = d2, best = candidates[c];
         }
-        acc.sums.row(best) += x;
+        double* sum = acc.sums.row(best).data();
+        for (std::ptrdiff_t j = 0; j < dimension_; ++j) sum[j] += x[j];
         acc.counts[best] += 1;
+        acc.inertia += best_d2;
       }
       return;
     }
-    const Eigen::VectorXd centre = 0.5 * (node.low + node.high);
-    int nearest = candidates.front();
+    const double *low = node.low.data(), *high = node.high.data();
+    int nearest = candidates[0];
     double nearest_d2 = std::numeric_limits<double>::infinity();
-    for (int z : candidates) {
-      const double d2 = (centroids_.row(z).transpose() - centre).squaredNorm();
-      if (d2 < nearest_d2) nearest_d2 = d2, nearest = z;
+    for (int c = 0; c < count; ++c) {
+      const double* z = centroid(candidates[c]);
+      double d2 = 0;
+      for (std::ptrdiff_t j = 0; j < dimension_; ++j) {
+        const double e = z[j] - 0.5 * (low[j] + high[j]);
+        d2 += e * e;
+      }
+      if (d2 < nearest_d2) nearest_d2 = d2, nearest = candidates[c];
     }
-    std::vector<int> kept;
-    kept.reserve(candidates.size());
-    for (int z : candidates)
-      if (z == nearest || !farther_everywhere(z, nearest, node)) kept.push_back(z);
-    if (kept.size() == 1) {
+    int* kept = candidates + count;
+    int kept_count = 0;
+    for (int c = 0; c < count; ++c)
+      if (candidates[c] == nearest || !farther_everywhere(candidates[c], nearest, node)) kept[kept_count++] = candidates[c];
+    if (kept_count == 1) {
       acc.sums.row(nearest) += node.sum.transpose();
       acc.counts[nearest] += node.count;
+      // Sum of |x - c|^2 = scatter about the mean + count |mean - c|^2: no cancellation.
+      const double* c = centroid(nearest);
+      double offset = 0;
+      for (std::ptrdiff_t j = 0; j < dimension_; ++j) {
+        const double e = node.sum[j] / node.count - c[j];
+        offset += e * e;
+      }
+      acc.inertia += node.scatter + node.count * offset;
       return;
     }
-    run(node.left, kept, acc);
-    run(node.right, kept, acc);
+    run(node.left, kept, kept_count, acc);
+    run(node.right, kept, kept_count, acc);
   }
 
  private:
-  // Whether z is farther than z_star from every point of the node's box.
+  const double* centroid(int z) const { return centroids_.data() + z * dimension_; }
+
+  // Whether z is farther than z_star from every point of the node's box: tested at the box
+  // corner furthest in the direction z - z_star.
   bool farther_everywhere(int z, int z_star, const KdTree::Node& node) const {
-    const auto cz = centroids_.row(z).transpose();
-    const auto cs = centroids_.row(z_star).transpose();
-    const Eigen::VectorXd direction = cz - cs;
-    const Eigen::VectorXd corner = (direction.array() > 0).select(node.high, node.low);
-    return (cz - corner).squaredNorm() >= (cs - corner).squaredNorm();
+    const double *cz = centroid(z), *cs = centroid(z_star);
+    double to_z = 0, to_star = 0;
+    for (std::ptrdiff_t j = 0; j < dimension_; ++j) {
+      const double corner = cz[j] > cs[j] ? node.high[j] : node.low[j];
+      to_z += (cz[j] - corner) * (cz[j] - corner);
+      to_star += (cs[j] - corner) * (cs[j] - corner);
+    }
+    return to_z >= to_star;
   }
 
   const RowMatrix& points_;
   const KdTree& tree_;
   const RowMatrix& centroids_;
+  const std::ptrdiff_t dimension_;
 };
 
 }  // namespace
@@ -163,33 +198,41 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
   const int k = static_cast<int>(centroids.rows());
   const std::vector<int> work = tree.frontier(6);  // up to 64 subtrees, whatever the thread count
   std::vector<Accumulator> partial(work.size());
-  std::vector<int> all(static_cast<size_t>(k));
-  std::iota(all.begin(), all.end(), 0);
-  for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
-    if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
+  // One filtering pass: per-centroid sums, counts and the inertia of the nearest-centroid
+  // assignment, reduced in subtree order.
+  const auto walk = [&](Accumulator& total) {
     const Filter filter(points, tree, centroids);
     parallel_blocks(static_cast<std::ptrdiff_t>(work.size()), 1, settings.threads, [&](BlockRange r) {
       Accumulator& acc = partial[r.index];
       acc.sums = RowMatrix::Zero(k, points.cols());
       acc.counts = Eigen::VectorXd::Zero(k);
-      std::vector<int> candidates = all;
-      filter.run(work[r.index], candidates, acc);
+      acc.inertia = 0;
+      std::vector<int> candidates(Filter::scratch_size(k));
+      std::iota(candidates.begin(), candidates.begin() + k, 0);
+      filter.run(work[r.index], candidates.data(), k, acc);
     });
-    RowMatrix sums = RowMatrix::Zero(k, points.cols());
-    Eigen::VectorXd counts = Eigen::VectorXd::Zero(k);
+    total.sums = RowMatrix::Zero(k, points.cols());
+    total.counts = Eigen::VectorXd::Zero(k);
+    total.inertia = 0;
     for (const Accumulator& acc : partial) {
-      sums += acc.sums;
-      counts += acc.counts;
+      total.sums += acc.sums;
+      total.counts += acc.counts;
+      total.inertia += acc.inertia;
     }
-    if ((counts.array() == 0).any()) {
+  };
+  Accumulator total;
+  for (run.iterations = 1; run.iterations <= settings.max_iterations; ++run.iterations) {
+    if (settings.check_cancelled && *settings.check_cancelled) (*settings.check_cancelled)();
+    walk(total);
+    if ((total.counts.array() == 0).any()) {
       // Rare: fall back to explicit labels to find the points farthest from their centroid.
       Eigen::VectorXi labels;
       Eigen::VectorXd distance_sq;
       assign_all(points, point_norms, centroids, settings.threads, labels, distance_sq);
-      cluster_sums(points, labels, k, settings.threads, sums, counts);
-      run.repairs += repair_empty_clusters(points, labels, distance_sq, sums, counts);
+      cluster_sums(points, labels, k, settings.threads, total.sums, total.counts);
+      run.repairs += repair_empty_clusters(points, labels, distance_sq, total.sums, total.counts);
     }
-    RowMatrix updated = means(sums, counts);
+    RowMatrix updated = means(total.sums, total.counts);
     const double shift = (updated - centroids).squaredNorm();
     centroids = std::move(updated);
     if (shift <= settings.shift_tolerance) {
@@ -198,8 +241,12 @@ RunResult run_kdtree(const RowMatrix& points, const Eigen::VectorXd& point_norms
     }
   }
   run.iterations = std::min(run.iterations, settings.max_iterations);
+  if (!settings.labels) {
+    walk(total);  // the inertia of the final centroids, without labelling every point
+    run.inertia = total.inertia;
+  }
   run.centroids = std::move(centroids);
-  finish(points, point_norms, settings.threads, run);
+  if (settings.labels) finish(points, point_norms, settings.threads, run);
   return run;
 }
 
