@@ -23,12 +23,13 @@ add_library(pipe_fem_lib STATIC
   src/level_set.cpp
   src/contact.cpp
   src/contact_simulation.cpp
+  src/blas_threads.cpp
   src/primitives.cpp
   src/load_case.cpp)
 target_include_directories(pipe_fem_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 target_include_directories(pipe_fem_lib SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
 target_link_libraries(pipe_fem_lib PUBLIC pipe::sdk pipe::vocab PkgConfig::XXHASH ${CHOLMOD_LIBRARY}
-  PRIVATE ${OPENVDB_LIBRARY} TBB::tbb Imath::Imath)
+  PRIVATE ${OPENVDB_LIBRARY} TBB::tbb Imath::Imath ${CMAKE_DL_LIBS})
 
 pipe_add_plugin(fem
   SOURCES stages/plugin.cpp stages/meshing_stages.cpp stages/solve_stage.cpp stages/primitives_stage.cpp

@@ -1,5 +1,6 @@
 #include "primitives.h"
 
+#include "blas_threads.h"
 #include "boundary.h"
 #include "level_set.h"
 #include "shapes.h"
@@ -182,6 +183,8 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   std::vector<PrimitiveForce> results(dictionary.size());
   std::mutex report_mutex;
   size_t done = 0;
+  std::optional<SingleThreadedBlas> blas;
+  if (setup.threads > 1) blas.emplace();
   parallel_blocks(static_cast<std::ptrdiff_t>(dictionary.size()), 1, setup.threads, [&](const BlockRange& block) {
     const PrimitiveMotion& motion = dictionary[block.index];
     const auto solver = make_solver();
