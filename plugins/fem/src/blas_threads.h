@@ -1,6 +1,7 @@
 // OpenBLAS runs its own thread pool inside every CHOLMOD factorisation. When the stage already
 // runs one solve per core, those pools oversubscribe the cores and spin (on 2 cores the ten
-// primitives took 69 s instead of 25 s), so while it does, BLAS is held to one thread.
+// primitives took 69 s instead of 25 s), and the rounding of a factorisation depends on how many
+// threads shared it. So the primitives' solves hold BLAS to one thread each.
 #pragma once
 
 namespace pipeline::fem {

@@ -105,6 +105,8 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
         throw Error(fmt::format("mesh '{}' has surface vertices the mesher added; connect its input surface so their "
                                 "forces can be mapped to the surface's vertices",
                                 mesh.name));
+  // One BLAS thread per solve whatever `setup.threads`: the forces do not depend on it.
+  const SingleThreadedBlas blas;
   const ElasticBody body(mesh, NeoHookean::from_young_poisson(setup.young_modulus, setup.poisson_ratio));
 
   // The object: base fixed, extent at the grasp height.
@@ -183,8 +185,6 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   std::vector<PrimitiveForce> results(dictionary.size());
   std::mutex report_mutex;
   size_t done = 0;
-  std::optional<SingleThreadedBlas> blas;
-  if (setup.threads > 1) blas.emplace();
   parallel_blocks(static_cast<std::ptrdiff_t>(dictionary.size()), 1, setup.threads, [&](const BlockRange& block) {
     const PrimitiveMotion& motion = dictionary[block.index];
     const auto solver = make_solver();
