@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -136,6 +137,22 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
                                        " --set vicon.path=" + recordings);
   ASSERT_EQ(own.exit_code, 0) << own.output;
   EXPECT_EQ(stages_with_status(own.output, "ran"), (std::set<std::string>{"glove", "vicon"})) << own.output;
+}
+
+TEST(Pipelines, CompatibilityCombinedPlanningBeatsEitherTermAlone) {
+  // The compatibility paper's finding (Tables I-III): the grammar's top-down term and the
+  // networks' bottom-up term together open the bottles with a human's action sequence more often
+  // than either alone.
+  const pipe_test::TempDir dir;
+  const auto r = pipe_test::run_pipe("run " + (pipelines_dir() / "compatibility.yaml").string() + " --cache-dir " +
+                                     (dir / "cache").string() + " --out " + (dir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const pipeline::Table t = pipeline::io::read_csv(dir / "run" / "outputs" / "tables" / "table.csv");
+  std::map<std::string, double> exact;
+  for (size_t i = 0; i < t.rows(); ++i)
+    if (t.strings("outcome")[i] == "success") exact[t.strings("method")[i]] += t.numbers("count")[i];
+  EXPECT_GT(exact["combined"], exact["top_down"] + 10) << "of 100 trials";
+  EXPECT_GT(exact["combined"], exact["bottom_up"] + 10) << "of 100 trials";
 }
 
 TEST(Pipelines, TopDownCompatibilityRunsOnTheRealRecordings) {
