@@ -186,7 +186,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     if (gripper != 0) holding = gripper > 0;
     PlanStep step;
     step.action = r.primitive_names[chosen];
-    step.origin = r.units[i].inserted ? "repair:state" : "hoi";
+    step.origin = r.units[i].origin();
     step.hoi = static_cast<int>(i);
     step.force_type = k;
     step.kl = r.kl(row, static_cast<Eigen::Index>(chosen));

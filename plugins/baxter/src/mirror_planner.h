@@ -25,6 +25,8 @@ double kl_divergence(const Eigen::VectorXd& p, const Eigen::VectorXd& q);
 struct RepairedUnit {
   HoiUnit unit;
   bool inserted = false;  // added by the state-space repair
+  // The plan step's origin: "repair:state" for an inserted unit, else "hoi".
+  const char* origin() const { return inserted ? "repair:state" : "hoi"; }
 };
 
 // Inserts, between consecutive units whose post- and pre-state differ, the force type whose

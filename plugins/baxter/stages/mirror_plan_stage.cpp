@@ -89,7 +89,7 @@ struct MirrorPlanStage : Stage {
     for (size_t i = 0; i < r.units.size(); ++i) {
       unit.push_back(static_cast<double>(i));
       type.push_back(r.units[i].unit.force_type);
-      origin.push_back(r.units[i].inserted ? "repair:state" : "hoi");
+      origin.push_back(r.units[i].origin());
       chosen.push_back(r.primitive_names[r.chosen[i]]);
     }
     t.add("hoi", unit).add("force_type", type).add("origin", origin).add("chosen", chosen);
