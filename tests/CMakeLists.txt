@@ -14,6 +14,7 @@ pipe_add_test(test_core
     core/report_test.cpp
     core/report_browser_test.cpp
     core/blas_threads_test.cpp
+    core/plot_test.cpp
   LIBRARIES pipe::engine pipe::testing)
 target_compile_definitions(test_core PRIVATE
   PIPE_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"

@@ -32,7 +32,6 @@ target_link_libraries(pipe_fem_lib PUBLIC pipe::sdk pipe::vocab PkgConfig::XXHAS
 
 pipe_add_plugin(fem
   SOURCES stages/plugin.cpp stages/meshing_stages.cpp stages/solve_stage.cpp stages/primitives_stage.cpp
-          stages/force_plot.cpp
   LIBRARIES pipe_fem_lib yaml-cpp)
 target_include_directories(pipe_plugin_fem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/stages)
 

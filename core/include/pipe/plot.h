@@ -36,6 +36,18 @@ struct Heatmap {
 };
 void heatmap(const std::filesystem::path& file, const Heatmap& map);
 
+// Values on the vertices of a surface (a force magnitude per vertex, say), drawn as dots seen
+// from above (x right, y up) and from the side (x right, z up): one pair of panels per field,
+// side by side on the same scale of lengths, each field coloured from dark blue (zero) to yellow
+// (its own peak), strong values drawn over weak ones. `vertices` is n x 3; every field has n
+// values, none negative or non-finite (an Error otherwise).
+struct VertexField {
+  std::string name;
+  Eigen::VectorXd values;
+};
+void vertex_fields(const std::filesystem::path& file, const std::string& title, const Eigen::MatrixX3d& vertices,
+                   const std::vector<VertexField>& fields);
+
 // The i-th colour of a ten-colour qualitative palette (wraps around).
 const std::string& palette(size_t i);
 

@@ -1,3 +1,4 @@
+#include <pipe/error.h>
 #include <pipe/io.h>
 #include <pipe/plot.h>
 
@@ -41,6 +42,16 @@ std::string svg_header(double width, double height, int font_size) {
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
       "font-family=\"sans-serif\" font-size=\"{2}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       width, height, font_size);
+}
+
+// Dark blue (0) through green to yellow (1), after viridis, as the mirroring paper's Fig. 7b.
+std::string ramp(double t) {
+  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4;
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  auto c = [&](int k) { return static_cast<int>(std::lround(stops[i][k] + f * (stops[i + 1][k] - stops[i][k]))); };
+  return fmt::format("rgb({},{},{})", c(0), c(1), c(2));
 }
 
 }  // namespace
@@ -121,14 +132,9 @@ void heatmap(const std::filesystem::path& file, const Heatmap& map) {
                        top + cell * (static_cast<double>(r) + 0.7), name(map.row_names, r));
     for (Eigen::Index c = 0; c < values.cols(); ++c) {
       const double t = high > low ? (values(r, c) - low) / (high - low) : 0.5;
-      // Blue (low) through green to yellow (high), as the mirroring paper's Fig. 7b.
-      const int red = static_cast<int>(std::lround(68 + t * (253 - 68)));
-      const int green = static_cast<int>(std::lround(1 + t * (231 - 1)));
-      const int blue = static_cast<int>(std::lround(84 + (t < 0.5 ? t * 2 * (140 - 84) : (140 - (t - 0.5) * 2 * (140 - 37)))));
       svg += fmt::format(
-          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{}\" height=\"{}\" fill=\"rgb({},{},{})\"><title>{:.4g}</title></rect>\n",
-          left + cell * static_cast<double>(c), top + cell * static_cast<double>(r), cell, cell, red, green, blue,
-          values(r, c));
+          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{}\" height=\"{}\" fill=\"{}\"><title>{:.4g}</title></rect>\n",
+          left + cell * static_cast<double>(c), top + cell * static_cast<double>(r), cell, cell, ramp(t), values(r, c));
     }
   }
   for (Eigen::Index c = 0; c < values.cols(); ++c)
@@ -138,6 +144,60 @@ void heatmap(const std::filesystem::path& file, const Heatmap& map) {
                      xml_escape(map.column_label));
   svg += fmt::format("<text transform=\"translate(14 {:.1f}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n", H / 2,
                      xml_escape(map.row_label));
+  svg += "</svg>\n";
+  io::write_file_atomic(file, svg);
+}
+
+void vertex_fields(const std::filesystem::path& file, const std::string& title, const Eigen::MatrixX3d& vertices,
+                   const std::vector<VertexField>& fields) {
+  for (const VertexField& f : fields) {
+    if (f.values.size() != vertices.rows())
+      throw Error(fmt::format("vertex field '{}' has {} values for {} vertices", f.name, f.values.size(), vertices.rows()));
+    if (!f.values.allFinite() || (f.values.array() < 0).any())
+      throw Error(fmt::format("vertex field '{}' has negative or non-finite values", f.name));
+  }
+  constexpr double panel = 220, gap = 20, top = 50, caption = 36;
+  const double columns = std::max<double>(1, 2.0 * static_cast<double>(fields.size()));
+  const double W = gap + columns * (panel + gap), H = top + panel + caption + 10;
+  const Eigen::Vector3d lo = vertices.rows() ? Eigen::Vector3d(vertices.colwise().minCoeff()) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d hi = vertices.rows() ? Eigen::Vector3d(vertices.colwise().maxCoeff()) : Eigen::Vector3d::Zero();
+  const double extent = std::max((hi - lo).maxCoeff(), 1e-12);
+  std::string svg = svg_header(W, H, 11);
+  svg += fmt::format("<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n", W / 2,
+                     xml_escape(title));
+  for (size_t k = 0; k < fields.size(); ++k) {
+    const Eigen::VectorXd& v = fields[k].values;
+    const double peak = v.size() ? v.maxCoeff() : 0;
+    std::vector<Eigen::Index> order(static_cast<size_t>(v.size()));
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
+    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return v(a) < v(b); });
+    for (int view = 0; view < 2; ++view) {
+      const double x0 = gap + (2.0 * static_cast<double>(k) + view) * (panel + gap);
+      const int vertical = view == 0 ? 1 : 2;
+      svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#999\"/>\n", x0,
+                         top, panel, panel);
+      svg += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", x0, top + panel + 14,
+                         view == 0 ? xml_escape(fields[k].name) + ", from above" : std::string("from the side"));
+      if (view == 0)
+        svg += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#555\">peak {:.3g}, sum {:.3g}</text>\n", x0,
+                           top + panel + 28, peak, v.sum());
+      // Unloaded vertices only outline the surface: one grey path of dots keeps the file small.
+      std::string unloaded, loaded;
+      for (Eigen::Index i : order) {
+        const double px = x0 + 10 + (panel - 20) * (vertices(i, 0) - lo.x()) / extent;
+        const double py = top + panel - 10 - (panel - 20) * (vertices(i, vertical) - lo(vertical)) / extent;
+        const double t = peak > 0 ? v(i) / peak : 0;
+        if (t < 0.01)
+          unloaded += fmt::format("M{:.0f} {:.0f}h0", px, py);
+        else
+          loaded += fmt::format("<circle cx=\"{:.0f}\" cy=\"{:.0f}\" r=\"{:.1f}\" fill=\"{}\"/>\n", px, py,
+                                1.2 + 2.3 * t, ramp(t));
+      }
+      if (!unloaded.empty())
+        svg += fmt::format("<path d=\"{}\" stroke=\"#ccc\" stroke-width=\"2\" stroke-linecap=\"round\"/>\n", unloaded);
+      svg += loaded;
+    }
+  }
   svg += "</svg>\n";
   io::write_file_atomic(file, svg);
 }

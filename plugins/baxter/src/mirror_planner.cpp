@@ -29,6 +29,16 @@ double kl_divergence(const Eigen::VectorXd& p, const Eigen::VectorXd& q) {
   return d;
 }
 
+Eigen::VectorXd primitive_magnitudes(const PrimitiveForce& p, Eigen::Index vertices, const std::string& what) {
+  Eigen::VectorXd m = p.magnitude;
+  if (m.size() == 0 && p.force.rows() > 0) m = p.force.rowwise().norm();
+  if (m.size() != vertices)
+    throw Error(fmt::format("force distributions on different vertex sets: primitive '{}' of {} has {} magnitudes for {} "
+                            "vertices",
+                            p.primitive, what, m.size(), vertices));
+  return m;
+}
+
 bool has_state_discontinuity(const std::vector<HoiUnit>& units) {
   for (size_t i = 0; i + 1 < units.size(); ++i)
     if (units[i].post_state != units[i + 1].pre_state) return true;
@@ -115,12 +125,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
   std::vector<PrimitiveEffect> effects;
   std::string close_name;
   for (const auto& p : sim.primitives) {
-    Eigen::VectorXd m = p.magnitude;
-    if (m.size() == 0 && p.force.rows() > 0) m = p.force.rowwise().norm();
-    if (m.size() != vertices)
-      throw Error(fmt::format("force distributions on different vertex sets: primitive '{}' of input "
-                              "'primitive_forces' has {} magnitudes for {} vertices",
-                              p.primitive, m.size(), vertices));
+    const Eigen::VectorXd m = primitive_magnitudes(p, vertices, "input 'primitive_forces'");
     q.push_back(force_distribution(m, o.epsilon, fmt::format("input 'primitive_forces', primitive '{}'", p.primitive)));
     r.primitive_names.push_back(p.primitive);
     if (robot) {

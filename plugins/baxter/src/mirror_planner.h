@@ -22,6 +22,10 @@ namespace pipeline::baxter {
 Eigen::VectorXd force_distribution(const Eigen::VectorXd& magnitudes, double epsilon, const std::string& what);
 double kl_divergence(const Eigen::VectorXd& p, const Eigen::VectorXd& q);
 
+// F_m^sim of eq. 7: the primitive's force magnitude per vertex (from its force vectors when it
+// carries no magnitudes). `what` names the input in errors.
+Eigen::VectorXd primitive_magnitudes(const PrimitiveForce& primitive, Eigen::Index vertices, const std::string& what);
+
 struct RepairedUnit {
   HoiUnit unit;
   bool inserted = false;  // added by the state-space repair

@@ -8,6 +8,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <map>
+#include <set>
+
 namespace pipeline::baxter {
 namespace {
 
@@ -30,6 +34,35 @@ void plot_kl(const std::filesystem::path& file, const MirrorResult& r) {
   series.push_back({"chosen", units, chosen, "#d62728", 3.0});
   plot::line_chart(file, "KL divergence of each primitive along the parse tree (* inserted by repair)", "hoi unit",
                    "KL(P(F_k) || P(F_m^sim))", series, ticks);
+}
+
+// The paper's Figs. 3a and 4: each force type of the plan drawn on the mesh (its mean F_k over
+// the demonstrations) beside the primitives of least KL and the one the plan chose for it, so
+// that a reader sees where the forces lie that eq. 8 compares.
+void plot_force_types(const std::filesystem::path& dir, const HoiSequences& parse, const PrimitiveForces& sim,
+                      const MirrorResult& r) {
+  std::map<int, std::vector<size_t>> units_of_type;
+  for (size_t i = 0; i < r.units.size(); ++i) units_of_type[r.units[i].unit.force_type].push_back(i);
+  for (const auto& [type, units] : units_of_type) {
+    // KL depends on the force type only, so any of its units gives the row.
+    const auto row = static_cast<Eigen::Index>(units.front());
+    Eigen::Index least = 0;
+    r.kl.row(row).minCoeff(&least);
+    std::set<size_t> shown = {static_cast<size_t>(least)};
+    for (size_t i : units) shown.insert(r.chosen[i]);
+    std::vector<plot::VertexField> fields = {{fmt::format("F_{} (N)", type), parse.force_means.row(type).transpose()}};
+    for (size_t m : shown) {
+      const bool is_least = static_cast<Eigen::Index>(m) == least;
+      const bool is_chosen = std::any_of(units.begin(), units.end(), [&](size_t i) { return r.chosen[i] == m; });
+      fields.push_back({fmt::format("{}: KL {:.2f}{}{}", r.primitive_names[m], r.kl(row, static_cast<Eigen::Index>(m)),
+                                    is_least ? ", least" : "", is_chosen ? ", chosen" : ""),
+                        primitive_magnitudes(sim.primitives[m], sim.vertices.rows(), "input 'primitive_forces'")});
+    }
+    plot::vertex_fields(dir / fmt::format("F{}.svg", type),
+                        fmt::format("Force type {} (hoi units {}) and the simulated responses KL compares it with",
+                                    type, fmt::join(units, ", ")),
+                        sim.vertices, fields);
+  }
 }
 
 }  // namespace
@@ -117,6 +150,7 @@ struct MirrorPlanStage : Stage {
     ctx.log().info("{} hoi units ({} inserted by the state repair) -> {} primitives: {}", r.units.size(), repaired,
                    r.plan.steps.size(), fmt::join(r.plan.actions(), " "));
     plot_kl(ctx.artifacts() / "kl.svg", r);
+    plot_force_types(ctx.artifacts() / "force_types", *p, *forces, r);
     ctx.set(kl, Matrix{r.kl});
     ctx.set(kl_table, std::move(t));
     ctx.set(plan, std::move(r.plan));

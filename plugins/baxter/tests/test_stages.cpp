@@ -1,6 +1,7 @@
 // The stages through the engine's test harness: parameters, ports and errors as users see them.
 #include "stages.h"
 
+#include <pipe/io.h>
 #include <pipe/testing.h>
 #include <pipe/vocab/hoi.h>
 #include <pipe/vocab/primitive_forces.h>
@@ -147,6 +148,27 @@ TEST(BaxterStages, MirrorPlanToTrajectory) {
                   .get<JointTrajectory>("trajectory");
   EXPECT_GT(traj->samples(), 100);
   EXPECT_EQ(traj->labels.back(), "a8");
+}
+
+// Figs. 3a/4: each force type of the plan on the mesh, beside the least-KL primitive and the
+// chosen one (here the state change makes them differ for type 0).
+TEST(BaxterStages, MirrorPlanDrawsEachForceTypeBesideItsLeastAndChosenPrimitives) {
+  auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
+  const auto dir = std::filesystem::temp_directory_path() / "pipe_mirror_plan_figures";
+  std::filesystem::remove_all(dir);
+  run_stage(*make("baxter.mirror_plan"),
+            {{"parse", {two_type_parse({{{0, 0, 1}, {1, 1, 2}}})}}, {"primitive_forces", {press_and_turn_forces()}},
+             {"robot", {robot}}},
+            {}, 0, dir);
+  const std::string f0 = io::read_file(dir / "force_types" / "F0.svg");
+  EXPECT_NE(f0.find("a6: KL"), std::string::npos);
+  EXPECT_NE(f0.find(", least, from above"), std::string::npos) << "type 0 presses the first vertex, as a6 does";
+  EXPECT_NE(f0.find("a8: KL"), std::string::npos);
+  EXPECT_NE(f0.find(", chosen, from above"), std::string::npos) << "its unit turns the lid, so a8 is chosen";
+  const std::string f1 = io::read_file(dir / "force_types" / "F1.svg");
+  EXPECT_NE(f1.find("least, chosen"), std::string::npos) << "type 1 loads the last vertex: a8 both least and chosen";
+  EXPECT_EQ(f1.find("a6: KL"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(BaxterStages, MirrorPlanFirstWithJumpTakesTheFirstDiscontinuousSequence) {

@@ -1,7 +1,8 @@
 #include "primitives_stage.h"
 
-#include "force_plot.h"
 #include "primitives.h"
+
+#include <pipe/plot.h>
 
 #include <yaml-cpp/yaml.h>
 
@@ -81,7 +82,10 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
     if (s.unconverged_friction > 0)
       ctx.log().warn("{}: friction did not meet the Coulomb tolerance in {} of {} substeps within {} solves each", p.primitive,
                      s.unconverged_friction, s.substeps, setup.contact.max_lagged_updates);
-    io::write_file_atomic(ctx.artifacts() / (p.primitive + ".svg"), force_plot_svg(result.vertices, p));
+    plot::vertex_fields(ctx.artifacts() / (p.primitive + ".svg"),
+                        fmt::format("{} ({}): force magnitude per surface vertex (N); total ({:.3g}, {:.3g}, {:.3g}) N",
+                                    p.primitive, p.description, p.total_force.x(), p.total_force.y(), p.total_force.z()),
+                        result.vertices, {{p.primitive, p.magnitude}});
   }
   ctx.set(forces, std::move(result));
 }
