@@ -13,6 +13,8 @@ add_library(pipe_glove_lib STATIC
   src/vicon_writer.cpp
   src/simulator.cpp
   src/svg_plot.cpp
+  src/recording_lookup.cpp
+  src/stream_windows.cpp
   src/stages/glove_stages.cpp)
 target_include_directories(pipe_glove_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_glove_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::MATIO assimp::assimp)
@@ -21,6 +23,7 @@ pipe_add_plugin(glove SOURCES src/stages/plugin.cpp LIBRARIES pipe_glove_lib)
 
 if(PIPE_BUILD_TESTS)
   pipe_add_test(test_glove_windows SOURCES tests/test_windows.cpp LIBRARIES pipe_glove_lib)
+  pipe_add_test(test_glove_stream_windows SOURCES tests/test_stream_windows.cpp LIBRARIES pipe_glove_lib pipe::testing)
   pipe_add_test(test_glove_calibration SOURCES tests/test_calibration.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_hand_model SOURCES tests/test_hand_model.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_mesh SOURCES tests/test_mesh.cpp LIBRARIES pipe_glove_lib)

@@ -139,9 +139,36 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
     EXPECT_EQ(removed_by_no_force, 0);
   }
 
+  // Windows from streams (issue 17, item 3): glove.windows on the run's own calibrated streams
+  // gives one pair per ground-truth segment, each demonstration ending with 'end', in the real
+  // windows' layout (frame 4, the palm in its own frame, is the identity).
+  {
+    const fs::path out = dir / "cold" / "outputs";
+    const auto w = pipe_test::run_pipe("exec glove.windows -i demonstrations=" + (out / "align" / "demonstrations").string() +
+                                       " -i poses=" + (out / "poses" / "poses").string() + " -i forces=" +
+                                       (out / "forces" / "forces").string() + " -o windows=" + (dir / "windows").string() +
+                                       " --artifacts " + (dir / "windows_artifacts").string());
+    ASSERT_EQ(w.exit_code, 0) << w.output;
+    size_t segments = 0;
+    for (const auto& f : fs::directory_iterator(dir / "cold" / "artifacts" / "simulate" / "recordings"))
+      if (f.path().string().size() > 13 && f.path().string().rfind(".segments.csv") == f.path().string().size() - 13)
+        segments += pipeline::io::read_csv(f.path()).rows();
+    const pipeline::Table labels = pipeline::io::read_csv(dir / "windows" / "labels.csv");
+    EXPECT_EQ(labels.rows(), segments);
+    std::map<std::string, std::string> last_next;
+    for (size_t i = 0; i < labels.rows(); ++i) last_next[labels.strings("demonstration")[i]] = labels.strings("next_action")[i];
+    EXPECT_EQ(last_next.size(), 8u);
+    for (const auto& [demo, next] : last_next) EXPECT_EQ(next, "end") << demo;
+    const Eigen::MatrixXd post = pipeline::io::read_npy(dir / "windows" / "post.npy");
+    ASSERT_EQ(post.cols(), 159);
+    EXPECT_LT((post.middleCols(28, 6).cwiseAbs().maxCoeff()), 1e-9);
+    EXPECT_NEAR(post.col(34).minCoeff(), 1.0, 1e-9);
+    EXPECT_GE(post.rightCols(26).minCoeff(), 0.0);
+  }
+
   // The figures of the paper's results are plots in the run.
   for (const char* plot : {"learning/rewards.svg", "learning/q_table.svg", "force_types/force_types.svg",
-                           "plan/kl.svg", "grammar_drawing/grammar.svg"})
+                           "plan/kl.svg", "plan/force_types/F0.svg", "grammar_drawing/grammar.svg"})
     EXPECT_TRUE(fs::exists(dir / "cold" / "artifacts" / plot)) << plot;
 
   const auto warm = pipe_test::run_pipe("run " + file + cache + " --out " + (dir / "warm").string());

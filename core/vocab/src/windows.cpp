@@ -41,6 +41,7 @@ void write_windows(const Value& v, const std::filesystem::path& dir) {
       .add("next_action_index", to_doubles(w.next_action)).add("pre_time", to_doubles(w.pre_time))
       .add("post_time", to_doubles(w.post_time)).add("pre_frame", to_doubles(w.pre_frame))
       .add("post_frame", to_doubles(w.post_frame)).add("source", w.source);
+  if (!w.demonstration.empty()) t.add("demonstration", w.demonstration);
   io::write_csv(dir / "labels.csv", t);
 }
 
@@ -69,6 +70,7 @@ ValuePtr read_windows(const std::filesystem::path& dir, int) {
   w->pre_time = doubles("pre_time");
   w->post_time = doubles("post_time");
   w->source = t.strings("source");
+  if (t.has("demonstration")) w->demonstration = t.strings("demonstration");
   return w;
 }
 

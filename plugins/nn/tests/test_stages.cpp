@@ -14,6 +14,8 @@
 
 #include <test_env.h>
 
+#include <fmt/format.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -74,6 +76,18 @@ TEST(NnStages, TrainAllThreeAndMakeTheBottomUpTerm) {
       for (double c : confusion->numbers(name)) total += c;
   EXPECT_EQ(total, test_windows);
   EXPECT_TRUE(m.contains("logistic_regression_accuracy"));
+
+  // Windows that name their demonstration (glove.windows) are held out by it, whatever their
+  // clocks: the same folds as the real windows' time order gives.
+  auto named = std::make_shared<HumanWindows>(*windows);
+  const std::vector<int> ids = demonstration_ids(
+      std::vector<double>(windows->pre_time.data(), windows->pre_time.data() + windows->pre_time.size()),
+      std::vector<int>(windows->action.data(), windows->action.data() + windows->action.size()),
+      std::vector<int>(windows->next_action.data(), windows->next_action.data() + windows->next_action.size()), "test");
+  named->pre_time.setZero();
+  for (int id : ids) named->demonstration.push_back(fmt::format("demonstration {:03d}", id));
+  EXPECT_EQ(::pipeline::testing::run_stage(ae_stage, {{"windows", {named}}}, quick).get<Json>("metrics")->json["windows"]["test"],
+            test_windows);
 
   // Windows without times have no demonstrations; split: window still holds single windows out.
   auto untimed = std::make_shared<HumanWindows>(*windows);

@@ -5,8 +5,10 @@
 #include "mat_windows.h"
 #include "mesh_tools.h"
 #include "projection.h"
+#include "recording_lookup.h"
 #include "simulator.h"
 #include "stream_format.h"
+#include "stream_windows.h"
 #include "svg_plot.h"
 #include "vicon_writer.h"
 
@@ -21,38 +23,31 @@ namespace {
 
 constexpr double kStandardGravity = 9.80665;
 
-Eigen::Isometry3d pose_at(const RigidBodyTrack& t, Eigen::Index f) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.translate(t.position.row(f).transpose());
-  p.rotate(Eigen::Quaterniond(t.orientation(f, 0), t.orientation(f, 1), t.orientation(f, 2), t.orientation(f, 3)).normalized());
-  return p;
-}
-
-// The first frame of `series_time` equal to `t0`: recordings cut by mocap.align are a contiguous
-// part of the stream the glove stages saw.
-Eigen::Index offset_of(const Eigen::VectorXd& series_time, double t0, const std::string& what, const std::string& id) {
-  const double* it = std::lower_bound(series_time.data(), series_time.data() + series_time.size(), t0 - 1e-9);
-  const Eigen::Index i = it - series_time.data();
-  if (i >= series_time.size() || std::abs(series_time(i) - t0) > 1e-9)
-    throw Error(fmt::format("recording '{}': the {} have no frame at t = {} s (were they computed from the same glove "
-                            "stream?)",
-                            id, what, t0));
-  return i;
-}
-
-template <class Series>
-const Series& find_series(const std::vector<Series>& all, const std::string& id, const char* port) {
-  for (const Series& s : all)
-    if (s.id == id) return s;
-  throw Error(fmt::format("input '{}' has no recording '{}'", port, id));
-}
-
 }  // namespace
 
 void ReadWindows::run(Context& ctx) const {
   const std::filesystem::path p = ctx.param(path);
   HumanWindows w = std::filesystem::is_directory(p) ? read_window_files(list_window_files(p)) : read_window_file(p);
   ctx.log().info("{} window pairs from {}", w.pairs(), p.string());
+  ctx.set(windows, std::move(w));
+}
+
+void StreamWindows::run(Context& ctx) const {
+  StreamWindowOptions o;
+  o.wrist = ctx.param(wrist);
+  o.bottle = ctx.param(bottle);
+  o.lid = ctx.param(lid);
+  o.max_pose_gap = ctx.param(max_pose_gap);
+  const std::vector<double> t = ctx.param(wrist_body_in_palm);
+  if (t.size() != 7) throw Error(fmt::format("wrist_body_in_palm: 7 values (x y z qx qy qz qw), got {}", t.size()));
+  const Eigen::Quaterniond q(t[6], t[3], t[4], t[5]);
+  if (std::abs(q.norm() - 1) > 1e-3)
+    throw Error(fmt::format("wrist_body_in_palm: the quaternion ({}, {}, {}, {}) is not a unit quaternion", t[3], t[4], t[5], t[6]));
+  o.wrist_body_in_palm = Eigen::Isometry3d::Identity();
+  o.wrist_body_in_palm.translate(Eigen::Vector3d(t[0], t[1], t[2]));
+  o.wrist_body_in_palm.rotate(q.normalized());
+  HumanWindows w = stream_windows(*ctx.get(demonstrations), *ctx.get(poses), *ctx.get(forces), o);
+  ctx.log().info("{} window pairs from {} demonstrations", w.pairs(), ctx.get(demonstrations)->demos.size());
   ctx.set(windows, std::move(w));
 }
 

@@ -28,6 +28,33 @@ struct ReadWindows : Stage {
   void run(Context& ctx) const override;
 };
 
+struct StreamWindows : Stage {
+  StreamWindows()
+      : Stage("glove.windows",
+              "Builds the feeling-the-force paper's pre/post-condition windows from streams, in the layout of the real "
+              "openbottle/human/*_windows.mat rows, so new recordings feed the networks trained on those: for each "
+              "action segment, the frame at its start and the last frame before its end, each as 19 poses (the palm "
+              "in the motion-capture frame; the bottle, the lid, the wrist body and the glove's 15 links in the palm "
+              "frame; x y z qx qy qz qw) and the 26 forces in grams-force; the next action is the next segment's, "
+              "'end' after the last.") {}
+  Input<Demonstrations> demonstrations =
+      input<Demonstrations>("demonstrations", "Aligned glove and mocap with action segments (mocap.align).");
+  Input<HandPoses> poses = input<HandPoses>("poses", "Hand poses (glove.hand_pose).");
+  Input<HandForces> forces = input<HandForces>("forces", "Calibrated forces (glove.calibrate).");
+  Param<std::string> wrist = param("wrist", "wrist", "Rigid body on the back of the glove.");
+  Param<std::string> bottle = param("bottle", "bottle", "Rigid body of the bottle.");
+  Param<std::string> lid = param("lid", "lid", "Rigid body of the lid.");
+  Param<std::vector<double>> wrist_body_in_palm = param(
+      "wrist_body_in_palm", std::vector<double>{0, 0, 0, 0, 0, 0, 1},
+      "The wrist body's pose in the palm frame, x y z (m) qx qy qz qw: window frame 3. The identity is this "
+      "project's glove model (glove.hand_pose's palm frame is the wrist body's); the real recordings hold about "
+      "0 0 -0.02 and -90 degrees about z.");
+  Param<double> max_pose_gap =
+      param("max_pose_gap", 0.5, "An untracked body takes its nearest tracked pose within this time.").range(0, 10).unit("s");
+  Output<HumanWindows> windows = output<HumanWindows>("windows", "One pair per action segment, demonstrations in input order.");
+  void run(Context& ctx) const override;
+};
+
 struct ReadStream : Stage {
   ReadStream()
       : Stage("glove.read_stream",

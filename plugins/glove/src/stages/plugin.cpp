@@ -3,6 +3,7 @@
 PIPE_PLUGIN("glove", "0.1.0", [](pipeline::Registry& r) {
   using namespace pipeline::glove;
   r.stage<ReadWindows>();
+  r.stage<StreamWindows>();
   r.stage<ReadStream>();
   r.stage<Calibrate>();
   r.stage<FitCalibration>();

@@ -41,6 +41,9 @@ struct PIPE_VOCAB_API HumanWindows : Value {
   Eigen::VectorXi pre_frame;         // frame index of the pre-condition row in its recording
   Eigen::VectorXi post_frame;
   std::vector<std::string> source;   // the file each pair was read from (file name only)
+  // The demonstration each pair belongs to; empty when the input does not say (the real .mat
+  // files hold one action each, and their demonstrations follow from the windows' time order).
+  std::vector<std::string> demonstration;
 
   Eigen::Index pairs() const { return pre.rows(); }
 };
