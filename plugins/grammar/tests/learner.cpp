@@ -5,6 +5,7 @@
 #include <pipe_grammar/pcfg_format.h>
 #include <pipe_grammar/scores.h>
 #include <pipe_grammar/span_chart.h>
+#include <pipe_grammar/top_down_term.h>
 #include <pipe_grammar/tu_learner.h>
 #include <pipe_grammar/adios_learner.h>
 
@@ -109,41 +110,96 @@ TEST(GrammarTuLearner, DeterministicOnTheSharedCorpus) {
 TEST(GrammarTuLearner, RestartsAreDeterministicForASeedAndNeverWorse) {
   const pipeline::Corpus c = shared_corpus();
   pg::TuLearnerOptions options;
-  const double searched = pg::score_grammar(pg::learn_tu(c, options).grammar, c).score_b;
+  options.discrepancy_choices = 0;
+  const double searched = pg::score_grammar(pg::learn_tu(c, options).grammar, c).score_a;
   options.restarts = 8;
   options.seed = 7;
   const pg::TuLearnerResult first = pg::learn_tu(c, options);
   EXPECT_EQ(pg::format_jaog_grammar(first.grammar), pg::format_jaog_grammar(pg::learn_tu(c, options).grammar));
-  EXPECT_GE(pg::score_grammar(first.grammar, c).score_b, searched);
+  EXPECT_GE(pg::score_grammar(first.grammar, c).score_a, searched);
+}
+
+// p(next | prefix) of a grammar, through the planner's top-down term.
+double next_probability(const pipeline::AndOrGrammar& g, const std::vector<std::string>& prefix, const std::string& next) {
+  const auto d = pg::make_top_down_term(g)->next(prefix);
+  const auto it = d.probabilities.find(next);
+  return it == d.probabilities.end() ? 0.0 : it->second;
+}
+
+TEST(GrammarTuLearner, PosteriorKeepsASentenceInitialSymbolOutOfAMedialClass) {
+  // 24 copies of "a x y b x y c" and 10 of "a c": p(x | a) = 24/34. After X = x y, jAOG's gain
+  // takes (a | b) X (or its mirror X (b | c), an exact tie): 24 ln 4 = 33.3 nats of likelihood for
+  // 48 reduced tokens at alpha dl2 = 1.5 each, because its size counts the reduced corpus per
+  // sentence token (Score_B). The grammar it outputs shares one sentence node between the 24
+  // copies, and under the papers' posterior (eq. 6, ||G|| of that grammar: Score_A) the class
+  // costs 36 and saves nothing. The search compares the grammars it visits by that posterior.
+  std::vector<std::string> sentences(24, "a x y b x y c");
+  sentences.insert(sentences.end(), 10, "a c");
+  const pipeline::Corpus c = corpus_of(sentences);
+  pg::TuLearnerOptions jaog;  // jAOG's own search: beam 1, no discrepancy search
+  const pg::TuLearnerResult greedy = pg::learn_tu(c, jaog);
+  pg::TuLearnerOptions search;
+  search.beam_size = 8;
+  search.discrepancy_choices = 3;
+  const pg::TuLearnerResult searched = pg::learn_tu(c, search);
+
+  EXPECT_LT(next_probability(greedy.grammar, {"a"}, "x"), 0.6);  // 12/22: b-initial sentences
+  EXPECT_NEAR(next_probability(searched.grammar, {"a"}, "x"), 24.0 / 34.0, 1e-9);
+  EXPECT_NEAR(next_probability(searched.grammar, {"a"}, "c"), 10.0 / 34.0, 1e-9);
+  const pg::GrammarScores g = pg::score_grammar(greedy.grammar, c), s = pg::score_grammar(searched.grammar, c);
+  const pg::GrammarScores m = pg::score_grammar(pg::memorising_grammar(c), c);
+  EXPECT_GT(g.score_b, s.score_b);  // the per-token size rewards the class
+  EXPECT_GT(s.score_a, g.score_a + 30);
+  // x y occurs in one distinct sentence only, so no fragment pays for its own nodes here: the
+  // grammar of highest posterior is the corpus' own distribution.
+  EXPECT_NEAR(s.score_a, m.score_a, 1e-9);
+  EXPECT_NEAR(s.log_likelihood, m.log_likelihood, 1e-9);
+}
+
+TEST(GrammarTuLearner, SearchGivesTheDemonstrationsFirstActions) {
+  // The shared corpus: after `approach`, 29 demonstrations grasp_right, 24 push, 12 pinch. jAOG's
+  // search learns (approach | move) before the push block (round 9, the per-token prior again)
+  // and gives push 0.226; the search's grammar, of highest posterior, keeps the frequencies.
+  pipeline::Corpus c = shared_corpus();
+  pg::rename_symbols(c, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
+  pg::TuLearnerOptions options;  // grammar.induce's defaults
+  options.beam_size = 8;
+  options.discrepancy_choices = 3;
+  const pg::TuLearnerResult r = pg::learn_tu(c, options);
+  EXPECT_NEAR(next_probability(r.grammar, {"approach"}, "grasp_right"), 29.0 / 65.0, 1e-9);
+  EXPECT_NEAR(next_probability(r.grammar, {"approach"}, "push"), 24.0 / 65.0, 1e-9);
+  EXPECT_NEAR(next_probability(r.grammar, {"approach"}, "pinch"), 12.0 / 65.0, 1e-9);
+  EXPECT_LT(next_probability(pg::learn_tu(c).grammar, {"approach"}, "push"), 0.25);
+  EXPECT_GT(pg::score_grammar(r.grammar, c).score_a, pg::score_grammar(pg::memorising_grammar(c), c).score_a + 10);
 }
 
 TEST(GrammarTuLearner, DiscrepancySearchBeatsGreedyWithoutRandomness) {
   pipeline::Corpus c = shared_corpus();
   pg::rename_symbols(c, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
-  const double greedy = pg::score_grammar(pg::learn_tu(c).grammar, c).score_b;
+  const double greedy = pg::score_grammar(pg::learn_tu(c).grammar, c).score_a;
   pg::TuLearnerOptions options;
   options.discrepancy_choices = 3;
   options.discrepancies = 1;  // the plugin's default; the compatibility pipelines try two departures
   const pg::TuLearnerResult first = pg::learn_tu(c, options);
   options.seed = 12345;  // no random numbers are drawn
   EXPECT_EQ(pg::format_jaog_grammar(first.grammar), pg::format_jaog_grammar(pg::learn_tu(c, options).grammar));
-  const double searched = pg::score_grammar(first.grammar, c).score_b;
+  const double searched = pg::score_grammar(first.grammar, c).score_a;
   EXPECT_GT(searched, greedy + 10);
-  EXPECT_GE(first.passes, 1);
-  // Above both shared jAOG grammars on their own objective.
+  // Above both shared jAOG grammars and the memorising grammar on the papers' posterior.
   pipeline::AndOrGrammar jaog = pg::read_jaog_grammar(grammar_dir() / "grammar.txt");
   pg::rename_symbols(jaog, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
-  EXPECT_GT(searched, pg::score_grammar(jaog, c).score_b);
-  EXPECT_GT(searched, pg::score_grammar(pg::read_pcfg(grammar_dir() / "earley_parser_input.txt"), c).score_b);
-  // The path it reports leads to its grammar.
+  EXPECT_GT(searched, pg::score_grammar(jaog, c).score_a);
+  EXPECT_GT(searched, pg::score_grammar(pg::read_pcfg(grammar_dir() / "earley_parser_input.txt"), c).score_a);
+  EXPECT_GT(searched, pg::score_grammar(pg::memorising_grammar(c), c).score_a);
+  // The path it reports leads to its grammar: one rank per fragment learned.
   ASSERT_FALSE(first.path.empty());
-  EXPECT_NE(first.path, std::vector<int>(first.path.size(), 0));
+  EXPECT_EQ(first.path.size(), static_cast<size_t>(first.fragments));
 }
 
 TEST(GrammarTuLearner, SharedCorpusAcceptance) {
   pipeline::Corpus c = shared_corpus();
   pg::rename_symbols(c, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
-  pg::TuLearnerOptions options;  // the plugin's defaults: beam 8, 32 restarts over the 3 best fragments
+  pg::TuLearnerOptions options;  // beam 8 and 32 seeded restarts over the 3 best fragments
   options.beam_size = 8;
   options.restarts = 32;
   options.restart_choices = 3;
@@ -161,9 +217,11 @@ TEST(GrammarTuLearner, SharedCorpusAcceptance) {
   EXPECT_EQ(ours.unparsed, 0u);
   EXPECT_EQ(shared.unparsed, 0u);
   EXPECT_EQ(robot.unparsed, 0u);
-  // The learner's own objective is at least that of both shared jAOG grammars, same code.
-  EXPECT_GE(ours.score_b, shared.score_b);
-  EXPECT_GE(ours.score_b, robot.score_b);
+  // The search's objective, the papers' posterior (Score_A), above both shared jAOG grammars' and
+  // the memorising grammar's, same code.
+  EXPECT_GT(ours.score_a, shared.score_a);
+  EXPECT_GT(ours.score_a, robot.score_a);
+  EXPECT_GT(ours.score_a, memo.score_a);
   EXPECT_GT(ours.score_b, memo.score_b);
   // Not a memorising grammar: it learned fragments, and it generalises, putting probability on
   // sentences outside the corpus (less likelihood on the corpus than the memorising grammar).

@@ -94,9 +94,9 @@ TEST(GrammarStages, InduceIsDeterministicAndParsesEverySentence) {
   auto d = pipeline::testing::run_stage(induce, {{"corpus", {corpus}}}, json{{"discrepancy_choices", 0}}, 2);
   EXPECT_EQ(pg::format_jaog_grammar(*c.get<pipeline::AndOrGrammar>("grammar")),
             pg::format_jaog_grammar(*d.get<pipeline::AndOrGrammar>("grammar")));
-  // The restarts only ever replace the searched grammar by one of higher Score_B.
-  EXPECT_GE(report["scores"]["score_b"].get<double>(),
-            c.get<pipeline::Json>("report")->json["scores"]["score_b"].get<double>());
+  // The restarts only ever replace the searched grammar by one of higher posterior (Score_A).
+  EXPECT_GE(report["scores"]["score_a"].get<double>(),
+            c.get<pipeline::Json>("report")->json["scores"]["score_a"].get<double>());
 }
 
 TEST(GrammarStages, UpdateShiftsTheUsedOrBranchCounts) {

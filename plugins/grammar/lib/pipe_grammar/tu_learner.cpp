@@ -1,7 +1,5 @@
 #include "tu_learner.h"
 
-#include "scores.h"
-
 #include <pipe/error.h>
 
 #include <fmt/format.h>
@@ -101,6 +99,10 @@ class Learner {
     return finish();
   }
 
+  // The grammar of the current state, as if learning stopped here.
+  TuLearnerResult result() const { return Learner(*this).finish(); }
+  int rounds() const { return rounds_; }
+
   // One round: finds the candidates and learns the best. False when learning has stopped.
   bool step() { return step_with(0); }
 
@@ -154,6 +156,40 @@ class Learner {
     likelihood -= xl(static_cast<double>(top_.size()));
     return likelihood - options_.alpha * (options_.dl1 * or_children + options_.dl2 * length);
   }
+  // The papers' posterior (feeling-the-force eq. 6, mirroring eq. 6, thesis eq. 5.1) of the grammar
+  // this state outputs: ln p(X|G) - alpha ||G||, with ||G|| the size of that grammar (Score_A's
+  // ||G||_A: every node's children once, so identical reduced sentences share one sentence node)
+  // and the likelihood of the learner's own derivation of X (its Or counts). Score_B instead
+  // charges the reduced corpus per sentence token, a size that grows with every repeated
+  // demonstration, so its prior outweighs likelihood losses that this posterior does not accept.
+  double posterior() const {
+    double likelihood = 0, or_children = 0, and_children = 0;
+    for (const Symbol& sym : symbols_) {
+      if (sym.kind == Kind::And) and_children += static_cast<double>(sym.children.size());
+      if (sym.kind != Kind::Or) continue;
+      double w = 0;
+      for (double c : sym.weights) {
+        likelihood += xl(c);
+        w += c;
+      }
+      likelihood -= xl(w);
+      or_children += static_cast<double>(sym.children.size());
+    }
+    std::map<std::vector<int>, double> sentences;
+    for (const std::vector<int>& top : top_) {
+      std::vector<int> types;
+      for (int i : top) types.push_back(instances_[static_cast<size_t>(i)].type);
+      sentences[types] += 1;
+    }
+    for (const auto& [types, n] : sentences) {
+      likelihood += xl(n);
+      or_children += 1;  // the start Or's alternative
+      if (types.size() > 1) and_children += static_cast<double>(types.size());  // its sentence-level And node
+    }
+    likelihood -= xl(static_cast<double>(top_.size()));
+    return likelihood - options_.alpha * (options_.dl1 * or_children + options_.dl2 * and_children);
+  }
+
   bool done() const { return done_; }
   // Identity of the learning state, to merge beam entries that reached the same corpus rewrite.
   std::string state_key() const {
@@ -642,7 +678,8 @@ class Learner {
 // jAOG's learner beam (notes, section 7): every unfinished learner forks one copy per fragment
 // among its `beam` best; the beam keeps the `beam` learners with the best objective. jAOG ranks by
 // its summed gain estimates instead; we rank by Score_B itself, which those gains approximate.
-TuLearnerResult learn_with_beam(const Corpus& corpus, const TuLearnerOptions& options) {
+// Returns the best learner where learning stopped.
+Learner learn_with_beam(const Corpus& corpus, const TuLearnerOptions& options) {
   std::vector<Learner> beam{Learner(corpus, options)};
   for (int round = 0; round < options.max_rounds; ++round) {
     std::vector<Learner> next;
@@ -675,37 +712,71 @@ TuLearnerResult learn_with_beam(const Corpus& corpus, const TuLearnerOptions& op
       if (seen.insert(l.state_key()).second) beam.push_back(std::move(l));
     }
   }
-  return beam.front().run();
+  Learner best = std::move(beam.front());
+  while (best.step()) {
+  }
+  return best;
 }
 
-// Restarts of the greedy search along randomly chosen near-best fragments; the best of `first`
-// and the restarts by Score_B. Strictly better wins, so ties keep the earlier grammar.
-TuLearnerResult learn_with_restarts(const Corpus& corpus, const TuLearnerOptions& options, TuLearnerResult first) {
-  const ScoreWeights weights{options.alpha, options.dl1, options.dl2};
-  TuLearnerResult best = std::move(first);
-  double best_score = score_grammar(best.grammar, corpus, weights).score_b;
+// The search's incumbent: the learner state of highest posterior (Learner::posterior, the papers'
+// eq. 6) among every state offered, with the fragment ranks that led to it. Strictly better wins,
+// so ties keep the earlier state.
+class BestState {
+ public:
+  explicit BestState(Learner first) : state_(std::move(first)), score_(state_.posterior()) {}
+
+  bool offer(const Learner& l, const std::vector<int>& path, int restart = -1) {
+    const double p = l.posterior();
+    if (!(p > score_) || same(p, score_)) return false;
+    state_ = l;
+    score_ = p;
+    path_ = path;
+    restart_ = restart;
+    return true;
+  }
+  const Learner& state() const { return state_; }
+  const std::vector<int>& path() const { return path_; }
+  int restart() const { return restart_; }
+
+ private:
+  Learner state_;
+  double score_;
+  std::vector<int> path_;
+  int restart_ = -1;
+};
+
+// Learns the best fragment in every round until learning stops, offering every state on the way.
+bool follow_greedy(Learner learner, std::vector<int> path, BestState& best) {
+  bool improved = false;
+  for (;;) {
+    improved = best.offer(learner, path) || improved;
+    if (learner.options_this_round() == 0) return improved;
+    learner.step_with(0);
+    path.push_back(0);
+  }
+}
+
+// Restarts of the greedy search along randomly chosen near-best fragments; every state they pass
+// competes for `best`.
+void learn_with_restarts(const Corpus& corpus, const TuLearnerOptions& options, BestState& best) {
   std::mt19937_64 rng(options.seed);
   for (int r = 0; r < options.restarts; ++r) {
     Learner learner(corpus, options);
+    std::vector<int> path;
+    best.offer(learner, path, r);
     for (size_t n; (n = learner.options_this_round()) > 0;) {
       const size_t k = std::min(n, static_cast<size_t>(options.restart_choices));
-      learner.step_with(std::uniform_int_distribution<size_t>(0, k - 1)(rng));
-    }
-    TuLearnerResult candidate = learner.run();
-    const double score = score_grammar(candidate.grammar, corpus, weights).score_b;
-    if (score > best_score && !same(score, best_score)) {
-      best_score = score;
-      best = std::move(candidate);
-      best.restart = r;
+      path.push_back(static_cast<int>(std::uniform_int_distribution<size_t>(0, k - 1)(rng)));
+      learner.step_with(static_cast<size_t>(path.back()));
+      best.offer(learner, path, r);
     }
   }
-  return best;
 }
 
 // Completes a learner along `path` (the rank of the fragment to learn in each round; rounds
 // past the path learn the best), recording the state before every round.
 struct Walk {
-  std::vector<Learner> before;  // before[r]: the state before round r
+  std::vector<Learner> before;  // before[r]: the state before round r; the last: where learning stopped
   std::vector<int> path;        // the ranks actually learned
 };
 
@@ -723,39 +794,50 @@ Walk walk(Learner learner, const std::vector<int>& path) {
   return w;
 }
 
-// Limited discrepancy search over fragment choices, repeated from the best path found.
+// Offers every state of `w`; `prefix` holds the ranks of the rounds before it.
+bool offer_walk(const Walk& w, const std::vector<int>& prefix, BestState& best) {
+  bool improved = false;
+  std::vector<int> path = prefix;
+  for (size_t r = 0; r < w.before.size(); ++r) {
+    improved = best.offer(w.before[r], path) || improved;
+    if (r < w.path.size()) path.push_back(w.path[r]);
+  }
+  return improved;
+}
+
+// Limited discrepancy search over fragment choices, repeated from the best state found.
 class DiscrepancySearch {
  public:
-  DiscrepancySearch(const Corpus& corpus, const TuLearnerOptions& options, TuLearnerResult first)
-      : corpus_(corpus), options_(options), weights_{options.alpha, options.dl1, options.dl2}, best_(std::move(first)) {
-    best_score_ = score_grammar(best_.grammar, corpus, weights_).score_b;
-  }
+  DiscrepancySearch(const Corpus& corpus, const TuLearnerOptions& options, BestState& best)
+      : corpus_(corpus), options_(options), best_(best) {}
 
-  TuLearnerResult run() {
+  // Returns the passes that improved.
+  int run() {
     std::vector<int> path;
+    int passes = 0;
     // One departure at a time while that improves (cheap); more only where one no longer does.
     int depth = 1;
-    for (int pass = 0; pass < options_.discrepancy_passes;) {
+    while (passes < options_.discrepancy_passes) {
       const Walk current = walk(Learner(corpus_, options_), path);
-      improved_.clear();
-      explore(current, 0, {}, depth);
-      if (improved_.empty()) {
+      bool improved = offer_walk(current, {}, best_);
+      improved = explore(current, 0, {}, depth) || improved;
+      if (!improved) {
         if (depth >= options_.discrepancies) break;
         ++depth;
         continue;
       }
-      path = improved_;
-      best_.passes = ++pass;
+      path = best_.path();
+      ++passes;
       depth = 1;
     }
-    best_.path = walk(Learner(corpus_, options_), path).path;
-    return std::move(best_);
+    return passes;
   }
 
  private:
   // Every path that leaves `w` at one round from `from` on, then learns the best fragments, with
   // up to `depth - 1` further departures; `prefix` holds the ranks of the rounds before `w`.
-  void explore(const Walk& w, size_t from, const std::vector<int>& prefix, int depth) {
+  bool explore(const Walk& w, size_t from, const std::vector<int>& prefix, int depth) {
+    bool improved = false;
     for (size_t r = from; r + 1 < w.before.size(); ++r) {
       Learner at = w.before[r];
       const size_t n = std::min(at.options_this_round(), static_cast<size_t>(options_.discrepancy_choices));
@@ -767,31 +849,20 @@ class DiscrepancySearch {
         Learner fork = at;
         fork.step_with(k);
         if (depth <= 1) {
-          consider(fork.run(), path);
+          improved = follow_greedy(std::move(fork), path, best_) || improved;
           continue;
         }
         const Walk tail = walk(std::move(fork), {});
-        consider(Learner(tail.before.back()).run(), path);
-        explore(tail, 0, path, depth - 1);
+        improved = offer_walk(tail, path, best_) || improved;
+        improved = explore(tail, 0, path, depth - 1) || improved;
       }
     }
-  }
-
-  void consider(TuLearnerResult candidate, const std::vector<int>& path) {
-    const double score = score_grammar(candidate.grammar, corpus_, weights_).score_b;
-    if (score > best_score_ && !same(score, best_score_)) {
-      best_score_ = score;
-      best_ = std::move(candidate);
-      improved_ = path;
-    }
+    return improved;
   }
 
   const Corpus& corpus_;
   TuLearnerOptions options_;
-  ScoreWeights weights_;
-  TuLearnerResult best_;
-  double best_score_ = 0;
-  std::vector<int> improved_;
+  BestState& best_;
 };
 
 }  // namespace
@@ -803,11 +874,23 @@ TuLearnerResult learn_tu(const Corpus& corpus, const TuLearnerOptions& options) 
   if (options.restart_choices < 1) throw Error("grammar induction: restart_choices must be at least 1");
   if (options.discrepancy_choices < 0 || options.discrepancy_passes < 0 || options.discrepancies < 1)
     throw Error("grammar induction: discrepancy_choices and discrepancy_passes must be >= 0, discrepancies >= 1");
-  TuLearnerResult searched = options.beam_size > 1 ? learn_with_beam(corpus, options) : Learner(corpus, options).run();
-  if (options.restarts > 0) searched = learn_with_restarts(corpus, options, std::move(searched));
-  if (options.discrepancy_choices < 2) return searched;
-  // From the greedy path: the beam's and the restarts' grammars compete by score, not by path.
-  return DiscrepancySearch(corpus, options, std::move(searched)).run();
+  Learner searched = options.beam_size > 1 ? learn_with_beam(corpus, options) : Learner(corpus, options);
+  if (options.beam_size <= 1)
+    while (searched.step()) {
+    }
+  // jAOG's search alone: the grammar where its gains stop.
+  if (options.restarts == 0 && options.discrepancy_choices < 2) return searched.result();
+  // The search: every grammar it visits competes by the papers' posterior, including the states
+  // before jAOG's gains stop, since those gains estimate Score_B, not that posterior.
+  BestState best(std::move(searched));
+  if (options.restarts > 0) learn_with_restarts(corpus, options, best);
+  int passes = 0;
+  if (options.discrepancy_choices >= 2) passes = DiscrepancySearch(corpus, options, best).run();
+  TuLearnerResult result = best.state().result();
+  result.path = best.path();
+  result.restart = best.restart();
+  result.passes = passes;
+  return result;
 }
 
 AndOrGrammar memorising_grammar(const Corpus& corpus) {
