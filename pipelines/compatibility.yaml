@@ -20,7 +20,7 @@ stages:
     with:
       path: ../../shared/data/openbottle/grammar/sentences.txt
       mapping: ../../shared/data/openbottle/grammar/annotation_mapping.txt
-  # Two departures in the discrepancy search: Score_B -284.15 against -289.78 with one (README).
+  # Two departures in the discrepancy search: Score_A -181.51 against -183.51 with one (grammar README).
   grammar: {use: grammar.induce, in: {corpus: corpus.corpus}, with: {discrepancies: 2}}
   grammar_drawing: {use: grammar.export, in: {grammar: grammar.grammar}, with: {format: svg}}
   # Leave-one-out held-out coverage and likelihood beside Score_A/B (the grammar's counts refitted

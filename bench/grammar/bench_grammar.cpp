@@ -1,7 +1,7 @@
 // The top-down planning term's cost: the next-action distribution after every prefix of all 65
 // shared demonstrations, computed incrementally (one Earley pass per sentence, one scan per word).
 // Goal: under 10 us per sentence on one core. Also the cost of inducing the grammar from the 65
-// sentences with the beam and restarts, and, per corpus size, the time and Score_B of the greedy
+// sentences with the beam and restarts, and, per corpus size, the time, Score_A and Score_B of the greedy
 // port against the discrepancy search (the plugin's default).
 // Run: build/bench/bench_grammar
 #include <pipe_grammar/earley.h>
@@ -94,7 +94,7 @@ void BM_InduceSharedCorpus(benchmark::State& state) {
 }
 
 // Induction on the first `range(0)` shared sentences: range(1) = 0 the greedy port, 1 the
-// discrepancy search (beam 8, 3 choices, up to 2 departures). Score_B of the result as a counter.
+// discrepancy search (beam 8, 3 choices, up to 2 departures). Score_A and Score_B of the result as counters.
 void BM_InduceBySize(benchmark::State& state) {
   const std::string dir = PIPE_GRAMMAR_DATA_DIR;
   pipeline::Corpus corpus = pg::read_jaog_corpus(dir + "/sentences.txt");
@@ -105,9 +105,10 @@ void BM_InduceBySize(benchmark::State& state) {
     options.discrepancy_choices = 3;
     options.discrepancies = 2;
   }
-  double score = 0;
-  for (auto _ : state) score = pg::score_grammar(pg::learn_tu(corpus, options).grammar, corpus).score_b;
-  state.counters["score_b"] = score;
+  pg::GrammarScores scores;
+  for (auto _ : state) scores = pg::score_grammar(pg::learn_tu(corpus, options).grammar, corpus);
+  state.counters["score_a"] = scores.score_a;
+  state.counters["score_b"] = scores.score_b;
   state.counters["sentences"] = static_cast<double>(corpus.sentences.size());
 }
 

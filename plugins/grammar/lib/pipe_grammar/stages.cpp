@@ -195,7 +195,7 @@ InduceStage::InduceStage()
             "(feeling-the-force eq. 6, mirroring eq. 6), as the learning notes specify it: greedy And-Or fragments from "
             "biclusters of the bigram matrix, corpus rewriting, attachment to earlier Or nodes, deterministic tie rules, "
             "both orders scored, jAOG's learner beam, then a deterministic limited discrepancy search over the "
-            "fragment choices (or, when asked, seeded random restarts) that keeps the grammar of highest Score_B; or with an ADIOS-style learner (learner: adios). Reports Score_A and Score_B of the result and of "
+            "fragment choices (or, when asked, seeded random restarts) that keeps, of every grammar it visits, the one of highest posterior (the papers' eq. 6, Score_A's size); or with an ADIOS-style learner (learner: adios). Reports Score_A and Score_B of the result and of "
             "the memorising grammar.") {}
 
 void InduceStage::run(Context& ctx) const {

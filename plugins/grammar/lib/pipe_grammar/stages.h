@@ -79,15 +79,15 @@ struct InduceStage : Stage {
   Param<bool> charge_and_node = param("charge_and_node", false, "tu: charge the new And node's own two child slots in the prior (jAOG does not).");
   Param<int64_t> restarts = param<int64_t>("restarts", 0,
                                            "tu: seeded random restarts after the beam search; each learns one of the "
-                                           "restart_choices best fragments per round, and the grammar of highest Score_B wins. 0: off.")
+                                           "restart_choices best fragments per round; every grammar they pass competes by the posterior. 0: off.")
                                 .range(0, 10000);
   Param<int64_t> discrepancy_choices = param<int64_t>("discrepancy_choices", 3,
                                                       "tu: deterministic limited discrepancy search over the fragment choices "
                                                       "(a departure learns one of this many best fragments); 0: off.")
                                            .range(0, 100);
   Param<int64_t> discrepancies = param<int64_t>("discrepancies", 1,
-                                                "tu: departures from the current path the search tries at most (2 is far "
-                                                "slower: 13 s of CPU on the 65 shared sentences against about 0.7 s).")
+                                                "tu: departures from the current path the search tries at most (2: about "
+                                                "3 s of CPU on the 65 shared sentences against about 1 s).")
                                      .range(1, 4);
   Param<int64_t> restart_choices = param<int64_t>("restart_choices", 3, "tu: fragments a restart picks from (uniformly) in each round.").range(1, 100);
   Param<double> adios_eta = param("adios_eta", 0.65, "adios: minimum P_R and P_L inside a pattern; maximum continuation ratio at its ends.").range(0, 1);

@@ -4,7 +4,12 @@
 // with the largest gain in log posterior, rewrite the corpus, attach the new And node to earlier
 // Or nodes where that gains, re-reduce upward, and stop when no fragment gains.
 //
-// Beyond the notes: optional seeded random restarts that keep the grammar of highest Score_B.
+// Beyond the notes: a deterministic search over the fragment choices (and optional seeded random
+// restarts) that returns, of every grammar it visits, the one of highest posterior as the papers
+// state it (feeling-the-force and mirroring eq. 6, thesis eq. 5.1: ||G|| the size of the grammar,
+// so identical sentences share one sentence node). jAOG's gains estimate Score_B instead, whose
+// size counts the reduced corpus per sentence token; jAOG's search alone (beam 1, no search)
+// returns where those gains stop.
 //
 // Unlike jAOG it is deterministic (no random seed order, no hash order), breaks every tie by
 // the rules of notes section 10, and scores "x then y" and "y then x" as different fragments.
@@ -31,18 +36,16 @@ struct TuLearnerOptions {
   // Learners kept in jAOG's learner beam (notes, section 7); 1 is plain greedy search.
   int beam_size = 1;
   // Seeded random restarts after the search above: greedy runs that in each round learn one of
-  // the `restart_choices` best fragments (uniformly, from `seed`) instead of the best. The grammar
-  // of highest Score_B (score_grammar, the same code that scores any other grammar) is returned.
-  // The gains are estimates (K-context approximation, conflicts overcounted), so the greedy path
-  // can end in a poor local optimum of Score_B; restarts search other paths. 0 keeps jAOG's search.
+  // the `restart_choices` best fragments (uniformly, from `seed`) instead of the best. Every state
+  // they pass competes by the posterior. 0 keeps jAOG's search.
   int restarts = 0;
   int restart_choices = 3;
   // Deterministic path search after the search above (0: off): starting from the greedy path of
   // fragment choices, try every path that departs from it in up to `discrepancies` rounds,
   // learning there one of the `discrepancy_choices` best fragments instead of the chosen one, and
-  // the best fragment elsewhere (limited discrepancy search, Harvey and Ginsberg 1995). Move to the
-  // path of highest Score_B if it beats every grammar so far, and repeat from it, at most
-  // `discrepancy_passes` times. It draws no random numbers.
+  // the best fragment elsewhere (limited discrepancy search, Harvey and Ginsberg 1995). Every state
+  // on every path competes by the posterior; when one beats every grammar so far, repeat from the
+  // path to it, at most `discrepancy_passes` times. It draws no random numbers.
   int discrepancy_choices = 0;
   int discrepancies = 1;
   int discrepancy_passes = 8;
@@ -55,8 +58,8 @@ struct TuLearnerResult {
   AndOrGrammar grammar;
   double total_gain = 0;                 // jAOG's "total posterior gain"
   int fragments = 0, attachments = 0;
-  int restart = -1;                      // the restart that produced the grammar; -1: the beam search
-  std::vector<int> path;                 // discrepancy search: the fragment rank learned in each round
+  int restart = -1;                      // the restart that produced the grammar; -1: the beam or discrepancy search
+  std::vector<int> path;                 // search: the fragment rank learned in each round, up to the grammar returned
   int passes = 0;                        // discrepancy search: passes that found a better path
   std::vector<std::string> trace;        // one line per accepted step
 };
