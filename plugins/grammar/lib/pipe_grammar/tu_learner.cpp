@@ -134,28 +134,12 @@ class Learner {
   // Score_B of the current state (notes, section 9.2): the Or counts and the reduced corpus as
   // they stand, the objective that jAOG's gains only estimate.
   double objective() const {
-    double likelihood = 0, or_children = 0, length = 0;
-    for (const Symbol& sym : symbols_) {
-      if (sym.kind != Kind::Or) continue;
-      double w = 0;
-      for (double c : sym.weights) {
-        likelihood += xl(c);
-        w += c;
-      }
-      likelihood -= xl(w);
-      or_children += static_cast<double>(sym.children.size());
-    }
-    std::map<std::vector<int>, double> sentences;
-    for (const std::vector<int>& top : top_) {
-      std::vector<int> types;
-      for (int i : top) types.push_back(instances_[static_cast<size_t>(i)].type);
-      sentences[types] += 1;
-      length += static_cast<double>(top.size());
-    }
-    for (const auto& [types, n] : sentences) likelihood += xl(n);
-    likelihood -= xl(static_cast<double>(top_.size()));
-    return likelihood - options_.alpha * (options_.dl1 * or_children + options_.dl2 * length);
+    const StateCounts n = counts();
+    double length = 0;
+    for (const std::vector<int>& top : top_) length += static_cast<double>(top.size());
+    return n.likelihood - options_.alpha * (options_.dl1 * n.or_children + options_.dl2 * length);
   }
+
   // The papers' posterior (feeling-the-force eq. 6, mirroring eq. 6, thesis eq. 5.1) of the grammar
   // this state outputs: ln p(X|G) - alpha ||G||, with ||G|| the size of that grammar (Score_A's
   // ||G||_A: every node's children once, so identical reduced sentences share one sentence node)
@@ -163,31 +147,15 @@ class Learner {
   // charges the reduced corpus per sentence token, a size that grows with every repeated
   // demonstration, so its prior outweighs likelihood losses that this posterior does not accept.
   double posterior() const {
-    double likelihood = 0, or_children = 0, and_children = 0;
-    for (const Symbol& sym : symbols_) {
+    const StateCounts n = counts();
+    double or_children = n.or_children, and_children = 0;
+    for (const Symbol& sym : symbols_)
       if (sym.kind == Kind::And) and_children += static_cast<double>(sym.children.size());
-      if (sym.kind != Kind::Or) continue;
-      double w = 0;
-      for (double c : sym.weights) {
-        likelihood += xl(c);
-        w += c;
-      }
-      likelihood -= xl(w);
-      or_children += static_cast<double>(sym.children.size());
-    }
-    std::map<std::vector<int>, double> sentences;
-    for (const std::vector<int>& top : top_) {
-      std::vector<int> types;
-      for (int i : top) types.push_back(instances_[static_cast<size_t>(i)].type);
-      sentences[types] += 1;
-    }
-    for (const auto& [types, n] : sentences) {
-      likelihood += xl(n);
+    for (const auto& [types, count] : reduced_sentences()) {
       or_children += 1;  // the start Or's alternative
       if (types.size() > 1) and_children += static_cast<double>(types.size());  // its sentence-level And node
     }
-    likelihood -= xl(static_cast<double>(top_.size()));
-    return likelihood - options_.alpha * (options_.dl1 * or_children + options_.dl2 * and_children);
+    return n.likelihood - options_.alpha * (options_.dl1 * or_children + options_.dl2 * and_children);
   }
 
   bool done() const { return done_; }
@@ -202,6 +170,39 @@ class Learner {
   }
 
  private:
+  // The distinct reduced sentences (as symbol types) and how many sentences reduce to each.
+  std::map<std::vector<int>, double> reduced_sentences() const {
+    std::map<std::vector<int>, double> sentences;
+    for (const std::vector<int>& top : top_) {
+      std::vector<int> types;
+      for (int i : top) types.push_back(instances_[static_cast<size_t>(i)].type);
+      sentences[types] += 1;
+    }
+    return sentences;
+  }
+
+  // The derivation's log-likelihood (learned Or nodes and the start Or over the distinct reduced
+  // sentences) and the learned Or nodes' children.
+  struct StateCounts {
+    double likelihood = 0, or_children = 0;
+  };
+  StateCounts counts() const {
+    StateCounts n;
+    for (const Symbol& sym : symbols_) {
+      if (sym.kind != Kind::Or) continue;
+      double w = 0;
+      for (double c : sym.weights) {
+        n.likelihood += xl(c);
+        w += c;
+      }
+      n.likelihood -= xl(w);
+      n.or_children += static_cast<double>(sym.children.size());
+    }
+    for (const auto& [types, count] : reduced_sentences()) n.likelihood += xl(count);
+    n.likelihood -= xl(static_cast<double>(top_.size()));
+    return n;
+  }
+
   void rank_candidates() {
     rebuild_matrix();
     all_found_ = candidates(previous_);
