@@ -1,5 +1,6 @@
 // The Tu et al. learner against the worked examples of the learning notes, determinism, and the
 // acceptance criteria on the shared corpus.
+#include <pipe_grammar/cross_validation.h>
 #include <pipe_grammar/earley.h>
 #include <pipe_grammar/jaog_format.h>
 #include <pipe_grammar/pcfg_format.h>
@@ -171,6 +172,22 @@ TEST(GrammarTuLearner, SearchGivesTheDemonstrationsFirstActions) {
   EXPECT_NEAR(next_probability(r.grammar, {"approach"}, "pinch"), 12.0 / 65.0, 1e-9);
   EXPECT_LT(next_probability(pg::learn_tu(c).grammar, {"approach"}, "push"), 0.25);
   EXPECT_GT(pg::score_grammar(r.grammar, c).score_a, pg::score_grammar(pg::memorising_grammar(c), c).score_a + 10);
+}
+
+TEST(GrammarTuLearner, SearchGeneralisesAtLeastAsFarAsTheGreedyPort) {
+  // Five folds of the shared corpus (fold seed 1), each fold's grammar re-induced on the others.
+  // Searching by Score_B, the search covered 64 held-out sentences against the greedy port's 65.
+  pipeline::Corpus c = shared_corpus();
+  pg::rename_symbols(c, pg::read_symbol_mapping(grammar_dir() / "annotation_mapping.txt"), 1, "mapping");
+  const auto folds = pg::make_folds(c.sentences.size(), 5, 1);
+  pg::TuLearnerOptions search;  // grammar.induce's defaults
+  search.beam_size = 8;
+  search.discrepancy_choices = 3;
+  const pg::CrossValidation ours = pg::cross_validate(c, folds, [&](const pipeline::Corpus& t) { return pg::learn_tu(t, search).grammar; });
+  const pg::CrossValidation greedy = pg::cross_validate(c, folds, [](const pipeline::Corpus& t) { return pg::learn_tu(t).grammar; });
+  EXPECT_EQ(greedy.total.covered, 65u);
+  EXPECT_GE(ours.total.covered, greedy.total.covered);
+  EXPECT_GT(ours.total.mean_log_likelihood(), greedy.total.mean_log_likelihood() + 1.0);
 }
 
 TEST(GrammarTuLearner, DiscrepancySearchBeatsGreedyWithoutRandomness) {
