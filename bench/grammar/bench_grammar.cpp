@@ -2,7 +2,7 @@
 // shared demonstrations, computed incrementally (one Earley pass per sentence, one scan per word).
 // Goal: under 10 us per sentence on one core. Also the cost of inducing the grammar from the 65
 // sentences with the beam and restarts, and, per corpus size, the time, Score_A and Score_B of the greedy
-// port against the discrepancy search (the plugin's default).
+// port against the discrepancy search with one and two departures.
 // Run: build/bench/bench_grammar
 #include <pipe_grammar/earley.h>
 #include <pipe_grammar/jaog_format.h>
@@ -93,17 +93,18 @@ void BM_InduceSharedCorpus(benchmark::State& state) {
   benchmark::DoNotOptimize(nodes);
 }
 
-// Induction on the first `range(0)` shared sentences: range(1) = 0 the greedy port, 1 the
-// discrepancy search (beam 8, 3 choices, up to 2 departures). Score_A and Score_B of the result as counters.
+// Induction on the first `range(0)` shared sentences: range(1) = 0 the greedy port, 1 and 2 the
+// discrepancy search (beam 8, 3 choices) with up to 1 (grammar.induce's default) or 2 departures
+// (the compatibility pipelines). Score_A and Score_B of the result as counters.
 void BM_InduceBySize(benchmark::State& state) {
   const std::string dir = PIPE_GRAMMAR_DATA_DIR;
   pipeline::Corpus corpus = pg::read_jaog_corpus(dir + "/sentences.txt");
   corpus.sentences.resize(std::min(corpus.sentences.size(), static_cast<size_t>(state.range(0))));
   pg::TuLearnerOptions options;
-  if (state.range(1) == 1) {
+  if (state.range(1) > 0) {
     options.beam_size = 8;
     options.discrepancy_choices = 3;
-    options.discrepancies = 2;
+    options.discrepancies = static_cast<int>(state.range(1));
   }
   pg::GrammarScores scores;
   for (auto _ : state) scores = pg::score_grammar(pg::learn_tu(corpus, options).grammar, corpus);
@@ -115,7 +116,7 @@ void BM_InduceBySize(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_InduceSharedCorpus)->Arg(0)->Arg(32)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_InduceBySize)->ArgsProduct({{10, 20, 40, 65}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_InduceBySize)->ArgsProduct({{10, 20, 40, 65}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_NextActionAllPrefixes_EarleyInputGrammar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NextActionAllPrefixes_JaogGrammar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ViterbiParse_EarleyInputGrammar)->Unit(benchmark::kMillisecond);
