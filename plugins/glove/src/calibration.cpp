@@ -140,7 +140,27 @@ GloveCalibration load_calibration(const std::filesystem::path& file) {
   cal.power.p = number(alt["power"], "p", name + ": alternative_laws.power");
   cal.power.pc = number(alt["power"], "c", name + ": alternative_laws.power");
   cal.logarithmic.newtons_per_unit = cal.power.newtons_per_unit = kStandardGravity;
+  // The thesis fitted both on a 2 x 2 cm patch under 0.1-2.0 kg (sec. 2.1.2; calibration.yaml).
+  cal.logarithmic.fitted_min = cal.power.fitted_min = 0.1 * kStandardGravity;
+  cal.logarithmic.fitted_max = cal.power.fitted_max = 2.0 * kStandardGravity;
   return cal;
+}
+
+std::vector<OutsideFit> outside_fit(const Eigen::MatrixXd& forces, const GloveCalibration& calibration, Law law) {
+  std::vector<OutsideFit> out;
+  for (Eigen::Index s = 0; s < forces.cols(); ++s) {
+    const SensorLaw sensor = calibration.sensor_law(static_cast<size_t>(s), law);
+    OutsideFit o;
+    o.sensor = static_cast<size_t>(s);
+    for (Eigen::Index t = 0; t < forces.rows(); ++t) {
+      const double f = forces(t, s);
+      if (f > 0 && (f < sensor.fitted_min || f > sensor.fitted_max)) {
+        if (o.frames++ == 0) o.first_frame = t, o.first_force = f;
+      }
+    }
+    if (o.frames > 0) out.push_back(o);
+  }
+  return out;
 }
 
 Eigen::MatrixXd calibrate(const Eigen::MatrixXd& volts, const GloveCalibration& calibration, Law law,

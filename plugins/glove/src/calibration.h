@@ -14,6 +14,7 @@
 
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct SensorLaw {
   double a = 0, b = 0;              // logarithmic
   double pa = 0, p = 0, pc = 0;     // power: F = pa * v^p + pc
   double newtons_per_unit = 1.0;    // 9.80665 for laws fitted in kilograms
+  // The forces (N) the law was fitted on; outside them it extrapolates. The thesis' two laws were
+  // fitted on 0.1-2.0 kg loads; the firmware's fit range is not stated (the whole half-line).
+  double fitted_min = 0, fitted_max = std::numeric_limits<double>::infinity();
 
   double force(double volts) const;
   // The voltage that reads `newtons`; for a force of 0, the voltage at which the law starts to
@@ -59,6 +63,15 @@ GloveCalibration load_calibration(const std::filesystem::path& file);
 // forces[25] = forces[21]) is reproduced when `firmware_quirk` is set, as the real glove did.
 Eigen::MatrixXd calibrate(const Eigen::MatrixXd& volts, const GloveCalibration& calibration, Law law,
                           bool firmware_quirk);
+
+// Where a recording's readings leave the range `law` was fitted on: per sensor, how many frames
+// read a positive force below fitted_min or above fitted_max, and the first of them.
+struct OutsideFit {
+  size_t sensor = 0;
+  Eigen::Index frames = 0, first_frame = -1;
+  double first_force = 0;  // N
+};
+std::vector<OutsideFit> outside_fit(const Eigen::MatrixXd& forces, const GloveCalibration& calibration, Law law);
 
 // A least-squares refit of one law from (force, voltage) pairs, with its coefficient of
 // determination R^2 = 1 - SS_res / SS_tot on the forces.

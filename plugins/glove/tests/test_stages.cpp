@@ -76,6 +76,20 @@ TEST(GloveStages, SimulateWritesWhatReadStreamReadsAndHandPoseStartsFlat) {
   Calibrate cal;
   const auto c = testing_::run_stage(cal, {{"streams", {streams}}}, {{"calibration", data("glove/calibration.yaml")}});
   EXPECT_GT(c.get<pipeline::HandForces>("forces")->recordings[0].force.maxCoeff(), 5.0);
+  EXPECT_TRUE(c.warnings.empty()) << "the firmware's law states no fit range";
+
+  // The thesis' logarithmic law read on the glove's divider voltages: every unloaded sensor reads
+  // about 21 N, above the 2 kg it was fitted up to; the stage says so, naming each sensor.
+  const auto log_law = testing_::run_stage(cal, {{"streams", {streams}}},
+                                           {{"calibration", data("glove/calibration.yaml")}, {"law", "logarithmic"}});
+  ASSERT_EQ(log_law.warnings.size(), 1u);
+  EXPECT_NE(log_law.warnings[0].find("fitted on 0.981-19.6 N"), std::string::npos) << log_law.warnings[0];
+  EXPECT_NE(log_law.warnings[0].find("thumb_proximal"), std::string::npos) << log_law.warnings[0];
+  EXPECT_NE(log_law.warnings[0].find("frame 0,"), std::string::npos) << log_law.warnings[0];
+  EXPECT_THROW(testing_::run_stage(cal, {{"streams", {streams}}},
+                                   {{"calibration", data("glove/calibration.yaml")}, {"law", "logarithmic"},
+                                    {"outside_fit", "refuse"}}),
+               pipeline::Error);
 }
 
 TEST(GloveStages, BadStreamsAreErrorsNamingLineAndColumn) {

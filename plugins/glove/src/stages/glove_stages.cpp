@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -68,8 +69,25 @@ void Calibrate::run(Context& ctx) const {
   const Law l = parse_law(ctx.param(law));
   HandForces out;
   out.law = to_string(l);
-  for (const GloveRecording& r : ctx.get(streams)->recordings)
-    out.recordings.push_back({r.id, r.time, calibrate(r.voltages, cal, l, ctx.param(firmware_quirk))});
+  const bool refuse = ctx.param(outside_fit) == "refuse";
+  for (const GloveRecording& r : ctx.get(streams)->recordings) {
+    Eigen::MatrixXd f = calibrate(r.voltages, cal, l, ctx.param(firmware_quirk));
+    const std::vector<OutsideFit> outside = glove::outside_fit(f, cal, l);
+    if (!outside.empty()) {
+      const SensorLaw fitted = cal.sensor_law(outside.front().sensor, l);
+      std::vector<std::string> sensors;
+      for (const OutsideFit& o : outside)
+        sensors.push_back(fmt::format("{} {} of {} frames (first: frame {}, t = {:.3f} s, {:.3g} N)",
+                                      cal.sensors[o.sensor].name, o.frames, f.rows(), o.first_frame,
+                                      r.time(o.first_frame), o.first_force));
+      const std::string message = fmt::format(
+          "recording '{}': the {} law was fitted on {:.3g}-{:.3g} N, and {} of {} sensors read outside it: {}", r.id,
+          to_string(l), fitted.fitted_min, fitted.fitted_max, outside.size(), f.cols(), fmt::join(sensors, "; "));
+      if (refuse) throw Error(message);
+      ctx.log().warn("{}", message);
+    }
+    out.recordings.push_back({r.id, r.time, std::move(f)});
+  }
   ctx.set(forces, std::move(out));
 }
 

@@ -78,6 +78,11 @@ struct Calibrate : Stage {
   Param<std::string> law = param("law", "exponential", "Calibration law.").choices({"exponential", "logarithmic", "power"});
   Param<bool> firmware_quirk = param("firmware_quirk", false,
                                      "Copy forces 20 and 21 into 24 and 25 as the glove firmware did (a wiring quirk).");
+  Param<std::string> outside_fit =
+      param("outside_fit", "warn",
+            "Readings outside the forces the law was fitted on (the thesis' laws: 0.1-2.0 kg): warn, naming each "
+            "sensor and its first frame, or refuse.")
+          .choices({"warn", "refuse"});
   Output<HandForces> forces = output<HandForces>("forces", "Per recording, frames x 26 forces in newtons.");
   void run(Context& ctx) const override;
 };
