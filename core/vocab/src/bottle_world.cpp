@@ -76,7 +76,13 @@ void write_world(const Value& value, const fs::path& path) {
               {"payload_error", s.payload_error}, {"motion_gain", arr<6>(s.motion_gain)}, {"base_bias", arr<3>(s.base_bias)},
               {"height_gain", arr<6>(s.height_gain)},
               {"noise", arr<6>(s.noise)}, {"noise_correlation", s.noise_correlation},
-              {"gripper_spread", s.gripper_spread}}}};
+              {"gripper_spread", s.gripper_spread}}},
+            {"failure",
+             {{"handover", w.failure.handover}, {"handover_failure", w.failure.handover_failure},
+              {"handover_attempts", w.failure.handover_attempts},
+              {"handover_attempt_time", w.failure.handover_attempt_time},
+              {"cartesian_all_or_nothing", w.failure.cartesian_all_or_nothing},
+              {"early_return", w.failure.early_return}}}};
   io::write_json(path, j);
 }
 
@@ -129,6 +135,16 @@ ValuePtr read_world(const fs::path& path, int) {
     w->sensor.noise = arr<6>(s, "noise");
     w->sensor.noise_correlation = s.at("noise_correlation").get<double>();
     w->sensor.gripper_spread = s.value("gripper_spread", 0.0);
+    if (j.contains("failure")) {  // files written before the failure modes keep their defaults
+      const json& f = j.at("failure");
+      FailureModes& m = w->failure;
+      m.handover = f.value("handover", m.handover);
+      m.handover_failure = f.value("handover_failure", m.handover_failure);
+      m.handover_attempts = f.value("handover_attempts", m.handover_attempts);
+      m.handover_attempt_time = f.value("handover_attempt_time", m.handover_attempt_time);
+      m.cartesian_all_or_nothing = f.value("cartesian_all_or_nothing", m.cartesian_all_or_nothing);
+      m.early_return = f.value("early_return", m.early_return);
+    }
     return ValuePtr(std::move(w));
   } catch (const json::exception& e) {
     throw Error(fmt::format("{}: {}", path.string(), e.what()));

@@ -46,12 +46,23 @@ TrialPhysics TrialPhysics::draw(const BottleWorld& w, const BottleSpec& b, std::
   t.push_threshold = spread(b.push_threshold, w.physics.threshold_spread);
   t.pinch_threshold = spread(b.pinch_threshold, w.physics.threshold_spread);
   t.arm_stiffness = spread(w.physics.arm_stiffness, w.physics.stiffness_spread);
+  if (w.failure.handover) {
+    // The original's approach loop (notes section 4): grasp, ask the hand, retry up to the cap.
+    std::bernoulli_distribution fails(w.failure.handover_failure);
+    t.bottle_in_hand = false;
+    for (int attempt = 0; attempt < w.failure.handover_attempts && !t.bottle_in_hand; ++attempt) {
+      if (fails(*rng))
+        ++t.handover_failures;
+      else
+        t.bottle_in_hand = true;
+    }
+  }
   return t;
 }
 
 SimulatedBottle::SimulatedBottle(const RobotPrimitives& robot, const BottleWorld& world, const std::string& bottle_id,
                                  const Joints& start, std::mt19937_64* rng)
-    : robot_(robot), arm_(robot.arm), bottle_(world.bottle(bottle_id)), world_(world.physics), sensor_(world.sensor),
+    : robot_(robot), arm_(robot.arm), bottle_(world.bottle(bottle_id)), world_(world.physics), sensor_(world.sensor), failure_(world.failure),
       trial_(TrialPhysics::draw(world, bottle_, rng)), rng_(rng), q_(start), squeeze_command_(robot.gripper.force),
       opening_(robot.gripper.stroke) {
   cap_top_ = world_.cap_position + trial_.cap_error;
@@ -80,8 +91,18 @@ void SimulatedBottle::event(const std::string& what) {
   events_.push_back(fmt::format("{:.2f} s: {}", time_, what));
 }
 
+void SimulatedBottle::hand_over(const std::string& label) {
+  handed_over_ = true;
+  if (trial_.handover_failures == 0) return;
+  event(fmt::format("hand-over: the right hand's grasp of the bottle failed {} time(s){}", trial_.handover_failures,
+                    trial_.bottle_in_hand ? "" : "; the approach goes on without a bottle in the hand"));
+  const auto steps = static_cast<int>(std::lround(trial_.handover_failures * failure_.handover_attempt_time / world_.dt));
+  for (int k = 0; k < steps; ++k) step(q_, command_closed_, 0, world_.dt, label);
+}
+
 void SimulatedBottle::run(const JointTrajectory& t) {
   if (t.samples() == 0) return;
+  if (!handed_over_ && t.labels.front() == "approach") hand_over("approach");
   if (t.positions.cols() != 7) throw Error("trajectory: expected 7 joint columns");
   const Joints first = t.positions.row(0).transpose();
   if ((first - q_).cwiseAbs().maxCoeff() > 1e-3)
@@ -130,7 +151,11 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
     if (!closed_on_nothing_ && opening_ > contact && next <= contact) {
       const double lateral = p.head<2>().norm();
       const bool in_band = p.z() <= kFingerReach && p.z() >= -bottle_.cap_height - kFingerReach;
-      if (in_band && !lid_off_ && lateral <= (robot_.gripper.stroke - bottle_.cap_diameter) / 2) {
+      if (!trial_.bottle_in_hand) {
+        closed_on_nothing_ = true;
+        opening_ = next;
+        event("closed the gripper on nothing: the right hand holds no bottle");
+      } else if (in_band && !lid_off_ && lateral <= (robot_.gripper.stroke - bottle_.cap_diameter) / 2) {
         grasped_ = true;
         grasp_z_ = p.z();
         grasp_xy_ = p.head<2>();

@@ -14,7 +14,8 @@
 // exerts stiffness x displacement. The squeeze is the gripper's commanded force (a pinch squeezes
 // harder than a grasp). Noise comes from physical quantities drawn per trial (cap position
 // error, tab angle, friction, thread torque, squeeze, lock thresholds) and the wrist sensor's own
-// model; nothing draws a success.
+// model; nothing draws a success. The right hand's hand-over of the bottle is drawn per attempt
+// (world.failure): each failed grasp costs its time, and when all fail there is no bottle to open.
 #pragma once
 
 #include "executor.h"
@@ -34,6 +35,10 @@ struct TrialPhysics {
   double squeeze_factor = 1;  // the trial's squeeze over the commanded force
   double friction = 0, thread_torque = 0, push_threshold = 0, pinch_threshold = 0;
   double arm_stiffness = 0;
+  // The right hand's hand-over (world.failure): grasps that failed before one held the bottle,
+  // and whether one did; without the bottle in the hand there is no cap to take hold of.
+  int handover_failures = 0;
+  bool bottle_in_hand = true;
   static TrialPhysics draw(const BottleWorld& world, const BottleSpec& bottle, std::mt19937_64* rng);
 };
 
@@ -64,6 +69,8 @@ class SimulatedBottle final : public Executor {
   // force: the commanded squeeze, N (0: keep the current one).
   void step(const Joints& q, bool close, double force, double dt, const std::string& label);
   void event(const std::string& what);
+  // The failed hand-over grasps' time, spent before the left arm moves.
+  void hand_over(const std::string& label);
   Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, const Eigen::Matrix<double, 6, 1>& contact);
   Eigen::Vector3d grasp_position_;  // perceived grasp point, where the sensor model is linearised
 
@@ -72,6 +79,7 @@ class SimulatedBottle final : public Executor {
   BottleSpec bottle_;
   WorldPhysics world_;
   SensorModel sensor_;
+  FailureModes failure_;
   TrialPhysics trial_;
   std::mt19937_64* rng_;
   Eigen::Vector3d cap_top_;  // true cap top centre
@@ -83,6 +91,7 @@ class SimulatedBottle final : public Executor {
   double opening_;          // m
   double pad_stop_ = 0;     // m, this closure's deviation of where the pads stop on the cap
   bool grasped_ = false, closed_on_nothing_ = false;
+  bool handed_over_ = false;
   double grasp_z_ = 0;      // tool z relative to the cap top when the fingers closed
   Eigen::Vector2d grasp_xy_ = Eigen::Vector2d::Zero();
   double roll_ = 0;         // unwrapped tool roll about the base z

@@ -72,14 +72,14 @@ std::string CompatibilityPlanner::next(const std::vector<std::string>& prefix, c
 }
 
 PlannedTrial run_planned_trial(const RobotPrimitives& robot, Executor& executor, const CompatibilityPlanner& planner,
-                               int max_actions, std::mt19937_64& rng) {
+                               int max_actions, std::mt19937_64& rng, ArmServer& server) {
   PlannedTrial trial;
   std::vector<std::string>& done = trial.actions;
   while (static_cast<int>(done.size()) < max_actions && !executor.task_complete()) {
     const std::string action = planner.next(done, executor.observation(), rng);
     if (action == "end" || action.empty()) break;
     try {
-      run_action(robot, executor, action, fmt::format("planned action {} ({})", done.size(), action));
+      run_action(robot, executor, action, fmt::format("planned action {} ({})", done.size(), action), server);
     } catch (const Unreachable& e) {
       trial.refused_action = action;
       trial.refused_because = e.what();
@@ -87,6 +87,7 @@ PlannedTrial run_planned_trial(const RobotPrimitives& robot, Executor& executor,
     }
     done.push_back(action);
   }
+  finish_motion(executor, server);
   return trial;
 }
 

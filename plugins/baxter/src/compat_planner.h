@@ -7,6 +7,7 @@
 // grammar through a GrammarUpdate.
 #pragma once
 
+#include "action_runner.h"
 #include "executor.h"
 
 #include <pipe/vocab/grammar_update.h>
@@ -52,13 +53,14 @@ class CompatibilityPlanner {
 std::string sample(const Distribution& d, std::mt19937_64& rng, const std::string& what);
 
 // Plans and executes actions one at a time until "end", the lid comes off, the cap, or an action
-// the arm cannot perform from where it is (an unreachable pose): the robot then stops, and
-// `refused` says which action and why. That ends the trial; it is not an error of the run.
+// the arm cannot perform from where it is (an unreachable pose, when the server does not simply
+// move nothing for it): the robot then stops, and `refused` says which action and why. That ends
+// the trial; it is not an error of the run. The observation is read when each action starts.
 struct PlannedTrial {
   std::vector<std::string> actions;  // executed
   std::string refused_action, refused_because;
 };
 PlannedTrial run_planned_trial(const RobotPrimitives& robot, Executor& executor, const CompatibilityPlanner& planner,
-                               int max_actions, std::mt19937_64& rng);
+                               int max_actions, std::mt19937_64& rng, ArmServer& server);
 
 }  // namespace pipeline::baxter

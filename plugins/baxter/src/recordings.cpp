@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -49,6 +50,29 @@ std::vector<std::string> action_sequence(const std::vector<SensorSample>& sample
     last = s.label;
   }
   return seq;
+}
+
+std::vector<double> segment_durations(const std::vector<SensorSample>& samples, const std::string& label) {
+  std::vector<double> durations;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (samples[i].label != label || (i > 0 && samples[i - 1].label == label)) continue;
+    size_t j = i;
+    while (j + 1 < samples.size() && samples[j + 1].label == label) ++j;
+    durations.push_back(samples[j].time - samples[i].time);
+  }
+  return durations;
+}
+
+HandoverEstimate estimate_handover(const std::vector<double>& durations, double attempt_time) {
+  if (durations.empty()) throw Error("estimate_handover: no approach durations");
+  if (!(attempt_time > 0)) throw Error("estimate_handover: attempt_time must be positive");
+  std::vector<double> sorted = durations;
+  std::sort(sorted.begin(), sorted.end());
+  HandoverEstimate e;
+  e.approaches = static_cast<int>(sorted.size());
+  e.single_grasp_duration = sorted[sorted.size() / 2];
+  for (double d : sorted) e.failed_grasps += static_cast<int>(std::lround(std::max(0.0, d - e.single_grasp_duration) / attempt_time));
+  return e;
 }
 
 std::map<std::string, ChannelStats> per_action_stats(const std::vector<std::vector<SensorSample>>& logs) {

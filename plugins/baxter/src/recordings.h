@@ -17,6 +17,19 @@ std::vector<SensorSample> read_recording(const std::filesystem::path& csv);
 // The actions in order (consecutive equal labels merged; "end" and empty labels dropped).
 std::vector<std::string> action_sequence(const std::vector<SensorSample>& samples);
 
+// The duration of every run of consecutive samples labelled `label` (last minus first sample time).
+std::vector<double> segment_durations(const std::vector<SensorSample>& samples, const std::string& label);
+
+// The right hand's hand-over as the approach durations show it (notes section 4: a failed grasp
+// is retried after `attempt_time` s of sleeps). The median approach is taken as one grasp (most
+// approaches need one); each further `attempt_time` of excess, rounded, is a failed grasp.
+struct HandoverEstimate {
+  int approaches = 0, failed_grasps = 0;
+  double single_grasp_duration = 0;  // s, the median
+  double failure_probability() const { return failed_grasps / static_cast<double>(approaches + failed_grasps); }
+};
+HandoverEstimate estimate_handover(const std::vector<double>& approach_durations, double attempt_time);
+
 struct ChannelStats {
   Eigen::Matrix<double, 7, 1> mean = Eigen::Matrix<double, 7, 1>::Zero();  // Fx..Tz, gripper
   Eigen::Matrix<double, 7, 1> stddev = Eigen::Matrix<double, 7, 1>::Zero();

@@ -24,10 +24,19 @@ TrajectoryBuilder::TrajectoryBuilder(const RobotPrimitives& robot, const Eigen::
     : robot_(robot), arm_(robot.arm), grasp_pose_(grasp_pose), state_(start), dt_(dt), scaling_(velocity_scaling),
       acceleration_limit_(acceleration_limit), initial_closed_(start.closed) {
   if (!arm_.within_limits(start.q, -1e-9)) throw Error("trajectory: the start pose is outside the joint limits");
-  pieces_.push_back({{0.0}, {start.q}, false, ""});
+  if (start.in_flight.rows() > 0) {
+    // The arm is still moving from the last action: it finishes that motion first.
+    if (start.in_flight.cols() != 7) throw Error("trajectory: the motion in flight must have 7 joint columns");
+    in_flight_ = start.in_flight;
+    now_ = static_cast<double>(in_flight_.rows() - 1) * dt_;
+    state_.q = in_flight_.bottomRows(1).transpose();
+  }
+  pieces_.push_back({{now_}, {state_.q}, false, ""});
 }
 
-double TrajectoryBuilder::duration() const { return now_; }
+double TrajectoryBuilder::duration() const { return std::max(now_, command_); }
+
+void TrajectoryBuilder::synchronise() { command_ = std::max(command_, now_); }
 
 double TrajectoryBuilder::segment_time(const Joints& a, const Joints& b) const {
   const Joints v = Joints(robot_.arm.velocity_limits) * scaling_;
@@ -38,12 +47,20 @@ double TrajectoryBuilder::segment_time(const Joints& a, const Joints& b) const {
 
 void TrajectoryBuilder::hold(double seconds, const std::string& label) {
   if (seconds <= 0) return;
-  now_ += seconds;
+  command_ += seconds;
+  if (command_ <= now_) return;  // early return: the sleep passes while the arm still moves
+  now_ = command_;
   pieces_.push_back({{now_}, {state_.q}, false, label});
 }
 
 void TrajectoryBuilder::motion(const std::vector<Joints>& via, const std::string& label) {
   if (via.empty()) return;
+  if (command_ > now_) {  // sent after the arm came to rest: it waits still until then
+    now_ = command_;
+    pieces_.push_back({{now_}, {state_.q}, false, label});
+  }
+  // A motion sent while the arm still moves starts where that one ends (the original's
+  // controller would replace the goal; at Baxter's speeds the motions end within their sleeps).
   Piece p{{}, {}, true, label};
   Joints last = state_.q;
   for (const Joints& q : via) {
@@ -77,11 +94,12 @@ void TrajectoryBuilder::motion(const std::vector<Joints>& via, const std::string
   now_ = p.times.back();
   state_.q = last;
   pieces_.push_back(std::move(p));
+  if (!modes_.early_return) synchronise();
 }
 
 void TrajectoryBuilder::command_gripper(bool close, double settle, const std::string& label, double force) {
   if (close) close_force_ = force;
-  gripper_.push_back({now_, close, close_force_});
+  gripper_.push_back({command_, close, close_force_});
   state_.closed = close;
   hold(std::max(settle, dt_), label);
 }
@@ -101,12 +119,14 @@ void TrajectoryBuilder::return_to_natural(const std::string& label) {
   // roll joint returns (the tool stays where it is); a closed gripper is opened first and closed
   // again after, so that the return does not turn the lid back.
   events_.push_back(fmt::format("joint limit of {}: return to the natural pose", robot_.arm.joint_names[kWrist]));
+  synchronise();
   const bool was_closed = state_.closed;
   const double gripper_time = robot_.gripper.stroke / robot_.gripper.speed + 0.3;
   if (was_closed) command_gripper(false, gripper_time, label, 0);
   Joints q = state_.q;
   q[kWrist] = robot_.arm.natural_pose[kWrist];
   motion({q}, label);
+  synchronise();
   if (was_closed) command_gripper(true, gripper_time, label, close_force_);
 }
 
@@ -133,8 +153,30 @@ bool TrajectoryBuilder::reconfigure_towards_natural(int joint, const std::string
     last = r.q;
   }
   events_.push_back(fmt::format("joint limit of {}: return to the natural pose", robot_.arm.joint_names[static_cast<size_t>(joint)]));
+  synchronise();
   motion(via, label);
+  synchronise();
   return true;
+}
+
+std::vector<Joints> TrajectoryBuilder::cartesian(const Eigen::Isometry3d& target, const std::string& what,
+                                                 const std::string& label, bool reconfigure) {
+  try {
+    try {
+      return cartesian_path(arm_, state_.q, target, what);
+    } catch (const Unreachable& e) {
+      // Mirroring 3.3 for any joint: at a joint limit, back to the natural pose, then on. One
+      // retry: a second refusal is the target's, not the configuration's.
+      if (!reconfigure || e.joint() < 0 || !reconfigure_towards_natural(e.joint(), label)) throw;
+      return cartesian_path(arm_, state_.q, target, what);
+    }
+  } catch (const Unreachable& e) {
+    // The original accepted a path only at fraction 1.0 and otherwise moved nothing (its retries
+    // recompute the same path from the same state: our solver is deterministic, so they would too).
+    if (!modes_.cartesian_all_or_nothing) throw;
+    refused_.push_back(e.what());
+    return {};
+  }
 }
 
 void TrajectoryBuilder::add(const std::string& name, const std::string& where) {
@@ -179,14 +221,10 @@ void TrajectoryBuilder::add(const Primitive& p, const std::string& label) {
         if (state_.closed && z < z0 && s.translation.z() < 0)
           target.translation().z() = std::min(z, std::max(target.translation().z(), z0 + s.translation.z()));
         const std::string what = fmt::format("{} (translate)", label);
-        std::vector<Joints> path;
-        try {
-          path = cartesian_path(arm_, state_.q, target, what);
-        } catch (const Unreachable& e) {
-          // Mirroring 3.3 for any joint: at a joint limit, back to the natural pose, then on. One
-          // retry: a second refusal is the target's, not the configuration's.
-          if (e.joint() < 0 || !reconfigure_towards_natural(e.joint(), label)) throw;
-          path = cartesian_path(arm_, state_.q, target, what);
+        const std::vector<Joints> path = cartesian(target, what, label, true);
+        if (path.empty()) {  // nothing moved
+          hold(s.seconds, label);
+          break;
         }
         std::vector<Joints> via;
         for (size_t i = 9; i < path.size(); i += 10) via.push_back(path[i]);
@@ -208,7 +246,11 @@ void TrajectoryBuilder::add(const Primitive& p, const std::string& label) {
                                   r.position_error * 1e3));
         motion({r.q}, label);
         hold(kPregraspSettle, label);  // joint-space move and Cartesian descent are two plans
-        auto path = cartesian_path(arm_, state_.q, grasp_pose_, fmt::format("{} (descend onto the cap)", label));
+        const auto path = cartesian(grasp_pose_, fmt::format("{} (descend onto the cap)", label), label, false);
+        if (path.empty()) {  // the gripper stays above the cap
+          hold(s.seconds, label);
+          break;
+        }
         std::vector<Joints> via;
         for (size_t i = 9; i < path.size(); i += 10) via.push_back(path[i]);
         via.push_back(path.back());
@@ -225,11 +267,13 @@ void TrajectoryBuilder::wait(double seconds, const std::string& label) { hold(se
 void TrajectoryBuilder::move_to(const Joints& q, const std::string& label) {
   if (!arm_.within_limits(q)) throw Error(fmt::format("{}: joint target outside the limits", label));
   motion({q}, label);
+  synchronise();
 }
 
 void TrajectoryBuilder::follow(const std::vector<Eigen::Isometry3d>& poses, const std::vector<double>& times,
                                const std::vector<bool>& closed, const std::string& label, const std::string& where) {
   if (poses.size() != times.size() || poses.size() != closed.size()) throw Error(where + ": poses, times and grip differ in length");
+  synchronise();
   Piece p{{}, {}, true, label};
   const double t0 = now_;
   Joints q = state_.q;
@@ -253,6 +297,7 @@ void TrajectoryBuilder::follow(const std::vector<Eigen::Isometry3d>& poses, cons
   now_ = p.times.back();
   state_.q = p.via.back();
   pieces_.push_back(std::move(p));
+  synchronise();
 }
 
 JointTrajectory TrajectoryBuilder::build() const {
@@ -283,7 +328,7 @@ JointTrajectory TrajectoryBuilder::build() const {
   }
   JointTrajectory out;
   out.joint_names = robot_.arm.joint_names;
-  const auto n = static_cast<Eigen::Index>(std::ceil(now_ / dt_ - 1e-9)) + 1;
+  const auto n = static_cast<Eigen::Index>(std::ceil(duration() / dt_ - 1e-9)) + 1;
   out.time.resize(n);
   out.positions.resize(n, 7);
   out.gripper.resize(n);
@@ -300,7 +345,9 @@ JointTrajectory TrajectoryBuilder::build() const {
       still = splines[block].position(block_range[block].second);
       ++block;
     }
-    if (block < splines.size() && t >= block_range[block].first)
+    if (k < in_flight_.rows())
+      out.positions.row(k) = in_flight_.row(k);
+    else if (block < splines.size() && t >= block_range[block].first)
       out.positions.row(k) = splines[block].position(t).transpose();
     else
       out.positions.row(k) = still.transpose();

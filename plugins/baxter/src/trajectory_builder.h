@@ -15,13 +15,31 @@
 #include <pipe/vocab/robot.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pipeline::baxter {
 
 struct ArmState {
+  ArmState() = default;
+  ArmState(const Joints& q_, bool closed_, Eigen::MatrixXd in_flight_ = {})
+      : q(q_), closed(closed_), in_flight(std::move(in_flight_)) {}
   Joints q = Joints::Zero();
   bool closed = false;  // gripper commanded closed
+  // Early return: the rest of a motion still running from q when the previous action returned
+  // (samples at the builder's dt from time 0; empty: the arm is still).
+  Eigen::MatrixXd in_flight;
+};
+
+// How the original left-arm server carried out commands (notes/baxter-actions.md section 2);
+// both false: every motion completes before the next command and a refused path is an error.
+struct ArmServerModes {
+  // A Cartesian path that cannot be followed to its end moves nothing (the original's status 0,
+  // which nobody read); otherwise it throws Unreachable.
+  bool cartesian_all_or_nothing = false;
+  // Motion calls return when the trajectory is sent: the sleeps after them run while the arm
+  // moves, and the next command is issued when they end, even during the motion.
+  bool early_return = false;
 };
 
 class TrajectoryBuilder {
@@ -41,8 +59,14 @@ class TrajectoryBuilder {
   void follow(const std::vector<Eigen::Isometry3d>& poses, const std::vector<double>& times,
               const std::vector<bool>& closed, const std::string& label, const std::string& where);
 
+  void set_modes(const ArmServerModes& modes) { modes_ = modes; }
   const ArmState& state() const { return state_; }
   double duration() const;
+  // When the last command's sleeps end: the action's end as the task manager sees it (before
+  // duration() when early return leaves the arm moving).
+  double command_time() const { return command_; }
+  // Paths that moved nothing (cartesian_all_or_nothing), with the reason, in order.
+  const std::vector<std::string>& refused() const { return refused_; }
   // Events such as joint-limit returns, in order.
   const std::vector<std::string>& events() const { return events_; }
   JointTrajectory build() const;
@@ -69,13 +93,22 @@ class TrajectoryBuilder {
   // added) when no continuous self-motion reaches a different configuration.
   bool reconfigure_towards_natural(int joint, const std::string& label);
   double segment_time(const Joints& a, const Joints& b) const;
+  // Our own compound moves (joint-limit returns) wait for the arm, as one blocking call would.
+  void synchronise();
+  // A Cartesian path to `target`, or empty when it moved nothing (cartesian_all_or_nothing).
+  std::vector<Joints> cartesian(const Eigen::Isometry3d& target, const std::string& what, const std::string& label,
+                                bool reconfigure);
 
   const RobotPrimitives& robot_;
   ArmModel arm_;
   Eigen::Isometry3d grasp_pose_;
   ArmState state_;
   double dt_, scaling_, acceleration_limit_;  // s, fraction of the velocity limits, rad/s^2
-  double now_ = 0;
+  double now_ = 0;      // s, when the arm has done what it was sent
+  double command_ = 0;  // s, the command clock (= now_ unless early return leaves the arm moving)
+  ArmServerModes modes_;
+  Eigen::MatrixXd in_flight_;
+  std::vector<std::string> refused_;
   std::vector<Piece> pieces_;
   std::vector<GripperEvent> gripper_;
   bool initial_closed_;

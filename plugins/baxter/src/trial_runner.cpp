@@ -47,16 +47,20 @@ JointTrajectory plan_trajectory(const RobotPrimitives& robot, const Executor& ex
 struct Execution {
   std::vector<std::string> actions;
   std::string refused_action, refused_because;  // a planned action the arm could not perform
+  std::vector<std::string> moved_nothing;       // Cartesian paths the arm server did not follow
   bool opened = false;
 };
 
 Execution execute(const TrialSetup& s, Executor& sim, const TopDownTerm* top_down, std::mt19937_64& rng) {
   Execution e;
+  // The original arm server's ways of carrying out commands (world.failure).
+  ArmServer server;
+  server.modes = arm_server_modes(s.world->failure);
   switch (s.method) {
     case Method::Plan: {
       if (!s.plan || s.plan->steps.empty()) throw Error("input 'plan' is required (and must not be empty) for method 'plan'");
       if (all_atomic(*s.robot, *s.plan)) {
-        e.actions = run_actions(*s.robot, sim, s.plan->actions(), "input 'plan'");
+        e.actions = run_actions(*s.robot, sim, s.plan->actions(), "input 'plan'", server);
       } else {
         sim.run(plan_trajectory(*s.robot, sim, *s.plan));
         e.actions = s.plan->actions();
@@ -75,13 +79,14 @@ Execution execute(const TrialSetup& s, Executor& sim, const TopDownTerm* top_dow
                : s.method == Method::BottomUp ? PlannerMode::BottomUp
                                               : PlannerMode::Combined;
       CompatibilityPlanner planner(top_down, s.bottom_up, o);
-      PlannedTrial t = run_planned_trial(*s.robot, sim, planner, o.max_actions, rng);
+      PlannedTrial t = run_planned_trial(*s.robot, sim, planner, o.max_actions, rng, server);
       e.actions = std::move(t.actions);
       e.refused_action = std::move(t.refused_action);
       e.refused_because = std::move(t.refused_because);
       break;
     }
   }
+  e.moved_nothing = std::move(server.refused);
   e.opened = sim.task_complete();
   return e;
 }
@@ -114,9 +119,11 @@ TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
     r.actions = e.actions;
     r.opened = e.opened;
     r.events = sim.events();
+    for (const auto& path : e.moved_nothing) r.events.push_back("Cartesian path moved nothing: " + path);
     if (!e.refused_action.empty()) r.events.push_back(fmt::format("{} refused: {}", e.refused_action, e.refused_because));
     r.duration = sim.log().empty() ? 0 : sim.log().back().time;
-    // The same actions under nominal physics tell an execution failure from an action failure.
+    // The same actions under nominal physics and an ideal arm server (motions complete, none is
+    // left out) tell an execution failure from an action failure.
     SimulatedBottle nominal(*s.robot, *s.world, s.bottle, Joints(s.robot->arm.natural_pose), nullptr);
     if (s.method == Method::Trajectory) {
       nominal.run(*s.trajectory);

@@ -107,6 +107,13 @@ BottleWorld default_world() {
   return w;
 }
 
+void switch_off_failure_modes(BottleWorld& w) {
+  w.physics.pose_error = w.physics.tab_angle_range = 0;
+  w.physics.friction_spread = w.physics.torque_spread = w.physics.grip_force_spread = 0;
+  w.physics.threshold_spread = w.physics.stiffness_spread = 0;
+  w.failure.handover = w.failure.cartesian_all_or_nothing = w.failure.early_return = false;
+}
+
 void validate_world(const BottleWorld& w) {
   auto positive = [](const BottleSpec& b, const char* field, double v) {
     if (!(v > 0) || !std::isfinite(v)) throw Error(fmt::format("bottle {}: {} must be positive, is {}", b.id(), field, v));
@@ -127,6 +134,12 @@ void validate_world(const BottleWorld& w) {
   }
   if (!(w.physics.dt > 0)) throw Error("physics.dt must be positive");
   if (!(w.physics.arm_stiffness > 0)) throw Error("physics.arm_stiffness must be positive");
+  if (!(w.failure.handover_failure >= 0 && w.failure.handover_failure <= 1))
+    throw Error(fmt::format("failure.handover_failure must be a probability in [0, 1], is {}", w.failure.handover_failure));
+  if (w.failure.handover_attempts < 1)
+    throw Error(fmt::format("failure.handover_attempts must be at least 1, is {}", w.failure.handover_attempts));
+  if (!(w.failure.handover_attempt_time >= 0))
+    throw Error(fmt::format("failure.handover_attempt_time must not be negative, is {}", w.failure.handover_attempt_time));
   if (!(w.sensor.gripper_spread >= 0)) throw Error("sensor.gripper_spread must not be negative");
   if (!(w.sensor.noise_correlation >= 0 && w.sensor.noise_correlation < 1))
     throw Error("sensor.noise_correlation must be in [0, 1)");

@@ -27,9 +27,32 @@ struct WorldStage : Stage {
   // a squeeze cap's tabs face any direction: uniform over the half turn (two opposite tabs).
   Param<double> tab_angle_range =
       param("tab_angle_range", M_PI, "Range of the squeeze cap's tab angle to the fingers, uniform per trial.").range(0, M_PI).unit("rad");
+  // The original's approach (notes section 4): grasp, wait for the hand's status, retry up to five
+  // times, then carry on silently. The per-grasp failure is read from the approach durations of
+  // all 41 recorded executions (robot/ and robot_feb17/): 29 lie within 22.0-25.5 s, the others
+  // 4-22 s longer; counting the excess in whole attempts of 6 s (2 + 2 + 2 s of sleeps, notes
+  // section 4, rounded) gives 27 failed of 68 grasps (README). An inference: nothing else in the
+  // approach waits that long.
+  Param<bool> handover = param("handover", true, "The right hand's hand-over grasp of the bottle can fail (retried).");
+  Param<double> handover_failure =
+      param("handover_failure", 0.40, "Probability that one hand-over grasp fails (27 of 68 in the recordings).").range(0, 1);
+  Param<int64_t> handover_attempts =
+      param("handover_attempts", int64_t{5}, "Hand-over grasps before the approach goes on without the bottle (the original's 5).").range(1, 100);
+  Param<double> handover_attempt_time =
+      param("handover_attempt_time", 6.0, "Time one failed hand-over grasp costs (the original's 2 + 2 + 2 s of sleeps).").range(0, 60).unit("s");
+  // notes section 2: computeCartesianPath is accepted only at fraction 1.0, otherwise nothing moves.
+  Param<bool> cartesian_all_or_nothing = param(
+      "cartesian_all_or_nothing", true,
+      "A Cartesian path that cannot be followed to its end moves nothing and the trial goes on (the original); false: the "
+      "robot refuses the motion and the trial ends.");
+  // notes section 2: the left controller's wait is cleared by the joint-state subscriber.
+  Param<bool> early_return = param("early_return", true,
+                                   "Left-arm motion calls return when the trajectory is sent: the sleeps after them run during "
+                                   "the motion, the next command comes when they end.");
   Param<bool> failure_modes = param("failure_modes", true,
-                                    "false: every source of execution failure above is off (no pose error, no spreads), so "
-                                    "that a failure can be told from the mechanics of the action sequence.");
+                                    "false: every source of execution failure above is off (no pose error, no spreads, no "
+                                    "hand-over failure, an ideal arm server), so that a failure can be told from the "
+                                    "mechanics of the action sequence.");
 
   void run(Context& ctx) const override {
     BottleWorld w = default_world();
@@ -46,11 +69,13 @@ struct WorldStage : Stage {
     w.physics.threshold_spread = ctx.param(threshold_spread);
     w.physics.stiffness_spread = ctx.param(stiffness_spread);
     w.physics.tab_angle_range = ctx.param(tab_angle_range);
-    if (!ctx.param(failure_modes)) {
-      w.physics.pose_error = w.physics.tab_angle_range = 0;
-      w.physics.friction_spread = w.physics.torque_spread = w.physics.grip_force_spread = 0;
-      w.physics.threshold_spread = w.physics.stiffness_spread = 0;
-    }
+    w.failure.handover = ctx.param(handover);
+    w.failure.handover_failure = ctx.param(handover_failure);
+    w.failure.handover_attempts = static_cast<int>(ctx.param(handover_attempts));
+    w.failure.handover_attempt_time = ctx.param(handover_attempt_time);
+    w.failure.cartesian_all_or_nothing = ctx.param(cartesian_all_or_nothing);
+    w.failure.early_return = ctx.param(early_return);
+    if (!ctx.param(failure_modes)) switch_off_failure_modes(w);
     validate_world(w);
     ctx.set(world, std::move(w));
   }

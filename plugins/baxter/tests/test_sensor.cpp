@@ -30,6 +30,8 @@ TEST(BaxterSensor, PerActionStatisticsMatchTheRecordings) {
     // the fingers (our reading), as a zero tab-angle range gives.
     BottleWorld world = test_world();
     world.physics.tab_angle_range = 0;
+    // Every recorded execution got its bottle (the gripper closed on a cap in all of them).
+    world.failure.handover = false;
     for (int trial = 1; trial <= 10; ++trial) {  // all ten executions of each bottle
       auto log = read_recording(pipe_test::openbottle_dir() / "robot" /
                                 (recording + "_" + std::to_string(trial) + "_success_7_10_17.csv"));

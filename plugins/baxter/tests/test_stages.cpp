@@ -56,6 +56,20 @@ TEST(BaxterStages, ScriptedTrialsEvaluatedIntoTables) {
   EXPECT_EQ(eval.get<Table>("table")->rows(), 4u);
 }
 
+TEST(BaxterStages, FailureModesAreSetInYamlAndSwitchedOffTogether) {
+  auto on = run_stage(*make("baxter.world"), {}, {{"handover_failure", 0.25}, {"early_return", false}}).get<BottleWorld>("world");
+  EXPECT_TRUE(on->failure.handover);
+  EXPECT_DOUBLE_EQ(on->failure.handover_failure, 0.25);
+  EXPECT_FALSE(on->failure.early_return);
+  EXPECT_TRUE(on->failure.cartesian_all_or_nothing);
+  auto off = run_stage(*make("baxter.world"), {}, {{"failure_modes", false}}).get<BottleWorld>("world");
+  EXPECT_FALSE(off->failure.handover);
+  EXPECT_FALSE(off->failure.cartesian_all_or_nothing);
+  EXPECT_FALSE(off->failure.early_return);
+  EXPECT_EQ(off->physics.pose_error, 0.0);
+  EXPECT_THROW(run_stage(*make("baxter.world"), {}, {{"handover_failure", 1.5}}), Error) << "not a probability";
+}
+
 TEST(BaxterStages, SameSeedSameTrials) {
   auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
   auto world = run_stage(*make("baxter.world"), {}, {{"pose_error", 0.01}}).get<BottleWorld>("world");

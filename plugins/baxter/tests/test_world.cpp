@@ -15,8 +15,6 @@
 namespace pipeline::baxter {
 namespace {
 
-using Actions = std::vector<std::string>;
-
 struct Outcome {
   bool opened;
   double unscrewed;
@@ -38,10 +36,6 @@ std::string joined(const std::vector<std::string>& v) {
 
 const Actions kPushTwistOnce{"approach", "push", "twist", "pull"};
 const Actions kPushTwistTwice{"approach", "push", "twist", "neutral", "move", "push", "twist", "pull"};
-const Actions kTwistWithoutPush{"approach", "grasp_right", "twist", "ungrasp_right", "move", "grasp_right", "twist", "pull"};
-// The most frequent push sequence of the 65 human demonstrations.
-const Actions kHumanPush{"approach", "push", "twist", "neutral", "move", "push", "twist", "neutral", "grasp_right", "pull"};
-const Actions kPinchTwist{"approach", "pinch", "twist", "unpinch", "move", "grasp_right", "twist", "pull"};
 
 TEST(BaxterWorld, TwistWithoutPushNeverOpensBottle1) {
   const Outcome nominal = run("compatibility/1", kTwistWithoutPush);
@@ -63,27 +57,6 @@ TEST(BaxterWorld, OnePushAndTwistOpensBottle3) {
   const Outcome o = run("compatibility/3", kPushTwistOnce);
   EXPECT_TRUE(o.opened) << joined(o.events);
   EXPECT_FALSE(run("compatibility/3", {"approach", "grasp_right", "twist", "pull"}).opened);
-}
-
-// The world without any source of execution failure (baxter.world failure_modes: false).
-BottleWorld without_failure_modes() {
-  BottleWorld w = test_world();
-  w.physics.pose_error = w.physics.tab_angle_range = 0;
-  w.physics.friction_spread = w.physics.torque_spread = w.physics.grip_force_spread = 0;
-  w.physics.threshold_spread = w.physics.stiffness_spread = 0;
-  return w;
-}
-
-int opened_in(const BottleWorld& w, const std::string& bottle, const Actions& actions, int trials, uint64_t seed) {
-  const RobotPrimitives& robot = test_robot();
-  std::mt19937_64 rng(seed);
-  int opened = 0;
-  for (int i = 0; i < trials; ++i) {
-    SimulatedBottle sim(robot, w, bottle, Joints(robot.arm.natural_pose), &rng);
-    run_actions(robot, sim, actions, "test");
-    opened += sim.task_complete();
-  }
-  return opened;
 }
 
 TEST(BaxterWorld, PinchOpensBottle2AndAPressNeverDoes) {
@@ -128,28 +101,6 @@ TEST(BaxterWorld, TwistWithoutUnlockingNeverOpensALockedBottle) {
     EXPECT_DOUBLE_EQ(nominal.unscrewed, 0.0) << b.id();
     EXPECT_EQ(opened_in(test_world(), b.id(), kTwistWithoutPush, 10, 7), 0) << b.id();
   }
-}
-
-TEST(BaxterWorld, HumanSequencesFailOnlyThroughTheFailureModes) {
-  // The human sequence for each compatibility bottle opens it in every trial with the failure
-  // modes off; failures appear when a mode is large (a cap position error as large as the
-  // fingers' reach), so they come from the modes, not from the mechanics. At the default
-  // magnitudes they are rare: the count is printed (0 of 200 when measured).
-  const std::map<std::string, Actions> human{{"compatibility/1", kHumanPush},
-                                             {"compatibility/2", kPinchTwist},
-                                             {"compatibility/3", kHumanPush},
-                                             {"compatibility/4", kHumanPush},
-                                             {"compatibility/5", kTwistWithoutPush}};
-  BottleWorld large = test_world();
-  large.physics.pose_error = 0.015;
-  int failed_default = 0, failed_large = 0;
-  for (const auto& [bottle, actions] : human) {
-    EXPECT_EQ(opened_in(without_failure_modes(), bottle, actions, 20, 21), 20) << bottle;
-    failed_default += 40 - opened_in(test_world(), bottle, actions, 40, 22);
-    failed_large += 20 - opened_in(large, bottle, actions, 20, 23);
-  }
-  EXPECT_GT(failed_large, 0) << "of 100 trials with a 15 mm cap position error";
-  std::cout << "human sequences failed in " << failed_default << " of 200 trials at the default failure modes\n";
 }
 
 TEST(BaxterWorld, PressTorqueAndSqueezeShareOneFrictionLimit) {

@@ -59,6 +59,25 @@ struct WorldPhysics {
   double ratchet_torque = 0.5;        // N m of a push lid's outer shell turning freely
 };
 
+// The original system's ways of failing that are not physical noise (notes/baxter-actions.md
+// sections 2 and 4), each switchable on its own; the baxter plugin documents each value's source.
+struct FailureModes {
+  // The right hand's hand-over grasp of the bottle: up to `handover_attempts` grasps, each failing
+  // with probability `handover_failure` and costing `handover_attempt_time` s; after the last
+  // failure the trial goes on without a bottle in the hand (the original returned silently).
+  bool handover = true;
+  double handover_failure = 0.40;
+  int handover_attempts = 5;
+  double handover_attempt_time = 6.0;  // s
+  // A Cartesian path that cannot be followed to its end moves nothing and the action still
+  // counts as done (the original's status 0, ignored by the manager); false: the robot refuses
+  // the motion and the trial ends there.
+  bool cartesian_all_or_nothing = true;
+  // Left-arm motion calls return when the trajectory is sent: the sleeps after them run during
+  // the motion, and the next command is issued when they end, even if the arm still moves.
+  bool early_return = true;
+};
+
 // The wrist wrench reading: the estimate's offset, a payload mismatch of the gravity
 // compensation (so the reading depends on the wrist orientation), friction of moving joints,
 // the contact wrench, and coloured noise.
@@ -80,6 +99,7 @@ struct PIPE_VOCAB_API BottleWorld : Value {
   std::vector<BottleSpec> bottles;
   WorldPhysics physics;
   SensorModel sensor;
+  FailureModes failure;
   // The bottle with this id ("compatibility/2"); throws pipeline::Error listing the ids.
   const BottleSpec& bottle(const std::string& id) const;
 };
