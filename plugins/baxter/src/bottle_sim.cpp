@@ -102,7 +102,7 @@ void SimulatedBottle::hand_over(const std::string& label) {
 
 void SimulatedBottle::run(const JointTrajectory& t) {
   if (t.samples() == 0) return;
-  if (!handed_over_ && t.labels.front() == "approach") hand_over("approach");
+  if (!handed_over_) hand_over(t.labels.front());  // the right hand takes the bottle before the left arm moves
   if (t.positions.cols() != 7) throw Error("trajectory: expected 7 joint columns");
   const Joints first = t.positions.row(0).transpose();
   if ((first - q_).cwiseAbs().maxCoeff() > 1e-3)

@@ -69,7 +69,7 @@ class SimulatedBottle final : public Executor {
   // force: the commanded squeeze, N (0: keep the current one).
   void step(const Joints& q, bool close, double force, double dt, const std::string& label);
   void event(const std::string& what);
-  // The failed hand-over grasps' time, spent before the left arm moves.
+  // The failed hand-over grasps' time, spent before the left arm's first motion of the trial.
   void hand_over(const std::string& label);
   Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, const Eigen::Matrix<double, 6, 1>& contact);
   Eigen::Vector3d grasp_position_;  // perceived grasp point, where the sensor model is linearised

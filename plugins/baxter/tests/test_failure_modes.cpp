@@ -90,6 +90,14 @@ TEST(BaxterFailureModes, AFailedHandoverLeavesNoCapToGrasp) {
   // Five failed grasps of 6 s each before the left arm moves.
   const double longer = segment_durations(dropped.log(), "approach")[0] - segment_durations(held.log(), "approach")[0];
   EXPECT_NEAR(longer, w.failure.handover_attempts * w.failure.handover_attempt_time, 0.02);
+  // Every trial begins with the hand-over, whatever its first motion (the trajectory baseline's too).
+  w.failure.handover_failure = 1.0;
+  std::mt19937_64 rng(9);
+  SimulatedBottle replay(robot, w, "compatibility/5", Joints(robot.arm.natural_pose), &rng);
+  TrajectoryBuilder b(robot, replay.grasp_pose(), {replay.joints(), false});
+  b.wait(1.0, "trajectory");
+  replay.run(b.build());
+  EXPECT_NEAR(replay.log().back().time, 1.0 + w.failure.handover_attempts * w.failure.handover_attempt_time, 0.05);
 }
 
 TEST(BaxterFailureModes, ARefusedCartesianPathMovesNothingAndTheTrialGoesOn) {
