@@ -53,9 +53,10 @@ struct Execution {
 
 Execution execute(const TrialSetup& s, Executor& sim, const TopDownTerm* top_down, std::mt19937_64& rng) {
   Execution e;
-  // The original arm server's ways of carrying out commands (world.failure).
+  // The original arm server's ways of carrying out commands (world.failure), in the simulated
+  // world; a real robot behind a backend brings its own.
   ArmServer server;
-  server.modes = arm_server_modes(s.world->failure);
+  if (!s.backend) server.modes = arm_server_modes(s.world->failure);
   switch (s.method) {
     case Method::Plan: {
       if (!s.plan || s.plan->steps.empty()) throw Error("input 'plan' is required (and must not be empty) for method 'plan'");
