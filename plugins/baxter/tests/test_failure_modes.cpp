@@ -49,6 +49,20 @@ TEST(BaxterFailureModes, HandoverFailureIsReadFromTheRecordedApproaches) {
   EXPECT_NEAR(e.failure_probability(), modes.handover_failure, 0.005) << "the world's default is the recordings' rate";
 }
 
+TEST(BaxterFailureModes, TheWorldFileKeepsTheModes) {
+  BottleWorld w = test_world();
+  w.failure.handover_failure = 0.2;
+  w.failure.handover_attempts = 3;
+  w.failure.early_return = false;
+  const pipe_test::TempDir dir;
+  write_bottle_world(w, dir / "world.json");
+  const auto back = read_bottle_world(dir / "world.json");
+  EXPECT_DOUBLE_EQ(back->failure.handover_failure, 0.2);
+  EXPECT_EQ(back->failure.handover_attempts, 3);
+  EXPECT_FALSE(back->failure.early_return);
+  EXPECT_TRUE(back->failure.cartesian_all_or_nothing);
+}
+
 TEST(BaxterFailureModes, HandoverAttemptsFollowTheirProbability) {
   const BottleWorld& w = test_world();
   const double p = w.failure.handover_failure;
