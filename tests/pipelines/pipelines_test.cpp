@@ -320,7 +320,7 @@ TEST(Pipelines, MirroringRepairBridgesASampledParseTreesStateJump) {
 
   // The repaired plan's execution on the paper's three bottles: every trial runs the plan's
   // actions, the repair's primitives included. How many open is reported, not asserted (for the
-  // graph's seed 26, 24 and 26 of 26).
+  // graph's seed 26, 23 and 25 of 26).
   const nlohmann::json plan = pipeline::io::read_json(out / "plan" / "plan.json");
   std::vector<std::string> actions;
   bool repair_step = false;
