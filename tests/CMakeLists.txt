@@ -9,12 +9,13 @@ pipe_add_test(test_core
     core/scheduling_test.cpp
     core/cache_test.cpp
     core/values_test.cpp
+    core/implementation_test.cpp
     core/cli_test.cpp
     core/harness_test.cpp
     core/report_test.cpp
     core/report_browser_test.cpp
     core/blas_threads_test.cpp
-  LIBRARIES pipe::engine pipe::testing)
+  LIBRARIES pipe::engine pipe::testing GTest::gmock)
 target_compile_definitions(test_core PRIVATE
   PIPE_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
   PIPE_BUILT_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}")

@@ -38,11 +38,12 @@ std::string fan_yaml(int n) {
 }
 
 HostRegistry& registry() {
-  static HostRegistry r = [] {
-    HostRegistry h;
-    h.stage<Pass>();
-    return h;
+  static HostRegistry r;
+  static const bool registered = [] {
+    r.stage<Pass>();
+    return true;
   }();
+  (void)registered;
   return r;
 }
 

@@ -84,6 +84,13 @@ void add_inspect_commands(CLI::App& app, Session& session, int& exit_code) {
     for (const auto& [name, t] : session.registry().value_types())
       std::printf("  %-20s %-6s %s\n", name.c_str(), t.info.codec ? (t.info.codec->extension.empty() ? "dir" : t.info.codec->extension.c_str()) : "memory",
                   t.info.doc.c_str());
+    bool heading = false;
+    for (const auto& [name, t] : session.registry().value_types())
+      for (const std::string& implementation : session.registry().implementation_names(name)) {
+        if (!heading) std::printf("\nsaved implementations of interface types:\n");
+        heading = true;
+        std::printf("  %-28s %s\n", implementation.c_str(), name.c_str());
+      }
     if (!set.errors.empty()) {
       std::printf("\nrefused:\n");
       for (const auto& e : set.errors) std::printf("  %s\n", e.c_str());

@@ -38,7 +38,9 @@ TEST(PluginLoading, LoadsTheExamplePluginAndItsStages) {
 
 TEST(PluginLoading, RefusesAnotherAbiVersionNamingBoth) {
   const std::string e = load_error(kTestPlugins / "test_plugin_bad_abi.so");
-  EXPECT_NE(e.find("test_plugin_bad_abi.so: plugin ABI version 999, but this pipe has ABI version 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("test_plugin_bad_abi.so: plugin ABI version 999, but this pipe has ABI version " + std::to_string(PIPE_ABI_VERSION)),
+            std::string::npos)
+      << e;
 }
 
 TEST(PluginLoading, RefusesAnotherSdkBuildIdNamingBoth) {

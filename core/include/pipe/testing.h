@@ -10,6 +10,7 @@
 #pragma once
 
 #include <pipe/error.h>
+#include <pipe/registry.h>
 #include <pipe/stage.h>
 #include <pipe/value.h>
 
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -50,9 +52,22 @@ StageResult run_stage(const Stage& stage, const Inputs& inputs = {}, const nlohm
 // Writes a value into `dir` with its type's codec, as run outputs and the cache do, and reads it
 // back: a codec test is `EXPECT_EQ(round_trip(v, dir)->field, v.field)`.
 ValuePtr round_trip(const Value& value, const std::filesystem::path& dir);
+// A value whose codec its plugin registers (an implementation of an interface type, see
+// Registry::implementation) needs that registration: pass the plugin's name and a function
+// making it, e.g. round_trip(*term, dir, "nn", pipeline::nn::register_term_codec). Throws when
+// the registration is refused.
+ValuePtr round_trip(const Value& value, const std::filesystem::path& dir, const std::string& plugin,
+                    const std::function<void(Registry&)>& registrations);
 template <class T>
 std::shared_ptr<const T> round_trip(const T& value, const std::filesystem::path& dir) {
   auto typed = std::dynamic_pointer_cast<const T>(round_trip(static_cast<const Value&>(value), dir));
+  if (!typed) throw Error(fmt::format("the {} codec read back another type", T::kTypeName));
+  return typed;
+}
+template <class T>
+std::shared_ptr<const T> round_trip(const T& value, const std::filesystem::path& dir, const std::string& plugin,
+                                    const std::function<void(Registry&)>& registrations) {
+  auto typed = std::dynamic_pointer_cast<const T>(round_trip(static_cast<const Value&>(value), dir, plugin, registrations));
   if (!typed) throw Error(fmt::format("the {} codec read back another type", T::kTypeName));
   return typed;
 }

@@ -1,25 +1,33 @@
 #include "host_registry.h"
 
 #include "core_types.h"
+#include "implementation_codec.h"
 
 #include <pipe/vocab/register.h>
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <set>
 
 namespace pipeline {
 inline namespace v0 {
 namespace {
 
+// Stage and implementation names are "plugin.name", so that a file naming one says where it lives.
+std::optional<std::string> qualified_name_problem(const std::string& name, const std::string& plugin, const char* what) {
+  const auto dot = name.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == name.size())
+    return fmt::format("{} name '{}' is not of the form plugin.{}", what, name, what);
+  if (plugin != "core" && name.substr(0, dot) != plugin)
+    return fmt::format("{} '{}' must be named '{}.<{}>' in plugin '{}'", what, name, plugin, what, plugin);
+  return std::nullopt;
+}
+
 // Checks that a stage's declared contract is self-consistent; returns problems, one per line.
 std::vector<std::string> check_spec(const StageSpec& spec, const std::string& plugin) {
   std::vector<std::string> problems;
-  const auto dot = spec.name.find('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == spec.name.size())
-    problems.push_back(fmt::format("stage name '{}' is not of the form plugin.stage", spec.name));
-  else if (plugin != "core" && spec.name.substr(0, dot) != plugin)
-    problems.push_back(fmt::format("stage '{}' must be named '{}.<stage>' in plugin '{}'", spec.name, plugin, plugin));
+  if (auto problem = qualified_name_problem(spec.name, plugin, "stage")) problems.push_back(*problem);
   auto unique = [&](const auto& items, const char* what) {
     std::set<std::string> seen;
     for (const auto& item : items)
@@ -91,6 +99,55 @@ const StageType* HostRegistry::stage(const std::string& name) const {
 const ValueType* HostRegistry::value_type(const std::string& name) const {
   auto it = value_types_.find(name);
   return it == value_types_.end() ? nullptr : &it->second;
+}
+
+void HostRegistry::add_implementation(ImplementationInfo info) {
+  auto refuse = [&](const std::string& why) {
+    errors_.push_back(fmt::format("{}: implementation '{}' of '{}': {}", file_, info.name, info.interface_type, why));
+  };
+  if (auto problem = qualified_name_problem(info.name, plugin_, "implementation")) return refuse(*problem);
+  auto type = value_types_.find(info.interface_type);
+  if (type == value_types_.end()) return refuse("no such value type");
+  if (type->second.info.codec && !type->second.implemented)
+    return refuse("the type has its own codec; only types registered without one take implementations");
+  if (!info.codec.extension.empty()) return refuse("its codec must write a directory (extension \"\")");
+  if (!info.codec.write || !info.codec.read) return refuse("its codec lacks a write or a read function");
+  if (info.codec.min_version < 1 || info.codec.min_version > info.codec.version)
+    return refuse(fmt::format("codec versions {} to {} are not a range of positive numbers", info.codec.min_version, info.codec.version));
+  for (const Implementation& other : implementations_)
+    if (other.info.name == info.name || other.info.type == info.type)
+      return refuse(fmt::format("{} already registers {}", other.file, other.info.name == info.name ? "that name" : "that class"));
+  if (!type->second.implemented) {
+    type->second.implemented = true;
+    type->second.info.codec = implementation_codec(*this, info.interface_type);
+  }
+  implementations_.push_back(Implementation{std::move(info), plugin_, version_, file_});
+}
+
+const Implementation* HostRegistry::find_implementation(const std::string& interface_type, const std::string& name) const {
+  for (const Implementation& i : implementations_)
+    if (i.info.interface_type == interface_type && i.info.name == name) return &i;
+  return nullptr;
+}
+
+const Implementation* HostRegistry::implementation_of(const Value& value) const {
+  const std::type_index type = typeid(value);
+  for (const Implementation& i : implementations_)
+    if (i.info.type == type && i.info.interface_type == value.type_name()) return &i;
+  return nullptr;
+}
+
+std::vector<std::string> HostRegistry::implementation_names(const std::string& interface_type) const {
+  std::vector<std::string> names;
+  for (const Implementation& i : implementations_)
+    if (i.info.interface_type == interface_type) names.push_back(i.info.name);
+  return names;
+}
+
+bool HostRegistry::can_write(const Value& value) const {
+  const ValueType* type = value_type(value.type_name());
+  if (!type || !type->info.codec) return false;
+  return !type->implemented || implementation_of(value) != nullptr;
 }
 
 std::vector<std::string> HostRegistry::stage_names() const {

@@ -24,17 +24,29 @@ struct StageType {
 struct ValueType {
   ValueTypeInfo info;
   std::string origin;  // "core", "vocab" or the plugin's file
+  // An interface whose codec is the manifest codec (implementation_codec.h): its values are
+  // written by the codec of their implementing class.
+  bool implemented = false;
+};
+
+struct Implementation {
+  ImplementationInfo info;
+  std::string plugin, version, file;  // who registered it
 };
 
 class HostRegistry : public Registry {
  public:
   // Built-in value types (core and shared vocabulary) are registered on construction.
   HostRegistry();
+  // The interfaces' codecs refer to this registry: it stays where it was made.
+  HostRegistry(const HostRegistry&) = delete;
+  HostRegistry& operator=(const HostRegistry&) = delete;
 
   using Registry::stage;
   using Registry::value_type;
   void add_stage(StageFactory factory) override;
   void add_value_type(ValueTypeInfo info) override;
+  void add_implementation(ImplementationInfo info) override;
 
   // Sets who the following registrations come from; problems are collected into errors().
   void begin_plugin(std::string name, std::string version, std::string file);
@@ -46,6 +58,14 @@ class HostRegistry : public Registry {
   const std::map<std::string, ValueType>& value_types() const { return value_types_; }
   std::vector<std::string> stage_names() const;
 
+  // The implementation of `interface_type` registered under `name`, or of the value's class.
+  const Implementation* find_implementation(const std::string& interface_type, const std::string& name) const;
+  const Implementation* implementation_of(const Value& value) const;
+  std::vector<std::string> implementation_names(const std::string& interface_type) const;
+  // Whether a codec writes this value: its type has one and, for an interface, its class is a
+  // registered implementation.
+  bool can_write(const Value& value) const;
+
   // Registration problems (duplicate names, invalid specs), each one line.
   const std::vector<std::string>& errors() const { return errors_; }
   void add_error(std::string message) { errors_.push_back(std::move(message)); }
@@ -53,6 +73,7 @@ class HostRegistry : public Registry {
  private:
   std::map<std::string, StageType> stages_;
   std::map<std::string, ValueType> value_types_;
+  std::vector<Implementation> implementations_;
   std::vector<std::string> errors_;
   std::string plugin_ = "core", version_ = PIPE_VERSION, file_ = "(built in)";
 };

@@ -210,7 +210,10 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
       }
       board->finish(node.id);
       r.warnings = std::move(outcome.warnings);
-      if (can_cache) {
+      // An interface's value is cached only when its implementation registers a codec.
+      bool writable = true;
+      for (const ValuePtr& v : outcome.outputs) writable = writable && registry.can_write(*v);
+      if (can_cache && writable) {
         report.hashes[i] = cache.store(r.key, components, spec, outcome.outputs, registry, inv.artifacts);
         cache.remember(graph.name, node.id, r.key, components);
       } else {
@@ -220,8 +223,8 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
       }
       if (options.save_outputs)
         for (size_t o = 0; o < spec.outputs.size(); ++o) {
+          if (!registry.can_write(*outcome.outputs[o])) continue;
           const ValueType* t = registry.value_type(outcome.outputs[o]->type_name());
-          if (!t || !t->info.codec) continue;
           write_value(*outcome.outputs[o], *t, report.run_dir / "outputs" / node.id / payload_name(spec.outputs[o].name, *t->info.codec));
         }
       report.outputs[i] = std::move(outcome.outputs);

@@ -61,13 +61,31 @@ StageResult run_stage(const Stage& stage, const Inputs& inputs, const nlohmann::
   return result;
 }
 
-ValuePtr round_trip(const Value& value, const std::filesystem::path& dir) {
-  static const HostRegistry registry;  // the core and vocabulary types
+namespace {
+
+ValuePtr round_trip_with(const HostRegistry& registry, const Value& value, const std::filesystem::path& dir) {
   const ValueType* type = registry.value_type(value.type_name());
   if (!type || !type->info.codec) throw Error(fmt::format("value type '{}' has no codec", value.type_name()));
   const std::filesystem::path payload = dir / payload_name("value", *type->info.codec);
   write_value(value, *type, payload);
   return read_value(payload, value.type_name(), registry);
+}
+
+}  // namespace
+
+ValuePtr round_trip(const Value& value, const std::filesystem::path& dir) {
+  static const HostRegistry registry;  // the core and vocabulary types
+  return round_trip_with(registry, value, dir);
+}
+
+ValuePtr round_trip(const Value& value, const std::filesystem::path& dir, const std::string& plugin,
+                    const std::function<void(Registry&)>& registrations) {
+  HostRegistry registry;
+  registry.begin_plugin(plugin, "test", "(" + plugin + ", registered by the test)");
+  registrations(registry);
+  registry.end_plugin();
+  if (!registry.errors().empty()) throw Error(fmt::format("{}", fmt::join(registry.errors(), "; ")));
+  return round_trip_with(registry, value, dir);
 }
 
 }  // namespace testing

@@ -7,7 +7,7 @@ Executor::~Executor() = default;
 ExecutionBackend::~ExecutionBackend() = default;
 
 // A backend holds connections and callbacks, not data: it is registered without a codec and its
-// stage is rerun rather than cached, like the planning terms.
+// stage is rerun rather than cached (no plugin registers a saved implementation of it).
 static void register_executor_types(Registry& r) {
   r.value_type<ExecutionBackend>("Execution backend: makes the executor (simulated world, real robot) of each trial.");
 }

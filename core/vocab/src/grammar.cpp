@@ -114,8 +114,11 @@ const char* kind_name(GrammarNodeKind k) {
   return k == GrammarNodeKind::Terminal ? "terminal" : k == GrammarNodeKind::And ? "and" : "or";
 }
 
-void write_grammar(const Value& value, const std::filesystem::path& path) {
-  const auto& g = dynamic_cast<const AndOrGrammar&>(value);
+}  // namespace
+
+namespace vocab {
+
+void write_grammar(const AndOrGrammar& g, const std::filesystem::path& path) {
   json nodes = json::array();
   for (const GrammarNode& n : g.nodes) {
     json j{{"kind", kind_name(n.kind)}, {"name", n.name}};
@@ -127,7 +130,7 @@ void write_grammar(const Value& value, const std::filesystem::path& path) {
   io::write_json(path, json{{"start", g.start}, {"nodes", std::move(nodes)}});
 }
 
-ValuePtr read_grammar(const std::filesystem::path& path, int) {
+std::shared_ptr<const AndOrGrammar> read_grammar(const std::filesystem::path& path) {
   const json j = io::read_json(path);
   auto g = std::make_shared<AndOrGrammar>();
   try {
@@ -158,6 +161,10 @@ ValuePtr read_grammar(const std::filesystem::path& path, int) {
   }
   return g;
 }
+
+}  // namespace vocab
+
+namespace {
 
 void write_corpus(const Value& value, const std::filesystem::path& path) {
   const auto& c = dynamic_cast<const Corpus&>(value);
@@ -230,7 +237,11 @@ void register_grammar_types(Registry& r) {
   r.value_type<AndOrGrammar>(
       "A stochastic And-Or grammar (T-AOG): terminals (optionally hoi units), And nodes with ordered children, "
       "Or nodes with raw branch counts, a start symbol.",
-      Codec{1, 1, "json", write_grammar, read_grammar});
+      Codec{1, 1, "json",
+            [](const Value& value, const std::filesystem::path& path) {
+              vocab::write_grammar(dynamic_cast<const AndOrGrammar&>(value), path);
+            },
+            [](const std::filesystem::path& path, int) -> ValuePtr { return vocab::read_grammar(path); }});
   r.value_type<Corpus>("Sentences of terminal symbols, the input of grammar induction.",
                        Codec{1, 1, "json", write_corpus, read_corpus});
   r.value_type<ParseTrees>("Parse trees of an And-Or grammar (node indices, chosen Or branches, spans).",

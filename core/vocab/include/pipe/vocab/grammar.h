@@ -13,6 +13,8 @@
 #include <pipe/vocab/hoi.h>
 #include <pipe/vocab/register.h>
 
+#include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,6 +94,14 @@ struct PIPE_VOCAB_API ParseTrees : Value {
   ~ParseTrees() override;
   std::vector<ParseTree> trees;
 };
+
+namespace vocab {
+// The AndOrGrammar codec's JSON file, for plugins that keep a grammar inside their own files
+// (the grammar plugin's saved top-down term). Reading throws pipeline::Error naming the file and
+// the node at fault.
+PIPE_VOCAB_API void write_grammar(const AndOrGrammar& grammar, const std::filesystem::path& path);
+PIPE_VOCAB_API std::shared_ptr<const AndOrGrammar> read_grammar(const std::filesystem::path& path);
+}  // namespace vocab
 
 }  // namespace v0
 }  // namespace pipeline
