@@ -1,6 +1,7 @@
 // The grammar plugin: T-AOG induction, Earley parsing with prefix probabilities, sampling and
 // online update (see plugins/grammar/README.md).
 #include <pipe_grammar/stages.h>
+#include <pipe_grammar/top_down_term.h>
 
 #include <pipe/plugin.h>
 
@@ -19,4 +20,5 @@ PIPE_PLUGIN("grammar", "0.1.0", [](pipeline::Registry& r) {
   r.stage<g::OnlineStage>();
   r.stage<g::ExportStage>();
   r.stage<g::LearningCurveStage>();
+  g::register_term_codec(r);
 })

@@ -77,6 +77,38 @@ TEST(GrammarStages, TopDownTermMatchesPredictNext) {
   EXPECT_EQ(term->vocabulary().size(), 10u);
 }
 
+TEST(GrammarStages, TopDownTermSavedAndReadBackAnswersBitForBitTheSame) {
+  pg::TopDownStage top;
+  pg::InduceStage induce;
+  const auto induced = pipeline::testing::run_stage(induce, {{"corpus", {shared_corpus()}}}, json{{"discrepancy_choices", 0}})
+                           .get<pipeline::AndOrGrammar>("grammar");
+  const pipe_test::TempDir dir;
+  // The file's PCFG (probabilities) and a grammar induced from the demonstrations (raw counts).
+  for (const auto& grammar : {earley_grammar(), induced}) {
+    auto term = pipeline::testing::run_stage(top, {{"grammar", {grammar}}}).get<pipeline::TopDownTerm>("term");
+    auto back = pipeline::testing::round_trip(*term, dir.path(), "grammar", pg::register_term_codec);
+    EXPECT_EQ(pipeline::io::read_json(dir / "value" / "manifest.json")["implementation"], pg::kTopDownTermImplementation);
+    EXPECT_EQ(back->vocabulary(), term->vocabulary());
+    // Every possible prefix of up to 12 actions (the robot planner's max_actions).
+    std::vector<std::vector<std::string>> prefixes{{}};
+    size_t compared = 0;
+    while (!prefixes.empty()) {
+      const std::vector<std::string> prefix = prefixes.back();
+      prefixes.pop_back();
+      const pipeline::Distribution d = term->next(prefix);
+      EXPECT_EQ(back->next(prefix).probabilities, d.probabilities) << prefix.size() << " actions";
+      ++compared;
+      if (prefix.size() < 12)
+        for (const auto& [action, p] : d.probabilities)
+          if (p > 0 && action != pg::kEndOfSentence) {
+            prefixes.push_back(prefix);
+            prefixes.back().push_back(action);
+          }
+    }
+    EXPECT_GT(compared, 50u);  // 95 for the PCFG, 103 for the induced grammar
+  }
+}
+
 TEST(GrammarStages, InduceIsDeterministicAndParsesEverySentence) {
   pg::InduceStage induce;
   const auto corpus = shared_corpus();
@@ -181,6 +213,64 @@ TEST(GrammarStages, PipeExecFromAShell) {
   ASSERT_EQ(next.exit_code, 0) << next.output;
   const json n = pipeline::io::read_json(dir / "n.json");
   EXPECT_GT(n.at("twist").get<double>(), 0.5);
+}
+
+TEST(GrammarStages, PipeExecSavesTheTopDownTermForTheRobotPlanner) {
+  const pipe_test::TempDir dir;
+  const std::string term = (dir / "term").string();
+  ASSERT_EQ(pipe_test::run_pipe("exec grammar.load -p path=" + grammar_file("earley_parser_input.txt") + " -p format=pcfg -o grammar=" +
+                                (dir / "g.json").string())
+                .exit_code,
+            0);
+  const auto top = pipe_test::run_pipe("exec grammar.top_down -i grammar=" + (dir / "g.json").string() + " -o term=" + term);
+  ASSERT_EQ(top.exit_code, 0) << top.output;
+  const json manifest = pipeline::io::read_json(dir / "term" / "manifest.json");
+  EXPECT_EQ(manifest["type"], "TopDownTerm");
+  EXPECT_EQ(manifest["implementation"], "grammar.earley_term");
+  EXPECT_EQ(manifest["version"], 1);
+  EXPECT_EQ(manifest["plugin"], "grammar");
+  // The saved term is the grammar it was made from, as the AndOrGrammar codec writes it.
+  EXPECT_EQ(pipeline::io::read_json(dir / "term" / "grammar.json"), pipeline::io::read_json(dir / "g.json"));
+
+  // The robot planner's stage reads it from the directory.
+  const std::string robot = (dir / "robot").string(), world = (dir / "world").string();
+  ASSERT_EQ(pipe_test::run_pipe("exec baxter.primitives -p robot_file=" + (pipe_test::shared_dir() / "data" / "robots" / "baxter.yaml").string() +
+                                " -o robot=" + robot)
+                .exit_code,
+            0);
+  ASSERT_EQ(pipe_test::run_pipe("exec baxter.world -o world=" + world).exit_code, 0);
+  const std::string execute = "exec baxter.execute -i robot=" + robot + " -i world=" + world + " -i top_down=" + term +
+                              " -p method=top_down -p bottle=compatibility/1 -p trials=3 -o trials=" + (dir / "trials.json").string();
+  const auto run = pipe_test::run_pipe(execute);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const json trials = pipeline::io::read_json(dir / "trials.json")["trials"];
+  ASSERT_EQ(trials.size(), 3u);
+  for (const json& t : trials) {
+    EXPECT_EQ(t["method"], "top_down");
+    EXPECT_FALSE(t["actions"].empty());
+  }
+
+  // Files no loaded plugin can read are refused, naming the file and the field.
+  const std::string manifest_file = (dir / "term" / "manifest.json").string();
+  auto refused_with = [&](const json& changed) {
+    pipeline::io::write_json(manifest_file, changed);
+    const auto r = pipe_test::run_pipe(execute);
+    EXPECT_NE(r.exit_code, 0);
+    return r.output;
+  };
+  json unknown = manifest;
+  unknown["implementation"] = "grammar.cyk_term";
+  EXPECT_NE(refused_with(unknown).find(manifest_file + ": field 'implementation': no loaded plugin provides 'grammar.cyk_term'"),
+            std::string::npos);
+  json newer = manifest;
+  newer["version"] = 2;
+  EXPECT_NE(refused_with(newer).find(manifest_file + ": field 'version': grammar.earley_term format version 2"), std::string::npos);
+  pipeline::io::write_json(manifest_file, manifest);
+  std::filesystem::remove(dir / "term" / "grammar.json");
+  const auto missing = pipe_test::run_pipe(execute);
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.output.find((dir / "term" / "grammar.json").string() + ": cannot open for reading"), std::string::npos)
+      << missing.output;
 }
 
 TEST(GrammarStages, HoiSequencesBecomeTerminalsCarryingTheirUnits) {

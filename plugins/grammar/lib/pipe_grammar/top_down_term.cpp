@@ -17,7 +17,7 @@ namespace {
 class EarleyTopDownTerm final : public TopDownTerm {
  public:
   explicit EarleyTopDownTerm(const AndOrGrammar& g)
-      : parser_(std::make_shared<EarleyParser>(std::make_shared<GrammarRules>(g))) {
+      : grammar_(g), parser_(std::make_shared<EarleyParser>(std::make_shared<GrammarRules>(g))) {
     if (g.terminal(kEndOfSentence) >= 0)
       throw Error(fmt::format("the grammar has a terminal '{0}', which the next-action distribution uses for the end of the "
                               "sentence; rename the terminal, or end the sentences there instead of writing '{0}'",
@@ -31,8 +31,11 @@ class EarleyTopDownTerm final : public TopDownTerm {
     return d;
   }
   std::vector<std::string> vocabulary() const override { return parser_->rules().terminal_names(); }
+  // The parser is a function of the grammar alone, so the grammar is all a saved term holds.
+  const AndOrGrammar& grammar() const { return grammar_; }
 
  private:
+  AndOrGrammar grammar_;
   std::shared_ptr<const EarleyParser> parser_;
 };
 
@@ -90,6 +93,18 @@ AndOrGrammar with_count_source(const AndOrGrammar& grammar, CountSource source, 
 
 std::shared_ptr<const TopDownTerm> make_top_down_term(const AndOrGrammar& grammar) {
   return std::make_shared<EarleyTopDownTerm>(grammar);
+}
+
+void register_term_codec(Registry& registry) {
+  registry.implementation<TopDownTerm, EarleyTopDownTerm>(
+      kTopDownTermImplementation,
+      Codec{1, 1, "",
+            [](const Value& value, const std::filesystem::path& dir) {
+              vocab::write_grammar(dynamic_cast<const EarleyTopDownTerm&>(value).grammar(), dir / "grammar.json");
+            },
+            [](const std::filesystem::path& dir, int) -> ValuePtr {
+              return make_top_down_term(*vocab::read_grammar(dir / "grammar.json"));
+            }});
 }
 
 void append_sentences(Corpus& corpus, const std::vector<std::vector<std::string>>& sentences, const Corpus* hoi_source) {

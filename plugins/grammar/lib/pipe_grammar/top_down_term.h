@@ -4,6 +4,7 @@
 
 #include "tu_learner.h"
 
+#include <pipe/registry.h>
 #include <pipe/vocab/grammar.h>
 #include <pipe/vocab/grammar_update.h>
 #include <pipe/vocab/planning.h>
@@ -23,6 +24,12 @@ inline constexpr const char* kEndOfSentence = "end";
 // with a terminal spelled like kEndOfSentence is refused: its probability and the end's would
 // share one key (robot_feb17's `end` rows mark the end of an execution, not an action).
 std::shared_ptr<const TopDownTerm> make_top_down_term(const AndOrGrammar& grammar);
+
+// The name a saved term's manifest gives the Earley term, and the registration of its codec
+// (pipe exec, the cache). Format 1: grammar.json, the grammar as the AndOrGrammar codec writes
+// it; the parser is rebuilt from it, so a read term gives bit-identical distributions.
+inline constexpr const char* kTopDownTermImplementation = "grammar.earley_term";
+void register_term_codec(Registry& registry);
 
 // Appends sentences given as words; a new word becomes a new symbol, carrying its hoi unit from
 // `hoi_source` when that corpus has one for it.
