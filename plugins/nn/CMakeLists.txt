@@ -24,7 +24,8 @@ add_library(pipe_nn_lib STATIC
   src/planner.cpp
   src/embodiment.cpp
   src/workflow.cpp
-  src/bottom_up_term.cpp)
+  src/bottom_up_term.cpp
+  src/term_codec.cpp)
 target_link_libraries(pipe_nn_lib PUBLIC pipe_nn_data torch)
 target_precompile_headers(pipe_nn_lib PRIVATE <torch/torch.h> <torch/script.h>)
 set_target_properties(pipe_nn_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
@@ -59,7 +60,7 @@ if(PIPE_BUILD_TESTS)
 
   pipe_add_test(test_nn_robot_csv SOURCES tests/test_robot_csv.cpp LIBRARIES pipe_nn_data GTest::gmock)
   pipe_add_test(test_nn_splits SOURCES tests/test_splits.cpp LIBRARIES pipe_nn_data GTest::gmock)
-  pipe_add_test(test_nn_networks SOURCES tests/test_networks.cpp LIBRARIES pipe_nn_lib GTest::gmock)
+  pipe_add_test(test_nn_networks SOURCES tests/test_networks.cpp LIBRARIES pipe_nn_lib pipe::testing GTest::gmock)
   if(TARGET pipe_nn_stages)
     pipe_add_test(test_nn_stages SOURCES tests/test_stages.cpp LIBRARIES pipe_nn_stages pipe_nn_test_data pipe::testing)
   endif()

@@ -9,7 +9,10 @@
 namespace pipeline::nn {
 
 NeuralBottomUpTerm::NeuralBottomUpTerm(const TorchScriptNetwork& planner, const TorchScriptNetwork& mapping)
-    : planner_(planner, "bottom-up term: planner"), mapping_(mapping, "bottom-up term: embodiment mapping") {
+    : planner_network_(planner),
+      mapping_network_(mapping),
+      planner_(planner, "bottom-up term: planner"),
+      mapping_(mapping, "bottom-up term: embodiment mapping") {
   if (planner_.embedding_size() != mapping_.embedding_size())
     throw Error(fmt::format("bottom-up term: the mapping lands in a {}-d embedding, the planner reads {}-d codes",
                             mapping_.embedding_size(), planner_.embedding_size()));

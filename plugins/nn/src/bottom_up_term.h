@@ -19,7 +19,12 @@ class NeuralBottomUpTerm final : public BottomUpTerm {
   // in robot/*.csv. Unknown actions, a wrong size or non-finite values throw pipeline::Error.
   Distribution next(const Eigen::VectorXd& observation, const std::string& current_action) const override;
 
+  const TorchScriptNetwork& planner_network() const { return planner_network_; }
+  const TorchScriptNetwork& mapping_network() const { return mapping_network_; }
+
  private:
+  // The archives as trained, so that a saved term holds the bytes that were loaded.
+  TorchScriptNetwork planner_network_, mapping_network_;
   Planner planner_;
   Embodiment mapping_;
 };

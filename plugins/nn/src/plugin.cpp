@@ -1,4 +1,5 @@
 #include "stages/stages.h"
+#include "term_codec.h"
 
 #include <pipe/plugin.h>
 
@@ -11,4 +12,5 @@ PIPE_PLUGIN("nn", "0.1.0", [](pipeline::Registry& r) {
   r.stage<pipeline::nn::LoadNetworks>();
   r.stage<pipeline::nn::MakeBottomUp>();
   r.stage<pipeline::nn::ApplyNetworks>();
+  pipeline::nn::register_term_codec(r);
 })

@@ -1,13 +1,16 @@
 // Unit tests of the three networks on small synthetic problems: shapes, falling loss, seeded
 // determinism, TorchScript round trips, and clear errors for bad input.
+#include "actions.h"
 #include "autoencoder.h"
 #include "bottom_up_term.h"
 #include "compute_threads.h"
 #include "embodiment.h"
 #include "planner.h"
+#include "term_codec.h"
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/testing.h>
 #include <pipe/vocab/models.h>
 
 #include <test_env.h>
@@ -261,6 +264,17 @@ TEST_F(NnNetworks, EmbodimentBeatsAConstantPredictorAndFeedsTheBottomUpTerm) {
   Eigen::VectorXd nan_obs = robot.row(0).transpose();
   nan_obs(2) = std::nan("");
   EXPECT_THAT([&] { term.next(nan_obs, "twist"); }, ThrowsMessage<Error>(HasSubstr("not finite")));
+
+  // Saved and read back, as pipe exec and the cache do, the term answers bit for bit the same.
+  pipe_test::TempDir dir;
+  const auto back = ::pipeline::testing::round_trip(term, dir.path(), "nn", register_term_codec);
+  EXPECT_EQ(io::read_file(dir / "value" / "planner" / "network.pt"), planner.network.torchscript);
+  EXPECT_EQ(io::read_file(dir / "value" / "mapping" / "network.pt"), r.network.torchscript);
+  EXPECT_EQ(io::read_json(dir / "value" / "manifest.json")["implementation"], kBottomUpTermImplementation);
+  for (Eigen::Index i = 0; i < robot.rows(); i += 7)
+    for (const std::string& action : action_vocabulary())
+      EXPECT_EQ(back->next(robot.row(i).transpose(), action).probabilities, term.next(robot.row(i).transpose(), action).probabilities)
+          << "row " << i << ", " << action;
 }
 
 TEST_F(NnNetworks, BadInputGivesClearErrors) {

@@ -216,6 +216,49 @@ TEST(NnStages, TrainAllThreeAndMakeTheBottomUpTerm) {
   ASSERT_EQ(exec.exit_code, 0) << exec.output;
   EXPECT_EQ(io::read_json(saved / "applied.json"), alone_applied.get<Json>("metrics")->json);
   EXPECT_TRUE(std::filesystem::exists(saved / "artifacts" / "applied.csv"));
+
+  // nn.bottom_up from a shell saves the term; the robot planner's stage reads it back.
+  const std::string term_dir = (saved / "term").string();
+  const auto made = pipe_test::run_pipe("exec nn.bottom_up -i planner=" + (saved / "planner").string() + " -i mapping=" +
+                                        (saved / "mapping").string() + " -o term=" + term_dir);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  const nlohmann::json manifest = io::read_json(saved / "term" / "manifest.json");
+  EXPECT_EQ(manifest["type"], "BottomUpTerm");
+  EXPECT_EQ(manifest["implementation"], "nn.compatibility_term");
+  EXPECT_EQ(manifest["version"], 1);
+  EXPECT_EQ(io::read_file(saved / "term" / "planner" / "network.pt"), planner.get<NextActionPlanner>("planner")->network.torchscript);
+  EXPECT_EQ(io::read_file(saved / "term" / "mapping" / "network.pt"), embodiment.get<EmbodimentMapping>("mapping")->network.torchscript);
+  ASSERT_EQ(pipe_test::run_pipe("exec baxter.primitives -p robot_file=" +
+                                (pipe_test::shared_dir() / "data" / "robots" / "baxter.yaml").string() + " -o robot=" +
+                                (saved / "robot").string())
+                .exit_code,
+            0);
+  ASSERT_EQ(pipe_test::run_pipe("exec baxter.world -o world=" + (saved / "world").string()).exit_code, 0);
+  const std::string execute = "exec baxter.execute -i robot=" + (saved / "robot").string() + " -i world=" +
+                              (saved / "world").string() + " -i bottom_up=" + term_dir +
+                              " -p method=bottom_up -p bottle=compatibility/1 -p trials=2 -o trials=" +
+                              (saved / "trials.json").string();
+  const auto executed = pipe_test::run_pipe(execute);
+  ASSERT_EQ(executed.exit_code, 0) << executed.output;
+  EXPECT_EQ(io::read_json(saved / "trials.json")["trials"].size(), 2u);
+  // A term no loaded plugin reads is refused, naming the file and the field or the missing archive.
+  const std::string manifest_file = (saved / "term" / "manifest.json").string();
+  nlohmann::json unknown = manifest;
+  unknown["implementation"] = "nn.lstm_term";
+  io::write_json(manifest_file, unknown);
+  EXPECT_THAT(pipe_test::run_pipe(execute).output,
+              HasSubstr(manifest_file + ": field 'implementation': no loaded plugin provides 'nn.lstm_term'"));
+  nlohmann::json newer = manifest;
+  newer["version"] = 2;
+  io::write_json(manifest_file, newer);
+  EXPECT_THAT(pipe_test::run_pipe(execute).output,
+              HasSubstr(manifest_file + ": field 'version': nn.compatibility_term format version 2; plugin 'nn' 0.1.0 reads versions 1 to 1"));
+  io::write_json(manifest_file, manifest);
+  std::filesystem::remove(saved / "term" / "mapping" / "network.pt");
+  const auto no_archive = pipe_test::run_pipe(execute);
+  EXPECT_NE(no_archive.exit_code, 0);
+  EXPECT_THAT(no_archive.output, HasSubstr("network directory '" + (saved / "term" / "mapping").string() + "' has no network.pt"));
+
   vocab::write_network(planner.get<NextActionPlanner>("planner")->network, saved / "mapping");
   EXPECT_THAT([&] { ::pipeline::testing::run_stage(load, {}, {{"directory", saved.path().string()}}); },
               ThrowsMessage<Error>(HasSubstr("expected 'embodiment_mapping/1'")));
