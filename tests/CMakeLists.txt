@@ -15,7 +15,8 @@ pipe_add_test(test_core
     core/report_test.cpp
     core/report_browser_test.cpp
     core/blas_threads_test.cpp
-  LIBRARIES pipe::engine pipe::testing GTest::gmock)
+  LIBRARIES pipe::engine pipe::testing)
+target_link_libraries(test_core PRIVATE GTest::gmock)
 target_compile_definitions(test_core PRIVATE
   PIPE_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
   PIPE_BUILT_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}")
