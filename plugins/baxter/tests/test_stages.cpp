@@ -16,6 +16,7 @@ struct CaptureRegistry : Registry {
   std::vector<StageFactory> factories;
   void add_stage(StageFactory f) override { factories.push_back(std::move(f)); }
   void add_value_type(ValueTypeInfo) override {}
+  void add_implementation(ImplementationInfo) override {}
 };
 
 std::unique_ptr<Stage> make(const std::string& name) {
