@@ -169,8 +169,14 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
 
   // The figures of the paper's results are plots in the run.
   for (const char* plot : {"learning/rewards.svg", "learning/q_table.svg", "force_types/force_types.svg",
-                           "plan/kl.svg", "plan/force_types/F0.svg", "grammar_drawing/grammar.svg"})
+                           "plan/kl.svg", "grammar_drawing/grammar.svg"})
     EXPECT_TRUE(fs::exists(dir / "cold" / "artifacts" / plot)) << plot;
+  // Figs. 3a/4: each force type of the plan drawn on the mesh.
+  const pipeline::Table kl_table = pipeline::io::read_csv(dir / "cold" / "outputs" / "plan" / "kl_table.csv");
+  for (double type : kl_table.numbers("force_type")) {
+    const auto figure = dir / "cold" / "artifacts" / "plan" / "force_types" / ("F" + std::to_string(static_cast<int>(type)) + ".svg");
+    EXPECT_TRUE(fs::exists(figure)) << figure;
+  }
 
   const auto warm = pipe_test::run_pipe("run " + file + cache + " --out " + (dir / "warm").string());
   ASSERT_EQ(warm.exit_code, 0) << warm.output;
