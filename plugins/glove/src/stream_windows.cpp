@@ -67,7 +67,6 @@ HumanWindows stream_windows(const Demonstrations& demonstrations, const HandPose
   std::vector<double> pre_time, post_time;
   std::vector<int> pre_frame, post_frame;
   HumanWindows out;
-  const Eigen::Isometry3d body_to_palm = o.wrist_body_in_palm;
   for (const Demonstration& d : demonstrations.demos) {
     if (d.segments.empty())
       throw Error(fmt::format("demonstration '{}' has no action segments: windows are cut by them", d.id));
@@ -89,7 +88,7 @@ HumanWindows stream_windows(const Demonstrations& demonstrations, const HandPose
         return pose_at(track, g);
       };
       // The wrist body is fixed on the back of the hand: the palm is that body moved by its offset.
-      const Eigen::Isometry3d palm = pose(wrist, o.wrist) * body_to_palm.inverse();
+      const Eigen::Isometry3d palm = pose(wrist, o.wrist) * o.wrist_body_in_palm.inverse();
       return window_features(palm, pose(bottle, o.bottle), pose(lid, o.lid), ps.link_poses.row(po + f).transpose(),
                              fs.force.row(fo + f).transpose(), o);
     };

@@ -126,6 +126,17 @@ std::vector<int> demonstration_ids(const std::vector<double>& pre_time, const st
   return id;
 }
 
+std::vector<int> demonstration_ids(const std::vector<std::string>& names) {
+  std::map<std::string, int> ids;
+  for (const std::string& name : names) ids.emplace(name, 0);
+  int next_id = 0;
+  for (auto& entry : ids) entry.second = next_id++;
+  std::vector<int> out;
+  out.reserve(names.size());
+  for (const std::string& name : names) out.push_back(ids.at(name));
+  return out;
+}
+
 std::vector<int> demonstration_folds(const std::vector<int>& demonstration, const std::vector<int>& current, int folds,
                                      uint64_t seed) {
   if (demonstration.size() != current.size())

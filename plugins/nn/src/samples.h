@@ -33,6 +33,11 @@ struct HumanSamples {
 std::vector<int> demonstration_ids(const std::vector<double>& pre_time, const std::vector<int>& current,
                                    const std::vector<int>& next, const std::string& what);
 
+// The demonstration of each window from the names that windows built from streams carry
+// (HumanWindows::demonstration; their clocks may overlap): ids in name order, so that the folds
+// do not depend on the order the windows are listed in.
+std::vector<int> demonstration_ids(const std::vector<std::string>& names);
+
 // One row per robot action instance: the 7-d robot state (Fx, Fy, Fz, Tx, Ty, Tz in N and N m,
 // gripper in the recordings' 0..255 units) when the next action began, i.e. the action's
 // post-condition, its action and the next one.

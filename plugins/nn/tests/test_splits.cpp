@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <string>
 
 namespace pipeline::nn {
 namespace {
@@ -32,6 +33,11 @@ void add_demonstrations(Windows& w, const std::vector<int>& actions, int count) 
       w.current.insert(w.current.begin(), actions[k]);
       w.next.insert(w.next.begin(), k + 1 < actions.size() ? actions[k + 1] : 0);
     }
+}
+
+TEST(NnSplits, NamedDemonstrationsAreNumberedInNameOrderWhateverTheListing) {
+  EXPECT_EQ(demonstration_ids(std::vector<std::string>{"b", "a", "b", "c", "a"}), (std::vector<int>{1, 0, 1, 2, 0}));
+  EXPECT_TRUE(demonstration_ids(std::vector<std::string>{}).empty());
 }
 
 TEST(NnSplits, DemonstrationsAreTheRunsThatEndWithEnd) {

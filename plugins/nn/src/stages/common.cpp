@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <map>
 #include <torch/torch.h>
 
 namespace pipeline::nn {
@@ -54,15 +53,9 @@ HumanSamples human_samples(const HumanWindows& windows) {
   h.current.assign(windows.action.data(), windows.action.data() + windows.action.size());
   h.next.assign(windows.next_action.data(), windows.next_action.data() + windows.next_action.size());
   h.validate("input 'windows'");
-  if (windows.demonstration.size() == static_cast<size_t>(windows.pairs())) {
-    // Windows built from streams name their demonstration (their clocks may overlap); ids in
-    // name order, so that the folds do not depend on the order the windows are listed in.
-    std::map<std::string, int> ids;
-    for (const std::string& name : windows.demonstration) ids.emplace(name, 0);
-    int next_id = 0;
-    for (auto& entry : ids) entry.second = next_id++;
-    for (const std::string& name : windows.demonstration) h.demonstration.push_back(ids.at(name));
-  } else if (windows.pre_time.size() == windows.pairs())
+  if (windows.demonstration.size() == static_cast<size_t>(windows.pairs()))
+    h.demonstration = demonstration_ids(windows.demonstration);
+  else if (windows.pre_time.size() == windows.pairs())
     h.demonstration = demonstration_ids(std::vector<double>(windows.pre_time.data(), windows.pre_time.data() + windows.pre_time.size()),
                                         h.current, h.next, "input 'windows'");
   return h;
