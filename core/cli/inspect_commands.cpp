@@ -1,4 +1,5 @@
 // `pipe plugins` and `pipe describe STAGE`, in the spirit of gst-inspect.
+#include "doc_summary.h"
 #include "session.h"
 
 #include "engine/diagnostics.h"
@@ -75,8 +76,7 @@ void add_inspect_commands(CLI::App& app, Session& session, int& exit_code) {
       std::printf("%s %s  %s\n", p.name.c_str(), p.version.c_str(), p.file.c_str());
       for (const auto& s : p.stages) {
         const StageType* t = session.registry().stage(s);
-        const std::string first_sentence = t->spec.doc.substr(0, t->spec.doc.find(". ") + 1);
-        std::printf("  %-28s %s\n", s.c_str(), first_sentence.c_str());
+        std::printf("  %-28s %s\n", s.c_str(), doc_summary(t->spec.doc).c_str());
       }
     }
     if (set.loaded.empty()) std::printf("no plugins loaded\n");

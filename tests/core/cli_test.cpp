@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <sstream>
+
 using pipe_test::run_pipe;
 namespace fs = std::filesystem;
 
@@ -82,6 +85,34 @@ TEST(Cli, DescribePluginsAndGraph) {
   EXPECT_NE(mm.output.find("double -->|y| halve"), std::string::npos) << mm.output;
   EXPECT_EQ(run_pipe("--version").exit_code, 0);
   EXPECT_EQ(run_pipe("run --help").exit_code, 0);
+}
+
+// `pipe plugins` gives each stage a one-line summary: the doc's first sentence, not cut at the
+// papers' "eq." or "e.g." and not empty when the doc is a single sentence.
+TEST(Cli, PluginsSummariseEveryStageInOneSentence) {
+  auto p = run_pipe("plugins");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  std::istringstream lines(p.output.substr(0, p.output.find("\nvalue types:")));
+  int stages = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  ", 0) != 0) continue;  // a plugin's heading
+    const size_t name_end = line.find(' ', 2);
+    const std::string name = line.substr(2, name_end - 2);
+    const size_t summary_begin = line.find_first_not_of(' ', name_end);
+    ASSERT_NE(summary_begin, std::string::npos) << name << ": empty summary";
+    const std::string summary = line.substr(summary_begin);
+    ++stages;
+    EXPECT_LE(summary.size(), 120u) << name << ": " << summary;
+    EXPECT_TRUE(summary.back() == '.') << name << ": " << summary;
+    for (const char* abbreviation : {" eq.", "e.g.", "i.e.", " Fig.", " sec."})
+      EXPECT_FALSE(summary.size() >= 4 && summary.compare(summary.size() - std::strlen(abbreviation), std::string::npos,
+                                                          abbreviation) == 0)
+          << name << " is cut at an abbreviation: " << summary;
+  }
+  EXPECT_GE(stages, 2);
+  EXPECT_NE(p.output.find("example.scale                Multiplies every entry of a matrix by a constant factor.\n"),
+            std::string::npos)
+      << p.output;
 }
 
 TEST(Cli, SetOverridesFromTheCommandLine) {

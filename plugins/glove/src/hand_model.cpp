@@ -189,12 +189,18 @@ Eigen::VectorXd joint_angles(const HandModel& model, const std::array<Eigen::Qua
     const auto zero_frames = chain_frames(chain, zeros.data());
     const int at = joint_offset(c);
     // Proximal phalanx: its axis, seen in the chain's base frame, is
-    // (cos beta cos theta1, sin beta cos theta1, sin theta1).
+    // (cos beta cos theta1, sin beta cos theta1, sin theta1), and its flexion axis turns with beta
+    // alone. Abduction is read from the flexion axis: the phalanx's own axis loses it near full
+    // flexion, where it points along the base's z whatever beta is.
     const Eigen::Matrix3d base = chain.base.linear();
-    const Eigen::Vector3d axis0 = base * Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d v = base.transpose() * (rel[static_cast<size_t>(chain.links[0])] * axis0);
-    q(at) = std::atan2(v.y(), v.x());
-    q(at + 1) = std::atan2(v.z(), std::hypot(v.x(), v.y()));
+    const Eigen::Quaterniond& proximal = rel[static_cast<size_t>(chain.links[0])];
+    const Eigen::Vector3d v = base.transpose() * (proximal * (base * Eigen::Vector3d::UnitX()));
+    const Eigen::Vector3d flexion_zero =
+        base.transpose() * zero_frames[static_cast<size_t>(chain.phalanx_joint[0])].linear() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d flexion = base.transpose() * (proximal * (base * flexion_zero));
+    q(at) = std::atan2(flexion_zero.x() * flexion.y() - flexion_zero.y() * flexion.x(),
+                       flexion_zero.x() * flexion.x() + flexion_zero.y() * flexion.y());
+    q(at + 1) = std::atan2(v.z(), v.x() * std::cos(q(at)) + v.y() * std::sin(q(at)));
     // Each further joint turns its phalanx about the parent's D-H z axis by theta.
     for (size_t p = 1; p < chain.links.size(); ++p) {
       const Eigen::Matrix3d r0 = zero_frames[static_cast<size_t>(chain.phalanx_joint[p - 1])].linear();

@@ -122,3 +122,30 @@ TEST(GloveHandModel, BadFilesAreErrors) {
   }
   EXPECT_THROW(load_hand_model(dir / "missing.yaml"), pipeline::Error);
 }
+
+// Near full flexion the proximal phalanx points along the palm's normal, and its direction no
+// longer tells the abduction: with 0.2 degrees of IMU noise it read 7.9 degrees off. The flexion
+// axis does not move with the flexion, so abduction read from it stays within a degree.
+TEST(GloveHandModel, AbductionStaysStableAtFullFlexion) {
+  const HandModel m = model();
+  std::array<Eigen::Quaterniond, GloveLayout::kImus> mounts;
+  for (auto& q : mounts) q = Eigen::Quaterniond::Identity();
+  const Eigen::VectorXd calibration = imu_quaternions(m, Eigen::VectorXd::Zero(19), Eigen::Quaterniond::Identity(), mounts);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> axis(0, 1);
+  double worst = 0;
+  for (double flexion : {88.0, 89.0, 90.0})
+    for (int trial = 0; trial < 50; ++trial) {
+      const Eigen::VectorXd q = index_joints(10 * kDeg, flexion * kDeg, 20 * kDeg, 10 * kDeg);
+      Eigen::VectorXd imus = imu_quaternions(m, q, Eigen::Quaterniond::Identity(), mounts);
+      // 0.2 degrees of orientation noise on the index's proximal IMU (link 3, w x y z).
+      const Eigen::Quaterniond noise(Eigen::AngleAxisd(0.2 * kDeg, Eigen::Vector3d(axis(rng), axis(rng), axis(rng)).normalized()));
+      const Eigen::Quaterniond imu(imus(12), imus(13), imus(14), imus(15));
+      const Eigen::Quaterniond noisy = noise * imu;
+      imus.segment<4>(12) << noisy.w(), noisy.x(), noisy.y(), noisy.z();
+      const Eigen::VectorXd back = joint_angles(m, relative_orientations(imus, calibration));
+      worst = std::max(worst, std::abs(back(3) - q(3)));
+      EXPECT_NEAR(back(4), q(4), 0.5 * kDeg) << "flexion " << flexion;
+    }
+  EXPECT_LT(worst, 1.0 * kDeg) << "worst abduction error " << worst / kDeg << " degrees";
+}
