@@ -18,6 +18,7 @@ std::string param_constraints(const ParamSpec& p) {
     out += fmt::format(" range [{}, {}]", p.min ? fmt::format("{}", *p.min) : "-inf", p.max ? fmt::format("{}", *p.max) : "inf");
   if (!p.choices.empty()) out += fmt::format(" choices {{{}}}", fmt::join(p.choices, ", "));
   if (!p.unit.empty()) out += fmt::format(" unit {}", p.unit);
+  if (p.must_exist) out += " (must exist)";
   return out;
 }
 
@@ -60,6 +61,7 @@ nlohmann::json describe_json(const StageType& t) {
     if (p.max) j["max"] = *p.max;
     if (!p.choices.empty()) j["choices"] = p.choices;
     if (!p.unit.empty()) j["unit"] = p.unit;
+    if (p.must_exist) j["must_exist"] = true;
     params.push_back(std::move(j));
   }
   return {{"name", s.name},          {"plugin", t.plugin},         {"version", t.version}, {"file", t.file},

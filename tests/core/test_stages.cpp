@@ -110,6 +110,9 @@ struct AllParams : Stage {
   Param<std::vector<double>> weights = param("weights", std::vector<double>{1, 2}, "A list.").range(0, 10);
   Param<std::filesystem::path> file = param("file", std::filesystem::path(), "A path.");
   Param<nlohmann::json> extra = param("extra", nlohmann::json::object(), "A map.");
+  Param<std::filesystem::path> config = param("config", std::filesystem::path(), "A file the stage reads.").existing();
+  Param<std::vector<std::filesystem::path>> inputs =
+      param("inputs", std::vector<std::filesystem::path>{}, "Files the stage reads.").existing();
   void run(Context& ctx) const override {
     ctx.set(out, Json({{"count", ctx.param(count)}, {"rate", ctx.param(rate)}, {"flag", ctx.param(flag)},
                        {"mode", ctx.param(mode)}, {"weights", ctx.param(weights)}, {"file", ctx.param(file).string()},

@@ -91,6 +91,27 @@ stages:
   EXPECT_EQ(errors.size(), 6u);  // all collected, not only the first
 }
 
+// A path the stage reads is checked before anything runs; a path it writes (`file`) is not.
+TEST(Validation, MissingInputFilesAreReportedBeforeAnythingRuns) {
+  const pipe_test::TempDir dir;
+  const std::string present = (dir / "present.yaml").string();
+  io::write_file_atomic(present, "a: 1\n");
+  auto errors = errors_of(R"(pipeline: t
+stages:
+  p:
+    use: test.params
+    with:
+      config: )" + (dir / "hand.yaml").string() + R"(
+      inputs: [)" + present + ", " + (dir / "gone.csv").string() + R"(]
+      file: )" + (dir / "written.npy").string() + "\n");
+  EXPECT_TRUE(has_error(errors, "test.yaml:6:7: error: parameter 'config' (path): no such file or directory: " +
+                                    (dir / "hand.yaml").string()));
+  EXPECT_TRUE(has_error(errors, "test.yaml:7:7: error: parameter 'inputs' (list): element 1: no such file or directory: " +
+                                    (dir / "gone.csv").string()));
+  EXPECT_EQ(errors.size(), 2u);
+  EXPECT_TRUE(errors_of("pipeline: t\nstages:\n  p: {use: test.params, with: {config: " + present + "}}\n").empty());
+}
+
 TEST(Validation, MissingRequiredInput) {
   auto errors = errors_of("pipeline: t\nstages:\n  x: {use: test.source}\n  s: {use: test.add, in: {a: x.out}}\n");
   EXPECT_TRUE(has_error(errors, "test.yaml:4:3: error: stage 's' (test.add) is missing required input 'b' (Matrix"));

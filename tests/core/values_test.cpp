@@ -6,6 +6,7 @@
 #include <pipe/error.h>
 #include <pipe/io.h>
 #include <pipe/types.h>
+#include <pipe/yaml.h>
 
 #include <gtest/gtest.h>
 
@@ -23,6 +24,27 @@ TEST(Values, NpyRoundTripKeepsShapeOrderAndBits) {
   EXPECT_EQ(bytes.substr(0, 6), "\x93NUMPY");
   EXPECT_NE(bytes.find("'shape': (2, 3)"), std::string::npos);
   EXPECT_EQ((bytes.size() - 2 * 3 * 8) % 64, 0u);  // header padded to 64 bytes
+}
+
+// Configuration files read through the SDK say what is wrong and where.
+TEST(Values, YamlAndFileReadersNameTheFileAndTheFault) {
+  const pipe_test::TempDir dir;
+  auto message = [](auto&& read) {
+    try {
+      read();
+    } catch (const pipeline::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message([&] { pipeline::io::read_yaml(dir / "hand.yaml"); }), (dir / "hand.yaml").string() + ": no such file");
+  EXPECT_EQ(message([&] { pipeline::io::read_file(dir.path()); }), dir.path().string() + ": is a directory, not a file");
+  pipeline::io::write_file_atomic(dir / "bad.yaml", "palm:\n  width: [1, 2\n");
+  EXPECT_NE(message([&] { pipeline::io::read_yaml(dir / "bad.yaml"); }).find((dir / "bad.yaml").string() + ":3:1: YAML syntax:"),
+            std::string::npos)
+      << message([&] { pipeline::io::read_yaml(dir / "bad.yaml"); });
+  pipeline::io::write_file_atomic(dir / "good.yaml", "palm:\n  width: 0.08\n");
+  EXPECT_DOUBLE_EQ(pipeline::io::read_yaml(dir / "good.yaml")["palm"]["width"].as<double>(), 0.08);
 }
 
 TEST(Values, NpyReaderRejectsTruncatedFiles) {

@@ -16,7 +16,7 @@
 #include <cstdint>
 
 // Bumped whenever the descriptor, Registry, Context, Stage or a core value type changes layout.
-#define PIPE_ABI_VERSION 2
+#define PIPE_ABI_VERSION 3
 #define PIPE_SDK_VERSION "0.1.0"
 
 #define PIPE_STRINGIFY_(x) #x

@@ -31,6 +31,7 @@ struct ParamSpec {
   std::vector<std::string> choices;      // allowed values of an Enum
   std::string unit;
   std::string doc;
+  bool must_exist = false;               // a Path, or List of Paths, naming input files: checked at validation
 };
 
 struct StageSpec {

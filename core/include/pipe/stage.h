@@ -112,6 +112,12 @@ class ParamBuilder {
     spec().choices = std::move(values);
     return *this;
   }
+  // A path (or list of paths) the stage reads: validation reports one that does not exist, so a
+  // graph naming a missing file fails before any stage runs.
+  ParamBuilder& existing() {
+    spec().must_exist = true;
+    return *this;
+  }
   // The parameter has no default and must be given in the graph.
   ParamBuilder& required() {
     spec().default_value = nullptr;

@@ -108,6 +108,19 @@ std::string convert(ParamType type, const ParamSpec& spec, const YAML::Node& nod
   return "unknown parameter type";
 }
 
+// "" when every non-empty path of a resolved Path or List-of-Path value exists.
+std::string missing_path(const nlohmann::json& value) {
+  if (value.is_array()) {
+    for (size_t i = 0; i < value.size(); ++i)
+      if (auto e = missing_path(value[i]); !e.empty()) return fmt::format("element {}: {}", i, e);
+    return "";
+  }
+  if (!value.is_string() || value.get<std::string>().empty()) return "";
+  std::error_code ec;
+  if (std::filesystem::exists(value.get<std::string>(), ec)) return "";
+  return fmt::format("no such file or directory: {}", value.get<std::string>());
+}
+
 }  // namespace
 
 nlohmann::json resolve_params(const StageSpec& spec, const std::map<std::string, ParamInput>& given, const Mark& stage_mark,
@@ -128,7 +141,8 @@ nlohmann::json resolve_params(const StageSpec& spec, const std::map<std::string,
       continue;
     }
     nlohmann::json value;
-    const std::string problem = convert(p.type, p, it->second.value, it->second.base_dir, value);
+    std::string problem = convert(p.type, p, it->second.value, it->second.base_dir, value);
+    if (problem.empty() && p.must_exist) problem = missing_path(value);
     if (!problem.empty()) {
       diagnostics.error(it->second.mark, fmt::format("parameter '{}' ({}): {}", p.name, to_string(p.type), problem));
       resolved[p.name] = p.default_value;

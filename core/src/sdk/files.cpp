@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -36,8 +38,13 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& byt
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) throw Error(fmt::format("{}: no such file", path.string()));
+  if (status.type() == std::filesystem::file_type::directory)
+    throw Error(fmt::format("{}: is a directory, not a file", path.string()));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot open for reading", path.string()));
+  if (!in) throw Error(fmt::format("{}: cannot open for reading: {}", path.string(), std::strerror(errno)));
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();

@@ -1,6 +1,7 @@
 #include "kinematics.h"
 
 #include <pipe/error.h>
+#include <pipe/yaml.h>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -10,12 +11,7 @@
 namespace pipeline::baxter {
 
 ArmDescription read_arm_yaml(const std::filesystem::path& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}: {}", path.string(), e.what()));
-  }
+  const YAML::Node root = io::read_yaml(path);
   auto need = [&](const YAML::Node& node, const std::string& field) {
     if (!node[field]) throw Error(fmt::format("{}: missing field '{}'", path.string(), field));
     return node[field];

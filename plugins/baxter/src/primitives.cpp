@@ -3,6 +3,7 @@
 #include "kinematics.h"
 
 #include <pipe/error.h>
+#include <pipe/yaml.h>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -107,7 +108,7 @@ RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, 
   if (!model.within_limits(r.arm.natural_pose))
     throw Error(fmt::format("natural_pose: joint {} is outside its limits",
                             r.arm.joint_names[static_cast<size_t>(model.violated_joint(r.arm.natural_pose))]));
-  YAML::Node root = YAML::LoadFile(robot_yaml.string());
+  YAML::Node root = io::read_yaml(robot_yaml);
   r.gripper.name = "robotiq_2f85";
   if (const YAML::Node g = root["grippers"]["robotiq_2f85"]) {
     r.gripper.stroke = g["stroke"].as<double>();

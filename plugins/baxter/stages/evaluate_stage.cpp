@@ -20,7 +20,8 @@ struct EvaluateStage : Stage {
   Output<Text> report = output<Text>("report", "The tables as Markdown.");
   Param<std::filesystem::path> demonstrations =
       param("demonstrations", std::filesystem::path(), "Folder with the human demonstrations (sentences.txt, annotation_mapping.txt).")
-          .required();
+          .required()
+          .existing();
 
   void run(Context& ctx) const override {
     TrialRecords all;

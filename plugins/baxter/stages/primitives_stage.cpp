@@ -14,7 +14,7 @@ struct PrimitivesStage : Stage {
               "that turn into joint trajectories.") {}
   Output<RobotPrimitives> robot = output<RobotPrimitives>("robot", "Arm, gripper, primitives and atomic actions.");
   Param<std::filesystem::path> robot_file =
-      param("robot_file", std::filesystem::path(), "Robot description (DH table, limits), e.g. data/robots/baxter.yaml.").required();
+      param("robot_file", std::filesystem::path(), "Robot description (DH table, limits), e.g. data/robots/baxter.yaml.").required().existing();
   Param<double> translation_step = param("translation_step", 0.01, "Distance of a move primitive.").range(0.001, 0.1).unit("m");
   Param<double> rotation_step = param("rotation_step", 0.7854, "Angle of a rotate primitive.").range(0.01, 3.0).unit("rad");
   Param<double> tool_offset = param("tool_offset", 0.142, "Flange to fingertip centre of the gripper.").range(0, 0.3).unit("m");

@@ -3,6 +3,7 @@
 #include "primitives.h"
 
 #include <pipe/plot.h>
+#include <pipe/yaml.h>
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,7 +14,7 @@ namespace {
 double gripper_stroke(const std::filesystem::path& robot) {
   if (robot.empty()) return 0.085;
   try {
-    YAML::Node root = YAML::LoadFile(robot.string());
+    YAML::Node root = io::read_yaml(robot);
     YAML::Node stroke = root["grippers"]["robotiq_2f85"]["stroke"];
     if (!stroke) throw Error(fmt::format("{}: no grippers.robotiq_2f85.stroke", robot.string()));
     return stroke.as<double>();

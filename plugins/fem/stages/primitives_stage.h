@@ -31,7 +31,8 @@ struct SimulatePrimitivesStage : Stage {
   Param<double> slip_threshold = param("slip_threshold", 1e-5, "Slip below which friction is static (IPC eps).").range(1e-9, 1e-3).unit("m");
   Param<double> voxel_size = param("voxel_size", 2.5e-4, "Level-set voxel size of the pads.").range(1e-6, 1e-2).unit("m");
   Param<std::filesystem::path> robot = param(
-      "robot", std::filesystem::path(), "Robot file with grippers.robotiq_2f85.stroke (e.g. robots/baxter.yaml); empty: 0.085 m.");
+      "robot", std::filesystem::path(), "Robot file with grippers.robotiq_2f85.stroke (e.g. robots/baxter.yaml); empty: 0.085 m.")
+                                                   .existing();
   Param<double> pad_width = param("pad_width", 0.022, "Finger pad width (tool y).").range(1e-3, 0.2).unit("m");
   Param<double> pad_length = param("pad_length", 0.037, "Finger pad length (tool z).").range(1e-3, 0.2).unit("m");
   Param<double> pad_thickness = param("pad_thickness", 0.008, "Finger pad thickness.").range(1e-3, 0.1).unit("m");

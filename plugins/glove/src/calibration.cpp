@@ -2,6 +2,7 @@
 
 #include <pipe/error.h>
 #include <pipe/vocab/glove.h>
+#include <pipe/yaml.h>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -89,12 +90,7 @@ double number(const YAML::Node& node, const char* key, const std::string& where)
 }  // namespace
 
 GloveCalibration load_calibration(const std::filesystem::path& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}: {}", file.string(), e.what()));
-  }
+  const YAML::Node root = io::read_yaml(file);
   const std::string name = file.string();
   if (root["law"] && root["law"].as<std::string>() != "exponential")
     throw Error(fmt::format("{}: field 'law' is '{}', only the firmware's exponential law is known", name,

@@ -1,6 +1,7 @@
 #include "hand_model.h"
 
 #include <pipe/error.h>
+#include <pipe/yaml.h>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -69,12 +70,7 @@ Eigen::Isometry3d dh_transform(const DhRow& row, double q) {
 
 HandModel load_hand_model(const std::filesystem::path& path) {
   const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}: {}", file, e.what()));
-  }
+  const YAML::Node root = io::read_yaml(path);
   HandModel m;
   const YAML::Node palm = root["palm"];
   m.palm_width = positive(palm, "width", file + ": palm");

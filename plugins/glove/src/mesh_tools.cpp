@@ -1,6 +1,7 @@
 #include "mesh_tools.h"
 
 #include <pipe/error.h>
+#include <pipe/yaml.h>
 
 #include <Eigen/Geometry>
 #include <assimp/Importer.hpp>
@@ -132,12 +133,7 @@ BottleGeometry bottle_geometry(const std::string& bottle, const std::filesystem:
       {"bottle4", "bottle72"}, {"bottle5", "bottle73"}};
   const auto alias = paper_to_robot.find(bottle);
   const std::string key = alias == paper_to_robot.end() ? bottle : alias->second;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(bottles_yaml.string());
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}: {}", bottles_yaml.string(), e.what()));
-  }
+  const YAML::Node root = io::read_yaml(bottles_yaml);
   const YAML::Node entry = root[key];
   if (!entry) throw Error(fmt::format("{}: no bottle '{}'", bottles_yaml.string(), key));
   BottleGeometry g;

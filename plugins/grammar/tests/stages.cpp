@@ -269,7 +269,7 @@ TEST(GrammarStages, PipeExecSavesTheTopDownTermForTheRobotPlanner) {
   std::filesystem::remove(dir / "term" / "grammar.json");
   const auto missing = pipe_test::run_pipe(execute);
   EXPECT_NE(missing.exit_code, 0);
-  EXPECT_NE(missing.output.find((dir / "term" / "grammar.json").string() + ": cannot open for reading"), std::string::npos)
+  EXPECT_NE(missing.output.find((dir / "term" / "grammar.json").string() + ": no such file"), std::string::npos)
       << missing.output;
 }
 

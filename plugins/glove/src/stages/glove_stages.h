@@ -22,7 +22,7 @@ struct ReadWindows : Stage {
               "openbottle/human) into labelled pre/post-condition pairs: 159 features (133 hand pose, 26 Velostat "
               "force), the action of the file and the next action from column 162, in the 13-entry vocabulary.") {}
   Param<std::filesystem::path> path =
-      param("path", std::filesystem::path(), "A *_windows.mat file, or a directory whose *_windows.mat files are all read.")
+      param("path", std::filesystem::path(), "A *_windows.mat file, or a directory whose *_windows.mat files are all read.").existing()
           .required();
   Output<HumanWindows> windows = output<HumanWindows>("windows", "The labelled window pairs, files in name order.");
   void run(Context& ctx) const override;
@@ -62,7 +62,7 @@ struct ReadStream : Stage {
               "timestamps, 15 IMU quaternions in the global frame and 26 Velostat voltages. Give a file or directory as "
               "`path`, or connect a recordings directory (glove.simulate).") {}
   Input<Path> directory = optional_input<Path>("directory", "A directory of recordings (overrides `path`).");
-  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .glove.csv file or a directory of them.");
+  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .glove.csv file or a directory of them.").existing();
   Output<GloveStreams> streams = output<GloveStreams>("streams", "The recordings, in file name order.");
   void run(Context& ctx) const override;
 };
@@ -74,7 +74,7 @@ struct Calibrate : Stage {
               "calibration.yaml, or the glove thesis' logarithmic or power law (fitted in kilograms, converted).") {}
   Input<GloveStreams> streams = input<GloveStreams>("streams", "Raw glove recordings.");
   Param<std::filesystem::path> calibration =
-      param("calibration", std::filesystem::path(), "The glove's calibration.yaml.").required();
+      param("calibration", std::filesystem::path(), "The glove's calibration.yaml.").required().existing();
   Param<std::string> law = param("law", "exponential", "Calibration law.").choices({"exponential", "logarithmic", "power"});
   Param<bool> firmware_quirk = param("firmware_quirk", false,
                                      "Copy forces 20 and 21 into 24 and 25 as the glove firmware did (a wiring quirk).");
@@ -109,7 +109,7 @@ struct HandPoseStage : Stage {
               "first frames), joint angles clamped to the thesis' limits, forward kinematics with the D-H table of "
               "hand.yaml; phalanx poses, force-sensor positions and palmar normals in the wrist frame.") {}
   Input<GloveStreams> streams = input<GloveStreams>("streams", "Raw glove recordings starting in the calibration pose.");
-  Param<std::filesystem::path> hand = param("hand", std::filesystem::path(), "The glove's hand.yaml.").required();
+  Param<std::filesystem::path> hand = param("hand", std::filesystem::path(), "The glove's hand.yaml.").required().existing();
   Param<int> calibration_frames =
       param("calibration_frames", 1, "Frames at the start of each recording averaged as the flat calibration pose.")
           .range(1, 10000);
@@ -158,7 +158,7 @@ struct BottleMesh : Stage {
               "Generates closed, outward-oriented triangle meshes of a bottle's lid and body: the papers' bottle1..5 "
               "or a robot bottle of bottles.yaml (bottle64 ...), cap height and grasp height from that file.") {}
   Param<std::string> bottle = param("bottle", "bottle1", "bottle1..bottle5, or a name in bottles.yaml.");
-  Param<std::filesystem::path> bottles = param("bottles", std::filesystem::path(), "bottles.yaml.").required();
+  Param<std::filesystem::path> bottles = param("bottles", std::filesystem::path(), "bottles.yaml.").required().existing();
   Param<int> segments = param("segments", 32, "Vertices around the circumference.").range(8, 1024);
   Output<TriangleMesh> lid = output<TriangleMesh>("lid", "The lid, frame at the centre of its underside.");
   Output<TriangleMesh> body = output<TriangleMesh>("body", "The bottle body, frame at the centre of its base.");
@@ -170,7 +170,7 @@ struct LoadMesh : Stage {
       : Stage("glove.load_mesh",
               "Reads an OBJ, STL or PLY mesh (any format assimp reads), welds duplicate vertices and checks it is a "
               "closed, consistently oriented surface.") {}
-  Param<std::filesystem::path> file = param("file", std::filesystem::path(), "Mesh file.").required();
+  Param<std::filesystem::path> file = param("file", std::filesystem::path(), "Mesh file.").required().existing();
   Param<double> scale = param("scale", 1.0, "Factor to metres (0.001 for millimetres).").range(1e-9, 1e9);
   Output<TriangleMesh> mesh = output<TriangleMesh>("mesh", "The mesh.");
   void run(Context& ctx) const override;
@@ -188,10 +188,10 @@ struct Simulate : Stage {
       param("bottles", std::vector<std::string>{"bottle1", "bottle2", "bottle3", "bottle4", "bottle5"},
             "Bottles to demonstrate, each with all its strategies.");
   Param<int> trials = param("trials", 3, "Demonstrations per bottle and strategy.").range(1, 1000);
-  Param<std::filesystem::path> hand = param("hand", std::filesystem::path(), "The glove's hand.yaml.").required();
+  Param<std::filesystem::path> hand = param("hand", std::filesystem::path(), "The glove's hand.yaml.").required().existing();
   Param<std::filesystem::path> calibration =
-      param("calibration", std::filesystem::path(), "calibration.yaml (the law the simulated sensors follow).").required();
-  Param<std::filesystem::path> bottles_file = param("bottles_file", std::filesystem::path(), "bottles.yaml.").required();
+      param("calibration", std::filesystem::path(), "calibration.yaml (the law the simulated sensors follow).").required().existing();
+  Param<std::filesystem::path> bottles_file = param("bottles_file", std::filesystem::path(), "bottles.yaml.").required().existing();
   Param<std::filesystem::path> output_dir =
       param("output_dir", std::filesystem::path(), "Where to write the recordings; empty: the stage's artifact directory.");
   Param<double> mocap_offset =

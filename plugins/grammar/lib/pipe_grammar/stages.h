@@ -19,14 +19,15 @@ struct ReadCorpusStage : Stage {
   ReadCorpusStage();
   Output<Corpus> corpus = output<Corpus>("corpus", "The sentences, with their vocabulary in file order.");
   Param<std::filesystem::path> path =
-      param("path", std::filesystem::path(), "The corpus file.").required();
+      param("path", std::filesystem::path(), "The corpus file.").required().existing();
   Param<std::string> format = param("format", "jaog",
                                     "jaog: jAOG's sentences.txt (counts, terminal list, 'index [start end]' tokens); "
                                     "text: one sentence a line, words separated by spaces.")
                                   .choices({"jaog", "text"});
   Param<std::filesystem::path> mapping = param(
       "mapping", std::filesystem::path(),
-      "Optional 'name,id' file (annotation_mapping.txt) renaming numeric terminals: terminal k becomes the name of id k + mapping_offset.");
+      "Optional 'name,id' file (annotation_mapping.txt) renaming numeric terminals: terminal k becomes the name of id k + mapping_offset.")
+          .existing();
   Param<int64_t> mapping_offset = param<int64_t>("mapping_offset", 1, "Added to a numeric terminal to find its id in the mapping.").range(-1000, 1000);
   void run(Context& ctx) const override;
 };
@@ -49,12 +50,13 @@ struct HoiFromSentencesStage : Stage {
 struct LoadStage : Stage {
   LoadStage();
   Output<AndOrGrammar> grammar = output<AndOrGrammar>("grammar", "The grammar as a T-AOG.");
-  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "The grammar file.").required();
+  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "The grammar file.").required().existing();
   Param<std::string> format = param("format", "jaog",
                                     "jaog: jAOG's grammar.txt; pcfg: 'lhs -> rhs ... [p]' rules (earley_parser_input.txt).")
                                   .choices({"jaog", "pcfg"});
   Param<std::filesystem::path> mapping = param("mapping", std::filesystem::path(),
-                                               "Optional 'name,id' file renaming numeric terminals (as in grammar.read_corpus).");
+                                               "Optional 'name,id' file renaming numeric terminals (as in grammar.read_corpus).")
+                                               .existing();
   Param<int64_t> mapping_offset = param<int64_t>("mapping_offset", 1, "Added to a numeric terminal to find its id in the mapping.").range(-1000, 1000);
   Param<bool> normalise = param("normalise", false,
                                 "pcfg: rescale a left side's rules that do not sum to one (otherwise the file is refused at that line).");

@@ -48,7 +48,7 @@ struct ReadRobotTrials : Stage {
       "samples", "One row per robot action instance: trial, action, next_action, Fx, Fy, Fz, Tx, Ty, Tz, gripper, "
                  "and rest_Fx .. rest_Tz, the wrench in the first row of its execution (the robot at rest).");
   Param<std::filesystem::path> directory =
-      param("directory", std::filesystem::path(), "Folder of Baxter trial CSVs (robot/ of the OpenBottle data).").required();
+      param("directory", std::filesystem::path(), "Folder of Baxter trial CSVs (robot/ of the OpenBottle data).").required().existing();
   Param<std::string> pattern = param("pattern", "success", "Only files whose name contains this text are read (\"\": all); the others are named in a warning.");
   void run(Context& ctx) const override;
 };
@@ -128,7 +128,7 @@ struct LoadNetworks : Stage {
   Output<NextActionPlanner> planner = output<NextActionPlanner>("planner", "The loaded planner.");
   Output<EmbodimentMapping> mapping = output<EmbodimentMapping>("mapping", "The loaded embodiment mapping.");
   Param<std::filesystem::path> directory = param("directory", std::filesystem::path(),
-      "Folder with autoencoder/, planner/ and mapping/, each holding network.pt and network.json.").required();
+      "Folder with autoencoder/, planner/ and mapping/, each holding network.pt and network.json.").required().existing();
   void run(Context& ctx) const override;
 };
 

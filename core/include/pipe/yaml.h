@@ -1,0 +1,29 @@
+// Reading a YAML configuration file (a robot, hand, calibration or bottle description), with the
+// errors every stage should give: "<file>: no such file", "<file>:<line>:<column>: YAML syntax:".
+// Header-only, so only plugins that read YAML need yaml-cpp (they link it themselves).
+#pragma once
+
+#include <pipe/error.h>
+#include <pipe/io.h>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+namespace pipeline {
+inline namespace v0 {
+namespace io {
+
+inline YAML::Node read_yaml(const std::filesystem::path& path) {
+  const std::string text = read_file(path);
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}:{}: YAML syntax: {}", path.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+}
+
+}  // namespace io
+}  // namespace v0
+}  // namespace pipeline
