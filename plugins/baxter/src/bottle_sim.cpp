@@ -13,9 +13,14 @@ namespace {
 
 constexpr double kGravity = 9.81;
 constexpr double kLidOffLift = 0.005;   // m of lift after which a free lid is off the thread
-constexpr double kPadCompression = 0.0005;  // m the finger pads give on a cap
 constexpr double kFingerReach = 0.004;  // m above the cap top the finger pads still hold
 constexpr double kMinRoll = 1e-4;       // rad per step below which the wrist is not turning
+// m of tool height over which sensor.height_gain was measured: the pull's 9 cm lift above the
+// grasp (world_config). Beyond it the linearisation does not hold: on the approach from the
+// natural pose, tens of cm above the cap, the recordings' Fx stays within its spread at the cap
+// (-7.3 +- 1.9 N on bottle64's approaches against -7.3 at the cap, 'move'), where the linear term
+// would add 10 N. The term is held at the range's ends.
+constexpr double kHeightGainRange = 0.090;
 
 double wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
@@ -312,9 +317,9 @@ Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool
   r.tail<3>() += sensor_.payload_lever.cross(weight);
   // A force error fixed in the base frame turns with the wrist in the tool frame, and the
   // gravity-model error changes with the arm's configuration, linearised in the tool height
-  // about the grasp pose.
+  // about the grasp pose over the range it was measured on.
   r.head<3>() += tool.linear().transpose() * sensor_.base_bias;
-  r += sensor_.height_gain * (tool.translation().z() - grasp_position_.z());
+  r += sensor_.height_gain * std::clamp(tool.translation().z() - grasp_position_.z(), -kHeightGainRange, kHeightGainRange);
   // Unmodelled joint friction while moving appears in the wrench estimate.
   r += sensor_.motion_gain * std::min(speed, 1.0);
   if (rng_) {

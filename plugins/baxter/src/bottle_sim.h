@@ -28,6 +28,10 @@
 
 namespace pipeline::baxter {
 
+// m the finger pads give on a cap: the gripper reads the opening of the compressed pads, so a
+// cap diameter inferred from a closed reading adds it back.
+constexpr double kPadCompression = 0.0005;
+
 // The per-trial physical draw; `nominal` gives the mean values (no noise).
 struct TrialPhysics {
   Eigen::Vector3d cap_error = Eigen::Vector3d::Zero();

@@ -42,6 +42,41 @@ std::vector<SensorSample> read_recording(const std::filesystem::path& csv) {
   return out;
 }
 
+std::vector<std::filesystem::path> recording_files(const std::filesystem::path& directory) {
+  if (!std::filesystem::is_directory(directory)) throw Error(fmt::format("{}: not a directory of recordings", directory.string()));
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".csv")
+      throw Error(fmt::format("{}: not a recording (.csv file) in the recordings directory", entry.path().string()));
+    files.push_back(entry.path());
+  }
+  if (files.empty()) throw Error(fmt::format("{}: no recording", directory.string()));
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<std::vector<SensorSample>> split_executions(const std::vector<SensorSample>& samples) {
+  std::vector<std::vector<SensorSample>> executions(1);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (samples[i].label != "end") {
+      executions.back().push_back(samples[i]);
+    } else if (i + 1 < samples.size() && samples[i + 1].label != "end") {
+      executions.emplace_back();
+    }
+  }
+  executions.erase(std::remove_if(executions.begin(), executions.end(), [](const auto& e) { return e.empty(); }),
+                   executions.end());
+  return executions;
+}
+
+double closed_gripper_reading(const std::vector<SensorSample>& samples, double open_reading) {
+  std::map<double, size_t> count;
+  for (const auto& s : samples)
+    if (s.gripper > open_reading + 50) ++count[s.gripper];
+  if (count.empty()) throw Error("closed_gripper_reading: the gripper never closed");
+  return std::max_element(count.begin(), count.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+}
+
 std::vector<std::string> action_sequence(const std::vector<SensorSample>& samples) {
   std::vector<std::string> seq;
   std::string last;

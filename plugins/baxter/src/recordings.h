@@ -1,5 +1,5 @@
-// The real Baxter recordings (robot/*.csv: sec, nsec, Fx, Fy, Fz, Tx, Ty, Tz, gripper, action)
-// and per-action statistics of any such log.
+// The real Baxter recordings (robot/*.csv, robot_feb17/*.csv: sec, nsec, Fx, Fy, Fz, Tx, Ty, Tz,
+// gripper, action) and per-action statistics of any such log.
 #pragma once
 
 #include "executor.h"
@@ -13,6 +13,22 @@ namespace pipeline::baxter {
 
 // Reads one recording; errors name the file and line.
 std::vector<SensorSample> read_recording(const std::filesystem::path& csv);
+
+// Every file of a recordings directory, in name order. Anything but a .csv file is an error naming
+// it: the original's `*success*` pattern silently skipped a misspelt `sucess` file (notes 3.4),
+// so no name pattern picks the files here.
+std::vector<std::filesystem::path> recording_files(const std::filesystem::path& directory);
+
+// The executions of one recording. Rows labelled `end` (robot_feb17/: the robot's planner said the
+// task was finished) are no action: they close an execution and are dropped, and the rows after
+// them are another execution on the same bottle (01success.csv holds two).
+std::vector<std::vector<SensorSample>> split_executions(const std::vector<SensorSample>& samples);
+
+// The gripper's reading closed on a cap: the most frequent reading above `open_reading` + 50 units
+// (the closing motion passes through each lower value for a tenth of a second). It names the
+// bottle where a recording does not (robot_feb17/): the cap diameter sets it. Throws when the
+// gripper never closed.
+double closed_gripper_reading(const std::vector<SensorSample>& samples, double open_reading);
 
 // The actions in order (consecutive equal labels merged; "end" and empty labels dropped).
 std::vector<std::string> action_sequence(const std::vector<SensorSample>& samples);

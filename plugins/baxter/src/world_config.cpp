@@ -1,5 +1,7 @@
 #include "world_config.h"
 
+#include "bottle_sim.h"
+
 #include <pipe/error.h>
 
 #include <fmt/format.h>
@@ -11,8 +13,12 @@ namespace pipeline::baxter {
 namespace {
 
 // Cap diameters follow from the closed gripper readings of robot/*.csv (gPOA 98 on bottle64,
-// 135 on bottle68, 115 on bottle69, with 12 = open = 85 mm and 255 = closed).
-double diameter_from_reading(double reading) { return 0.085 * (1.0 - (reading - 12.0) / (255.0 - 12.0)); }
+// 135 on bottle68, 115 on bottle69, with 12 = open = 85 mm and 255 = closed; robot_feb17/ reads 98
+// and 114 on the same caps). The reading is the opening of the compressed pads: the cap is wider
+// by their compression.
+double diameter_from_reading(double reading) {
+  return 0.085 * (1.0 - (reading - 12.0) / (255.0 - 12.0)) + kPadCompression;
+}
 
 BottleSpec push_bottle(std::string paper, int number, std::string description, std::string recording, double diameter,
                        double threshold, double release) {

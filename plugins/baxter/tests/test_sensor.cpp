@@ -6,11 +6,15 @@
 
 #include <pipe/error.h>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <set>
 
 namespace pipeline::baxter {
 namespace {
@@ -96,6 +100,256 @@ TEST(BaxterSensor, GripperReadingVariesAcrossExecutionsAsTheRealOne) {
     EXPECT_GT(s, r / 3) << recording << ": simulated " << s << ", real " << r << " units";
     EXPECT_LT(s, 3 * r) << recording << ": simulated " << s << ", real " << r << " units";
   }
+}
+
+// Both days of real executions (robot/, robot_feb17/) and a simulation of each recorded action
+// sequence on its bottle, simulated once for the tests below.
+struct Execution {
+  std::string day, name, recording;  // recording: the bottle (bottle64, bottle68, bottle69)
+  bool success = true;               // the file's outcome, at its last execution
+  std::vector<SensorSample> real, simulated;
+  bool opened = false;               // the simulation's outcome, at the file's last execution
+};
+
+// How many samples the last action of a log lasts.
+size_t trailing_run(const std::vector<SensorSample>& log) {
+  size_t n = 0;
+  while (n < log.size() && log[log.size() - 1 - n].label == log.back().label) ++n;
+  return n;
+}
+
+// The robot/ bottle whose closed reading is nearest: robot_feb17/ does not name its bottle.
+std::string bottle_by_reading(const std::map<std::string, std::vector<double>>& readings, double reading) {
+  std::string best;
+  double distance = 1e9;
+  for (const auto& [recording, values] : readings) {
+    std::vector<double> v = values;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    const double d = std::abs(v[v.size() / 2] - reading);
+    if (d < distance) distance = d, best = recording;
+  }
+  EXPECT_LT(distance, 4.0) << "no recorded bottle closes the gripper at " << reading;
+  return best;
+}
+
+const std::vector<Execution>& both_days() {
+  static const std::vector<Execution> all = [] {
+    const RobotPrimitives& robot = test_robot();
+    // As in the robot/ test above: the tabs face the fingers, every execution got its bottle.
+    BottleWorld world = test_world();
+    world.physics.tab_angle_range = 0;
+    world.failure.handover = false;
+    std::map<std::string, std::string> bottle_of;  // recording -> compatibility bottle id
+    for (const auto& b : world.bottles)
+      if (b.paper == "compatibility" && !b.recording.empty()) bottle_of[b.recording] = b.id();
+    std::vector<Execution> out;
+    std::map<std::string, std::vector<double>> readings;
+    std::mt19937_64 rng(41);
+    for (const std::string day : {"robot", "robot_feb17"}) {
+      for (const auto& file : recording_files(pipe_test::openbottle_dir() / day)) {
+        const std::string name = file.filename().string();
+        const auto log = read_recording(file);
+        std::string recording = name.substr(0, name.find('_'));
+        if (day == "robot") {
+          readings[recording].push_back(closed_gripper_reading(log, robot.gripper.reading_open));
+        } else {
+          recording = bottle_by_reading(readings, closed_gripper_reading(log, robot.gripper.reading_open));
+        }
+        const bool success = name.find("fail") == std::string::npos;
+        EXPECT_TRUE(success == (name.find("success") != std::string::npos)) << name << " says neither success nor fail";
+        // The executions of one file act on the same bottle: one simulated bottle runs them in turn.
+        SimulatedBottle sim(robot, world, bottle_of.at(recording), Joints(robot.arm.natural_pose), &rng);
+        const auto executions = split_executions(log);
+        for (size_t k = 0; k < executions.size(); ++k) {
+          const size_t from = sim.log().size();
+          for (const auto& a : action_sequence(executions[k])) run_action(robot, sim, a, name);
+          Execution e;
+          e.day = day;
+          e.name = k == 0 ? name : fmt::format("{}#{}", name, k + 1);
+          e.recording = recording;
+          e.success = success;
+          e.real = executions[k];
+          e.simulated.assign(sim.log().begin() + static_cast<long>(from), sim.log().end());
+          // The recording stopped during its last action (an `end`, or the file's end: February's
+          // failures stop 2 s into a pinch or a grasp): the simulated one is cut to the same length.
+          const size_t real_last = trailing_run(e.real), simulated_last = trailing_run(e.simulated);
+          if (simulated_last > real_last) e.simulated.resize(e.simulated.size() - (simulated_last - real_last));
+          e.opened = sim.task_complete();
+          out.push_back(std::move(e));
+        }
+      }
+    }
+    return out;
+  }();
+  return all;
+}
+
+TEST(BaxterSensor, ReadsBothDaysWithoutSkippingAFile) {
+  const auto& all = both_days();
+  std::map<std::string, int> per_day;
+  std::set<std::string> files;
+  for (const auto& e : all) {
+    ++per_day[e.day];
+    files.insert(e.day + "/" + e.name.substr(0, e.name.find('#')));
+    for (const auto& s : e.real) EXPECT_NE(s.label, "end") << e.name;
+  }
+  EXPECT_EQ(per_day["robot"], 30);
+  EXPECT_EQ(per_day["robot_feb17"], 11);  // 10 files, 01success.csv holds two executions
+  EXPECT_EQ(files.size(), 40u);
+  // February's bottles by their closed reading: the push-twist files on bottle64 (98 units), the
+  // grasp-twist successes on bottle69 (114).
+  for (const auto& e : all) {
+    if (e.day != "robot_feb17") continue;
+    const bool grasp_twist = e.name == "07success.csv" || e.name == "08success.csv";
+    EXPECT_EQ(e.recording, grasp_twist ? "bottle69" : "bottle64") << e.name;
+  }
+  pipe_test::TempDir dir;
+  std::ofstream(dir / "01success.csv") << "1,2,3,4,5,6,7,8,12,push\n";
+  std::ofstream(dir / "02sucess.csv.bak") << "1,2,3,4,5,6,7,8,12,push\n";
+  try {
+    recording_files(dir.path());
+    FAIL() << "a file that is not a recording was skipped";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("02sucess.csv.bak"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BaxterSensor, EndClosesAnExecution) {
+  std::vector<SensorSample> log(6);
+  const char* labels[6] = {"approach", "push", "end", "end", "approach", "pull"};
+  for (int i = 0; i < 6; ++i) log[static_cast<size_t>(i)].label = labels[i];
+  const auto executions = split_executions(log);
+  ASSERT_EQ(executions.size(), 2u);
+  EXPECT_EQ(action_sequence(executions[0]), (std::vector<std::string>{"approach", "push"}));
+  EXPECT_EQ(action_sequence(executions[1]), (std::vector<std::string>{"approach", "pull"}));
+}
+
+// The simulated bottle fails where the real one did: each recorded sequence, run on its bottle,
+// opens it in the simulation exactly when the file says the real execution succeeded.
+TEST(BaxterSensor, RecordedSequencesOpenTheSimulatedBottleAsTheRealOne) {
+  std::map<std::string, const Execution*> last;  // file -> its last execution
+  for (const auto& e : both_days()) last[e.day + "/" + e.name.substr(0, e.name.find('#'))] = &e;
+  int failures = 0;
+  for (const auto& [file, e] : last) {
+    EXPECT_EQ(e->opened, e->success) << file;
+    failures += !e->success;
+  }
+  EXPECT_EQ(failures, 4);
+}
+
+struct Cell {
+  std::map<std::string, ChannelStats> day;  // pooled over the day's executions
+  ChannelStats simulated;                   // pooled over the simulations of both days' executions
+  std::vector<Eigen::Matrix<double, 7, 1>> real_trial_sd, simulated_trial_sd;  // one per execution
+};
+
+// Per (bottle, action): the days' statistics, the simulation's, and the per-execution spreads.
+std::map<std::pair<std::string, std::string>, Cell> cells() {
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::vector<std::vector<SensorSample>>>> real;
+  std::map<std::pair<std::string, std::string>, std::vector<std::vector<SensorSample>>> simulated;
+  std::map<std::pair<std::string, std::string>, Cell> out;
+  for (const auto& e : both_days()) {
+    for (const auto& [action, st] : per_action_stats({e.real})) {
+      out[{e.recording, action}].real_trial_sd.push_back(st.stddev);
+      real[{e.recording, action}][e.day].push_back(e.real);
+    }
+    for (const auto& [action, st] : per_action_stats({e.simulated})) {
+      out[{e.recording, action}].simulated_trial_sd.push_back(st.stddev);
+      simulated[{e.recording, action}].push_back(e.simulated);
+    }
+  }
+  for (auto& [key, cell] : out) {
+    for (const auto& [day, logs] : real[key]) cell.day[day] = per_action_stats(logs).at(key.second);
+    if (simulated.count(key)) cell.simulated = per_action_stats(simulated[key]).at(key.second);
+  }
+  return out;
+}
+
+// Where the simulation leaves the envelope of the two days, and why (README, sensor section). A
+// cell is "<bottle> <action> <channel> mean" or "... sd". The test fails when another cell leaves
+// the envelope and when a listed one comes back into it, so that the list stays true.
+const std::set<std::string> kKnownOutside{
+    // The wrench estimate's noise on a still arm is white in the recordings (sample-to-sample
+    // differences: Fx 0.26, Fy 0.17, Fz 0.085, Tx 0.048, Ty 0.058, Tz 0.018) on a bias that changes
+    // between actions (the still segments' means spread 1-2 N, 0.3-0.5 N, 0.2-0.4 N m across
+    // trials); the model's single AR(1) (1 s) spreads as much within an action as across them.
+    "bottle64 grasp_right Fz sd", "bottle64 grasp_right Tz sd", "bottle64 move Fy sd", "bottle64 move Fz sd",
+    "bottle64 move Tx sd", "bottle64 move Ty sd", "bottle64 push Tz sd", "bottle68 grasp_right Fx sd",
+    "bottle68 grasp_right Fy sd", "bottle68 grasp_right Tx sd", "bottle68 grasp_right Ty sd",
+    "bottle68 grasp_right Tz sd", "bottle68 move Fx sd", "bottle68 move Fy sd", "bottle68 move Fz sd",
+    "bottle68 move Tx sd", "bottle68 move Ty sd", "bottle68 pinch Fx sd", "bottle68 pinch Ty sd",
+    "bottle68 pinch Tz sd", "bottle69 grasp_right Tz sd", "bottle69 move Fz sd", "bottle69 move Ty sd",
+    "bottle69 approach Fz sd",
+    // Joint friction while moving, one gain per channel (sensor.motion_gain), spreads the
+    // approach's Fx twice as much as the recordings (2.6 N against 0.7-2.4).
+    "bottle64 approach Fx sd", "bottle68 approach Fx sd", "bottle69 approach Fx sd", "bottle68 approach Ty sd",
+    // Tz in a twist: the recordings read about 0.4 N m over rest while the thread turns, and the
+    // full wind-up only once the wrist stops (bottle64_3: 0.7 N m for 3.5 s, then 1.9); the model
+    // winds up the thread torque at once, so its Tz hardly varies within a twist.
+    "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle68 move Tz sd", "bottle69 move Tz sd",
+    // The motion-free spread of a held wind-up is the AR(1)'s again (recordings 0.03-0.06 N m).
+    "bottle68 unpinch Tz sd", "bottle69 ungrasp_right Tz sd",
+    // The wind-up the pinch twist leaves: 1.91 N m against 1.71 +- 0.14 (bottle68's thread turns
+    // with about 0.2 N m less than the 1.5 N m all bottles share).
+    "bottle68 unpinch Tz mean",
+    // Pulls and twists move the real wrist more than the model's straight pulls and turns.
+    "bottle64 pull Fz sd", "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle69 pull Fy sd",
+    "bottle69 pull Fz sd", "bottle69 twist Fy sd", "bottle64 neutral Fx sd", "bottle68 pull Fy mean",
+    "bottle68 twist Fz mean",
+    // The closing gripper: the recordings' reading stays open about 0.2 s after the command and
+    // then steps at about 9 Hz; the model closes at once, read at 100 Hz.
+    "bottle68 grasp_right gripper sd", "bottle68 pinch gripper sd", "bottle68 unpinch gripper sd",
+    "bottle69 grasp_right gripper sd",
+    // bottle64's last grasp_right (after the second twist and neutral) reads Fx -5.2 and -2.9 N on
+    // the two days, Tx 0.7 and 0.6 N m: a configuration error the height-linearised model lacks.
+    "bottle64 grasp_right Fx mean", "bottle64 grasp_right Fy mean", "bottle64 grasp_right Tx mean"};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Per (bottle, action, channel): the simulated mean lies in the union of the days' mean +- sd (the
+// days disagree: after a twist, Tz rests 1.22 N m above zero on robot/ and 0.44 in February), and
+// the median of the simulated per-execution spreads lies within the range of the real ones of
+// both days. Cells with fewer than 3 real executions (bottle64's pinch: February's 09fail alone,
+// cut after 2 s) are printed, not judged.
+TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
+  std::set<std::string> outside;
+  int judged = 0;
+  for (const auto& [key, cell] : cells()) {
+    ASSERT_GT(cell.simulated.samples, 0u) << key.first << " " << key.second << ": not simulated";
+    for (int c = 0; c < 7; ++c) {
+      double lo = 1e9, hi = -1e9;
+      std::string days;
+      for (const auto& [day, st] : cell.day) {
+        lo = std::min(lo, st.mean[c] - st.stddev[c]);
+        hi = std::max(hi, st.mean[c] + st.stddev[c]);
+        days += fmt::format(" {:>6.2f} {:>5.2f} |", st.mean[c], st.stddev[c]);
+      }
+      if (cell.day.size() == 1) days += fmt::format(" {:>6} {:>5} |", "", "");
+      std::vector<double> r, s;
+      for (const auto& v : cell.real_trial_sd) r.push_back(v[c]);
+      for (const auto& v : cell.simulated_trial_sd) s.push_back(v[c]);
+      const double m = cell.simulated.mean[c], rmin = *std::min_element(r.begin(), r.end()),
+                   rmax = *std::max_element(r.begin(), r.end()), smed = median(s);
+      // The gripper reads whole units: half a unit of rounding either way.
+      const double resolution = c == 6 ? 0.5 : 0.0;
+      const bool mean_out = m < lo - resolution || m > hi + resolution;
+      const bool sd_out = smed < rmin - resolution || smed > rmax + resolution;
+      const std::string name = fmt::format("{} {} {}", key.first, key.second, kChannels[c]);
+      std::cout << fmt::format("{:<30}|{} {:>6.2f} {:>5.2f} | trial sd real {:>5.2f} [{:>5.2f} {:>5.2f}] sim {:>5.2f} {}{}\n",
+                               name, days, m, cell.simulated.stddev[c], median(r), rmin, rmax, smed,
+                               mean_out ? "MEAN-OUT " : "", sd_out ? "SD-OUT" : "");
+      if (r.size() < 3) continue;
+      ++judged;
+      if (mean_out) outside.insert(name + " mean");
+      if (sd_out) outside.insert(name + " sd");
+    }
+  }
+  EXPECT_GE(judged, 7 * 19);
+  for (const auto& cell : outside) EXPECT_TRUE(kKnownOutside.count(cell)) << cell << " left the envelope of the recordings";
+  for (const auto& cell : kKnownOutside) EXPECT_TRUE(outside.count(cell)) << cell << " is back in the envelope: strike it off the list";
 }
 
 TEST(BaxterSensor, ReadsRecordingsAndNamesBadLines) {
