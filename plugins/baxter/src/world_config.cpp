@@ -81,8 +81,12 @@ BottleWorld default_world() {
   m3.recording = "";
   m3.cap_diameter = 0.052;
   w.bottles.push_back(m3);
-  // The wound-up wrist torque of the recordings' twists (Tz about 1.4 N m above its rest value).
+  // The wound-up wrist torque of the recordings' twists (Tz about 1.5 N m above its rest value:
+  // bottle69 holds 1.85 N m after its twists against 0.30 before, bottle64's twists level off
+  // near 1.9 against 0.4 while pushed). bottle68's pinch twists leave 1.71 N m against 0.39 in the
+  // pinch before them: its thread turns with 1.3 (robot/; the February day has no pinch bottle).
   for (auto& b : w.bottles) b.thread_torque = 1.5;
+  w.bottles[1].thread_torque = 1.3;
   // The pinch bottle's tabs are nearly straight: 1 N of chamfer force at the pinch's 235 N, the
   // axial force of the recorded pinches on bottle68.
   w.bottles[1].taper = 1.0 / 235;

@@ -283,21 +283,18 @@ const std::set<std::string> kKnownOutside{
     // Joint friction while moving, one gain per channel (sensor.motion_gain), spreads the
     // approach's Fx twice as much as the recordings (2.6 N against 0.7-2.4).
     "bottle64 approach Fx sd", "bottle68 approach Fx sd", "bottle69 approach Fx sd", "bottle68 approach Ty sd",
-    // Tz in a twist: the recordings read about 0.4 N m over rest while the thread turns, and the
-    // full wind-up only once the wrist stops (bottle64_3: 0.7 N m for 3.5 s, then 1.9); the model
-    // winds up the thread torque at once, so its Tz hardly varies within a twist.
+    // Tz in a twist: the recordings read about 0.4 N m over rest for the first 3 s, the full
+    // wind-up after (bottle64_3: 0.7 N m for 3.2 s, then 1.9); the model winds the thread torque
+    // up at once, so its Tz hardly varies within a twist.
     "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle68 move Tz sd", "bottle69 move Tz sd",
     // The motion-free spread of a held wind-up is the AR(1)'s again (recordings 0.03-0.06 N m).
     "bottle68 unpinch Tz sd", "bottle69 ungrasp_right Tz sd",
-    // The wind-up the pinch twist leaves: 1.91 N m against 1.71 +- 0.14 (bottle68's thread turns
-    // with about 0.2 N m less than the 1.5 N m all bottles share).
-    "bottle68 unpinch Tz mean",
     // Pulls and twists move the real wrist more than the model's straight pulls and turns.
     "bottle64 pull Fz sd", "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle69 pull Fy sd",
     "bottle69 pull Fz sd", "bottle69 twist Fy sd", "bottle64 neutral Fx sd", "bottle68 pull Fy mean",
     "bottle68 twist Fz mean",
-    // The closing gripper: the recordings' reading stays open about 0.2 s after the command and
-    // then steps at about 9 Hz; the model closes at once, read at 100 Hz.
+    // The closing gripper: the real reading stays open 0.16-0.3 s into the action, then takes a
+    // new value every 0.11 s; the simulated one is read every 10 ms.
     "bottle68 grasp_right gripper sd", "bottle68 pinch gripper sd", "bottle68 unpinch gripper sd",
     "bottle69 grasp_right gripper sd",
     // bottle64's last grasp_right (after the second twist and neutral) reads Fx -5.2 and -2.9 N on
@@ -347,7 +344,7 @@ TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
       if (sd_out) outside.insert(name + " sd");
     }
   }
-  EXPECT_GE(judged, 7 * 19);
+  EXPECT_EQ(judged, 7 * 20);  // 21 (bottle, action) cells, bottle64's pinch not judged
   for (const auto& cell : outside) EXPECT_TRUE(kKnownOutside.count(cell)) << cell << " left the envelope of the recordings";
   for (const auto& cell : kKnownOutside) EXPECT_TRUE(outside.count(cell)) << cell << " is back in the envelope: strike it off the list";
 }
