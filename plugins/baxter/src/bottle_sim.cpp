@@ -19,7 +19,8 @@ constexpr double kMinRoll = 1e-4;       // rad per step below which the wrist is
 // grasp (world_config). Beyond it the linearisation does not hold: on the approach from the
 // natural pose, tens of cm above the cap, the recordings' Fx stays within its spread at the cap
 // (-7.3 +- 1.9 N on bottle64's approaches against -7.3 at the cap, 'move'), where the linear term
-// would add 10 N. The term is held at the range's ends.
+// (33 N/m) kept growing: the simulated approach's Fx spread 3.9 N against the real 1.9. The term is
+// held at the range's ends.
 constexpr double kHeightGainRange = 0.090;
 
 double wrap(double a) { return std::remainder(a, 2 * M_PI); }
