@@ -45,18 +45,23 @@ Demonstration align_recording(const GloveRecording& glove, const MocapRecording&
   return d;
 }
 
+const MocapRecording& mocap_partner(const MocapRecordings& mocap, const std::string& id) {
+  auto it = std::find_if(mocap.recordings.begin(), mocap.recordings.end(), [&](const MocapRecording& m) { return m.id == id; });
+  if (it == mocap.recordings.end()) {
+    std::string known;
+    for (const MocapRecording& m : mocap.recordings) known += (known.empty() ? "" : ", ") + m.id;
+    throw Error(fmt::format("glove recording '{}' has no mocap recording of the same id (mocap has: {})", id, known));
+  }
+  return *it;
+}
+
+MocapRecording& mocap_partner(MocapRecordings& mocap, const std::string& id) {
+  return const_cast<MocapRecording&>(mocap_partner(static_cast<const MocapRecordings&>(mocap), id));
+}
+
 Demonstrations align_all(const GloveStreams& glove, const MocapRecordings& mocap) {
   Demonstrations out;
-  for (const GloveRecording& g : glove.recordings) {
-    auto it = std::find_if(mocap.recordings.begin(), mocap.recordings.end(),
-                           [&](const MocapRecording& m) { return m.id == g.id; });
-    if (it == mocap.recordings.end()) {
-      std::string known;
-      for (const MocapRecording& m : mocap.recordings) known += (known.empty() ? "" : ", ") + m.id;
-      throw Error(fmt::format("glove recording '{}' has no mocap recording of the same id (mocap has: {})", g.id, known));
-    }
-    out.demos.push_back(align_recording(g, *it));
-  }
+  for (const GloveRecording& g : glove.recordings) out.demos.push_back(align_recording(g, mocap_partner(mocap, g.id)));
   return out;
 }
 

@@ -1,20 +1,17 @@
-// Reader of Vicon Tracker / Nexus "Objects" CSV exports of rigid bodies.
+// Rigid-body poses from the CSV files Vicon Nexus 2 and Vicon Tracker export (the sections are
+// split by vicon_sections.h; plugins/mocap/README.md documents the layouts and their sources).
 //
-// Layout (one header block, then one row per frame):
-//   Objects                                     the export kind ("Objects" or "Segments")
-//   100                                         capture rate in Hz
-//   ,,wrist,,,,,,bottle,,,,,,lid,,,,,           one name per body, above its first column
-//   Frame,Sub Frame,RX,RY,RZ,TX,TY,TZ,...       per body: rotation, then translation
-//   ,,deg,deg,deg,mm,mm,mm,...                  units: deg or rad; mm or m
-//   1,0,-12.3,...                               empty cells: the body was occluded
+// A pose block is a named block whose columns begin RX RY RZ TX TY TZ -- the helical (rotation
+// vector) form Vicon exports by default, axis times angle, body to world -- or RX RY RZ RW TX TY
+// TZ, a unit quaternion (x, y, z, w). Euler angles are refused: their axis order is not in the
+// file. Nexus writes such blocks in its Segments section (one per subject:segment), Tracker in
+// Objects; Trajectories (markers: X Y Z), Joints, Devices and most Model Outputs hold none.
+// Names written "Subject:Segment" are matched by either part.
 //
-// Rotation convention: a body has either three rotation columns RX RY RZ, the helical (rotation
-// vector) form Vicon exports by default -- the axis times the angle, body to world -- or four
-// columns RX RY RZ RW, a unit quaternion (x, y, z, w). Euler angles are not accepted: their
-// axis order is not in the file. Names written "Subject:Segment" are matched by either part.
-// A file <stem>.json beside it may give {"start_time": seconds}: the clock time of the first
-// frame (the glove's clock), 0 otherwise. time = start_time + (Frame - first Frame) / rate; rigid
-// bodies have Sub Frame 0 (sub frames belong to analog devices).
+// Clock: time = (Frame - 1) / rate, the section's own rate; frame 1 is the start of the capture.
+// No Vicon program writes the glove's clock into the export: mocap.align puts the two streams
+// on one clock from the data (clock_sync.h). Rigid bodies have Sub Frame 0 (sub frames belong to
+// analog devices).
 #pragma once
 
 #include <pipe/vocab/mocap.h>
@@ -25,11 +22,17 @@
 
 namespace pipeline::mocap {
 
-// Reads the named bodies (all of them when `bodies` is empty). Throws pipeline::Error naming the
-// file and line or column at fault: missing header rows, an unknown body name, unknown units,
-// a wrong column count, a non-number or non-finite cell, frames going backwards, a partly
-// empty body block.
-MocapRecording read_vicon_csv(const std::filesystem::path& file, const std::vector<std::string>& bodies = {});
+// The sections a rigid body is looked for in unless told otherwise.
+inline const std::vector<std::string> kPoseSections = {"Segments", "Objects"};
+
+// Reads the named bodies (all pose blocks of the sections when `bodies` is empty) from the
+// sections called `sections` (those present; at least one must be). Bodies of several sections
+// must share their frames. Throws pipeline::Error naming the file and line or column at fault:
+// no such section, an unknown body name (saying where else it is, e.g. as a marker), unknown
+// units, a wrong column count, a non-number or non-finite cell, frames going backwards, a
+// partly empty body block.
+MocapRecording read_vicon_csv(const std::filesystem::path& file, const std::vector<std::string>& bodies = {},
+                              const std::vector<std::string>& sections = kPoseSections);
 
 // The *.vicon.csv files of a directory (sorted), or the one file given.
 std::vector<std::filesystem::path> list_vicon_files(const std::filesystem::path& file_or_directory);

@@ -1,6 +1,7 @@
 #include "stages/mocap_stages.h"
 
 #include "align.h"
+#include "clock_sync.h"
 #include "tracks.h"
 #include "vicon_csv.h"
 #include "wrist_trajectory.h"
@@ -15,11 +16,11 @@ namespace pipeline::mocap {
 void ReadVicon::run(Context& ctx) const {
   const std::filesystem::path p = ctx.has(directory) ? ctx.get(directory)->path : ctx.param(path);
   if (p.empty()) throw Error("mocap.read_vicon: give `path` or connect `directory`");
-  const std::vector<std::string> names = ctx.param(bodies);
+  const std::vector<std::string> names = ctx.param(bodies), kinds = ctx.param(sections);
   MocapRecordings out;
   for (const auto& file : list_vicon_files(p)) {
     ctx.check_cancelled();
-    MocapRecording rec = read_vicon_csv(file, names);
+    MocapRecording rec = read_vicon_csv(file, names, kinds);
     for (RigidBodyTrack& body : rec.bodies) {
       const size_t filled = fill_gaps(body, rec.time, ctx.param(max_gap));
       const auto lost = static_cast<size_t>(std::count(body.valid.begin(), body.valid.end(), false));
@@ -31,7 +32,35 @@ void ReadVicon::run(Context& ctx) const {
   ctx.set(recordings, std::move(out));
 }
 
-void Align::run(Context& ctx) const { ctx.set(demonstrations, align_all(*ctx.get(glove), *ctx.get(mocap))); }
+void Align::run(Context& ctx) const {
+  const auto streams = ctx.get(glove);
+  MocapRecordings shifted = *ctx.get(mocap);
+  std::vector<ClockOffset> found;
+  if (ctx.param(sync) == "imu") {
+    ClockSyncOptions o;
+    o.body = ctx.param(sync_body), o.max_lag = ctx.param(max_lag), o.window = ctx.param(window), o.step = ctx.param(step);
+    o.min_correlation = ctx.param(min_correlation), o.max_side_peak = ctx.param(max_side_peak);
+    o.separation = ctx.param(separation);
+    found = synchronise(*streams, shifted, o);
+    for (const ClockOffset& c : found)
+      ctx.log().info("{}: mocap clock offset {:+.4f} s (correlation {:.3f}, side peak {:.3f} at {:+.3f} s, {} samples)",
+                     c.id, c.offset, c.correlation, c.side_peak, c.side_offset, c.samples);
+  } else {
+    for (const GloveRecording& g : streams->recordings) found.push_back({g.id, 0, 0, 0, 0, 0});
+  }
+  Table table;
+  std::vector<std::string> ids;
+  std::vector<double> offset, correlation, side, side_at, samples;
+  for (const ClockOffset& c : found) {
+    ids.push_back(c.id);
+    offset.push_back(c.offset), correlation.push_back(c.correlation), side.push_back(c.side_peak);
+    side_at.push_back(c.side_offset), samples.push_back(static_cast<double>(c.samples));
+  }
+  table.add("id", ids).add("offset", offset).add("correlation", correlation).add("side_peak", side);
+  table.add("side_offset", side_at).add("samples", samples);
+  ctx.set(demonstrations, align_all(*streams, shifted));
+  ctx.set(offsets, std::move(table));
+}
 
 void ObjectState::run(Context& ctx) const {
   const auto demos = ctx.get(demonstrations);

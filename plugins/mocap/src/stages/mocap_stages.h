@@ -18,13 +18,19 @@ namespace pipeline::mocap {
 struct ReadVicon : Stage {
   ReadVicon()
       : Stage("mocap.read_vicon",
-              "Reads Vicon Tracker/Nexus 'Objects' CSV exports (<id>.vicon.csv: per rigid body a helical rotation "
-              "vector or quaternion and a translation in mm) for the named rigid bodies, and fills occlusion gaps up to "
-              "max_gap by linear interpolation and slerp; longer gaps stay marked invalid.") {}
+              "Reads the named rigid bodies from Vicon Nexus 2 / Tracker CSV exports (<id>.vicon.csv: one or more "
+              "sections -- Segments, Trajectories, Model Outputs, Joints, Devices, Objects -- each with its own rate; "
+              "per body a helical rotation vector or quaternion and a translation, units from the file), on the Vicon "
+              "clock (frame 1 at 0 s), and fills occlusion gaps up to max_gap by linear interpolation and slerp; "
+              "longer gaps stay marked invalid.") {}
   Input<Path> directory = optional_input<Path>("directory", "A directory of recordings (overrides `path`).");
   Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .vicon.csv file or a directory of them.");
   Param<std::vector<std::string>> bodies = param("bodies", std::vector<std::string>{"wrist", "bottle", "lid"},
                                                  "Rigid bodies to read; each must be in every file.");
+  Param<std::vector<std::string>> sections =
+      param("sections", std::vector<std::string>{"Segments", "Objects"},
+            "Sections the bodies are read from (those a file has; Nexus writes segment poses in Segments, Tracker "
+            "object poses in Objects).");
   Param<double> max_gap = param("max_gap", 0.1, "Longest occlusion filled (0: none).").range(0, 10).unit("s");
   Output<MocapRecordings> recordings = output<MocapRecordings>("recordings", "Poses in metres, world frame.");
   void run(Context& ctx) const override;
@@ -33,12 +39,28 @@ struct ReadVicon : Stage {
 struct Align : Stage {
   Align()
       : Stage("mocap.align",
-              "Puts each glove recording and the mocap recording of the same id on the glove's clock: both cut to the "
-              "time both ran, every rigid body interpolated at the glove's timestamps (valid only between two valid "
-              "frames), the ground-truth segmentation clipped.") {}
+              "Puts each glove recording and the mocap recording of the same id on the glove's clock: the offset "
+              "between the clocks from the data (sync: imu, the lag of best correlation between the palm IMU's and "
+              "the wrist body's angular speeds, which measure the same hand) or taken as recorded (sync: none, e.g. "
+              "both stamped with ROS bag time); both cut to the time both ran, every rigid body interpolated at the "
+              "glove's timestamps (valid only between two valid frames), the ground-truth segmentation clipped.") {}
   Input<GloveStreams> glove = input<GloveStreams>("glove", "Glove recordings (glove.read_stream).");
   Input<MocapRecordings> mocap = input<MocapRecordings>("mocap", "Mocap recordings (mocap.read_vicon).");
+  Param<std::string> sync = param("sync", "imu", "imu: estimate each recording's clock offset from the data; none: the "
+                                                 "clocks already agree.").choices({"imu", "none"});
+  Param<std::string> sync_body = param("sync_body", "wrist", "Rigid body fixed to the back of the hand (sync: imu).");
+  Param<double> max_lag = param("max_lag", 5.0, "Largest clock offset searched (sync: imu).").range(0.01, 600).unit("s");
+  Param<double> window = param("window", 0.1, "Baseline of the angular speeds (sync: imu).").range(0.001, 10).unit("s");
+  Param<double> step = param("step", 0.005, "Spacing of the lag grid, refined below it (sync: imu).").range(1e-4, 1).unit("s");
+  Param<double> min_correlation =
+      param("min_correlation", 0.5, "Lowest accepted peak correlation of the angular speeds (sync: imu).").range(0, 1);
+  Param<double> max_side_peak =
+      param("max_side_peak", 0.8, "A second peak above this fraction of the best is ambiguous (sync: imu).").range(0, 1);
+  Param<double> separation =
+      param("separation", 0.5, "Distance from the peak beyond which a second peak is looked for (sync: imu).").range(0.001, 600).unit("s");
   Output<Demonstrations> demonstrations = output<Demonstrations>("demonstrations", "One per glove recording.");
+  Output<Table> offsets = output<Table>("offsets", "Per recording: id, offset (s, added to the mocap clock), "
+                                                   "correlation, side_peak, side_offset (s), samples; zeros with sync: none.");
   void run(Context& ctx) const override;
 };
 

@@ -1,0 +1,51 @@
+// Puts a Vicon recording on the glove's clock from the data itself. The glove's palm IMU and the
+// Vicon body on the back of the hand (`wrist`) are fixed to the same rigid hand, so they turn
+// together: the magnitude of their angular velocity is the same signal, whatever the IMU's mount
+// and whatever the two world frames (a constant rotation of either frame leaves it unchanged).
+// The clock offset is the lag that maximises the Pearson correlation of the two angular speeds,
+// searched within +-max_lag on a grid of `step` and refined below it by a parabola through the
+// peak and its neighbours.
+//
+// Quality: the peak's correlation, and the best other local maximum farther than `separation`
+// from it (a second lag that explains the data nearly as well: a steady rhythm of turns, or a
+// hand at rest). Both are reported; too low a peak or too high a side peak is an error.
+#pragma once
+
+#include <pipe/vocab/glove.h>
+#include <pipe/vocab/mocap.h>
+
+#include <string>
+#include <vector>
+
+namespace pipeline::mocap {
+
+struct ClockSyncOptions {
+  std::string body = "wrist";   // the rigid body fixed to the back of the hand
+  double max_lag = 5;           // s, the largest |offset| searched
+  double window = 0.1;          // s, baseline of the angular speed (rotation from t - w/2 to t + w/2)
+  double step = 0.005;          // s, spacing of the lag grid
+  double min_overlap = 0.5;     // at a lag, the paired samples as a fraction of the shorter stream's
+  double min_correlation = 0.5; // below it the peak is not accepted
+  double max_side_peak = 0.8;   // a side peak above this fraction of the peak is ambiguous
+  double separation = 0.5;      // s, how far from the peak a side peak is looked for
+};
+
+struct ClockOffset {
+  std::string id;
+  double offset = 0;       // s, added to the mocap clock: glove time = mocap time + offset
+  double correlation = 0;  // Pearson correlation of the angular speeds at the peak
+  double side_peak = 0;    // the best other local maximum's correlation (0 when there is none)
+  double side_offset = 0;  // s, where it is
+  size_t samples = 0;      // pairs of samples at the peak
+};
+
+// The offset of `mocap` relative to `glove`. Throws pipeline::Error naming the recording when
+// the body is missing, the streams do not overlap by min_overlap at any lag within max_lag, the
+// peak's correlation is below min_correlation, or the side peak above max_side_peak of it.
+ClockOffset estimate_clock_offset(const GloveRecording& glove, const MocapRecording& mocap, const ClockSyncOptions& options);
+
+// Each glove recording's mocap partner (same id) shifted onto the glove's clock; one estimate
+// per glove recording, in their order.
+std::vector<ClockOffset> synchronise(const GloveStreams& glove, MocapRecordings& mocap, const ClockSyncOptions& options);
+
+}  // namespace pipeline::mocap
