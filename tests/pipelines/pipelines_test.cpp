@@ -50,6 +50,28 @@ std::map<std::pair<std::string, std::string>, double> trials_per_cell(const fs::
   return per_cell(table_csv, "trials");
 }
 
+// The simulator's Tracker-layout Vicon file rewritten as Nexus 2 exports it (issue 17, item 5):
+// CRLF, a Devices section first (ten analog sub frames a frame), the poses in Segments as
+// Subject:segment, a Trajectories section of markers after it (one occluded for ten frames),
+// blank lines between sections. The pose cells are copied as written, so the reader must make
+// the same recording of either file.
+void write_as_nexus(const fs::path& objects_csv, const fs::path& nexus_csv) {
+  std::vector<std::string> lines;
+  std::istringstream in(pipeline::io::read_file(objects_csv));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::string names = lines.at(2), out = "Devices\r\n1000\r\n,,Imported Delsys EMG - Voltage,\r\nFrame,Sub Frame,EMG1,EMG2\r\n,,V,V\r\n";
+  for (size_t i = 5; i < lines.size() && i < 25; ++i)
+    for (int sub = 0; sub < 10; ++sub) out += lines[i].substr(0, lines[i].find(',')) + "," + std::to_string(sub) + ",0.001,-0.002\r\n";
+  for (const auto& [body, subject] : {std::pair{",wrist,", ",Hand:wrist,"}, {",bottle,", ",Bottle:bottle,"}, {",lid,", ",Bottle:lid,"}})
+    names.replace(names.find(body), std::string(body).size(), subject);
+  out += "\r\nSegments\r\n" + lines.at(1) + "\r\n" + names + "\r\n" + lines.at(3) + "\r\n" + lines.at(4) + "\r\n";
+  for (size_t i = 5; i < lines.size(); ++i) out += lines[i] + "\r\n";
+  out += "\r\nTrajectories\r\n" + lines.at(1) + "\r\n,,Hand:WRA,,\r\nFrame,Sub Frame,X,Y,Z\r\n,,mm,mm,mm\r\n";
+  for (size_t i = 5; i < lines.size(); ++i)
+    out += lines[i].substr(0, lines[i].find(',')) + (i >= 100 && i < 110 ? ",0,,,\r\n" : ",0,1.5,2.5,3.5\r\n");
+  pipeline::io::write_file_atomic(nexus_csv, out);
+}
+
 }  // namespace
 
 // The plugins this build loaded (`pipe plugins` starts each one's block with its name).
@@ -99,6 +121,21 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
   const auto cold = pipe_test::run_pipe("run " + file + cache + " --out " + (dir / "cold").string());
   ASSERT_EQ(cold.exit_code, 0) << cold.output;
   EXPECT_TRUE(stages_with_status(cold.output, "cached").empty()) << cold.output;
+
+  // The clocks from the data (issue 17, item 2): each recording's offset found by mocap.align is
+  // the simulator's, written beside its Vicon file as the glove-clock time of frame 1, within a
+  // Vicon frame.
+  {
+    const pipeline::Table offsets = pipeline::io::read_csv(dir / "cold" / "outputs" / "align" / "offsets.csv");
+    ASSERT_EQ(offsets.rows(), 8u);
+    for (size_t i = 0; i < offsets.rows(); ++i) {
+      const std::string& id = offsets.strings("id")[i];
+      const double truth = pipeline::io::read_json(dir / "cold" / "artifacts" / "simulate" / "recordings" / (id + ".vicon.json"))
+                               .at("start_time").get<double>();
+      EXPECT_NEAR(offsets.numbers("offset")[i], truth, 0.01) << id;
+      EXPECT_GT(offsets.numbers("correlation")[i], 0.5) << id;
+    }
+  }
 
   // Table 1's shape: both methods on the paper's three bottles, 26 trials each.
   const auto cells = trials_per_cell(dir / "cold" / "outputs" / "table1" / "table.csv");
@@ -189,12 +226,19 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
   EXPECT_EQ(stages_with_status(changed.output, "ran"), (std::set<std::string>{"mirror_bottle1", "table1"}))
       << changed.output;
 
-  // The same recordings read from a directory, as a user's own would be: the readers make what
-  // they made from the simulator's directory, so everything after them comes from the cache.
-  const std::string recordings = (dir / "cold" / "artifacts" / "simulate" / "recordings").string();
+  // The same recordings read from a directory, as a user's own would be, the Vicon files as Nexus
+  // exports: the readers make what they made from the simulator's directory, so everything after
+  // them comes from the cache.
+  const fs::path simulated = dir / "cold" / "artifacts" / "simulate" / "recordings", recordings = dir / "nexus";
+  fs::create_directories(recordings);
+  for (const auto& f : fs::directory_iterator(simulated)) {
+    const std::string name = f.path().filename().string();
+    if (name.size() > 10 && name.rfind(".vicon.csv") == name.size() - 10) write_as_nexus(f.path(), recordings / name);
+    else if (name.find(".vicon.") == std::string::npos) fs::copy_file(f.path(), recordings / name);
+  }
   const auto own = pipe_test::run_pipe("run " + (pipelines_dir() / "mirroring-recordings.yaml").string() + cache +
-                                       " --out " + (dir / "own").string() + " --set glove.path=" + recordings +
-                                       " --set vicon.path=" + recordings);
+                                       " --out " + (dir / "own").string() + " --set glove.path=" + recordings.string() +
+                                       " --set vicon.path=" + recordings.string());
   ASSERT_EQ(own.exit_code, 0) << own.output;
   EXPECT_EQ(stages_with_status(own.output, "ran"), (std::set<std::string>{"glove", "vicon"})) << own.output;
 }

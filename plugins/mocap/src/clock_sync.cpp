@@ -97,6 +97,7 @@ void check(const ClockSyncOptions& o) {
   positive(o.window, "window");
   positive(o.step, "step");
   positive(o.separation, "separation");
+  if (!(o.min_residual_ratio >= 1)) throw Error(fmt::format("clock sync: min_residual_ratio must be at least 1, is {}", o.min_residual_ratio));
   if (!(o.min_overlap > 0 && o.min_overlap <= 1)) throw Error(fmt::format("clock sync: min_overlap must be in (0, 1], is {}", o.min_overlap));
   if (o.max_lag / o.step > 1e6) throw Error(fmt::format("clock sync: max_lag / step = {} lags, at most 1e6", o.max_lag / o.step));
 }
@@ -155,10 +156,14 @@ ClockOffset estimate_clock_offset(const GloveRecording& glove, const MocapRecord
     throw Error(fmt::format("recording '{}': the palm IMU's and '{}''s angular speeds correlate at most {:.3f} (offset "
                             "{:.3f} s), below min_correlation {}: the streams do not show the same hand's motion",
                             id, o.body, out.correlation, out.offset, o.min_correlation));
-  if (out.side_peak > o.max_side_peak * out.correlation)
+  // A noiseless match leaves nothing unexplained: floored at rounding so that the ratio stays finite.
+  const double peak_residual = std::max(1 - out.correlation * out.correlation, std::numeric_limits<double>::epsilon());
+  out.residual_ratio = (1 - out.side_peak * out.side_peak) / peak_residual;
+  if (out.residual_ratio < o.min_residual_ratio)
     throw Error(fmt::format("recording '{}': ambiguous clock offset: correlation {:.3f} at {:.3f} s and {:.3f} at {:.3f} "
-                            "s (above max_side_peak {} of the peak)",
-                            id, out.correlation, out.offset, out.side_peak, out.side_offset, o.max_side_peak));
+                            "s, which leaves only {:.2f} times the unexplained variance (min_residual_ratio {})",
+                            id, out.correlation, out.offset, out.side_peak, out.side_offset, out.residual_ratio,
+                            o.min_residual_ratio));
   return out;
 }
 

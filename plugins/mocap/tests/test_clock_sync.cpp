@@ -1,5 +1,6 @@
 // Clock synchronisation from the data: streams of one simulated hand with a known clock offset.
 #include "clock_sync.h"
+#include "error_of.h"
 
 #include <pipe/error.h>
 
@@ -8,10 +9,10 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
-#include <functional>
 #include <random>
 
 using namespace pipeline::mocap;
+using mocap_test::error_of;
 using pipeline::GloveLayout;
 using pipeline::GloveRecording;
 using pipeline::GloveStreams;
@@ -107,15 +108,6 @@ MocapRecording vicon_of(const Hand& h, double start, double duration, double off
   return m;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const pipeline::Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 }  // namespace
 
 TEST(MocapClockSync, RecoversAKnownOffsetWithinAViconFrame) {
@@ -127,7 +119,7 @@ TEST(MocapClockSync, RecoversAKnownOffsetWithinAViconFrame) {
     const ClockOffset c = estimate_clock_offset(glove, vicon, {});
     EXPECT_NEAR(c.offset, offset, 0.01) << "offset " << offset;
     EXPECT_GT(c.correlation, 0.9);
-    EXPECT_LT(c.side_peak, 0.8 * c.correlation);
+    EXPECT_GT(c.residual_ratio, 2.0);
     EXPECT_GT(c.samples, 1000u);
   }
 }

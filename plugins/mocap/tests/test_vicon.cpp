@@ -1,4 +1,5 @@
 #include "vicon_csv.h"
+#include "error_of.h"
 
 #include <pipe/error.h>
 
@@ -9,9 +10,9 @@
 #include <Eigen/Geometry>
 
 #include <fstream>
-#include <functional>
 
 using namespace pipeline::mocap;
+using mocap_test::error_of;
 
 namespace {
 
@@ -25,15 +26,6 @@ std::filesystem::path write(const pipe_test::TempDir& dir, const std::string& bo
   const auto p = dir / name;
   std::ofstream(p) << kHeader << body;
   return p;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const pipeline::Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace

@@ -39,25 +39,29 @@ void Align::run(Context& ctx) const {
   if (ctx.param(sync) == "imu") {
     ClockSyncOptions o;
     o.body = ctx.param(sync_body), o.max_lag = ctx.param(max_lag), o.window = ctx.param(window), o.step = ctx.param(step);
-    o.min_correlation = ctx.param(min_correlation), o.max_side_peak = ctx.param(max_side_peak);
+    o.min_correlation = ctx.param(min_correlation), o.min_residual_ratio = ctx.param(min_residual_ratio);
     o.separation = ctx.param(separation);
     found = synchronise(*streams, shifted, o);
     for (const ClockOffset& c : found)
-      ctx.log().info("{}: mocap clock offset {:+.4f} s (correlation {:.3f}, side peak {:.3f} at {:+.3f} s, {} samples)",
-                     c.id, c.offset, c.correlation, c.side_peak, c.side_offset, c.samples);
+      ctx.log().info("{}: mocap clock offset {:+.4f} s (correlation {:.4f}; side peak {:.3f} at {:+.3f} s, residual ratio "
+                     "{:.1f}; {} samples)", c.id, c.offset, c.correlation, c.side_peak, c.side_offset, c.residual_ratio, c.samples);
   } else {
-    for (const GloveRecording& g : streams->recordings) found.push_back({g.id, 0, 0, 0, 0, 0});
+    for (const GloveRecording& g : streams->recordings) {
+      found.emplace_back();
+      found.back().id = g.id;
+      found.back().residual_ratio = 0;
+    }
   }
   Table table;
   std::vector<std::string> ids;
-  std::vector<double> offset, correlation, side, side_at, samples;
+  std::vector<double> offset, correlation, side, side_at, ratio, samples;
   for (const ClockOffset& c : found) {
     ids.push_back(c.id);
     offset.push_back(c.offset), correlation.push_back(c.correlation), side.push_back(c.side_peak);
-    side_at.push_back(c.side_offset), samples.push_back(static_cast<double>(c.samples));
+    side_at.push_back(c.side_offset), ratio.push_back(c.residual_ratio), samples.push_back(static_cast<double>(c.samples));
   }
   table.add("id", ids).add("offset", offset).add("correlation", correlation).add("side_peak", side);
-  table.add("side_offset", side_at).add("samples", samples);
+  table.add("side_offset", side_at).add("residual_ratio", ratio).add("samples", samples);
   ctx.set(demonstrations, align_all(*streams, shifted));
   ctx.set(offsets, std::move(table));
 }

@@ -54,13 +54,14 @@ struct Align : Stage {
   Param<double> step = param("step", 0.005, "Spacing of the lag grid, refined below it (sync: imu).").range(1e-4, 1).unit("s");
   Param<double> min_correlation =
       param("min_correlation", 0.5, "Lowest accepted peak correlation of the angular speeds (sync: imu).").range(0, 1);
-  Param<double> max_side_peak =
-      param("max_side_peak", 0.8, "A second peak above this fraction of the best is ambiguous (sync: imu).").range(0, 1);
+  Param<double> min_residual_ratio =
+      param("min_residual_ratio", 2.0, "A second peak leaving less than this times the best's unexplained variance is "
+                                       "ambiguous (sync: imu).").range(1, 1e6);
   Param<double> separation =
       param("separation", 0.5, "Distance from the peak beyond which a second peak is looked for (sync: imu).").range(0.001, 600).unit("s");
   Output<Demonstrations> demonstrations = output<Demonstrations>("demonstrations", "One per glove recording.");
   Output<Table> offsets = output<Table>("offsets", "Per recording: id, offset (s, added to the mocap clock), "
-                                                   "correlation, side_peak, side_offset (s), samples; zeros with sync: none.");
+                                                   "correlation, side_peak, side_offset (s), residual_ratio, samples; zeros with sync: none.");
   void run(Context& ctx) const override;
 };
 
