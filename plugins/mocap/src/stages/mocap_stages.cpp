@@ -40,7 +40,7 @@ void Align::run(Context& ctx) const {
     ClockSyncOptions o;
     o.body = ctx.param(sync_body), o.max_lag = ctx.param(max_lag), o.window = ctx.param(window), o.step = ctx.param(step);
     o.min_correlation = ctx.param(min_correlation), o.min_residual_ratio = ctx.param(min_residual_ratio);
-    o.separation = ctx.param(separation);
+    o.separation = ctx.param(separation), o.min_overlap = ctx.param(min_overlap);
     found = synchronise(*streams, shifted, o);
     for (const ClockOffset& c : found)
       ctx.log().info("{}: mocap clock offset {:+.4f} s (correlation {:.4f}; side peak {:.3f} at {:+.3f} s, residual ratio "

@@ -52,6 +52,8 @@ struct Align : Stage {
   Param<double> max_lag = param("max_lag", 5.0, "Largest clock offset searched (sync: imu).").range(0.01, 600).unit("s");
   Param<double> window = param("window", 0.1, "Baseline of the angular speeds (sync: imu).").range(0.001, 10).unit("s");
   Param<double> step = param("step", 0.005, "Spacing of the lag grid, refined below it (sync: imu).").range(1e-4, 1).unit("s");
+  Param<double> min_overlap =
+      param("min_overlap", 0.5, "Lags are searched where at least this fraction of the shorter stream is paired (sync: imu).").range(0.01, 1);
   Param<double> min_correlation =
       param("min_correlation", 0.5, "Lowest accepted peak correlation of the angular speeds (sync: imu).").range(0, 1);
   Param<double> min_residual_ratio =
