@@ -2,6 +2,7 @@
 # bottle's object state.
 add_library(pipe_mocap_lib STATIC
   src/vicon_sections.cpp
+  src/marker_fit.cpp
   src/vicon_csv.cpp
   src/clock_sync.cpp
   src/tracks.cpp

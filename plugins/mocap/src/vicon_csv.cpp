@@ -1,5 +1,6 @@
 #include "vicon_csv.h"
 
+#include "marker_fit.h"
 #include "vicon_sections.h"
 
 #include <pipe/error.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <optional>
 
 namespace pipeline::mocap {
 namespace {
@@ -97,65 +99,158 @@ Eigen::Quaterniond rotation(const PoseBlock& b, const double* v, const std::stri
   return angle < 1e-15 ? Eigen::Quaterniond::Identity() : Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
 }
 
-// One body's track from its section's rows; `times` are checked (or set, by the first body).
-RigidBodyTrack read_track(const std::string& file, const PoseBlock& b, std::vector<double>& times, bool set_times) {
-  const ViconSection& s = *b.section;
-  const size_t width = static_cast<size_t>(b.rotation_columns) + 3;
-  const auto n = static_cast<Eigen::Index>(s.rows.size());
-  RigidBodyTrack track;
-  track.name = b.name;
-  track.position.setZero(n, 3);
-  track.orientation.resize(n, 4);
-  track.valid.assign(s.rows.size(), false);
-  for (Eigen::Index f = 0; f < n; ++f) {
-    const ViconRow& row = s.rows[static_cast<size_t>(f)];
-    const std::vector<std::string>& cells = row.cells;
-    if (cells.size() != s.columns.size())
-      throw Error(fmt::format("{}:{}: {} cells, section '{}' has {} columns", file, row.line, cells.size(), s.name, s.columns.size()));
-    double frame = 0, sub = 0;
-    if (!parse_double(cells[0], frame) || !parse_double(cells[1], sub) || !std::isfinite(frame) || !std::isfinite(sub))
-      throw Error(fmt::format("{}:{}: Frame and Sub Frame must be numbers", file, row.line));
-    if (sub != 0)
-      throw Error(fmt::format("{}:{}: Sub Frame {}: rigid bodies are captured once a frame (sub frames are for analog "
-                              "devices)", file, row.line, sub));
-    const double t = (frame - 1) / s.rate;
-    const auto fi = static_cast<size_t>(f);
-    if (set_times) {
-      if (fi > 0 && !(t > times.back()))
-        throw Error(fmt::format("{}:{}: frame {} does not follow the previous row (time goes backwards)", file, row.line, frame));
-      times.push_back(t);
-    } else if (fi >= times.size() || std::abs(times[fi] - t) > 1e-9) {
-      throw Error(fmt::format("{}:{}: body '{}' of section '{}' is not captured at the frames of the other bodies "
-                              "(frame {} at {} Hz)", file, row.line, b.name, s.name, frame, s.rate));
-    }
-    double v[7] = {};
-    size_t empty = 0;
-    for (size_t k = 0; k < width; ++k) {
-      const std::string& cell = cells[b.first + k];
-      if (cell.empty()) {
-        ++empty;
-        continue;
-      }
-      if (!parse_double(cell, v[k]) || !std::isfinite(v[k]))
-        throw Error(fmt::format("{}:{}: column {} ({} of body '{}') holds '{}', not a finite number", file, row.line,
-                                b.first + k + 1, s.columns[b.first + k], b.name, cell));
-    }
-    if (empty == width) {  // not reconstructed: occluded
-      track.orientation.row(f) << 1, 0, 0, 0;
+// The frames' times, set by the first body read and checked by the others.
+struct FrameClock {
+  std::vector<double> times;
+  bool set = false;
+};
+
+// Row f's cells, checked against the header, its time set or checked; `body` names the errors.
+const std::vector<std::string>& frame_row(const std::string& file, const ViconSection& s, size_t f,
+                                          const std::string& body, FrameClock& clock) {
+  const ViconRow& row = s.rows[f];
+  const std::vector<std::string>& cells = row.cells;
+  if (cells.size() != s.columns.size())
+    throw Error(fmt::format("{}:{}: {} cells, section '{}' has {} columns", file, row.line, cells.size(), s.name, s.columns.size()));
+  double frame = 0, sub = 0;
+  if (!parse_double(cells[0], frame) || !parse_double(cells[1], sub) || !std::isfinite(frame) || !std::isfinite(sub))
+    throw Error(fmt::format("{}:{}: Frame and Sub Frame must be numbers", file, row.line));
+  if (sub != 0)
+    throw Error(fmt::format("{}:{}: Sub Frame {}: rigid bodies are captured once a frame (sub frames are for analog "
+                            "devices)", file, row.line, sub));
+  const double t = (frame - 1) / s.rate;
+  if (!clock.set) {
+    if (f > 0 && !(t > clock.times.back()))
+      throw Error(fmt::format("{}:{}: frame {} does not follow the previous row (time goes backwards)", file, row.line, frame));
+    clock.times.push_back(t);
+  } else if (f >= clock.times.size() || std::abs(clock.times[f] - t) > 1e-9) {
+    throw Error(fmt::format("{}:{}: body '{}' of section '{}' is not captured at the frames of the other bodies "
+                            "(frame {} at {} Hz)", file, row.line, body, s.name, frame, s.rate));
+  }
+  return cells;
+}
+
+void close_clock(const std::string& file, const ViconSection& s, FrameClock& clock) {
+  if (clock.set && clock.times.size() != s.rows.size())
+    throw Error(fmt::format("{}:{}: section '{}' has {} frames, the other bodies' {}", file, s.line, s.name,
+                            s.rows.size(), clock.times.size()));
+  clock.set = true;
+}
+
+// Cells [first, first + width) of a row as numbers into v; returns how many were empty.
+size_t read_cells(const std::string& file, const ViconSection& s, size_t f, size_t first, size_t width,
+                  const std::string& body, double* v) {
+  size_t empty = 0;
+  for (size_t k = 0; k < width; ++k) {
+    const std::string& cell = s.rows[f].cells[first + k];
+    if (cell.empty()) {
+      ++empty;
       continue;
     }
-    if (empty != 0)
-      throw Error(fmt::format("{}:{}: body '{}' has {} empty cells of {}: a row is either complete or occluded", file,
-                              row.line, b.name, empty, width));
-    const Eigen::Quaterniond q = rotation(b, v, file, row.line);
-    const size_t tr = static_cast<size_t>(b.rotation_columns);
-    track.position.row(f) = Eigen::RowVector3d(v[tr], v[tr + 1], v[tr + 2]) * b.length_scale;
-    track.orientation.row(f) << q.w(), q.x(), q.y(), q.z();
-    track.valid[fi] = true;
+    if (!parse_double(cell, v[k]) || !std::isfinite(v[k]))
+      throw Error(fmt::format("{}:{}: column {} ({} of body '{}') holds '{}', not a finite number", file, s.rows[f].line,
+                              first + k + 1, s.columns[first + k], body, cell));
   }
-  if (!set_times && times.size() != s.rows.size())
-    throw Error(fmt::format("{}:{}: section '{}' has {} frames, the other bodies' {}", file, s.line, s.name,
-                            s.rows.size(), times.size()));
+  if (empty != 0 && empty != width)
+    throw Error(fmt::format("{}:{}: body '{}' has {} empty cells of {}: a row is either complete or occluded", file,
+                            s.rows[f].line, body, empty, width));
+  return empty;
+}
+
+RigidBodyTrack empty_track(const std::string& name, size_t frames) {
+  const auto n = static_cast<Eigen::Index>(frames);
+  RigidBodyTrack track;
+  track.name = name;
+  track.position.setZero(n, 3);
+  track.orientation.resize(n, 4);
+  track.orientation.rowwise() = Eigen::RowVector4d(1, 0, 0, 0);
+  track.valid.assign(frames, false);
+  return track;
+}
+
+RigidBodyTrack read_track(const std::string& file, const PoseBlock& b, FrameClock& clock) {
+  const ViconSection& s = *b.section;
+  const size_t width = static_cast<size_t>(b.rotation_columns) + 3;
+  RigidBodyTrack track = empty_track(b.name, s.rows.size());
+  for (size_t f = 0; f < s.rows.size(); ++f) {
+    frame_row(file, s, f, b.name, clock);
+    double v[7] = {};
+    if (read_cells(file, s, f, b.first, width, b.name, v) == width) continue;  // not reconstructed: occluded
+    const Eigen::Quaterniond q = rotation(b, v, file, s.rows[f].line);
+    const size_t tr = static_cast<size_t>(b.rotation_columns);
+    const auto i = static_cast<Eigen::Index>(f);
+    track.position.row(i) = Eigen::RowVector3d(v[tr], v[tr + 1], v[tr + 2]) * b.length_scale;
+    track.orientation.row(i) << q.w(), q.x(), q.y(), q.z();
+    track.valid[f] = true;
+  }
+  close_clock(file, s, clock);
+  return track;
+}
+
+// A body known only by its markers, "Subject:Marker" blocks of X Y Z of one subject.
+struct MarkerBody {
+  std::string name;
+  const ViconSection* section = nullptr;
+  std::vector<const ViconBlock*> markers;
+  std::vector<double> length_scale;  // per marker, to metres
+};
+
+std::optional<MarkerBody> marker_body(const std::string& file, const ViconSection& s, const std::string& wanted) {
+  MarkerBody m;
+  m.name = wanted;
+  m.section = &s;
+  for (const ViconBlock& b : s.blocks) {
+    const auto colon = b.name.find(':');
+    if (colon == std::string::npos || b.name.substr(0, colon) != wanted || b.width < 3) continue;
+    if (s.columns[b.first] != "X" || s.columns[b.first + 1] != "Y" || s.columns[b.first + 2] != "Z") continue;
+    const std::string& u = s.units[b.first];
+    if (u != "mm" && u != "m")
+      throw Error(fmt::format("{}:{}: unit of marker '{}' is '{}', expected mm or m", file, s.line + 4, b.name, u));
+    m.markers.push_back(&b);
+    m.length_scale.push_back(u == "mm" ? 1e-3 : 1.0);
+  }
+  if (m.markers.empty()) return std::nullopt;
+  return m;
+}
+
+// The body's pose from its markers: the rigid motion of the visible markers from the first frame
+// that sees them all, the body's origin at their centroid there and its axes the world's there.
+RigidBodyTrack read_marker_track(const std::string& file, const MarkerBody& m, FrameClock& clock) {
+  // 1 mm: markers on one body are centimetres apart; below it three are as good as on a line.
+  constexpr double kMinSpread = 1e-3;
+  const ViconSection& s = *m.section;
+  const size_t n = m.markers.size(), frames = s.rows.size();
+  std::vector<Eigen::Matrix3Xd> at(frames, Eigen::Matrix3Xd::Zero(3, static_cast<Eigen::Index>(n)));
+  std::vector<std::vector<bool>> seen(frames, std::vector<bool>(n, false));
+  size_t reference = frames;
+  for (size_t f = 0; f < frames; ++f) {
+    frame_row(file, s, f, m.name, clock);
+    for (size_t k = 0; k < n; ++k) {
+      double v[3] = {};
+      if (read_cells(file, s, f, m.markers[k]->first, 3, m.markers[k]->name, v) == 3) continue;
+      at[f].col(static_cast<Eigen::Index>(k)) = Eigen::Vector3d(v[0], v[1], v[2]) * m.length_scale[k];
+      seen[f][k] = true;
+    }
+    if (reference == frames && std::all_of(seen[f].begin(), seen[f].end(), [](bool b) { return b; })) reference = f;
+  }
+  close_clock(file, s, clock);
+  if (reference == frames)
+    throw Error(fmt::format("{}:{}: no frame of section '{}' sees all {} markers of '{}', so the body has no reference "
+                            "configuration", file, s.line, s.name, n, m.name));
+  const Eigen::Vector3d origin = at[reference].rowwise().mean();
+  RigidBodyTrack track = empty_track(m.name, frames);
+  for (size_t f = 0; f < frames; ++f) {
+    std::vector<Eigen::Index> visible;
+    for (size_t k = 0; k < n; ++k)
+      if (seen[f][k]) visible.push_back(static_cast<Eigen::Index>(k));
+    const auto motion = fit_rigid_motion(at[reference](Eigen::all, visible), at[f](Eigen::all, visible), kMinSpread);
+    if (!motion) continue;
+    const Eigen::Quaterniond q(motion->linear());
+    const auto i = static_cast<Eigen::Index>(f);
+    track.position.row(i) = (*motion * origin).transpose();
+    track.orientation.row(i) << q.w(), q.x(), q.y(), q.z();
+    track.valid[f] = true;
+  }
   return track;
 }
 
@@ -181,6 +276,7 @@ MocapRecording read_vicon_csv(const std::filesystem::path& path, const std::vect
         if (is_pose_block(*s, b)) chosen.push_back(pose_block(file, *s, b));
     if (chosen.empty()) throw Error(fmt::format("{}: no rigid-body pose blocks in section {}", file, list(section_names)));
   }
+  std::vector<MarkerBody> from_markers;
   for (const std::string& w : wanted) {
     const ViconSection* in = nullptr;
     const ViconBlock* block = nullptr;
@@ -191,18 +287,34 @@ MocapRecording read_vicon_csv(const std::filesystem::path& path, const std::vect
         known.push_back(b.name);
         if (!block && vicon_name_matches(b.name, w)) in = s, block = &b;
       }
-    if (!block)
-      throw Error(fmt::format("{}:{}: no rigid body '{}' in section {} (its bodies: {}){}", file, sections[0]->line + 2, w,
-                              list(section_names), list(known), found_elsewhere(all, w)));
-    PoseBlock b = pose_block(file, *in, *block);
-    b.name = w;
-    chosen.push_back(b);
+    if (block) {
+      PoseBlock b = pose_block(file, *in, *block);
+      b.name = w;
+      chosen.push_back(b);
+      continue;
+    }
+    std::optional<MarkerBody> markers;
+    for (const ViconSection* s : sections)
+      if (!markers) markers = marker_body(file, *s, w);
+    if (!markers)
+      throw Error(fmt::format("{}:{}: no rigid body '{}' in section {} (its bodies: {}; nor markers '{}:*'){}", file,
+                              sections[0]->line + 2, w, list(section_names), list(known), w, found_elsewhere(all, w)));
+    from_markers.push_back(std::move(*markers));
   }
 
   MocapRecording rec;
-  std::vector<double> times;
-  for (size_t i = 0; i < chosen.size(); ++i) rec.bodies.push_back(read_track(file, chosen[i], times, i == 0));
-  if (times.empty()) throw Error(fmt::format("{}:{}: section '{}' has no frames", file, chosen[0].section->line, chosen[0].section->name));
+  FrameClock clock;
+  for (const PoseBlock& b : chosen) rec.bodies.push_back(read_track(file, b, clock));
+  for (const MarkerBody& m : from_markers) rec.bodies.push_back(read_marker_track(file, m, clock));
+  // The bodies in the order asked for.
+  if (!wanted.empty())
+    for (size_t i = 0; i < wanted.size(); ++i) {
+      auto it = std::find_if(rec.bodies.begin() + static_cast<long>(i), rec.bodies.end(),
+                             [&](const RigidBodyTrack& t) { return t.name == wanted[i]; });
+      std::iter_swap(rec.bodies.begin() + static_cast<long>(i), it);
+    }
+  const std::vector<double>& times = clock.times;
+  if (times.empty()) throw Error(fmt::format("{}: the bodies' section has no frames", file));
   std::string id = path.filename().string();
   const std::string suffix = ".vicon.csv";
   rec.id = id.size() > suffix.size() && id.compare(id.size() - suffix.size(), suffix.size(), suffix) == 0

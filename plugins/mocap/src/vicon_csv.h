@@ -6,7 +6,10 @@
 // TZ, a unit quaternion (x, y, z, w). Euler angles are refused: their axis order is not in the
 // file. Nexus writes such blocks in its Segments section (one per subject:segment), Tracker in
 // Objects; Trajectories (markers: X Y Z), Joints, Devices and most Model Outputs hold none.
-// Names written "Subject:Segment" are matched by either part.
+// Names written "Subject:Segment" are matched by either part. A body with no pose block is made
+// from its subject's markers (X Y Z blocks "Body:Marker", e.g. of a Trajectories section asked
+// for): the least-squares rigid motion of the visible markers from the first frame that sees them
+// all, where the body's origin is their centroid and its axes the world's; invalid below three.
 //
 // Clock: time = (Frame - 1) / rate, the section's own rate; frame 1 is the start of the capture.
 // No Vicon program writes the glove's clock into the export: mocap.align puts the two streams

@@ -8,6 +8,7 @@
 #include <test_env.h>
 
 #include <Eigen/Geometry>
+#include <fmt/format.h>
 
 #include <fstream>
 
@@ -108,7 +109,8 @@ TEST(MocapVicon, ReadsTheSegmentsOfANexusExport) {
   EXPECT_EQ(read_vicon_csv(p, {}, {"Joints"}).bodies[0].name, "Hand:wrist_joint");
   // A marker is not a rigid body; the error says where the name is.
   const std::string marker = error_of([&] { read_vicon_csv(p, {"WRA"}); });
-  EXPECT_NE(marker.find("no rigid body 'WRA' in section Segments, Objects (its bodies: Hand:wrist, Bottle:lid)"),
+  EXPECT_NE(marker.find("no rigid body 'WRA' in section Segments, Objects (its bodies: Hand:wrist, Bottle:lid; nor "
+                        "markers 'WRA:*')"),
             std::string::npos) << marker;
   EXPECT_NE(marker.find("section 'Trajectories'"), std::string::npos) << marker;
   EXPECT_NE(marker.find("X,Y,Z, not a pose"), std::string::npos) << marker;
@@ -137,6 +139,47 @@ TEST(MocapVicon, ReadsATrackerExportWithCrlf) {
   EXPECT_NEAR(r.body("wrist").orientation(1, 3), std::sin(0.05), 1e-12);
   EXPECT_EQ(r.body("bottle").valid, (std::vector<bool>{true, false, true}));
   EXPECT_NEAR(r.body("bottle").position(0, 0), 0.6, 1e-12);
+}
+
+TEST(MocapVicon, ABodyFromItsMarkersInTrajectories) {
+  // Four markers of subject "Cap" (mm), turned 30 degrees about z and moved in the second and
+  // third frames; one is lost in the third (three still fix the pose), two in the fourth.
+  const Eigen::Matrix<double, 3, 4> reference = (Eigen::Matrix<double, 3, 4>() << 0, 40, 0, 10, 0, 0, 30, 10, 0, 0, 0, 25).finished();
+  const Eigen::Vector3d centroid = reference.rowwise().mean() * 1e-3;
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.rotate(Eigen::AngleAxisd(kPi / 6, Eigen::Vector3d::UnitZ()));
+  motion.pretranslate(Eigen::Vector3d(0.1, 0.2, 0.05));
+  std::string rows;
+  for (int f = 0; f < 4; ++f) {
+    rows += std::to_string(f + 1) + ",0";
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p = f == 0 ? Eigen::Vector3d(reference.col(k)) : Eigen::Vector3d(1e3 * (motion * (1e-3 * reference.col(k))));
+      const bool lost = (f == 2 && k == 3) || (f == 3 && k < 2);
+      rows += lost ? ",,," : fmt::format(",{:.9f},{:.9f},{:.9f}", p.x(), p.y(), p.z());
+    }
+    rows += ",7,8,9\r\n";
+  }
+  pipe_test::TempDir dir;
+  const auto p = dir / "markers.vicon.csv";
+  std::ofstream(p, std::ios::binary) << "Trajectories\r\n100\r\n,,Cap:C1,,,Cap:C2,,,Cap:C3,,,Cap:C4,,,Table:T1,,\r\n"
+                                        "Frame,Sub Frame,X,Y,Z,X,Y,Z,X,Y,Z,X,Y,Z,X,Y,Z\r\n"
+                                        ",,mm,mm,mm,mm,mm,mm,mm,mm,mm,mm,mm,mm,mm,mm,mm\r\n" << rows;
+  const pipeline::RigidBodyTrack cap = read_vicon_csv(p, {"Cap"}, {"Trajectories"}).body("Cap");
+  EXPECT_EQ(cap.valid, (std::vector<bool>{true, true, true, false}));
+  EXPECT_LT((cap.position.row(0).transpose() - centroid).norm(), 1e-12);  // origin at the reference's centroid
+  EXPECT_NEAR(cap.orientation(0, 0), 1.0, 1e-12);                          // axes the world's there
+  for (int f : {1, 2}) {
+    EXPECT_LT((cap.position.row(f).transpose() - motion * centroid).norm(), 1e-9) << f;
+    const Eigen::Quaterniond q(cap.orientation(f, 0), cap.orientation(f, 1), cap.orientation(f, 2), cap.orientation(f, 3));
+    EXPECT_NEAR(q.angularDistance(Eigen::Quaterniond(motion.linear())), 0.0, 1e-9) << f;
+  }
+  // One marker is not a body; a subject whose markers are never all seen has no reference.
+  EXPECT_EQ(read_vicon_csv(p, {"Table"}, {"Trajectories"}).body("Table").valid, (std::vector<bool>(4, false)));
+  std::ofstream(dir / "lost.vicon.csv") << "Trajectories\n100\n,,Cap:C1,,,Cap:C2,,\nFrame,Sub Frame,X,Y,Z,X,Y,Z\n"
+                                           ",,mm,mm,mm,mm,mm,mm\n1,0,1,2,3,,,\n2,0,,,,1,2,3\n";
+  EXPECT_NE(error_of([&] { read_vicon_csv(dir / "lost.vicon.csv", {"Cap"}, {"Trajectories"}); })
+                .find("lost.vicon.csv:1: no frame of section 'Trajectories' sees all 2 markers of 'Cap'"),
+            std::string::npos);
 }
 
 TEST(MocapVicon, SectionsOfOtherFramesAreRefused) {
