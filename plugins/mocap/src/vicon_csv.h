@@ -5,7 +5,8 @@
 // vector) form Vicon exports by default, axis times angle, body to world -- or RX RY RZ RW TX TY
 // TZ, a unit quaternion (x, y, z, w). Euler angles are refused: their axis order is not in the
 // file. Nexus writes such blocks in its Segments section (one per subject:segment), Tracker in
-// Objects; Trajectories (markers: X Y Z), Joints, Devices and most Model Outputs hold none.
+// Objects; Joints may hold them too; Trajectories (markers: X Y Z), Devices and most Model
+// Outputs hold none.
 // Names written "Subject:Segment" are matched by either part. A body with no pose block is made
 // from its subject's markers (X Y Z blocks "Body:Marker", e.g. of a Trajectories section asked
 // for): the least-squares rigid motion of the visible markers from the first frame that sees them

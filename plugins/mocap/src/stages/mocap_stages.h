@@ -30,7 +30,7 @@ struct ReadVicon : Stage {
   Param<std::vector<std::string>> sections =
       param("sections", std::vector<std::string>{"Segments", "Objects"},
             "Sections the bodies are read from (those a file has; Nexus writes segment poses in Segments, Tracker "
-            "object poses in Objects).");
+            "object poses in Objects; with Trajectories, a body without a pose is made from its subject's markers).");
   Param<double> max_gap = param("max_gap", 0.1, "Longest occlusion filled (0: none).").range(0, 10).unit("s");
   Output<MocapRecordings> recordings = output<MocapRecordings>("recordings", "Poses in metres, world frame.");
   void run(Context& ctx) const override;
