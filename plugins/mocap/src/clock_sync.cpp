@@ -152,10 +152,16 @@ ClockOffset estimate_clock_offset(const GloveRecording& glove, const MocapRecord
       out.side_offset = static_cast<double>(k - max_lag) * o.step;
     }
   }
+  // A peak on the search's edge is a slope, not a maximum: the offset may lie beyond it.
+  if (best == 0 || best == lags - 1)
+    throw Error(fmt::format("recording '{}': the best clock offset, {:.3f} s (correlation {:.3f}), is at the edge of the "
+                            "search (+-{} s): the offset may be larger, raise max_lag",
+                            id, out.offset, out.correlation, o.max_lag));
   if (!(out.correlation >= o.min_correlation))
     throw Error(fmt::format("recording '{}': the palm IMU's and '{}''s angular speeds correlate at most {:.3f} (offset "
-                            "{:.3f} s), below min_correlation {}: the streams do not show the same hand's motion",
-                            id, o.body, out.correlation, out.offset, o.min_correlation));
+                            "{:.3f} s), below min_correlation {}: within +-{} s (max_lag) the streams do not show the "
+                            "same hand's motion",
+                            id, o.body, out.correlation, out.offset, o.min_correlation, o.max_lag));
   // A noiseless match leaves nothing unexplained: floored at rounding so that the ratio stays finite.
   const double peak_residual = std::max(1 - out.correlation * out.correlation, std::numeric_limits<double>::epsilon());
   out.residual_ratio = (1 - out.side_peak * out.side_peak) / peak_residual;
@@ -175,6 +181,20 @@ std::vector<ClockOffset> synchronise(const GloveStreams& glove, MocapRecordings&
     m.time.array() += out.back().offset;
   }
   return out;
+}
+
+Table offsets_table(const std::vector<ClockOffset>& offsets) {
+  std::vector<std::string> ids;
+  std::vector<double> offset, correlation, side, side_at, ratio, samples;
+  for (const ClockOffset& c : offsets) {
+    ids.push_back(c.id);
+    offset.push_back(c.offset), correlation.push_back(c.correlation), side.push_back(c.side_peak);
+    side_at.push_back(c.side_offset), ratio.push_back(c.residual_ratio), samples.push_back(static_cast<double>(c.samples));
+  }
+  Table table;
+  table.add("id", ids).add("offset", offset).add("correlation", correlation).add("side_peak", side);
+  table.add("side_offset", side_at).add("residual_ratio", ratio).add("samples", samples);
+  return table;
 }
 
 }  // namespace pipeline::mocap

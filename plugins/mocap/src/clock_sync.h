@@ -13,6 +13,7 @@
 // low a peak, or a side peak whose residual ratio is below min_residual_ratio, is an error.
 #pragma once
 
+#include <pipe/types.h>
 #include <pipe/vocab/glove.h>
 #include <pipe/vocab/mocap.h>
 
@@ -44,6 +45,7 @@ struct ClockOffset {
 
 // The offset of `mocap` relative to `glove`. Throws pipeline::Error naming the recording when
 // the body is missing, the streams do not overlap by min_overlap at any lag within max_lag, the
+// best lag is at the edge of the search (the offset may lie beyond max_lag), the
 // peak's correlation is below min_correlation, or the side peak's residual ratio below
 // min_residual_ratio.
 ClockOffset estimate_clock_offset(const GloveRecording& glove, const MocapRecording& mocap, const ClockSyncOptions& options);
@@ -51,5 +53,8 @@ ClockOffset estimate_clock_offset(const GloveRecording& glove, const MocapRecord
 // Each glove recording's mocap partner (same id) shifted onto the glove's clock; one estimate
 // per glove recording, in their order.
 std::vector<ClockOffset> synchronise(const GloveStreams& glove, MocapRecordings& mocap, const ClockSyncOptions& options);
+
+// One row per estimate: id, offset, correlation, side_peak, side_offset, residual_ratio, samples.
+Table offsets_table(const std::vector<ClockOffset>& offsets);
 
 }  // namespace pipeline::mocap

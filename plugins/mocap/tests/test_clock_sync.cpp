@@ -1,6 +1,9 @@
 // Clock synchronisation from the data: streams of one simulated hand with a known clock offset.
 #include "clock_sync.h"
 #include "error_of.h"
+#include "stages/mocap_stages.h"
+
+#include <pipe/testing.h>
 
 #include <pipe/error.h>
 
@@ -161,4 +164,33 @@ TEST(MocapClockSync, FailsWhenTheStreamsCannotBeMatched) {
   ClockSyncOptions bad;
   bad.step = 0;
   EXPECT_NE(error_of([&] { estimate_clock_offset(glove, vicon_of(hand, 0.5, 14, 0.3, 5), bad); }).find("step"), std::string::npos);
+}
+
+TEST(MocapClockSync, AlignStageSynchronisesAndReportsTheOffsets) {
+  const Hand hand = make_hand(16, 8, false);
+  auto glove = std::make_shared<GloveStreams>();
+  glove->recordings = {glove_of(hand, 15, 1)};
+  auto vicon = std::make_shared<MocapRecordings>();
+  vicon->recordings = {vicon_of(hand, 1.0, 13, 0.815, 2)};
+  const pipeline::testing::Inputs inputs = {{"glove", {glove}}, {"mocap", {vicon}}};
+  Align stage;
+  const auto synced = pipeline::testing::run_stage(stage, inputs);
+  const auto table = synced.get<pipeline::Table>("offsets");
+  ASSERT_EQ(table->rows(), 1u);
+  EXPECT_EQ(table->strings("id")[0], "trial");
+  EXPECT_NEAR(table->numbers("offset")[0], 0.815, 0.01);
+  EXPECT_GT(table->numbers("residual_ratio")[0], 2.0);
+  // Cut to the overlap on the glove's clock: the Vicon ran from true time 1 s to 14 s.
+  const pipeline::Demonstration& d = synced.get<pipeline::Demonstrations>("demonstrations")->demos.at(0);
+  EXPECT_NEAR(d.glove.time(0), 1.0, 0.026);
+  // sync: none takes the clocks as they are: the overlap is where the Vicon clock says.
+  const auto as_recorded = pipeline::testing::run_stage(stage, inputs, {{"sync", "none"}});
+  EXPECT_EQ(as_recorded.get<pipeline::Table>("offsets")->numbers("offset")[0], 0.0);
+  EXPECT_NEAR(as_recorded.get<pipeline::Demonstrations>("demonstrations")->demos.at(0).glove.time(0), 1.0 - 0.815, 0.026);
+  // A search too narrow for the offset: the errors name the recording and the parameter to change.
+  const std::string narrow = error_of([&] { pipeline::testing::run_stage(stage, inputs, {{"max_lag", 0.5}}); });
+  EXPECT_NE(narrow.find("recording 'trial'"), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("below min_correlation 0.5: within +-0.5 s (max_lag)"), std::string::npos) << narrow;
+  const std::string edge = error_of([&] { pipeline::testing::run_stage(stage, inputs, {{"max_lag", 0.78}}); });
+  EXPECT_NE(edge.find("is at the edge of the search (+-0.78 s): the offset may be larger, raise max_lag"), std::string::npos) << edge;
 }

@@ -47,23 +47,13 @@ void Align::run(Context& ctx) const {
                      "{:.1f}; {} samples)", c.id, c.offset, c.correlation, c.side_peak, c.side_offset, c.residual_ratio, c.samples);
   } else {
     for (const GloveRecording& g : streams->recordings) {
-      found.emplace_back();
-      found.back().id = g.id;
-      found.back().residual_ratio = 0;
+      ClockOffset unestimated;
+      unestimated.id = g.id;
+      found.push_back(unestimated);
     }
   }
-  Table table;
-  std::vector<std::string> ids;
-  std::vector<double> offset, correlation, side, side_at, ratio, samples;
-  for (const ClockOffset& c : found) {
-    ids.push_back(c.id);
-    offset.push_back(c.offset), correlation.push_back(c.correlation), side.push_back(c.side_peak);
-    side_at.push_back(c.side_offset), ratio.push_back(c.residual_ratio), samples.push_back(static_cast<double>(c.samples));
-  }
-  table.add("id", ids).add("offset", offset).add("correlation", correlation).add("side_peak", side);
-  table.add("side_offset", side_at).add("residual_ratio", ratio).add("samples", samples);
   ctx.set(demonstrations, align_all(*streams, shifted));
-  ctx.set(offsets, std::move(table));
+  ctx.set(offsets, offsets_table(found));
 }
 
 void ObjectState::run(Context& ctx) const {
