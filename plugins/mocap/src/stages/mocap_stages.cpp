@@ -1,6 +1,7 @@
 #include "stages/mocap_stages.h"
 
 #include "align.h"
+#include "clock_sync.h"
 #include "tracks.h"
 #include "vicon_csv.h"
 #include "wrist_trajectory.h"
@@ -15,11 +16,11 @@ namespace pipeline::mocap {
 void ReadVicon::run(Context& ctx) const {
   const std::filesystem::path p = ctx.has(directory) ? ctx.get(directory)->path : ctx.param(path);
   if (p.empty()) throw Error("mocap.read_vicon: give `path` or connect `directory`");
-  const std::vector<std::string> names = ctx.param(bodies);
+  const std::vector<std::string> names = ctx.param(bodies), kinds = ctx.param(sections);
   MocapRecordings out;
   for (const auto& file : list_vicon_files(p)) {
     ctx.check_cancelled();
-    MocapRecording rec = read_vicon_csv(file, names);
+    MocapRecording rec = read_vicon_csv(file, names, kinds);
     for (RigidBodyTrack& body : rec.bodies) {
       const size_t filled = fill_gaps(body, rec.time, ctx.param(max_gap));
       const auto lost = static_cast<size_t>(std::count(body.valid.begin(), body.valid.end(), false));
@@ -31,7 +32,29 @@ void ReadVicon::run(Context& ctx) const {
   ctx.set(recordings, std::move(out));
 }
 
-void Align::run(Context& ctx) const { ctx.set(demonstrations, align_all(*ctx.get(glove), *ctx.get(mocap))); }
+void Align::run(Context& ctx) const {
+  const auto streams = ctx.get(glove);
+  MocapRecordings shifted = *ctx.get(mocap);
+  std::vector<ClockOffset> found;
+  if (ctx.param(sync) == "imu") {
+    ClockSyncOptions o;
+    o.body = ctx.param(sync_body), o.max_lag = ctx.param(max_lag), o.window = ctx.param(window), o.step = ctx.param(step);
+    o.min_correlation = ctx.param(min_correlation), o.min_residual_ratio = ctx.param(min_residual_ratio);
+    o.separation = ctx.param(separation), o.min_overlap = ctx.param(min_overlap);
+    found = synchronise(*streams, shifted, o);
+    for (const ClockOffset& c : found)
+      ctx.log().info("{}: mocap clock offset {:+.4f} s (correlation {:.4f}; side peak {:.3f} at {:+.3f} s, residual ratio "
+                     "{:.1f}; {} samples)", c.id, c.offset, c.correlation, c.side_peak, c.side_offset, c.residual_ratio, c.samples);
+  } else {
+    for (const GloveRecording& g : streams->recordings) {
+      ClockOffset unestimated;
+      unestimated.id = g.id;
+      found.push_back(unestimated);
+    }
+  }
+  ctx.set(demonstrations, align_all(*streams, shifted));
+  ctx.set(offsets, offsets_table(found));
+}
 
 void ObjectState::run(Context& ctx) const {
   const auto demos = ctx.get(demonstrations);
