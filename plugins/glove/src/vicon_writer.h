@@ -8,7 +8,8 @@
 //   ,,deg,deg,deg,mm,mm,mm,...            units
 //   1,0,...                               one row per frame; an occluded body's cells are empty
 //
-// plus <id>.vicon.json {"start_time": t} placing frame 1 on the glove's clock.
+// plus the simulator's ground truth <id>.vicon.json {"start_time": t}, the glove-clock time of
+// frame 1, which no reader uses (mocap.align estimates it from the data) and tests check against.
 #pragma once
 
 #include <pipe/vocab/mocap.h>

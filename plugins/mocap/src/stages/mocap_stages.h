@@ -24,7 +24,7 @@ struct ReadVicon : Stage {
               "clock (frame 1 at 0 s), and fills occlusion gaps up to max_gap by linear interpolation and slerp; "
               "longer gaps stay marked invalid.") {}
   Input<Path> directory = optional_input<Path>("directory", "A directory of recordings (overrides `path`).");
-  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .vicon.csv file or a directory of them.");
+  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .vicon.csv file or a directory of them.").existing();
   Param<std::vector<std::string>> bodies = param("bodies", std::vector<std::string>{"wrist", "bottle", "lid"},
                                                  "Rigid bodies to read; each must be in every file.");
   Param<std::vector<std::string>> sections =
