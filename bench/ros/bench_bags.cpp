@@ -1,5 +1,6 @@
-// Writing and reading glove recordings as bags: frames per second of a 40 Hz glove (one frame =
-// a glove_msgs/Glove and a 15-pose PoseArray), e.g. a 2-minute demonstration is 4800 frames.
+// Writing and reading glove recordings as bags in the glove driver's layout: frames per second of
+// a 40 Hz glove (one frame = an fsr_glove/glove and a 15-pose PoseArray, resampled onto one clock
+// when read), e.g. a 2-minute demonstration is 4800 frames.
 #include "glove_bag.h"
 
 #include <benchmark/benchmark.h>
@@ -19,8 +20,11 @@ GloveRecording recording(int frames) {
   GloveRecording r;
   r.id = "bench";
   r.time = Eigen::VectorXd::LinSpaced(frames, 0, 0.025 * (frames - 1));
-  r.voltages = Eigen::MatrixXd::NullaryExpr(frames, GloveLayout::kForceSensors, [&] { return 3.3 * u(rng); });
+  r.force_unit = ForceUnit::firmware;
+  r.voltages = Eigen::MatrixXd::NullaryExpr(frames, GloveLayout::kForceSensors, [&] { return 20 * u(rng); });
   r.quaternions = Eigen::MatrixXd::NullaryExpr(frames, 4 * GloveLayout::kImus, [&] { return u(rng); });
+  for (Eigen::Index k = 0; k < frames; ++k)
+    for (int i = 0; i < GloveLayout::kImus; ++i) r.quaternions.block<1, 4>(k, 4 * i).normalize();
   return r;
 }
 
@@ -45,7 +49,9 @@ void BM_ReadGloveBag(benchmark::State& state) {
     BagFile bag(file, rosbag::bagmode::Write);
     write_glove_bag(bag.get(), recording(static_cast<int>(state.range(0))), {});
   }
-  for (auto _ : state) benchmark::DoNotOptimize(read_glove_bag(file, {}));
+  GloveBagOptions options;
+  options.resampling.rate = 40;
+  for (auto _ : state) benchmark::DoNotOptimize(read_glove_bag(file, options));
   std::filesystem::remove(file);
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }

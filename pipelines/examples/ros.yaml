@@ -1,7 +1,10 @@
 # ROS 1 bags in place of the CSV files: the simulated demonstrator's glove and Vicon output and a
-# simulated Baxter trial are recorded as bags (ros.write_bag), read back with the ros readers and
-# used exactly as the CSV readers' output would be (mocap.align, object state, the robot's
-# action instances). Needs the ros plugin (plugins/ros/packages.txt); no master, no robot.
+# simulated Baxter trial are recorded as bags (ros.write_bag) laid out as the glove's driver,
+# vicon_bridge and the original recorder leave them, read back with the ros readers and used
+# exactly as the CSV readers' output would be (mocap.align, object state, the robot's action
+# instances). The glove driver publishes the firmware law's output, so the demonstrator's
+# voltages go through that law (and its wiring copy) before recording. Needs the ros plugin
+# (plugins/ros/packages.txt); no master, no robot.
 # Run: pipe run pipelines/examples/ros.yaml
 # To drive a real Baxter instead of the simulated world, add
 #   live: {use: ros.baxter, with: {master_uri: http://baxter.local:11311}}
@@ -25,9 +28,14 @@ stages:
     use: baxter.execute
     in: {robot: robot.robot, world: world.world}
     with: {bottle: compatibility/1, trials: 1, actions: [approach, push, twist, neutral, move, push, twist, pull]}
-  record_demos: {use: ros.write_bag, in: {streams: csv_glove.streams, mocap: csv_vicon.recordings}}
+  csv_forces:
+    use: glove.calibrate
+    in: {streams: csv_glove.streams}
+    with: {calibration: ../../../shared/data/openbottle/glove/calibration.yaml, firmware_quirk: true}
+  record_demos: {use: ros.write_bag, in: {streams: csv_forces.firmware_streams, mocap: csv_vicon.recordings}}
   record_robot: {use: ros.write_bag, in: {log: trial.log}, with: {robot_bag: bottle64_sim}}
-  glove: {use: ros.read_glove, in: {bags: record_demos.directory}}
+  # The simulator's glove rate (40 Hz); the driver's own bags are read at its IMU rate (default).
+  glove: {use: ros.read_glove, in: {bags: record_demos.directory}, with: {rate: 40}}
   vicon: {use: ros.read_vicon, in: {bags: record_demos.directory}, with: {bodies: [wrist, bottle, lid], max_gap: 0.1}}
   robot_samples: {use: ros.read_robot, in: {bags: record_robot.directory}}
   align: {use: mocap.align, in: {glove: glove.streams, mocap: vicon.recordings}}

@@ -38,17 +38,19 @@ if(NOT (roscpp_FOUND AND PIPE_ROSBAG_STORAGE_LIBRARY AND PIPE_ROSBAG_STORAGE_INC
   return()
 endif()
 
-# Messages of our own (the glove) and Baxter's, generated from msg/ by Debian's gencpp: the
-# headers carry the md5 sums a ROS peer checks, so nothing is serialised by hand.
+# The glove driver's and Baxter's messages (not in Debian) and tf2's TFMessage (Debian's
+# libtf2-msgs-dev would be one more package for one line), generated from msg/ by Debian's
+# gencpp: the headers carry the md5 sums a ROS peer checks, so nothing is serialised by hand.
 set(PIPE_ROS_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/msg_gen)
 set(_ros_iflags
-  -Iglove_msgs:${CMAKE_CURRENT_SOURCE_DIR}/msg/glove_msgs
+  -Ifsr_glove:${CMAKE_CURRENT_SOURCE_DIR}/msg/fsr_glove
   -Ibaxter_core_msgs:${CMAKE_CURRENT_SOURCE_DIR}/msg/baxter_core_msgs
+  -Itf2_msgs:${CMAKE_CURRENT_SOURCE_DIR}/msg/tf2_msgs
   -Istd_msgs:/usr/share/std_msgs/msg
   -Igeometry_msgs:/usr/share/geometry_msgs/msg)
 set(_ros_headers)
-foreach(_msg glove_msgs/Segment glove_msgs/Glove baxter_core_msgs/JointCommand baxter_core_msgs/EndEffectorCommand
-        baxter_core_msgs/EndpointState)
+foreach(_msg fsr_glove/glove_segment fsr_glove/glove baxter_core_msgs/JointCommand baxter_core_msgs/EndEffectorCommand
+        baxter_core_msgs/EndpointState tf2_msgs/TFMessage)
   get_filename_component(_pkg ${_msg} DIRECTORY)
   set(_out ${PIPE_ROS_GEN_DIR}/${_msg}.h)
   file(GLOB _pkg_msgs ${CMAKE_CURRENT_SOURCE_DIR}/msg/${_pkg}/*.msg)
@@ -63,6 +65,7 @@ add_custom_target(pipe_ros_messages DEPENDS ${_ros_headers})
 
 add_library(pipe_ros_lib STATIC
   src/bag_io.cpp
+  src/resample.cpp
   src/glove_bag.cpp
   src/vicon_bag.cpp
   src/robot_bag.cpp
@@ -79,7 +82,9 @@ set(ROS_STAGES stages/bag_stages.cpp stages/backend_stage.cpp)
 pipe_add_plugin(ros SOURCES stages/plugin.cpp ${ROS_STAGES} LIBRARIES pipe_ros_lib)
 
 if(PIPE_BUILD_TESTS)
-  pipe_add_test(test_ros_bags SOURCES tests/test_bags.cpp tests/ros_master.cpp ${ROS_STAGES} LIBRARIES pipe_ros_lib pipe::testing)
+  # Bags of our writer, of Python's rosbag in the drivers' layouts (tests/driver_bag.py), resampling.
+  pipe_add_test(test_ros_bags SOURCES tests/test_bags.cpp tests/test_driver_bags.cpp tests/test_resample.cpp
+    tests/ros_master.cpp ${ROS_STAGES} LIBRARIES pipe_ros_lib pipe::testing)
   # The robot the integration test drives: a node that follows the joint commands.
   add_executable(pipe_ros_fake_baxter tests/fake_baxter.cpp)
   target_link_libraries(pipe_ros_fake_baxter PRIVATE pipe_ros_lib)
@@ -98,6 +103,15 @@ if(PIPE_BUILD_TESTS)
   foreach(_plugin glove mocap baxter)
     if(TARGET pipe_plugin_${_plugin})
       add_dependencies(test_ros_example pipe_plugin_${_plugin})
+    endif()
+  endforeach()
+  # Issue 17's acceptance: mirroring-bags.yaml and compatibility-bags.yaml on driver-style bags.
+  pipe_add_test(test_ros_pipelines SOURCES tests/test_bag_pipelines.cpp tests/ros_master.cpp LIBRARIES pipe_ros_lib)
+  target_include_directories(test_ros_pipelines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  add_dependencies(test_ros_pipelines pipe_cli pipe_plugin_ros)
+  foreach(_plugin glove mocap baxter cluster qlearn grammar fem nn)
+    if(TARGET pipe_plugin_${_plugin})
+      add_dependencies(test_ros_pipelines pipe_plugin_${_plugin})
     endif()
   endforeach()
   target_compile_definitions(test_ros_executor PRIVATE

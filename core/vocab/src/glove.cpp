@@ -11,6 +11,15 @@ GloveStreams::~GloveStreams() = default;
 HandForces::~HandForces() = default;
 HandPoses::~HandPoses() = default;
 
+const char* to_string(ForceUnit unit) { return unit == ForceUnit::firmware ? "firmware" : "V"; }
+
+ForceUnit parse_force_unit(const std::string& text, const std::string& where) {
+  if (text == "V") return ForceUnit::volts;
+  if (text == "firmware") return ForceUnit::firmware;
+  throw Error(fmt::format("{}: force unit '{}' is neither 'V' (volts) nor 'firmware' (the firmware law's output)", where,
+                          text));
+}
+
 namespace vocab_io {
 
 nlohmann::json write_glove_recording(const std::filesystem::path& dir, const std::string& prefix, const GloveRecording& r) {
@@ -19,7 +28,7 @@ nlohmann::json write_glove_recording(const std::filesystem::path& dir, const std
   io::write_npy(dir / (prefix + "_voltages.npy"), r.voltages);
   nlohmann::json segments = nlohmann::json::array();
   for (const ActionSegment& s : r.segments) segments.push_back({s.action, s.t_begin, s.t_end});
-  return {{"id", r.id}, {"prefix", prefix}, {"info", r.info}, {"segments", segments}};
+  return {{"id", r.id}, {"prefix", prefix}, {"info", r.info}, {"force_unit", to_string(r.force_unit)}, {"segments", segments}};
 }
 
 GloveRecording read_glove_recording(const std::filesystem::path& dir, const nlohmann::json& e) {
@@ -30,6 +39,8 @@ GloveRecording read_glove_recording(const std::filesystem::path& dir, const nloh
   r.time = io::read_npy(dir / (prefix + "_time.npy")).col(0);
   r.quaternions = io::read_npy(dir / (prefix + "_quaternions.npy"));
   r.voltages = io::read_npy(dir / (prefix + "_voltages.npy"));
+  // Saved before recordings carried their unit: every source then logged volts.
+  r.force_unit = parse_force_unit(e.value("force_unit", "V"), fmt::format("{}: recording '{}'", dir.string(), r.id));
   for (const auto& s : e.value("segments", nlohmann::json::array()))
     r.segments.push_back({s.at(0).get<std::string>(), s.at(1).get<double>(), s.at(2).get<double>()});
   if (r.quaternions.rows() != r.time.size() || r.voltages.rows() != r.time.size())
@@ -125,8 +136,10 @@ ValuePtr read_poses(const std::filesystem::path& dir, int) {
 }
 
 void register_glove_types(Registry& r) {
-  r.value_type<GloveStreams>("Raw tactile-glove recordings: time, 15 IMU quaternions, 26 Velostat voltages.",
-                             Codec{1, 1, "", write_streams, read_streams});
+  // Version 2 adds each recording's force unit (version 1: volts).
+  r.value_type<GloveStreams>("Raw tactile-glove recordings: time, 15 IMU quaternions, 26 Velostat readings (volts, or "
+                             "the firmware law's output from the glove's ROS driver).",
+                             Codec{2, 1, "", write_streams, read_streams});
   r.value_type<HandForces>("Calibrated Velostat forces, frames x 26 newtons per recording.",
                            Codec{1, 1, "", write_forces, read_forces});
   r.value_type<HandPoses>("Hand poses in the wrist frame: joint angles, link poses, force-sensor positions and normals.",

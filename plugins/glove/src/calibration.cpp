@@ -180,6 +180,27 @@ Eigen::MatrixXd calibrate(const Eigen::MatrixXd& volts, const GloveCalibration& 
 }
 
 namespace {
+Eigen::MatrixXd scale_firmware(const Eigen::MatrixXd& m, const GloveCalibration& calibration, bool to_newtons) {
+  if (m.cols() != GloveLayout::kForceSensors)
+    throw Error(fmt::format("firmware forces: {} columns, expected {}", m.cols(), GloveLayout::kForceSensors));
+  Eigen::MatrixXd out(m.rows(), m.cols());
+  for (Eigen::Index s = 0; s < m.cols(); ++s) {
+    const double k = calibration.sensor_law(static_cast<size_t>(s), Law::Exponential).newtons_per_unit;
+    out.col(s) = to_newtons ? Eigen::VectorXd(m.col(s) * k) : Eigen::VectorXd(m.col(s) / k);
+  }
+  return out;
+}
+}  // namespace
+
+Eigen::MatrixXd firmware_to_newtons(const Eigen::MatrixXd& firmware, const GloveCalibration& calibration) {
+  return scale_firmware(firmware, calibration, true);
+}
+
+Eigen::MatrixXd newtons_to_firmware(const Eigen::MatrixXd& newtons, const GloveCalibration& calibration) {
+  return scale_firmware(newtons, calibration, false);
+}
+
+namespace {
 
 struct Goodness {
   double r_squared, rmse;

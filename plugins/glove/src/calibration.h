@@ -64,6 +64,11 @@ GloveCalibration load_calibration(const std::filesystem::path& file);
 Eigen::MatrixXd calibrate(const Eigen::MatrixXd& volts, const GloveCalibration& calibration, Law law,
                           bool firmware_quirk);
 
+// The firmware law's own output (what the glove's ROS driver publishes) to newtons and back, per
+// sensor by the factor calibrate() applies to that law (SensorLaw::newtons_per_unit).
+Eigen::MatrixXd firmware_to_newtons(const Eigen::MatrixXd& firmware, const GloveCalibration& calibration);
+Eigen::MatrixXd newtons_to_firmware(const Eigen::MatrixXd& newtons, const GloveCalibration& calibration);
+
 // Where a recording's readings leave the range `law` was fitted on: per sensor, how many frames
 // read a positive force below fitted_min or above fitted_max, and the first of them.
 struct OutsideFit {

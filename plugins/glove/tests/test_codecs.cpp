@@ -41,6 +41,37 @@ TEST(GloveCodecs, StreamsRoundTripEveryRecording) {
   }
 }
 
+TEST(GloveCodecs, StreamsKeepTheirForceUnitAndOlderOnesReadAsVolts) {
+  pipeline::GloveStreams streams;
+  for (const auto unit : {pipeline::ForceUnit::firmware, pipeline::ForceUnit::volts}) {
+    pipeline::GloveRecording r;
+    r.id = pipeline::to_string(unit);
+    r.time = Eigen::VectorXd::LinSpaced(3, 0.0, 1.0);
+    r.quaternions = random(3, 60);
+    r.voltages = random(3, 26);
+    r.force_unit = unit;
+    streams.recordings.push_back(r);
+  }
+  const pipe_test::TempDir dir;
+  const auto back = pipeline::testing::round_trip(streams, dir / "now");
+  EXPECT_EQ(back->recordings.at(0).force_unit, pipeline::ForceUnit::firmware);
+  EXPECT_EQ(back->recordings.at(1).force_unit, pipeline::ForceUnit::volts);
+
+  // An entry saved before recordings carried a unit (no "force_unit") holds volts; a unit that is
+  // neither is an error naming the recording.
+  nlohmann::json entry = pipeline::vocab_io::write_glove_recording(dir.path(), "old", streams.recordings[0]);
+  EXPECT_EQ(entry.at("force_unit"), "firmware");
+  entry.erase("force_unit");
+  EXPECT_EQ(pipeline::vocab_io::read_glove_recording(dir.path(), entry).force_unit, pipeline::ForceUnit::volts);
+  entry["force_unit"] = "kg";
+  try {
+    pipeline::vocab_io::read_glove_recording(dir.path(), entry);
+    ADD_FAILURE() << "a unit 'kg' was accepted";
+  } catch (const pipeline::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("recording 'firmware': force unit 'kg' is neither"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GloveCodecs, PosesRoundTripEveryRecording) {
   pipeline::HandPoses poses;
   for (int i = 0; i < 2; ++i) {

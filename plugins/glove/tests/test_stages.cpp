@@ -92,6 +92,51 @@ TEST(GloveStages, SimulateWritesWhatReadStreamReadsAndHandPoseStartsFlat) {
                pipeline::Error);
 }
 
+TEST(GloveStages, CalibrateDoesNotApplyTheFirmwareLawTwice) {
+  // The glove driver's bags hold the firmware law's output already (ros.read_glove marks them):
+  // 544 in the law's unit (grams-force) is 5.33 N, not the law applied to 544 "volts".
+  auto streams = std::make_shared<pipeline::GloveStreams>();
+  pipeline::GloveRecording r;
+  r.id = "driver_bag";
+  r.time = Eigen::VectorXd::LinSpaced(3, 0.0, 0.04);
+  r.quaternions = Eigen::MatrixXd::Zero(3, 60);
+  r.voltages = Eigen::MatrixXd::Constant(3, 26, 544.0);
+  r.force_unit = pipeline::ForceUnit::firmware;
+  streams->recordings = {r};
+  Calibrate cal;
+  const auto c = testing_::run_stage(cal, {{"streams", {streams}}},
+                                     {{"calibration", data("glove/calibration.yaml")}, {"firmware_quirk", true}});
+  const auto forces = c.get<pipeline::HandForces>("forces");
+  EXPECT_EQ(forces->law, "exponential");
+  EXPECT_LT((forces->recordings.at(0).force.array() - 544.0 * 9.80665 / 1000).abs().maxCoeff(), 1e-12);
+  EXPECT_EQ(forces->recordings.at(0).time, r.time);
+  EXPECT_EQ(c.get<pipeline::GloveStreams>("firmware_streams")->recordings.at(0).voltages, r.voltages);
+
+  auto volts = std::make_shared<pipeline::GloveStreams>(*streams);
+  volts->recordings[0].force_unit = pipeline::ForceUnit::volts;
+  volts->recordings[0].voltages.setConstant(2.0);
+  const auto v = testing_::run_stage(cal, {{"streams", {volts}}},
+                                     {{"calibration", data("glove/calibration.yaml")}, {"firmware_quirk", true}});
+  // What the driver would publish for these volts, read back through this stage, is what the
+  // stage makes of the volts themselves.
+  const auto published = v.get<pipeline::GloveStreams>("firmware_streams");
+  EXPECT_EQ(published->recordings.at(0).force_unit, pipeline::ForceUnit::firmware);
+  const auto again = testing_::run_stage(cal, {{"streams", {published}}}, {{"calibration", data("glove/calibration.yaml")}});
+  const Eigen::MatrixXd& direct = v.get<pipeline::HandForces>("forces")->recordings.at(0).force;
+  EXPECT_GT(direct.maxCoeff(), 1.0);
+  EXPECT_LT((again.get<pipeline::HandForces>("forces")->recordings.at(0).force - direct).cwiseAbs().maxCoeff(), 1e-9);
+
+  for (const char* law : {"logarithmic", "power"}) {
+    try {
+      testing_::run_stage(cal, {{"streams", {streams}}}, {{"calibration", data("glove/calibration.yaml")}, {"law", law}});
+      ADD_FAILURE() << "the firmware law's output calibrated again with the " << law << " law";
+    } catch (const pipeline::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("recording 'driver_bag' is already calibrated"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(law), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(GloveStages, BadStreamsAreErrorsNamingLineAndColumn) {
   pipe_test::TempDir dir;
   Simulate sim;

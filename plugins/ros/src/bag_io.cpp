@@ -76,7 +76,11 @@ ros::Time to_stamp(double seconds, double origin, const std::string& where) {
   return ros::Time(t);
 }
 
-double to_seconds(const ros::Time& stamp, double origin) { return stamp.toSec() - origin; }
+double to_seconds(const ros::Time& stamp, double origin) {
+  // Whole seconds apart from the fraction: a stamp near 1.5e9 s as one double keeps only 0.2 us.
+  const double whole = std::floor(origin);
+  return (static_cast<double>(stamp.sec) - whole) + (static_cast<double>(stamp.nsec) * 1e-9 - (origin - whole));
+}
 
 ros::Time record_time(const ros::Time& stamp) { return std::max(stamp, ros::TIME_MIN); }
 

@@ -1,6 +1,7 @@
 #include "vicon_bag.h"
 
 #include <geometry_msgs/TransformStamped.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <Eigen/Geometry>
 
@@ -25,48 +26,113 @@ std::string vicon_body(const std::string& prefix, const std::string& topic) {
   return subject == segment ? subject : subject + ":" + segment;
 }
 
-MocapRecording read_vicon_bag(const std::filesystem::path& file, const ViconBagOptions& o) {
-  BagReader bag(file);
-  std::vector<std::string> bodies = o.bodies;
-  if (bodies.empty()) {
-    for (const auto& [topic, type] : bag.topics())
-      if (type == "geometry_msgs/TransformStamped" && !vicon_body(o.prefix, topic).empty())
-        bodies.push_back(vicon_body(o.prefix, topic));
-    if (bodies.empty())
-      throw Error(fmt::format("{}: no geometry_msgs/TransformStamped topics under '{}'", file.string(), o.prefix));
-  }
+ViconSource parse_vicon_source(const std::string& name) {
+  if (name == "auto") return ViconSource::automatic;
+  if (name == "topics") return ViconSource::topics;
+  if (name == "tf") return ViconSource::tf;
+  throw Error(fmt::format("unknown Vicon source '{}' (expected auto, topics or tf)", name));
+}
+
+namespace {
+
+using Pose = std::pair<Eigen::Vector3d, Eigen::Vector4d>;
+using BodySamples = std::vector<std::pair<std::string, std::map<ros::Time, Pose>>>;  // per body: stamp -> pose
+
+Pose pose_of(const geometry_msgs::Transform& m) {
+  const auto& t = m.translation;
+  const auto& q = m.rotation;
+  return {Eigen::Vector3d(t.x, t.y, t.z), Eigen::Vector4d(q.w, q.x, q.y, q.z)};
+}
+
+std::vector<std::string> body_topics_under(const BagReader& bag, const std::string& prefix) {
+  std::vector<std::string> bodies;
+  for (const auto& [topic, type] : bag.topics())
+    if (type == "geometry_msgs/TransformStamped" && !vicon_body(prefix, topic).empty()) bodies.push_back(vicon_body(prefix, topic));
+  return bodies;
+}
+
+BodySamples from_topics(BagReader& bag, const ViconBagOptions& o) {
+  std::vector<std::string> bodies = o.bodies.empty() ? body_topics_under(bag, o.prefix) : o.bodies;
+  if (bodies.empty())
+    throw Error(fmt::format("{}: no geometry_msgs/TransformStamped topics under '{}'{}", bag.file().string(), o.prefix,
+                            o.source == ViconSource::automatic ? fmt::format(" and no '{}' topic", o.tf_topic) : ""));
   std::vector<std::string> topics;
   for (const auto& b : bodies) topics.push_back(vicon_topic(o.prefix, b));
   bag.require(topics);
-
-  using Pose = std::pair<Eigen::Vector3d, Eigen::Vector4d>;
-  std::vector<std::map<ros::Time, Pose>> samples(bodies.size());
-  std::set<ros::Time> stamps;
+  BodySamples samples;
   for (size_t b = 0; b < bodies.size(); ++b) {
+    samples.emplace_back(bodies[b], std::map<ros::Time, Pose>{});
     bag.each<geometry_msgs::TransformStamped>(topics[b], [&](const geometry_msgs::TransformStamped& m, const ros::Time&) {
-      const auto& t = m.transform.translation;
-      const auto& q = m.transform.rotation;
-      samples[b][m.header.stamp] = {Eigen::Vector3d(t.x, t.y, t.z), Eigen::Vector4d(q.w, q.x, q.y, q.z)};
-      stamps.insert(m.header.stamp);
+      samples.back().second[m.header.stamp] = pose_of(m.transform);
     });
   }
+  return samples;
+}
+
+BodySamples from_tf(BagReader& bag, const ViconBagOptions& o) {
+  bag.require({o.tf_topic});
+  std::map<std::string, std::map<ros::Time, Pose>> found;
+  std::set<std::string> other_frames;
+  bag.each<tf2_msgs::TFMessage>(o.tf_topic, [&](const tf2_msgs::TFMessage& m, const ros::Time&) {
+    for (const geometry_msgs::TransformStamped& t : m.transforms) {
+      // tf2 frame ids carry no leading slash; tf1 publishers often wrote one.
+      const std::string child = t.child_frame_id.rfind('/', 0) == 0 ? t.child_frame_id.substr(1) : t.child_frame_id;
+      const std::string body = vicon_body(o.prefix, "/" + child);
+      if (body.empty()) {
+        other_frames.insert(child);
+        continue;
+      }
+      if (!o.bodies.empty() && std::find(o.bodies.begin(), o.bodies.end(), body) == o.bodies.end()) continue;
+      found[body][t.header.stamp] = pose_of(t.transform);
+    }
+  });
+  std::vector<std::string> bodies = o.bodies, missing;
+  if (bodies.empty())
+    for (const auto& [body, poses] : found) bodies.push_back(body);
+  for (const auto& b : bodies)
+    if (!found.count(b)) missing.push_back("'" + vicon_topic(o.prefix, b).substr(1) + "'");
+  if (bodies.empty() || !missing.empty()) {
+    std::vector<std::string> have;
+    for (const auto& [body, poses] : found) have.push_back("'" + vicon_topic(o.prefix, body).substr(1) + "'");
+    for (const auto& f : other_frames) have.push_back("'" + f + "'");
+    throw Error(fmt::format("{}: topic '{}' has no transform to {}; its child frames are {}", bag.file().string(), o.tf_topic,
+                            missing.empty() ? fmt::format("a frame under '{}/'", o.prefix.substr(1)) : fmt::format("{}", fmt::join(missing, ", ")),
+                            have.empty() ? std::string("none") : fmt::format("{}", fmt::join(have, ", "))));
+  }
+  BodySamples samples;
+  for (const auto& b : bodies) samples.emplace_back(b, std::move(found[b]));
+  return samples;
+}
+
+}  // namespace
+
+MocapRecording read_vicon_bag(const std::filesystem::path& file, const ViconBagOptions& o) {
+  BagReader bag(file);
+  ViconSource source = o.source;
+  if (source == ViconSource::automatic)
+    source = !body_topics_under(bag, o.prefix).empty() || !bag.has(o.tf_topic) ? ViconSource::topics : ViconSource::tf;
+  const BodySamples samples = source == ViconSource::topics ? from_topics(bag, o) : from_tf(bag, o);
+
+  std::set<ros::Time> stamps;
+  for (const auto& [body, poses] : samples)
+    for (const auto& [stamp, pose] : poses) stamps.insert(stamp);
   MocapRecording r;
   r.id = file.stem().string();
   const auto n = static_cast<Eigen::Index>(stamps.size());
   r.time.resize(n);
   Eigen::Index k = 0;
   for (const ros::Time& s : stamps) r.time(k++) = to_seconds(s, o.time_origin);
-  for (size_t b = 0; b < bodies.size(); ++b) {
+  for (const auto& [body, poses] : samples) {
     RigidBodyTrack track;
-    track.name = bodies[b];
+    track.name = body;
     track.position = Eigen::MatrixX3d::Zero(n, 3);
     track.orientation = Eigen::MatrixX4d::Zero(n, 4);
     track.orientation.col(0).setOnes();
     track.valid.assign(static_cast<size_t>(n), false);
     k = 0;
     for (const ros::Time& s : stamps) {
-      auto it = samples[b].find(s);
-      if (it != samples[b].end()) {
+      auto it = poses.find(s);
+      if (it != poses.end()) {
         track.position.row(k) = it->second.first.transpose();
         track.orientation.row(k) = it->second.second.transpose();
         track.valid[static_cast<size_t>(k)] = true;

@@ -4,6 +4,7 @@
 #include "robot_bag.h"
 #include "vicon_bag.h"
 
+#include <algorithm>
 #include <map>
 #include <functional>
 #include <set>
@@ -18,40 +19,73 @@ std::vector<std::filesystem::path> BagReaderStage::files(const Context& ctx) con
 
 ReadGlove::ReadGlove()
     : BagReaderStage("ros.read_glove",
-                     "Reads tactile-glove recordings from ROS 1 bags, one recording per bag: per frame the glove message "
-                     "(glove_msgs/Glove: 9 segments of float32[4], the 26 Velostat readings in volts: fingers thumb..pinky "
-                     "proximal, distal; then the palm rows) paired by stamp with the IMU orientations "
-                     "(geometry_msgs/PoseArray of the 15 links); the segmentation from the status topic and the header "
-                     "from the info topic when the bag has them. The same GloveStreams as glove.read_stream.") {}
+                     "Reads tactile-glove recordings from ROS 1 bags as the glove's driver leaves them, one recording per "
+                     "bag: the forces (fsr_glove/glove: 9 segments of float32[4], the 26 sensors through the firmware law, "
+                     "marked so that glove.calibrate does not apply it again) and the 15 IMU orientations (an unstamped geometry_msgs/PoseArray, or one sensor_msgs/Imu "
+                     "topic per IMU), two unsynchronised streams resampled onto one clock; the segmentation from the status "
+                     "topic and the header from the info topic when the bag has them. The same GloveStreams as "
+                     "glove.read_stream.") {}
 
 void ReadGlove::run(Context& ctx) const {
   GloveBagOptions o;
-  o.topics = {ctx.param(force_topic), ctx.param(imu_topic), ctx.param(status_topic), ctx.param(info_topic)};
+  o.topics.force = ctx.param(force_topic);
+  o.topics.imu = ctx.param(imu_topic);
+  o.topics.imus = ctx.param(imu_topics);
+  o.topics.status = ctx.param(status_topic);
+  o.topics.info = ctx.param(info_topic);
   o.time_origin = ctx.param(time_origin);
-  o.pair_tolerance = ctx.param(pair_tolerance);
+  o.clock = parse_bag_clock(ctx.param(clock));
+  o.resampling = {ctx.param(rate), parse_interpolation(ctx.param(method)), ctx.param(max_gap)};
   GloveStreams out;
+  std::vector<std::string> ids;
+  std::vector<double> frames, dropped, force_rate, imu_rate, skew_mean, skew_max;
   for (const auto& file : files(ctx)) {
     ctx.check_cancelled();
     GloveBagRead r = read_glove_bag(file, o);
-    if (r.unpaired > 0)
-      ctx.log().warn("{}: {} glove frames without an IMU frame within {} s were dropped", file.string(), r.unpaired,
-                     o.pair_tolerance);
+    const ResampleReport& q = r.resampling;
+    // Per-IMU topics: the slowest of them.
+    const double imu = *std::min_element(q.input_rate.begin() + 1, q.input_rate.end());
+    ctx.log().info("{}: {} frames at {} Hz from forces at {:.1f} Hz and orientations at {:.1f} Hz; skew mean {:.1f} ms, "
+                   "max {:.1f} ms",
+                   file.filename().string(), r.recording.time.size(), o.resampling.rate, q.input_rate[0], imu,
+                   1e3 * q.skew_mean, 1e3 * q.skew_max);
+    if (q.dropped > 0)
+      ctx.log().warn("{}: {} of {} ticks fell into gaps longer than {} s and were dropped", file.string(), q.dropped, q.ticks,
+                     o.resampling.max_gap);
+    ids.push_back(r.recording.id);
+    frames.push_back(static_cast<double>(r.recording.time.size()));
+    dropped.push_back(static_cast<double>(q.dropped));
+    force_rate.push_back(q.input_rate[0]);
+    imu_rate.push_back(imu);
+    skew_mean.push_back(q.skew_mean);
+    skew_max.push_back(q.skew_max);
     out.recordings.push_back(std::move(r.recording));
   }
   ctx.log().info("{} glove recordings", out.recordings.size());
+  Table t;
+  t.add("recording", ids)
+      .add("frames", frames)
+      .add("dropped", dropped)
+      .add("force_rate", force_rate)
+      .add("imu_rate", imu_rate)
+      .add("skew_mean", skew_mean)
+      .add("skew_max", skew_max);
   ctx.set(streams, std::move(out));
+  ctx.set(resampling, std::move(t));
 }
 
 ReadVicon::ReadVicon()
     : BagReaderStage("ros.read_vicon",
                      "Reads Vicon rigid bodies from ROS 1 bags as vicon_bridge publishes them (geometry_msgs/"
-                     "TransformStamped on <prefix>/<subject>/<segment>, nothing while occluded), one recording per bag; "
-                     "the frames are the union of the bodies' stamps, occlusions up to max_gap are filled by lerp and "
-                     "slerp. The same MocapRecordings as mocap.read_vicon.") {}
+                     "TransformStamped on <prefix>/<subject>/<segment>, nothing while occluded; or the same transforms "
+                     "broadcast on tf), one recording per bag; the frames are the union of the bodies' stamps, occlusions "
+                     "up to max_gap are filled by lerp and slerp. The same MocapRecordings as mocap.read_vicon.") {}
 
 void ReadVicon::run(Context& ctx) const {
   ViconBagOptions o;
   o.prefix = ctx.param(prefix);
+  o.tf_topic = ctx.param(tf_topic);
+  o.source = parse_vicon_source(ctx.param(source));
   o.bodies = ctx.param(bodies);
   o.time_origin = ctx.param(time_origin);
   o.max_gap = ctx.param(max_gap);
@@ -119,8 +153,8 @@ void ReadJoints::run(Context& ctx) const {
 WriteBag::WriteBag()
     : Stage("ros.write_bag",
             "Writes recordings as ROS 1 bags that rosbag and the ros.read_* stages open: glove streams and Vicon "
-            "recordings into <id>.bag (the glove's and vicon_bridge's messages, as ros.read_glove and ros.read_vicon "
-            "read them), a robot log into <trial>.bag (wrench as geometry_msgs/WrenchStamped, gripper reading as a "
+            "recordings into <id>.bag (as the glove's driver and vicon_bridge publish them: forces through the firmware "
+            "law, unstamped orientations, one topic per body), a robot log into <trial>.bag (wrench as geometry_msgs/WrenchStamped, gripper reading as a "
             "joint state, labels on /execution_status) and a joint trajectory as joint states into <robot_bag>.bag. "
             "Default topics are the readers' defaults.") {}
 

@@ -23,13 +23,28 @@ struct BagReaderStage : Stage {
 struct ReadGlove : BagReaderStage {
   ReadGlove();
   Output<GloveStreams> streams = output<GloveStreams>("streams", "One recording per bag (id = file name), in name order.");
-  Param<std::string> force_topic = param("force_topic", "/glove/force", "glove_msgs/Glove: the 26 Velostat readings (V) per frame.");
-  Param<std::string> imu_topic = param("imu_topic", "/glove/imu", "geometry_msgs/PoseArray: the 15 IMU orientations per frame.");
+  Output<Table> resampling = output<Table>(
+      "resampling", "Per recording: frames, ticks dropped in gaps, the input rates and the skew of the frames (s).");
+  Param<std::string> force_topic =
+      param("force_topic", "/force_msg", "fsr_glove/glove (the glove driver's): the 26 sensors through the firmware law.");
+  Param<std::string> imu_topic = param("imu_topic", "/tac_glove_imutracker_raw",
+                                       "geometry_msgs/PoseArray (the driver's IMU tracker): the 15 IMU orientations.");
+  Param<std::vector<std::string>> imu_topics =
+      param("imu_topics", std::vector<std::string>{},
+            "sensor_msgs/Imu, one topic per IMU in hand.yaml's order (15), for other IMU drivers; replaces imu_topic.");
   Param<std::string> status_topic =
       param("status_topic", "/execution_status", "std_msgs/String: ground-truth segmentation (optional topic).");
   Param<std::string> info_topic = param("info_topic", "/pipe/recording_info", "std_msgs/String: recording header as JSON (optional topic).");
-  Param<double> pair_tolerance =
-      param("pair_tolerance", 0.005, "Largest stamp difference between a force frame and its IMU frame.").range(0, 1).unit("s");
+  Param<std::string> clock = param("clock", "receive",
+                                   "Message times: the bag's receive times (one clock for all topics; the driver's IMU "
+                                   "tracker leaves its header unset) or the header stamps.")
+                                 .choices({"receive", "header"});
+  // The driver's IMU loop runs every 20 ms: the slower of its two streams.
+  Param<double> rate = param("rate", 50.0, "Rate of the common clock the streams are resampled onto.").range(0.1, 10000).unit("Hz");
+  Param<std::string> method =
+      param("method", "linear", "Resampling: linear (slerp for orientations) or the nearest sample.").choices({"linear", "nearest"});
+  Param<double> max_gap =
+      param("max_gap", 0.1, "Ticks inside a longer gap between two messages of a topic are dropped.").range(0, 60).unit("s");
   void run(Context& ctx) const override;
 };
 
@@ -37,6 +52,12 @@ struct ReadVicon : BagReaderStage {
   ReadVicon();
   Output<MocapRecordings> recordings = output<MocapRecordings>("recordings", "One recording per bag (id = file name).");
   Param<std::string> prefix = param("prefix", "/vicon", "Topic prefix of vicon_bridge: <prefix>/<subject>/<segment>.");
+  Param<std::string> tf_topic =
+      param("tf_topic", "/tf", "tf2_msgs/TFMessage where vicon_bridge broadcasts the bodies (child frames <prefix>/...).");
+  Param<std::string> source = param("source", "auto",
+                                    "Poses from the per-body topics, from tf, or auto: the topics when the bag has any "
+                                    "under the prefix, else tf.")
+                                  .choices({"auto", "topics", "tf"});
   Param<std::vector<std::string>> bodies = param(
       "bodies", std::vector<std::string>{}, "Bodies to read ('Subject:Segment' or a name for /vicon/name/name); empty: all.");
   Param<double> max_gap = param("max_gap", 0.1, "Longest occlusion filled by lerp and slerp (0: none).").range(0, 10).unit("s");
@@ -70,7 +91,8 @@ struct ReadJoints : BagReaderStage {
 
 struct WriteBag : Stage {
   WriteBag();
-  Input<GloveStreams> streams = optional_input<GloveStreams>("streams", "Glove recordings: into <id>.bag.");
+  Input<GloveStreams> streams = optional_input<GloveStreams>(
+      "streams", "Glove recordings through the firmware law (glove.calibrate's firmware_streams): into <id>.bag.");
   Input<MocapRecordings> mocap = optional_input<MocapRecordings>("mocap", "Vicon recordings: into <id>.bag, beside the glove.");
   Input<Table> log = optional_input<Table>("log", "A robot log (baxter.execute's `log`, or ros.read_robot's): into <trial>.bag.");
   Input<JointTrajectory> trajectory = optional_input<JointTrajectory>("trajectory", "Arm joints: into <robot_bag>.bag.");

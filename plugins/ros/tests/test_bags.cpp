@@ -12,9 +12,11 @@
 #include <baxter_core_msgs/EndEffectorCommand.h>
 #include <baxter_core_msgs/EndpointState.h>
 #include <baxter_core_msgs/JointCommand.h>
-#include <glove_msgs/Glove.h>
+#include <fsr_glove/glove.h>
+#include <geometry_msgs/PoseArray.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -46,16 +48,18 @@ std::string error_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
+// A recording as the glove driver's bags hold it: the firmware law's output, at 40 Hz (the simulator's rate).
 GloveRecording glove_recording(const std::string& id, int frames, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 3.3), n(-1, 1);
+  std::uniform_real_distribution<double> u(0.0, 12.0), n(-1, 1);
   GloveRecording r;
   r.id = id;
   r.info = {{"bottle", "bottle2"}, {"strategy", "pinch"}};
+  r.force_unit = ForceUnit::firmware;
   r.time.resize(frames);
   r.voltages.resize(frames, GloveLayout::kForceSensors);
   r.quaternions.resize(frames, 4 * GloveLayout::kImus);
   for (int k = 0; k < frames; ++k) {
-    r.time(k) = 0.025 * k + 1e-4 * u(rng);  // 40 Hz with jitter, from 0 s
+    r.time(k) = 0.025 * k;
     for (int s = 0; s < GloveLayout::kForceSensors; ++s) r.voltages(k, s) = u(rng);
     for (int i = 0; i < GloveLayout::kImus; ++i) {
       Eigen::Vector4d q(n(rng), n(rng), n(rng), n(rng));
@@ -65,6 +69,25 @@ GloveRecording glove_recording(const std::string& id, int frames, std::mt19937_6
   const double end = r.time(frames - 1);  // two adjoining actions, a pause, one to the end
   r.segments = {{"approach", 0.0, 0.4 * end}, {"grasp_right", 0.4 * end, 0.7 * end}, {"twist", 0.8 * end, end}};
   return r;
+}
+
+// Read back at the rate written, nearest sample: every frame as it went in.
+const nlohmann::json kSameClock = {{"rate", 40.0}, {"method", "nearest"}};
+
+void expect_same_recording(const GloveRecording& a, const GloveRecording& b) {
+  EXPECT_EQ(b.id, a.id);
+  EXPECT_EQ(b.info, a.info);
+  EXPECT_EQ(b.force_unit, ForceUnit::firmware);
+  ASSERT_EQ(b.time.size(), a.time.size());
+  EXPECT_LT((b.time - a.time).cwiseAbs().maxCoeff(), 2e-9);                  // nanosecond receive times
+  EXPECT_LT((b.quaternions - a.quaternions).cwiseAbs().maxCoeff(), 1e-15);   // float64 on the wire
+  EXPECT_LT((b.voltages - a.voltages).cwiseAbs().maxCoeff(), 12 * 6e-8);     // float32 on the wire
+  ASSERT_EQ(b.segments.size(), a.segments.size());
+  for (size_t s = 0; s < a.segments.size(); ++s) {
+    EXPECT_EQ(b.segments[s].action, a.segments[s].action);
+    EXPECT_NEAR(b.segments[s].t_begin, a.segments[s].t_begin, 2e-9);
+    EXPECT_NEAR(b.segments[s].t_end, a.segments[s].t_end, 2e-9);
+  }
 }
 
 MocapRecording mocap_recording(const std::string& id, int frames) {
@@ -117,53 +140,46 @@ std::filesystem::path write_bags(const testing::Inputs& inputs, const std::files
   return run_stage(writer, inputs, params).get<Path>("directory")->path;
 }
 
-TEST(RosBags, GloveStreamsRoundTrip) {
+TEST(RosBags, GloveStreamsRoundTripInTheDriversLayout) {
   pipe_test::TempDir tmp;
   std::mt19937_64 rng(3);
   auto in = std::make_shared<GloveStreams>();
   in->recordings = {glove_recording("demo_a", 60, rng), glove_recording("demo_b", 7, rng)};
   const auto dir = write_bags({{"streams", {in}}}, tmp.path());
   ASSERT_TRUE(std::filesystem::exists(dir / "demo_a.bag"));
-  ReadGlove reader;
-  auto out = run_stage(reader, {{"bags", {std::make_shared<Path>(dir)}}}).get<GloveStreams>("streams");
-  ASSERT_EQ(out->recordings.size(), 2u);
-  for (size_t i = 0; i < 2; ++i) {
-    const GloveRecording &a = in->recordings[i], &b = out->recordings[i];
-    EXPECT_EQ(b.id, a.id);
-    EXPECT_EQ(b.info, a.info);
-    ASSERT_EQ(b.time.size(), a.time.size());
-    EXPECT_LT((b.time - a.time).cwiseAbs().maxCoeff(), 1e-9);  // nanosecond stamps
-    EXPECT_EQ(b.quaternions, a.quaternions);                     // float64 on the wire
-    EXPECT_LT((b.voltages - a.voltages).cwiseAbs().maxCoeff(), 3.3 * 1.2e-7);  // float32 on the wire
-    ASSERT_EQ(b.segments.size(), a.segments.size());
-    for (size_t s = 0; s < a.segments.size(); ++s) {
-      EXPECT_EQ(b.segments[s].action, a.segments[s].action);
-      EXPECT_NEAR(b.segments[s].t_begin, a.segments[s].t_begin, 2e-9);
-      EXPECT_NEAR(b.segments[s].t_end, a.segments[s].t_end, 2e-9);
-    }
+  {
+    BagReader bag(dir / "demo_a.bag");
+    EXPECT_EQ(bag.type("/force_msg"), "fsr_glove/glove");
+    EXPECT_EQ(bag.type("/tac_glove_imutracker_raw"), "geometry_msgs/PoseArray");
+    size_t unstamped = 0;
+    bag.each<geometry_msgs::PoseArray>("/tac_glove_imutracker_raw", [&](const geometry_msgs::PoseArray& m, const ros::Time&) {
+      unstamped += m.header.stamp.isZero() && m.header.frame_id.empty();
+    });
+    EXPECT_EQ(unstamped, 60u);  // as the driver's IMU tracker publishes them
   }
+  ReadGlove reader;
+  auto result = run_stage(reader, {{"bags", {std::make_shared<Path>(dir)}}}, kSameClock);
+  auto out = result.get<GloveStreams>("streams");
+  ASSERT_EQ(out->recordings.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) expect_same_recording(in->recordings[i], out->recordings[i]);
+  auto report = result.get<Table>("resampling");
+  EXPECT_EQ(report->strings("recording"), (std::vector<std::string>{"demo_a", "demo_b"}));
+  EXPECT_EQ(report->numbers("frames"), (std::vector<double>{60, 7}));
+  EXPECT_NEAR(report->numbers("force_rate")[0], 40, 1e-6);
+  EXPECT_NEAR(report->numbers("imu_rate")[0], 40, 1e-6);
+  EXPECT_LT(report->numbers("skew_max")[0], 1e-9);  // written on one clock
 }
 
-TEST(RosBags, GloveFramesPairByStampWithinTolerance) {
-  // A force frame whose IMU frame is 20 ms away is dropped (with a warning), not mispaired.
+TEST(RosBags, VoltStreamsAreRefused) {
+  // The driver publishes the firmware law's output, never the divider voltages.
   pipe_test::TempDir tmp;
   std::mt19937_64 rng(4);
-  GloveRecording r = glove_recording("shifted", 10, rng);
-  {
-    BagFile file(tmp / "shifted.bag", rosbag::bagmode::Write);
-    rosbag::Bag& bag = file.get();
-    GloveBagOptions o;
-    write_glove_bag(bag, r, o);
-    // An extra force frame with no IMU frame near it.
-    glove_msgs::Glove g;
-    g.header.stamp = ros::Time(r.time(9) + 0.02);
-    bag.write(o.topics.force, g.header.stamp, g);
-  }
-  ReadGlove reader;
-  auto result = run_stage(reader, {}, {{"path", (tmp / "shifted.bag").string()}, {"pair_tolerance", 0.005}});
-  EXPECT_EQ(result.get<GloveStreams>("streams")->recordings[0].time.size(), 10);
-  ASSERT_EQ(result.warnings.size(), 1u);
-  EXPECT_THAT(result.warnings[0], HasSubstr("1 glove frames without an IMU frame"));
+  auto in = std::make_shared<GloveStreams>();
+  in->recordings = {glove_recording("raw", 20, rng)};
+  in->recordings[0].force_unit = ForceUnit::volts;
+  EXPECT_THAT(error_of([&] { write_bags({{"streams", {in}}}, tmp.path()); }),
+              HasSubstr("glove recording 'raw' holds volts and the glove driver's bags hold the firmware law's output"));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp.path()));
 }
 
 TEST(RosBags, MocapRoundTripAndGapFilling) {
@@ -296,7 +312,7 @@ TEST(RosBags, MissingTopicsAreNamed) {
   ReadGlove glove;
   const std::string g = error_of([&] { run_stage(glove, {}, {{"path", bag}}); });
   EXPECT_THAT(g, HasSubstr(bag));
-  EXPECT_THAT(g, HasSubstr("missing topics '/glove/force', '/glove/imu'"));
+  EXPECT_THAT(g, HasSubstr("missing topics '/force_msg', '/tac_glove_imutracker_raw'"));
   EXPECT_THAT(g, HasSubstr("/vicon/wrist/wrist (geometry_msgs/TransformStamped)"));  // what the bag has
 
   ReadRobot robot;
@@ -314,13 +330,13 @@ TEST(RosBags, WrongMessageTypeIsNamed) {
     BagFile file(tmp / "typo.bag", rosbag::bagmode::Write);
     rosbag::Bag& bag = file.get();
     std_msgs::String s;
-    bag.write("/glove/force", ros::Time(1.0), s);
-    bag.write("/glove/imu", ros::Time(1.0), s);
+    bag.write("/force_msg", ros::Time(1.0), s);
+    bag.write("/tac_glove_imutracker_raw", ros::Time(1.0), s);
   }
   ReadGlove glove;
   const std::string e = error_of([&] { run_stage(glove, {}, {{"path", (tmp / "typo.bag").string()}}); });
-  EXPECT_THAT(e, HasSubstr("holds std_msgs/String"));
-  EXPECT_THAT(e, HasSubstr("expected geometry_msgs/PoseArray"));
+  EXPECT_THAT(e, HasSubstr("topic '/force_msg' holds std_msgs/String"));
+  EXPECT_THAT(e, HasSubstr("expected fsr_glove/glove (md5 05571a01c88bd8ba24c799fa3263a303)"));
 }
 
 TEST(RosBags, BadInputIsNamedAndLeavesNoBag) {
@@ -335,6 +351,11 @@ TEST(RosBags, BadInputIsNamedAndLeavesNoBag) {
 }
 
 TEST(RosBags, GeneratedMessagesCarryTheUpstreamMd5Sums) {
+  // The glove driver's fsr_glove/glove as genmsg computes it from the driver's definition (the
+  // Python-written bags of test_driver_bags check it against genmsg itself), tf2_msgs' TFMessage.
+  EXPECT_STREQ(ros::message_traits::md5sum<fsr_glove::glove>(), "05571a01c88bd8ba24c799fa3263a303");
+  EXPECT_STREQ(ros::message_traits::datatype<fsr_glove::glove>(), "fsr_glove/glove");
+  EXPECT_STREQ(ros::message_traits::md5sum<tf2_msgs::TFMessage>(), "94810edda583a504dfda3829e70d7eec");
   // The values of baxter_common's baxter_core_msgs, as a real Baxter checks them on connection.
   EXPECT_STREQ(ros::message_traits::md5sum<baxter_core_msgs::JointCommand>(), "19bfec8434dd568ab3c633d187c36f2e");
   EXPECT_STREQ(ros::message_traits::md5sum<baxter_core_msgs::EndEffectorCommand>(), "c003234e90416f2ca02ac7837c42cbb7");
@@ -364,8 +385,8 @@ TEST(RosBags, RosbagInfoOpensWhatWeWrite) {
                                           (dir / bag).string() + " 2>&1");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     if (std::string(bag) == "demo.bag") {
-      EXPECT_THAT(r.output, HasSubstr("glove_msgs/Glove"));
-      EXPECT_THAT(r.output, HasSubstr("/glove/imu"));
+      EXPECT_THAT(r.output, HasSubstr("fsr_glove/glove"));
+      EXPECT_THAT(r.output, HasSubstr("/tac_glove_imutracker_raw"));
       EXPECT_THAT(r.output, HasSubstr("/vicon/Lid/cap"));
       EXPECT_THAT(r.output, ::testing::ContainsRegex("messages: +62"));  // 12 + 12 glove, 12 + 12 + 8 vicon, 5 status, 1 info
     } else {

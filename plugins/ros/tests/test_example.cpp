@@ -1,6 +1,7 @@
 // The simulated demonstrator's output and a simulated Baxter trial recorded as bags and read
 // back (pipelines/examples/ros.yaml): what the bag readers return equals what the CSV readers
-// returned, and the mocap stages run on it.
+// returned (the glove's forces calibrated, as the glove driver publishes them), and the mocap
+// stages run on it.
 #include <pipe/io.h>
 #include <pipe/vocab/glove.h>
 #include <pipe/vocab/mocap.h>
@@ -32,16 +33,24 @@ TEST(RosExample, SimulatedDemonstrationsAndTrialRoundTripThroughBags) {
 
   const auto csv_glove = read_recordings<GloveRecording>(out / "csv_glove" / "streams", vocab_io::read_glove_recording);
   const auto bag_glove = read_recordings<GloveRecording>(out / "glove" / "streams", vocab_io::read_glove_recording);
+  const auto published = read_recordings<GloveRecording>(out / "csv_forces" / "firmware_streams", vocab_io::read_glove_recording);
   ASSERT_EQ(bag_glove.size(), 2u);
   ASSERT_EQ(csv_glove.size(), bag_glove.size());
   for (size_t i = 0; i < csv_glove.size(); ++i) {
     const GloveRecording &a = csv_glove[i], &b = bag_glove[i];
     EXPECT_EQ(b.id, a.id);
     EXPECT_EQ(b.info, a.info);
+    // Resampled at the simulator's 40 Hz on the bag's receive times: the frames as written.
     ASSERT_EQ(b.time.size(), a.time.size());
     EXPECT_LT((b.time - a.time).cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_EQ(b.quaternions, a.quaternions);
-    EXPECT_LT((b.voltages - a.voltages).cwiseAbs().maxCoeff(), 5 * 1.2e-7);  // float32 on the wire
+    EXPECT_LT((b.quaternions - a.quaternions).cwiseAbs().maxCoeff(), 1e-12);
+    // The firmware law's output, as glove.calibrate made it from the demonstrator's volts.
+    EXPECT_EQ(b.force_unit, ForceUnit::firmware);
+    ASSERT_EQ(published.at(i).id, a.id);
+    const Eigen::MatrixXd& law = published[i].voltages;
+    ASSERT_EQ(b.voltages.rows(), law.rows());
+    EXPECT_GT(law.maxCoeff(), 100.0);
+    EXPECT_LT((b.voltages - law).cwiseAbs().maxCoeff(), 6e-8 * law.cwiseAbs().maxCoeff());  // float32 on the wire
     ASSERT_EQ(b.segments.size(), a.segments.size());
     for (size_t s = 0; s < a.segments.size(); ++s) {
       EXPECT_EQ(b.segments[s].action, a.segments[s].action);

@@ -70,7 +70,25 @@ void Calibrate::run(Context& ctx) const {
   HandForces out;
   out.law = to_string(l);
   const bool refuse = ctx.param(outside_fit) == "refuse";
+  GloveStreams as_driver;
   for (const GloveRecording& r : ctx.get(streams)->recordings) {
+    if (r.force_unit == ForceUnit::firmware) {
+      // The glove's ROS driver applied the firmware law (calibration.yaml's constants, wiring copy
+      // included) before publishing; only the unit this stage gives that law's output remains.
+      if (l != Law::Exponential)
+        throw Error(fmt::format("recording '{}' is already calibrated (the glove driver applied the firmware law); "
+                                "glove.calibrate does not calibrate it again with the {} law",
+                                r.id, to_string(l)));
+      ctx.log().info("recording '{}' already holds the firmware law's output (the glove driver's): not calibrated again",
+                     r.id);
+      out.recordings.push_back({r.id, r.time, firmware_to_newtons(r.voltages, cal)});
+      as_driver.recordings.push_back(r);
+      continue;
+    }
+    GloveRecording published = r;
+    published.voltages = newtons_to_firmware(calibrate(r.voltages, cal, Law::Exponential, ctx.param(firmware_quirk)), cal);
+    published.force_unit = ForceUnit::firmware;
+    as_driver.recordings.push_back(std::move(published));
     Eigen::MatrixXd f = calibrate(r.voltages, cal, l, ctx.param(firmware_quirk));
     const std::vector<OutsideFit> outside = glove::outside_fit(f, cal, l);
     if (!outside.empty()) {
@@ -89,6 +107,7 @@ void Calibrate::run(Context& ctx) const {
     out.recordings.push_back({r.id, r.time, std::move(f)});
   }
   ctx.set(forces, std::move(out));
+  ctx.set(firmware_streams, std::move(as_driver));
 }
 
 void FitCalibration::run(Context& ctx) const {

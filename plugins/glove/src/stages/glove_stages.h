@@ -71,7 +71,10 @@ struct Calibrate : Stage {
   Calibrate()
       : Stage("glove.calibrate",
               "Turns Velostat voltages into forces (newtons) with the firmware's per-sensor exponential law of "
-              "calibration.yaml, or the glove thesis' logarithmic or power law (fitted in kilograms, converted).") {}
+              "calibration.yaml, or the glove thesis' logarithmic or power law (fitted in kilograms, converted). "
+              "Recordings that already hold the firmware law's output (the glove driver's ROS bags) are not "
+              "calibrated again: under the exponential law they only get its unit, under the others they are "
+              "refused.") {}
   Input<GloveStreams> streams = input<GloveStreams>("streams", "Raw glove recordings.");
   Param<std::filesystem::path> calibration =
       param("calibration", std::filesystem::path(), "The glove's calibration.yaml.").required();
@@ -84,6 +87,10 @@ struct Calibrate : Stage {
             "sensor and its first frame, or refuse.")
           .choices({"warn", "refuse"});
   Output<HandForces> forces = output<HandForces>("forces", "Per recording, frames x 26 forces in newtons.");
+  Output<GloveStreams> firmware_streams = output<GloveStreams>(
+      "firmware_streams",
+      "The recordings as the glove's ROS driver publishes them: readings through the firmware law (wiring copy as "
+      "firmware_quirk), for ros.write_bag.");
   void run(Context& ctx) const override;
 };
 

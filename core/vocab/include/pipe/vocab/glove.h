@@ -41,12 +41,23 @@ struct ActionSegment {
   double t_end = 0;    // seconds, exclusive
 };
 
+// What a recording's force readings are. The controller logs the divider voltages (its CSV
+// files, the simulated demonstrator); the glove's ROS driver applies the firmware law
+// (calibration.yaml's constants) itself and publishes that law's output, which must not go
+// through the law again. The driver calls its output newtons; glove.calibrate gives it the unit
+// it gives its own output of that law (the glove plugin's README, "Calibration").
+enum class ForceUnit { volts, firmware };
+PIPE_VOCAB_API const char* to_string(ForceUnit unit);  // "V", "firmware"
+// Throws pipeline::Error naming `where` for anything but "V" or "firmware".
+PIPE_VOCAB_API ForceUnit parse_force_unit(const std::string& text, const std::string& where);
+
 struct GloveRecording {
   std::string id;
   nlohmann::json info = nlohmann::json::object();  // recording header (bottle, strategy, ...)
   Eigen::VectorXd time;                // seconds, strictly increasing
   Eigen::MatrixXd quaternions;         // frames x 60: per IMU in kLinks order w, x, y, z
-  Eigen::MatrixXd voltages;            // frames x 26, volts, firmware sensor order
+  Eigen::MatrixXd voltages;            // frames x 26 in `force_unit`, firmware sensor order
+  ForceUnit force_unit = ForceUnit::volts;
   std::vector<ActionSegment> segments; // ground-truth segmentation, empty when unknown
 };
 
