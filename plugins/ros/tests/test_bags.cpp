@@ -4,6 +4,7 @@
 
 #include "glove_bag.h"
 #include "robot_bag.h"
+#include "error_of.h"
 #include "ros_master.h"
 #include "vicon_bag.h"
 
@@ -38,15 +39,6 @@ struct RosHome : ::testing::Environment {
   void SetUp() override { pipe_test::ros_loopback_environment(); }
 };
 [[maybe_unused]] ::testing::Environment* const ros_home = ::testing::AddGlobalTestEnvironment(new RosHome);
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 // A recording as the glove driver's bags hold it: the firmware law's output, at 40 Hz (the simulator's rate).
 GloveRecording glove_recording(const std::string& id, int frames, std::mt19937_64& rng) {

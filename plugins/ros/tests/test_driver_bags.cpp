@@ -5,7 +5,7 @@
 // reproduces them exactly: forces linear in time, IMUs turning at constant rates.
 #include "stages.h"
 
-#include "ros_master.h"
+#include "error_of.h"
 
 #include <pipe/io.h>
 #include <pipe/testing.h>
@@ -28,19 +28,7 @@ namespace {
 using testing::run_stage;
 using ::testing::HasSubstr;
 
-struct RosHome : ::testing::Environment {
-  void SetUp() override { pipe_test::ros_loopback_environment(); }
-};
-[[maybe_unused]] ::testing::Environment* const ros_home = ::testing::AddGlobalTestEnvironment(new RosHome);
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+// ROS_HOME is set by test_bags.cpp's environment, of this same binary.
 
 // Bag times are this 2017 wall-clock second plus the spec's times (driver_bag.py keeps their
 // nanoseconds); the readers subtract it again (time_origin).

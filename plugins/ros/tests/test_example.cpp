@@ -42,8 +42,10 @@ TEST(RosExample, SimulatedDemonstrationsAndTrialRoundTripThroughBags) {
     EXPECT_EQ(b.info, a.info);
     // Resampled at the simulator's 40 Hz on the bag's receive times: the frames as written.
     ASSERT_EQ(b.time.size(), a.time.size());
-    EXPECT_LT((b.time - a.time).cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_LT((b.quaternions - a.quaternions).cwiseAbs().maxCoeff(), 1e-12);
+    // Bag times are whole nanoseconds: a tick falls up to 1 ns beside its frame, and slerps that
+    // far towards the next one (a quaternion of a turning hand moves well under 1e-7 in that time).
+    EXPECT_LT((b.time - a.time).cwiseAbs().maxCoeff(), 2e-9);
+    EXPECT_LT((b.quaternions - a.quaternions).cwiseAbs().maxCoeff(), 1e-7);
     // The firmware law's output, as glove.calibrate made it from the demonstrator's volts.
     EXPECT_EQ(b.force_unit, ForceUnit::firmware);
     ASSERT_EQ(published.at(i).id, a.id);

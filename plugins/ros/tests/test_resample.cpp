@@ -2,6 +2,8 @@
 // represent, the nearest sample when asked, gaps dropped, the skew the frames carry, bad input.
 #include "resample.h"
 
+#include "error_of.h"
+
 #include <pipe/error.h>
 
 #include <Eigen/Geometry>
@@ -16,15 +18,6 @@ namespace pipeline::rosbridge {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 // A force-like stream, linear in time per column: lerp reproduces it exactly.
 SampleStream linear_stream(const std::vector<double>& t) {
