@@ -32,11 +32,19 @@ stages:
     use: glove.calibrate
     in: {streams: csv_glove.streams}
     with: {calibration: ../../../shared/data/openbottle/glove/calibration.yaml, firmware_quirk: true}
-  record_demos: {use: ros.write_bag, in: {streams: csv_forces.firmware_streams, mocap: csv_vicon.recordings}}
+  # Stamped from a 2017 wall-clock second, as the lab's bags are: a bag cannot hold time 0, and the
+  # simulator's recordings start there (the readers subtract the same origin).
+  record_demos:
+    use: ros.write_bag
+    in: {streams: csv_forces.firmware_streams, mocap: csv_vicon.recordings}
+    with: {time_origin: 1500000000}
   record_robot: {use: ros.write_bag, in: {log: trial.log}, with: {robot_bag: bottle64_sim}}
   # The simulator's glove rate (40 Hz); the driver's own bags are read at its IMU rate (default).
-  glove: {use: ros.read_glove, in: {bags: record_demos.directory}, with: {rate: 40}}
-  vicon: {use: ros.read_vicon, in: {bags: record_demos.directory}, with: {bodies: [wrist, bottle, lid], max_gap: 0.1}}
+  glove: {use: ros.read_glove, in: {bags: record_demos.directory}, with: {rate: 40, time_origin: 1500000000}}
+  vicon:
+    use: ros.read_vicon
+    in: {bags: record_demos.directory}
+    with: {bodies: [wrist, bottle, lid], max_gap: 0.1, time_origin: 1500000000}
   robot_samples: {use: ros.read_robot, in: {bags: record_robot.directory}}
   align: {use: mocap.align, in: {glove: glove.streams, mocap: vicon.recordings}}
   states:

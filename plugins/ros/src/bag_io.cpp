@@ -73,7 +73,12 @@ ros::Time to_stamp(double seconds, double origin, const std::string& where) {
   const double t = seconds + origin;
   if (!std::isfinite(t) || t < 0 || t > 4294967295.0)
     throw Error(fmt::format("{}: time {} s (+ time_origin {} s) is not a valid ROS stamp", where, seconds, origin));
-  return ros::Time(t);
+  // As to_seconds: the sum as one double would keep only 0.2 us of a 2017 stamp.
+  const double whole = std::floor(origin), rest = seconds + (origin - whole), rest_whole = std::floor(rest);
+  auto sec = static_cast<int64_t>(whole) + static_cast<int64_t>(rest_whole);
+  auto nsec = static_cast<int64_t>(std::llround((rest - rest_whole) * 1e9));
+  if (nsec >= 1000000000) ++sec, nsec -= 1000000000;
+  return ros::Time(static_cast<uint32_t>(sec), static_cast<uint32_t>(nsec));
 }
 
 double to_seconds(const ros::Time& stamp, double origin) {

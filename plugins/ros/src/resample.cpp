@@ -25,7 +25,11 @@ Eigen::RowVectorXd interpolate(const SampleStream& s, size_t i, double u) {
   Eigen::RowVectorXd out(a.size());
   for (Eigen::Index c = 0; c + 3 < a.size(); c += 4) {
     const Eigen::Quaterniond qa(a(c), a(c + 1), a(c + 2), a(c + 3)), qb(b(c), b(c + 1), b(c + 2), b(c + 3));
-    const Eigen::Quaterniond q = qa.slerp(u, qb);  // the shorter arc; keeps the samples' norm
+    Eigen::Quaterniond q = qa.slerp(u, qb);  // the shorter arc; keeps the samples' norm
+    // q and -q are one rotation, and the shorter arc may end at -qb: keep the sign of the nearer
+    // sample, so that a tick next to a sample reads that sample.
+    const Eigen::Quaterniond& nearer = u > 0.5 ? qb : qa;
+    if (q.dot(nearer) < 0) q.coeffs() = -q.coeffs();
     out.segment<4>(c) << q.w(), q.x(), q.y(), q.z();
   }
   return out;

@@ -60,11 +60,12 @@ TEST(BagPipelines, MirroringRunsOnTheGloveDriversBags) {
   ASSERT_EQ(std::distance(fs::directory_iterator(bags), fs::directory_iterator()), 8);
   expect_drivers_layout(*fs::directory_iterator(bags));
 
-  // The simulator's glove runs at 40 Hz; the driver's own bags are read at its 50 Hz default.
+  // The simulator's glove runs at 40 Hz (the driver's own bags are read at its 50 Hz default), and
+  // ros.yaml stamps its bags from a 2017 second.
   const auto r = pipe_test::run_pipe("run " + (pipelines() / "mirroring-bags.yaml").string() + " --cache-dir " +
                                          (tmp / "cache").string() + " --out " + (tmp / "mirroring").string() +
                                          " --set glove.path=" + bags.string() + " --set vicon.path=" + bags.string() +
-                                         " --set glove.rate=40",
+                                         " --set glove.rate=40 --set glove.time_origin=1500000000 --set vicon.time_origin=1500000000",
                                      tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const fs::path out = tmp / "mirroring" / "outputs";
@@ -100,7 +101,8 @@ TEST(BagPipelines, CompatibilityRunsOnTheGloveDriversBags) {
 
   const auto r = pipe_test::run_pipe("run " + (tmp / "variant.yaml").string() + " --cache-dir " + (tmp / "cache").string() +
                                          " --out " + (tmp / "compatibility").string() + " --set glove_streams.path=" +
-                                         bags.string() + " --set vicon.path=" + bags.string() + " --set glove_streams.rate=40",
+                                         bags.string() + " --set vicon.path=" + bags.string() + " --set glove_streams.rate=40" +
+                                         " --set glove_streams.time_origin=1500000000 --set vicon.time_origin=1500000000",
                                      tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const fs::path out = tmp / "compatibility" / "outputs";

@@ -67,6 +67,18 @@ TEST(Resample, LinearAndSlerpAreExactOnSignalsTheyRepresent) {
   EXPECT_NEAR(r.report.input_rate[1], 199 / (ti.back() - ti.front()), 1e-9);
 }
 
+TEST(Resample, OrientationsKeepTheSignOfTheNearerSample) {
+  // Consecutive samples in opposite hemispheres (q and -q are one rotation, and IMUs switch): a
+  // tick just before the second sample reads it with its own sign, not its negation.
+  SampleStream s = rotating_stream({0.0, 0.02, 0.04});
+  s.values.row(1) *= -1;
+  const Resampled r = resample({s}, {50, Interpolation::linear, 0.1}, "test");
+  const Resampled just_before = resample({s}, {1 / (0.02 - 1e-9), Interpolation::linear, 0.1}, "test");
+  ASSERT_GE(just_before.time.size(), 2);
+  EXPECT_LT((just_before.values[0].row(1) - s.values.row(1)).norm(), 1e-6);
+  EXPECT_EQ(r.values[0].row(1), s.values.row(1));  // on the sample itself
+}
+
 TEST(Resample, SkewIsTheSpreadOfTheNearestSamples) {
   // Stream a every 10 ms from 0, stream b every 30 ms from 4 ms; ticks every 10 ms from 4 ms.
   std::vector<double> ta, tb;
