@@ -93,7 +93,15 @@ std::set<std::string> plugins_used(const fs::path& file) {
   return names;
 }
 
+// Graph files whose readers point at a directory the user gives, and the stages that read it.
+const std::map<std::string, std::vector<std::string>> kOwnRecordingsVariants = {
+    {"mirroring-recordings.yaml", {"glove", "vicon"}},
+    {"mirroring-bags.yaml", {"glove", "vicon"}},
+    {"compatibility-bags.yaml", {"glove_streams", "vicon"}},
+};
+
 TEST(Pipelines, EveryGraphFileValidates) {
+  const pipe_test::TempDir own;
   const std::set<std::string> loaded = loaded_plugins();
   ASSERT_TRUE(loaded.count("baxter")) << "the plugins were not found";
   size_t files = 0;
@@ -108,7 +116,18 @@ TEST(Pipelines, EveryGraphFileValidates) {
         continue;
       }
       ++files;
-      const auto r = pipe_test::run_pipe("validate " + e.path().string());
+      // The variants for a user's own recordings name a placeholder directory, to be replaced
+      // with --set as their usage line says: validation reports it missing before anything runs,
+      // and passes once it is given.
+      const auto placeholders = kOwnRecordingsVariants.find(e.path().filename().string());
+      std::string overrides;
+      if (placeholders != kOwnRecordingsVariants.end()) {
+        const auto missing = pipe_test::run_pipe("validate " + e.path().string());
+        EXPECT_EQ(missing.exit_code, 2) << e.path() << "\n" << missing.output;
+        EXPECT_NE(missing.output.find("no such file or directory"), std::string::npos) << missing.output;
+        for (const std::string& stage : placeholders->second) overrides += " --set " + stage + ".path=" + own.path().string();
+      }
+      const auto r = pipe_test::run_pipe("validate " + e.path().string() + overrides);
       EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
     }
   EXPECT_GE(files, 10u);

@@ -33,6 +33,7 @@ Demonstration align_recording(const GloveRecording& glove, const MocapRecording&
   d.glove.time = glove.time.segment(first, n);
   d.glove.quaternions = glove.quaternions.middleRows(first, n);
   d.glove.voltages = glove.voltages.middleRows(first, n);
+  d.glove.force_unit = glove.force_unit;
   const double t0 = d.glove.time(0), t1 = d.glove.time(n - 1);
   for (const ActionSegment& s : glove.segments) {
     if (s.t_end <= t0 || s.t_begin >= t1) continue;

@@ -83,8 +83,10 @@ TEST(MocapTracks, AlignsOnTheGloveClock) {
   glove.voltages = Eigen::MatrixXd::Zero(41, 26);
   glove.segments = {{"approach", -0.2, 0.3}, {"twist", 0.3, 0.8}};
   glove.info = {{"bottle", "bottle1"}, {"strategy", "push_twist"}};
+  glove.force_unit = pipeline::ForceUnit::firmware;  // the glove driver's forces, already through the law
   const MocapRecording m = turning_lid(101, 0.01, 1.0, 0.0);  // 0 .. 1 s at 100 Hz
   const pipeline::Demonstration d = align_recording(glove, m);
+  EXPECT_EQ(d.glove.force_unit, pipeline::ForceUnit::firmware) << "the cut keeps the stream's unit";
   EXPECT_NEAR(d.glove.time(0), 0.0, 1e-12);
   EXPECT_EQ(d.glove.time.size(), 33);
   EXPECT_EQ(d.mocap.time, d.glove.time);

@@ -13,7 +13,7 @@ namespace pipeline::rosbridge {
 struct BagReaderStage : Stage {
   using Stage::Stage;
   Input<Path> bags = optional_input<Path>("bags", "A bag or directory of bags (ros.write_bag); overrides `path`.");
-  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .bag file or a directory of them.");
+  Param<std::filesystem::path> path = param("path", std::filesystem::path(), "A .bag file or a directory of them.").existing();
   Param<double> time_origin =
       param("time_origin", 0.0, "Seconds subtracted from every stamp (use the same value for all readers of one recording).")
           .unit("s");
