@@ -3,6 +3,7 @@
 
 #include <pipe/testing.h>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <test_env.h>
@@ -135,6 +136,110 @@ TEST(GloveStages, CalibrateDoesNotApplyTheFirmwareLawTwice) {
       EXPECT_NE(std::string(e.what()).find(law), std::string::npos) << e.what();
     }
   }
+}
+
+namespace {
+
+// A 4 cm cube centred on its frame's origin, faces outward.
+std::shared_ptr<pipeline::TriangleMesh> cube() {
+  auto m = std::make_shared<pipeline::TriangleMesh>();
+  m->name = "cube";
+  m->vertices.resize(8, 3);
+  for (int i = 0; i < 8; ++i) m->vertices.row(i) << (i & 4 ? 0.02 : -0.02), (i & 2 ? 0.02 : -0.02), (i & 1 ? 0.02 : -0.02);
+  const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  m->faces.resize(12, 3);
+  for (int q = 0; q < 6; ++q)
+    for (int t = 0; t < 2; ++t) {
+      Eigen::Vector3i f(quads[q][0], quads[q][1 + t], quads[q][2 + t]);
+      const Eigen::Vector3d a = m->vertices.row(f[0]), b = m->vertices.row(f[1]), c = m->vertices.row(f[2]);
+      if ((b - a).cross(c - a).dot(a + b + c) < 0) std::swap(f[1], f[2]);
+      m->faces.row(2 * q + t) = f.transpose();
+    }
+  return m;
+}
+
+Eigen::Isometry3d pose(const Eigen::Vector3d& t, const Eigen::AngleAxisd& r) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translate(t);
+  p.rotate(r);
+  return p;
+}
+
+std::vector<double> as_param(const Eigen::Isometry3d& p) {
+  const Eigen::Quaterniond q(p.linear());
+  return {p.translation().x(), p.translation().y(), p.translation().z(), q.x(), q.y(), q.z(), q.w()};
+}
+
+// Glove.project_forces on three frames of one sensor pressing 5 N down near a corner of the
+// cube, with the wrist and lid bodies tracked at the given world poses.
+Eigen::MatrixXd projected(const Eigen::Isometry3d& wrist_body, const Eigen::Isometry3d& lid_body, const nlohmann::json& params) {
+  const int frames = 3;
+  const Eigen::VectorXd time = Eigen::VectorXd::LinSpaced(frames, 0, 0.05);
+  auto forces = std::make_shared<pipeline::HandForces>();
+  forces->law = "exponential";
+  forces->recordings.push_back({"demo", time, Eigen::MatrixXd::Zero(frames, 26)});
+  forces->recordings[0].force.col(0).setConstant(5.0);
+  auto poses = std::make_shared<pipeline::HandPoses>();
+  pipeline::HandPoseSeries ps;
+  ps.id = "demo";
+  ps.time = time;
+  ps.joint_angles = Eigen::MatrixXd::Zero(frames, 19);
+  ps.link_poses = Eigen::MatrixXd::Zero(frames, 105);
+  ps.sensor_positions = Eigen::MatrixXd::Constant(frames, 78, 10.0);  // every other sensor far away
+  ps.sensor_positions.leftCols(3).setZero();                          // sensor 0 at the palm's origin
+  ps.sensor_normals = Eigen::MatrixXd::Zero(frames, 78);
+  for (int k = 0; k < 26; ++k) ps.sensor_normals.col(3 * k + 2).setConstant(-1.0);  // pressing along -z of the palm
+  poses->recordings.push_back(ps);
+  auto demos = std::make_shared<pipeline::Demonstrations>();
+  pipeline::Demonstration d;
+  d.id = "demo";
+  d.glove.id = "demo";
+  d.glove.time = time;
+  d.mocap.id = "demo";
+  d.mocap.time = time;
+  for (const auto& [name, p] : {std::pair{"wrist", wrist_body}, std::pair{"lid", lid_body}}) {
+    pipeline::RigidBodyTrack b;
+    b.name = name;
+    b.position = p.translation().transpose().replicate(frames, 1);
+    const Eigen::Quaterniond q(p.linear());
+    b.orientation = Eigen::RowVector4d(q.w(), q.x(), q.y(), q.z()).replicate(frames, 1);
+    b.valid.assign(frames, true);
+    d.mocap.bodies.push_back(b);
+  }
+  demos->demos.push_back(d);
+  ProjectForces stage;
+  const auto r = testing_::run_stage(
+      stage, {{"forces", {forces}}, {"poses", {poses}}, {"demonstrations", {demos}}, {"mesh", {cube()}}}, params);
+  return r.get<pipeline::VertexForces>("vertex_forces")->demos[0].magnitude;
+}
+
+}  // namespace
+
+// Issue 17, item 4: the Vicon bodies need not sit where the palm IMU and the mesh have their
+// frames; given where they sit, the projection is the same as when they coincide.
+TEST(GloveStages, ProjectionTakesTheTrackedBodiesIntoThePalmAndMeshFrames) {
+  // The palm 3 mm above the cube's top, near a corner, turned 40 degrees about its normal.
+  const Eigen::Isometry3d palm = pose({0.017, 0.017, 0.023}, Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  const Eigen::MatrixXd reference = projected(palm, Eigen::Isometry3d::Identity(), nlohmann::json::object());
+  ASSERT_NEAR(reference.row(0).sum(), 5.0, 1e-9) << "the sensor presses on the cube";
+
+  // A wrist body 3 cm behind the palm, turned 90 degrees: Vicon reports palm * wrist_in_palm.
+  const Eigen::Isometry3d wrist_in_palm = pose({0, 0, 0.03}, Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitZ()));
+  const Eigen::MatrixXd moved_wrist = projected(palm * wrist_in_palm, Eigen::Isometry3d::Identity(),
+                                                {{"wrist_body_in_palm", as_param(wrist_in_palm)}});
+  EXPECT_LT((moved_wrist - reference).cwiseAbs().maxCoeff(), 1e-9);
+  // Taken for the palm, that body puts the sensor 3 cm off the cube: nothing is projected.
+  EXPECT_NEAR(projected(palm * wrist_in_palm, Eigen::Isometry3d::Identity(), nlohmann::json::object()).sum(), 0.0, 1e-12);
+
+  // A lid body whose frame is not the mesh's: the mesh sits at mesh_in_object in the body's
+  // frame, so the body's world pose is the mesh's times its inverse.
+  const Eigen::Isometry3d mesh_in_lid = pose({0.01, 0, -0.05}, Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+  const Eigen::MatrixXd moved_lid = projected(palm, mesh_in_lid.inverse(), {{"mesh_in_object", as_param(mesh_in_lid)}});
+  EXPECT_LT((moved_lid - reference).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(projected(palm, mesh_in_lid.inverse(), nlohmann::json::object()).sum(), 0.0, 1e-12);
+
+  EXPECT_THROW(projected(palm, Eigen::Isometry3d::Identity(), {{"mesh_in_object", std::vector<double>{0, 0, 0, 0, 0, 2, 1}}}),
+               pipeline::Error);
 }
 
 TEST(GloveStages, BadStreamsAreErrorsNamingLineAndColumn) {

@@ -24,6 +24,18 @@ namespace {
 
 constexpr double kStandardGravity = 9.80665;
 
+// A pose parameter, x y z (m) qx qy qz qw, as a transform.
+Eigen::Isometry3d pose_param(const std::vector<double>& t, const char* name) {
+  if (t.size() != 7) throw Error(fmt::format("{}: 7 values (x y z qx qy qz qw), got {}", name, t.size()));
+  const Eigen::Quaterniond q(t[6], t[3], t[4], t[5]);
+  if (std::abs(q.norm() - 1) > 1e-3)
+    throw Error(fmt::format("{}: the quaternion ({}, {}, {}, {}) is not a unit quaternion", name, t[3], t[4], t[5], t[6]));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translate(Eigen::Vector3d(t[0], t[1], t[2]));
+  pose.rotate(q.normalized());
+  return pose;
+}
+
 }  // namespace
 
 void ReadWindows::run(Context& ctx) const {
@@ -39,14 +51,7 @@ void StreamWindows::run(Context& ctx) const {
   o.bottle = ctx.param(bottle);
   o.lid = ctx.param(lid);
   o.max_pose_gap = ctx.param(max_pose_gap);
-  const std::vector<double> t = ctx.param(wrist_body_in_palm);
-  if (t.size() != 7) throw Error(fmt::format("wrist_body_in_palm: 7 values (x y z qx qy qz qw), got {}", t.size()));
-  const Eigen::Quaterniond q(t[6], t[3], t[4], t[5]);
-  if (std::abs(q.norm() - 1) > 1e-3)
-    throw Error(fmt::format("wrist_body_in_palm: the quaternion ({}, {}, {}, {}) is not a unit quaternion", t[3], t[4], t[5], t[6]));
-  o.wrist_body_in_palm = Eigen::Isometry3d::Identity();
-  o.wrist_body_in_palm.translate(Eigen::Vector3d(t[0], t[1], t[2]));
-  o.wrist_body_in_palm.rotate(q.normalized());
+  o.wrist_body_in_palm = pose_param(ctx.param(wrist_body_in_palm), "wrist_body_in_palm");
   HumanWindows w = stream_windows(*ctx.get(demonstrations), *ctx.get(poses), *ctx.get(forces), o);
   ctx.log().info("{} window pairs from {} demonstrations", w.pairs(), ctx.get(demonstrations)->demos.size());
   ctx.set(windows, std::move(w));
@@ -209,6 +214,10 @@ void ProjectForces::run(Context& ctx) const {
   o.spread_radius = ctx.param(spread_radius);
   o.min_force = ctx.param(min_force);
   o.min_facing = ctx.param(min_facing);
+  // The sensors are in the palm frame and the vertices in the mesh's; motion capture tracks two
+  // bodies, which may sit elsewhere on the hand and the lid: these fixed transforms close the gap.
+  const Eigen::Isometry3d body_from_palm = pose_param(ctx.param(wrist_body_in_palm), "wrist_body_in_palm").inverse();
+  const Eigen::Isometry3d mesh_from_body = pose_param(ctx.param(mesh_in_object), "mesh_in_object").inverse();
   VertexForces out;
   out.mesh_name = m->name;
   out.vertices = m->vertices;
@@ -263,8 +272,8 @@ void ProjectForces::run(Context& ctx) const {
         sensors.row(k) = ps.sensor_positions.row(po + f).segment<3>(3 * k);
         normals.row(k) = ps.sensor_normals.row(po + f).segment<3>(3 * k);
       }
-      const FrameProjection p =
-          project_frame(*m, fs.force.row(fo + f).transpose(), sensors, normals, object_from_wrist, o);
+      const FrameProjection p = project_frame(*m, fs.force.row(fo + f).transpose(), sensors, normals,
+                                              mesh_from_body * object_from_wrist * body_from_palm, o);
       series.magnitude.row(f) = p.magnitude.transpose();
       for (Eigen::Index v = 0; v < p.force.rows(); ++v) series.force.row(f).segment<3>(3 * v) = p.force.row(v);
       series.contact_total(f) = p.contact_total;

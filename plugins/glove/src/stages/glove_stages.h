@@ -137,7 +137,16 @@ struct ProjectForces : Stage {
   Input<Demonstrations> demonstrations = input<Demonstrations>("demonstrations", "Aligned glove and mocap (mocap.align).");
   Input<TriangleMesh> mesh = input<TriangleMesh>("mesh", "The object's surface in its tracked frame.");
   Param<std::string> object = param("object", "lid", "Rigid body whose frame the mesh is in.");
-  Param<std::string> wrist = param("wrist", "wrist", "Rigid body of the glove's palm frame.");
+  Param<std::string> wrist = param("wrist", "wrist", "Rigid body on the back of the glove.");
+  Param<std::vector<double>> wrist_body_in_palm = param(
+      "wrist_body_in_palm", std::vector<double>{0, 0, 0, 0, 0, 0, 1},
+      "The wrist body's pose in the palm frame of glove.hand_pose, x y z (m) qx qy qz qw (as glove.windows "
+      "takes it). The identity is this project's glove model, where the body's frame is the palm IMU's.");
+  Param<std::vector<double>> mesh_in_object = param(
+      "mesh_in_object", std::vector<double>{0, 0, 0, 0, 0, 0, 1},
+      "The mesh frame's pose in the tracked object body's frame, x y z (m) qx qy qz qw. The identity: the "
+      "mesh is in the body's frame (glove.bottle_mesh's lid frame, the centre of its underside, is the one "
+      "the simulated Vicon lid body reports).");
   Param<double> contact_distance =
       param("contact_distance", 0.015, "A sensor farther from the surface does not touch it.").range(0, 1).unit("m");
   Param<double> spread_sigma = param("spread_sigma", 0.005, "Gaussian width of the spread.").range(1e-5, 1).unit("m");
