@@ -25,7 +25,7 @@ ProgressBoard::~ProgressBoard() {
 
 void ProgressBoard::start(const std::string& stage) {
   std::lock_guard<std::mutex> lock(mutex_);
-  running_[stage] = Entry{Clock::now(), Clock::now(), -1, {}};
+  running_[stage] = Entry{Clock::now(), Clock::now(), -1, {}, EtaEstimator()};
 }
 
 void ProgressBoard::update(const std::string& stage, double fraction, std::string note) {
@@ -34,6 +34,7 @@ void ProgressBoard::update(const std::string& stage, double fraction, std::strin
   if (it == running_.end()) return;
   it->second.fraction = std::min(1.0, std::max(0.0, fraction));
   it->second.note = std::move(note);
+  it->second.eta.observe(std::chrono::duration<double>(Clock::now() - it->second.started).count(), it->second.fraction);
 }
 
 void ProgressBoard::finish(const std::string& stage) {
@@ -57,11 +58,13 @@ void ProgressBoard::clear_locked() {
   drawn_ = false;
 }
 
-static std::string eta_text(double fraction, double elapsed) {
-  if (fraction <= 0.001) return "";
-  const double remaining = elapsed * (1 - fraction) / fraction;
-  if (remaining < 60) return fmt::format(" ETA {:.0f}s", remaining);
-  return fmt::format(" ETA {:.0f}m{:02.0f}s", remaining / 60, std::fmod(remaining, 60.0));
+// " ETA 1m20s", or " ETA ~1m20s" while the estimate is a guess.
+static std::string eta_text(const EtaEstimator& eta, double elapsed) {
+  const auto remaining = eta.remaining(elapsed);
+  if (!remaining) return "";
+  const char* guess = eta.is_guess() ? "~" : "";
+  if (*remaining < 60) return fmt::format(" ETA {}{:.0f}s", guess, *remaining);
+  return fmt::format(" ETA {}{:.0f}m{:02.0f}s", guess, std::floor(*remaining / 60), std::fmod(*remaining, 60.0));
 }
 
 void ProgressBoard::draw_locked() {
@@ -72,7 +75,7 @@ void ProgressBoard::draw_locked() {
     const double elapsed = std::chrono::duration<double>(now - e.started).count();
     const int filled = static_cast<int>(e.fraction * 20);
     line += fmt::format("{}{} [{}{}] {:3.0f}%{}{}", line.empty() ? "" : "  ", stage, std::string(static_cast<size_t>(filled), '#'),
-                        std::string(static_cast<size_t>(20 - filled), '.'), e.fraction * 100, eta_text(e.fraction, elapsed),
+                        std::string(static_cast<size_t>(20 - filled), '.'), e.fraction * 100, eta_text(e.eta, elapsed),
                         e.note.empty() ? "" : " " + e.note);
   }
   if (line.empty()) return;
@@ -96,7 +99,7 @@ void ProgressBoard::loop() {
       if (e.fraction < 0 || now - e.last_printed < period_) continue;
       e.last_printed = now;
       const double elapsed = std::chrono::duration<double>(now - e.started).count();
-      std::fputs(fmt::format("[progress] {}: {:.0f}%{}{}\n", stage, e.fraction * 100, eta_text(e.fraction, elapsed),
+      std::fputs(fmt::format("[progress] {}: {:.0f}%{}{}\n", stage, e.fraction * 100, eta_text(e.eta, elapsed),
                              e.note.empty() ? "" : " (" + e.note + ")")
                      .c_str(),
                  stderr);

@@ -2,6 +2,8 @@
 // otherwise (CI logs), and a console log sink that never garbles the bar.
 #pragma once
 
+#include "eta.h"
+
 #include <spdlog/sinks/base_sink.h>
 
 #include <atomic>
@@ -37,6 +39,7 @@ class ProgressBoard {
     std::chrono::steady_clock::time_point last_printed;
     double fraction = -1;
     std::string note;
+    EtaEstimator eta;
   };
   void loop();
   void draw_locked();
