@@ -116,16 +116,16 @@ TEST(Pipelines, EveryGraphFileValidates) {
         continue;
       }
       ++files;
-      // The variants for a user's own recordings name a placeholder directory, to be replaced
-      // with --set as their usage line says: validation reports it missing before anything runs,
-      // and passes once it is given.
-      const auto placeholders = kOwnRecordingsVariants.find(e.path().filename().string());
+      // The variants for a user's own recordings read a directory named `recordings` or `bags`
+      // that the user gives with --set, as their usage line says: without it validation reports
+      // the directory missing before anything runs, with it the file validates.
+      const auto user_directory = kOwnRecordingsVariants.find(e.path().filename().string());
       std::string overrides;
-      if (placeholders != kOwnRecordingsVariants.end()) {
+      if (user_directory != kOwnRecordingsVariants.end()) {
         const auto missing = pipe_test::run_pipe("validate " + e.path().string());
         EXPECT_EQ(missing.exit_code, 2) << e.path() << "\n" << missing.output;
         EXPECT_NE(missing.output.find("no such file or directory"), std::string::npos) << missing.output;
-        for (const std::string& stage : placeholders->second) overrides += " --set " + stage + ".path=" + own.path().string();
+        for (const std::string& stage : user_directory->second) overrides += " --set " + stage + ".path=" + own.path().string();
       }
       const auto r = pipe_test::run_pipe("validate " + e.path().string() + overrides);
       EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.output;
