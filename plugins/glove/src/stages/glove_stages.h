@@ -15,6 +15,9 @@
 
 namespace pipeline::glove {
 
+// The default of a pose parameter (x y z qx qy qz qw): two frames that coincide.
+inline const std::vector<double> kIdentityPose{0, 0, 0, 0, 0, 0, 1};
+
 struct ReadWindows : Stage {
   ReadWindows()
       : Stage("glove.read_windows",
@@ -45,7 +48,7 @@ struct StreamWindows : Stage {
   Param<std::string> bottle = param("bottle", "bottle", "Rigid body of the bottle.");
   Param<std::string> lid = param("lid", "lid", "Rigid body of the lid.");
   Param<std::vector<double>> wrist_body_in_palm = param(
-      "wrist_body_in_palm", std::vector<double>{0, 0, 0, 0, 0, 0, 1},
+      "wrist_body_in_palm", kIdentityPose,
       "The wrist body's pose in the palm frame, x y z (m) qx qy qz qw: window frame 3. The identity is this "
       "project's glove model (glove.hand_pose's palm frame is the wrist body's); the real recordings hold about "
       "0 0 -0.02 and -90 degrees about z.");
@@ -139,11 +142,11 @@ struct ProjectForces : Stage {
   Param<std::string> object = param("object", "lid", "Rigid body whose frame the mesh is in.");
   Param<std::string> wrist = param("wrist", "wrist", "Rigid body on the back of the glove.");
   Param<std::vector<double>> wrist_body_in_palm = param(
-      "wrist_body_in_palm", std::vector<double>{0, 0, 0, 0, 0, 0, 1},
+      "wrist_body_in_palm", kIdentityPose,
       "The wrist body's pose in the palm frame of glove.hand_pose, x y z (m) qx qy qz qw (as glove.windows "
       "takes it). The identity is this project's glove model, where the body's frame is the palm IMU's.");
   Param<std::vector<double>> mesh_in_object = param(
-      "mesh_in_object", std::vector<double>{0, 0, 0, 0, 0, 0, 1},
+      "mesh_in_object", kIdentityPose,
       "The mesh frame's pose in the tracked object body's frame, x y z (m) qx qy qz qw. The identity: the "
       "mesh is in the body's frame (glove.bottle_mesh's lid frame, the centre of its underside, is the one "
       "the simulated Vicon lid body reports).");
