@@ -13,6 +13,8 @@ option(PIPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(PIPE_BUILD_TESTS "Build the test suite" ON)
 option(PIPE_BUILD_BENCH "Build the benchmarks" ON)
 option(PIPE_BUILD_PLUGINS "Build the plugins under plugins/ (OFF: the core and its tests only)" ON)
+set(PIPE_PLUGINS "" CACHE STRING
+    "The plugins to build, by folder name under plugins/, ;-separated (empty: all of them)")
 
 # One output layout for the build tree and the install tree, so `pipe` finds its plugins
 # relative to its own executable in both.
@@ -45,11 +47,34 @@ if(PIPE_BUILD_TESTS)
 endif()
 
 # Every folder under plugins/ with a CMakeLists.txt is a plugin; adding one needs no edit here.
+# PIPE_PLUGINS picks some of them, for a first run that builds only what one pipeline uses
+# (scripts/demo.sh); the tests and benchmarks need them all.
 if(PIPE_BUILD_PLUGINS)
   file(GLOB _plugin_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/plugins/*)
+  set(_known_plugins "")
   foreach(_dir IN LISTS _plugin_dirs)
     if(EXISTS ${_dir}/CMakeLists.txt)
-      add_subdirectory(${_dir})
+      get_filename_component(_name ${_dir} NAME)
+      list(APPEND _known_plugins ${_name})
+    endif()
+  endforeach()
+  foreach(_name IN LISTS PIPE_PLUGINS)
+    if(NOT _name IN_LIST _known_plugins)
+      message(FATAL_ERROR "PIPE_PLUGINS names '${_name}', which is not a folder under plugins/ "
+                          "(there are: ${_known_plugins})")
+    endif()
+  endforeach()
+  if(PIPE_PLUGINS AND (PIPE_BUILD_TESTS OR PIPE_BUILD_BENCH))
+    message(FATAL_ERROR "PIPE_PLUGINS='${PIPE_PLUGINS}' builds only some plugins, but the tests and "
+                        "benchmarks need all of them: add -DPIPE_BUILD_TESTS=OFF -DPIPE_BUILD_BENCH=OFF, "
+                        "or build every plugin with -DPIPE_PLUGINS=")
+  endif()
+  foreach(_name IN LISTS _known_plugins)
+    if(NOT PIPE_PLUGINS OR _name IN_LIST PIPE_PLUGINS)
+      add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/${_name})
+    else()
+      # An earlier configuration's build of it would still be found and loaded by `pipe`.
+      file(REMOVE ${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}/pipe-${_name}.so)
     endif()
   endforeach()
 endif()
@@ -61,6 +86,8 @@ if(PIPE_BUILD_TESTS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/docs/example-plugin/CMakeLists.txt)
     add_subdirectory(docs/example-plugin)
   endif()
+else()
+  file(REMOVE ${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}/pipe-example.so)
 endif()
 if(PIPE_BUILD_BENCH)
   if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 scripts/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIPE_BUILD_TESTS=ON -DPIPE_BUILD_BENCH=ON -DPIPE_PLUGINS=
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DPIPE_SANITIZE=ON -DPIPE_BUILD_PLUGINS=OFF -DPIPE_BUILD_BENCH=OFF
