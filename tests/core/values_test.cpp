@@ -26,6 +26,44 @@ TEST(Values, NpyRoundTripKeepsShapeOrderAndBits) {
   EXPECT_EQ((bytes.size() - 2 * 3 * 8) % 64, 0u);  // header padded to 64 bytes
 }
 
+// A .npy written by NumPy in another dtype or order, with `pad` extra header bytes (a hand-made
+// file need not align its data).
+std::string npy_file(const std::string& descr, bool fortran, const std::string& payload, size_t pad) {
+  std::string header = "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': (2, 3), }";
+  header.append(pad, ' ');
+  header.push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out.push_back(static_cast<char>(header.size() & 0xff));
+  out.push_back(static_cast<char>(header.size() >> 8));
+  return out + header + payload;
+}
+
+template <class T>
+std::string raw_bytes(std::initializer_list<T> values) {
+  std::string out;
+  for (T v : values) out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  return out;
+}
+
+TEST(Values, NpyReaderConvertsEveryDtypeInBothOrdersAlignedOrNot) {
+  pipe_test::TempDir dir;
+  Eigen::MatrixXd expected(2, 3);
+  expected << 1, 2, 3, 4, 5, 6;
+  const std::vector<std::pair<std::string, std::pair<std::string, std::string>>> cases = {
+      {"<f8", {raw_bytes<double>({1, 2, 3, 4, 5, 6}), raw_bytes<double>({1, 4, 2, 5, 3, 6})}},
+      {"<f4", {raw_bytes<float>({1, 2, 3, 4, 5, 6}), raw_bytes<float>({1, 4, 2, 5, 3, 6})}},
+      {"<i8", {raw_bytes<int64_t>({1, 2, 3, 4, 5, 6}), raw_bytes<int64_t>({1, 4, 2, 5, 3, 6})}},
+      {"<i4", {raw_bytes<int32_t>({1, 2, 3, 4, 5, 6}), raw_bytes<int32_t>({1, 4, 2, 5, 3, 6})}},
+      {"|u1", {raw_bytes<uint8_t>({1, 2, 3, 4, 5, 6}), raw_bytes<uint8_t>({1, 4, 2, 5, 3, 6})}}};
+  for (const auto& [descr, payloads] : cases)
+    for (size_t pad = 0; pad < 8; ++pad) {  // every alignment of the data
+      io::write_file_atomic(dir / "c.npy", npy_file(descr, false, payloads.first, pad));
+      EXPECT_EQ(io::read_npy(dir / "c.npy"), expected) << descr << " C order, pad " << pad;
+      io::write_file_atomic(dir / "f.npy", npy_file(descr, true, payloads.second, pad));
+      EXPECT_EQ(io::read_npy(dir / "f.npy"), expected) << descr << " Fortran order, pad " << pad;
+    }
+}
+
 // Configuration files read through the SDK say what is wrong and where.
 TEST(Values, YamlAndFileReadersNameTheFileAndTheFault) {
   const pipe_test::TempDir dir;

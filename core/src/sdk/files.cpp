@@ -45,9 +45,23 @@ std::string read_file(const std::filesystem::path& path) {
     throw Error(fmt::format("{}: is a directory, not a file", path.string()));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(fmt::format("{}: cannot open for reading: {}", path.string(), std::strerror(errno)));
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  // Read in one piece into a buffer of the file's size (a stream buffer would grow and copy it
+  // several times: that was a third of reading a large .npy); a file still growing, or one
+  // without a size (a pipe), is read on to its end.
+  std::string bytes;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && status.type() == std::filesystem::file_type::regular) {
+    bytes.resize(static_cast<size_t>(size));
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    bytes.resize(static_cast<size_t>(in.gcount()));
+  }
+  if (in) {
+    std::ostringstream rest;
+    rest << in.rdbuf();
+    bytes += rest.str();
+  }
+  if (in.bad()) throw Error(fmt::format("{}: read error: {}", path.string(), std::strerror(errno)));
+  return bytes;
 }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) { write_file_atomic(path, j.dump(2) + "\n"); }

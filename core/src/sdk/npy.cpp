@@ -31,14 +31,27 @@ std::string npy_bytes(const double* data, size_t rows, size_t cols, bool one_dim
   return out;
 }
 
+// Converts straight from the file's bytes into the matrix, the only copy the reader makes. Eigen's
+// assignment from a row-major map does the C-order transposition block-wise; a misaligned buffer
+// (possible in a hand-made file) takes the element-wise path instead.
 template <class T>
-void copy_as_double(const char* bytes, size_t count, std::vector<double>& out) {
-  out.resize(count);
-  for (size_t i = 0; i < count; ++i) {
-    T value;
-    std::memcpy(&value, bytes + i * sizeof(T), sizeof(T));
-    out[i] = static_cast<double>(value);
+void fill(const char* bytes, bool fortran, Eigen::MatrixXd& out) {
+  const Eigen::Index rows = out.rows(), cols = out.cols();
+  if (reinterpret_cast<uintptr_t>(bytes) % alignof(T) == 0) {
+    const T* data = reinterpret_cast<const T*>(bytes);
+    if (fortran)
+      out = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>>(data, rows, cols).template cast<double>();
+    else
+      out = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(data, rows, cols).template cast<double>();
+    return;
   }
+  for (Eigen::Index r = 0; r < rows; ++r)
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      T value;
+      const Eigen::Index i = fortran ? c * rows + r : r * cols + c;
+      std::memcpy(&value, bytes + static_cast<size_t>(i) * sizeof(T), sizeof(T));
+      out(r, c) = static_cast<double>(value);
+    }
 }
 
 }  // namespace
@@ -92,18 +105,13 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
   const size_t available = bytes.size() - offset - header_len;
   if (available < count * static_cast<size_t>(width))
     throw fail(fmt::format("truncated data: {} bytes for {} elements of {} bytes", available, count, width));
-  std::vector<double> values;
-  if (kind == "f" && width == 8) copy_as_double<double>(data, count, values);
-  else if (kind == "f" && width == 4) copy_as_double<float>(data, count, values);
-  else if (kind == "i" && width == 8) copy_as_double<int64_t>(data, count, values);
-  else if (kind == "i" && width == 4) copy_as_double<int32_t>(data, count, values);
-  else if (kind == "u" && width == 1) copy_as_double<uint8_t>(data, count, values);
-  else if (kind == "b" && width == 1) copy_as_double<uint8_t>(data, count, values);
-  else throw fail(fmt::format("dtype {}{} is not supported (f8, f4, i8, i4, u1, b1 are)", kind, width));
   Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  for (size_t r = 0; r < rows; ++r)
-    for (size_t c = 0; c < cols; ++c)
-      out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = fortran ? values[c * rows + r] : values[r * cols + c];
+  if (kind == "f" && width == 8) fill<double>(data, fortran, out);
+  else if (kind == "f" && width == 4) fill<float>(data, fortran, out);
+  else if (kind == "i" && width == 8) fill<int64_t>(data, fortran, out);
+  else if (kind == "i" && width == 4) fill<int32_t>(data, fortran, out);
+  else if ((kind == "u" || kind == "b") && width == 1) fill<uint8_t>(data, fortran, out);
+  else throw fail(fmt::format("dtype {}{} is not supported (f8, f4, i8, i4, u1, b1 are)", kind, width));
   return out;
 }
 
