@@ -20,7 +20,9 @@ add_library(pipe_fem_lib STATIC
   src/boundary.cpp
   src/level_set.cpp
   src/contact.cpp
+  src/contact_points.cpp
   src/contact_simulation.cpp
+  src/series_spring.cpp
   src/primitives.cpp
   src/load_case.cpp)
 target_include_directories(pipe_fem_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})

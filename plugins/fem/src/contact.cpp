@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 namespace pipeline::fem {
 
@@ -35,16 +36,38 @@ Eigen::Matrix<double, 3, 2> tangent_basis(const Eigen::Vector3d& n) {
   return T;
 }
 
-BarrierContact::BarrierContact(std::vector<ContactVertex> vertices, double dhat)
-    : vertices_(std::move(vertices)), dhat_(dhat) {
+Eigen::Vector3d ContactPoint::position(const Eigen::VectorXd& x) const {
+  Eigen::Vector3d p = weight(0) * x.segment<3>(3 * vertex[0]);
+  for (int k = 1; k < 3; ++k)
+    if (weight(k) != 0) p += weight(k) * x.segment<3>(3 * vertex[k]);
+  return p;
+}
+
+void ContactPoint::scatter(const Eigen::Vector3d& g, Eigen::VectorXd& out) const {
+  for (int k = 0; k < 3; ++k)
+    if (weight(k) != 0) out.segment<3>(3 * vertex[k]) += weight(k) * g;
+}
+
+void ContactPoint::scatter_hessian(const Eigen::Matrix3d& K, SparseSystem& system) const {
+  // d x_q / d x_{vertex_k} = weight_k I, so block (k, l) is weight_k weight_l K.
+  for (int k = 0; k < 3; ++k) {
+    if (weight(k) == 0) continue;
+    system.add_vertex(vertex[k], weight(k) * weight(k) * K);
+    for (int l = k + 1; l < 3; ++l)
+      if (weight(l) != 0) system.add_pair(vertex[k], vertex[l], weight(k) * weight(l) * K);
+  }
+}
+
+BarrierContact::BarrierContact(std::vector<ContactPoint> points, double dhat)
+    : points_(std::move(points)), dhat_(dhat) {
   if (!(dhat > 0)) throw Error(fmt::format("the contact distance dhat must be positive, got {} m", dhat));
 }
 
 double BarrierContact::energy(const Eigen::VectorXd& x) const {
   double e = 0;
   for (const Obstacle& o : obstacles_)
-    for (const ContactVertex& c : vertices_) {
-      const double d = obstacle_distance(o, x.segment<3>(3 * c.vertex), nullptr);
+    for (const ContactPoint& c : points_) {
+      const double d = obstacle_distance(o, c.position(x), nullptr);
       if (d <= 0) return std::numeric_limits<double>::infinity();
       if (d < dhat_) e += c.kappa * barrier(d, dhat_);
     }
@@ -53,10 +76,10 @@ double BarrierContact::energy(const Eigen::VectorXd& x) const {
 
 void BarrierContact::add_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const {
   for (const Obstacle& o : obstacles_)
-    for (const ContactVertex& c : vertices_) {
+    for (const ContactPoint& c : points_) {
       Eigen::Vector3d n;
-      const double d = obstacle_distance(o, x.segment<3>(3 * c.vertex), &n);
-      if (d > 0 && d < dhat_) gradient.segment<3>(3 * c.vertex) += c.kappa * barrier_d1(d, dhat_) * n;
+      const double d = obstacle_distance(o, c.position(x), &n);
+      if (d > 0 && d < dhat_) c.scatter(c.kappa * barrier_d1(d, dhat_) * n, gradient);
     }
 }
 
@@ -64,30 +87,30 @@ void BarrierContact::add_hessian(const Eigen::VectorXd& x, SparseSystem& system)
   // Gauss-Newton: b'' n n^T, dropping b' times the level set's curvature, which keeps the
   // block positive semi-definite (b'' > 0 on (0, dhat)).
   for (const Obstacle& o : obstacles_)
-    for (const ContactVertex& c : vertices_) {
+    for (const ContactPoint& c : points_) {
       Eigen::Vector3d n;
-      const double d = obstacle_distance(o, x.segment<3>(3 * c.vertex), &n);
-      if (d > 0 && d < dhat_) system.add_vertex(c.vertex, c.kappa * barrier_d2(d, dhat_) * n * n.transpose());
+      const double d = obstacle_distance(o, c.position(x), &n);
+      if (d > 0 && d < dhat_) c.scatter_hessian(c.kappa * barrier_d2(d, dhat_) * n * n.transpose(), system);
     }
 }
 
 bool BarrierContact::admissible(const Eigen::VectorXd& x) const {
   for (const Obstacle& o : obstacles_)
-    for (const ContactVertex& c : vertices_)
-      if (!(obstacle_distance(o, x.segment<3>(3 * c.vertex), nullptr) > 0)) return false;
+    for (const ContactPoint& c : points_)
+      if (!(obstacle_distance(o, c.position(x), nullptr) > 0)) return false;
   return true;
 }
 
 void BarrierContact::normal_forces(const Eigen::VectorXd& x, std::vector<double>& magnitude,
                                    std::vector<Eigen::Vector3d>& normal) const {
-  magnitude.assign(vertices_.size(), 0.0);
-  normal.assign(vertices_.size(), Eigen::Vector3d::Zero());
+  magnitude.assign(points_.size(), 0.0);
+  normal.assign(points_.size(), Eigen::Vector3d::Zero());
   for (const Obstacle& o : obstacles_)
-    for (size_t i = 0; i < vertices_.size(); ++i) {
+    for (size_t i = 0; i < points_.size(); ++i) {
       Eigen::Vector3d n;
-      const double d = obstacle_distance(o, x.segment<3>(3 * vertices_[i].vertex), &n);
+      const double d = obstacle_distance(o, points_[i].position(x), &n);
       if (!(d > 0 && d < dhat_)) continue;
-      const double force = -vertices_[i].kappa * barrier_d1(d, dhat_) * n.norm();
+      const double force = -points_[i].kappa * barrier_d1(d, dhat_) * n.norm();
       if (force > magnitude[i]) {
         magnitude[i] = force;
         normal[i] = n.normalized();
@@ -106,7 +129,7 @@ double f1_over_y(double y, double eps) { return y >= eps ? 1 / y : -1 / (eps * e
 double LaggedFriction::energy(const Eigen::VectorXd& x) const {
   double e = 0;
   for (const Contact& c : contacts_) {
-    const Eigen::Vector2d u = c.basis.transpose() * (x.segment<3>(3 * c.vertex) - c.anchor);
+    const Eigen::Vector2d u = c.basis.transpose() * (c.point.position(x) - c.anchor);
     e += mu_ * c.normal_force * f0(u.norm(), eps_);
   }
   return e;
@@ -114,16 +137,26 @@ double LaggedFriction::energy(const Eigen::VectorXd& x) const {
 
 void LaggedFriction::add_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) const {
   for (const Contact& c : contacts_) {
-    const Eigen::Vector2d u = c.basis.transpose() * (x.segment<3>(3 * c.vertex) - c.anchor);
-    gradient.segment<3>(3 * c.vertex) += mu_ * c.normal_force * f1_over_y(u.norm(), eps_) * (c.basis * u);
+    const Eigen::Vector2d u = c.basis.transpose() * (c.point.position(x) - c.anchor);
+    c.point.scatter(mu_ * c.normal_force * f1_over_y(u.norm(), eps_) * (c.basis * u), gradient);
   }
+}
+
+Eigen::VectorXd LaggedFriction::point_forces(const Eigen::VectorXd& x, size_t count) const {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * static_cast<Eigen::Index>(count));
+  for (const Contact& c : contacts_) {
+    if (c.index >= count) throw Error(fmt::format("friction contact of point {} of {}", c.index, count));
+    const Eigen::Vector2d u = c.basis.transpose() * (c.point.position(x) - c.anchor);
+    f.segment<3>(3 * static_cast<Eigen::Index>(c.index)) -= mu_ * c.normal_force * f1_over_y(u.norm(), eps_) * (c.basis * u);
+  }
+  return f;
 }
 
 void LaggedFriction::add_hessian(const Eigen::VectorXd& x, SparseSystem& system) const {
   // IPC's positive semi-definite form: sticking, mu lambda T [(2/eps - y/eps^2) I - u u^T / (eps^2 y)] T^T;
   // sliding, mu lambda / y T (I - u u^T / y^2) T^T.
   for (const Contact& c : contacts_) {
-    const Eigen::Vector2d u = c.basis.transpose() * (x.segment<3>(3 * c.vertex) - c.anchor);
+    const Eigen::Vector2d u = c.basis.transpose() * (c.point.position(x) - c.anchor);
     const double y = u.norm();
     Eigen::Matrix2d H;
     if (y >= eps_) {
@@ -132,7 +165,7 @@ void LaggedFriction::add_hessian(const Eigen::VectorXd& x, SparseSystem& system)
       H = (2 / eps_ - y / (eps_ * eps_)) * Eigen::Matrix2d::Identity();
       if (y > 0) H -= u * u.transpose() / (eps_ * eps_ * y);
     }
-    system.add_vertex(c.vertex, mu_ * c.normal_force * c.basis * H * c.basis.transpose());
+    c.point.scatter_hessian(mu_ * c.normal_force * c.basis * H * c.basis.transpose(), system);
   }
 }
 

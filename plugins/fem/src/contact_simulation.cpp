@@ -1,6 +1,6 @@
 #include "contact_simulation.h"
 
-#include "boundary.h"
+#include "contact_points.h"
 
 #include <pipe/error.h>
 
@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
+#include <utility>
 
 namespace pipeline::fem {
 
@@ -33,18 +35,11 @@ ContactSimulation::ContactSimulation(const TetMesh& mesh, StaticSolver& solver,
     if (l->half_band() <= options.dhat)
       throw Error(fmt::format("the level set's half band ({} m) must exceed the contact distance dhat ({} m)",
                               l->half_band(), options.dhat));
-  // kappa_v = E A_v / dhat (see contact.h), E from the Lame parameters.
+  // kappa_q = E A_q / dhat (see contact.h), E from the Lame parameters.
   const NeoHookean& m = solver.body().material();
   const double young = m.mu * (3 * m.lambda + 2 * m.mu) / (m.lambda + m.mu);
-  Eigen::VectorXd area = Eigen::VectorXd::Zero(mesh.vertices.rows());
-  for (Eigen::Index f = 0; f < mesh.boundary_faces.rows(); ++f) {
-    const double a = faces_area(mesh, {f});
-    for (int k = 0; k < 3; ++k) area(mesh.boundary_faces(f, k)) += a / 3;
-  }
-  std::vector<ContactVertex> vertices;
-  for (Eigen::Index v = 0; v < area.size(); ++v)
-    if (area(v) > 0) vertices.push_back({v, young * area(v) / options.dhat});
-  barrier_ = std::make_unique<BarrierContact>(std::move(vertices), options.dhat);
+  std::vector<ContactPoint> points = surface_contact_points(mesh, young, options.dhat, options.contact_spacing);
+  barrier_ = std::make_unique<BarrierContact>(std::move(points), options.dhat);
   friction_ = std::make_unique<LaggedFriction>(options.friction, options.slip_threshold);
   barrier_->set_obstacles(obstacles_at(poses_));
   solver_.set_potentials({barrier_.get(), friction_.get()});
@@ -60,20 +55,20 @@ void ContactSimulation::lag_friction(const Eigen::VectorXd& x, const std::vector
                                      const std::vector<RigidPose>& to) {
   std::vector<LaggedFriction::Contact> contacts;
   if (options_.friction > 0) {
-    const auto& vertices = barrier_->vertices();
+    const auto& points = barrier_->points();
+    const double dhat = options_.dhat;
     for (size_t o = 0; o < level_sets_.size(); ++o) {
       const Obstacle at{level_sets_[o], from[o]};
-      for (const ContactVertex& c : vertices) {
+      for (size_t i = 0; i < points.size(); ++i) {
         Eigen::Vector3d n;
-        const Eigen::Vector3d p = x.segment<3>(3 * c.vertex);
+        const Eigen::Vector3d p = points[i].position(x);
         const double d = obstacle_distance(at, p, &n);
-        if (!(d > 0 && d < options_.dhat)) continue;
-        const double dhat = options_.dhat;
+        if (!(d > 0 && d < dhat)) continue;
         const double lambda =
-            -c.kappa * (-2 * (d - dhat) * std::log(d / dhat) - (d - dhat) * (d - dhat) / d) * n.norm();
+            -points[i].kappa * (-2 * (d - dhat) * std::log(d / dhat) - (d - dhat) * (d - dhat) / d) * n.norm();
         if (!(lambda > 0)) continue;
-        // The obstacle point touching the vertex now, carried to the obstacle's next pose.
-        contacts.push_back({c.vertex, lambda, tangent_basis(n.normalized()), to[o].apply(from[o].inverse_apply(p))});
+        // The obstacle point touching the contact point now, carried to the obstacle's next pose.
+        contacts.push_back({i, o, points[i], lambda, tangent_basis(n.normalized()), to[o].apply(from[o].inverse_apply(p))});
       }
     }
   }
@@ -93,13 +88,14 @@ void ContactSimulation::solve_lagged(Eigen::VectorXd& x, const std::vector<Rigid
     } else {
       // Normal forces and normals at the new solution; anchors stay where the start state's
       // contact points went with the obstacles.
-      std::vector<LaggedFriction::Contact> previous = friction_->contacts();
+      std::map<std::pair<size_t, size_t>, Eigen::Vector3d> anchors;
+      for (const auto& c : friction_->contacts()) anchors[{c.obstacle, c.index}] = c.anchor;
       lag_friction(x, poses_, poses_);
       std::vector<LaggedFriction::Contact> updated = friction_->contacts();
       for (auto& c : updated) {
-        c.anchor = x.segment<3>(3 * c.vertex);  // a vertex new to contact has not slipped yet
-        for (const auto& p : previous)
-          if (p.vertex == c.vertex) c.anchor = p.anchor;
+        const auto previous = anchors.find({c.obstacle, c.index});
+        // A point new to contact has not slipped yet.
+        c.anchor = previous != anchors.end() ? previous->second : c.point.position(x);
       }
       friction_->set_contacts(std::move(updated));
     }
@@ -118,18 +114,16 @@ void ContactSimulation::solve_lagged(Eigen::VectorXd& x, const std::vector<Rigid
 }
 
 double ContactSimulation::coulomb_excess_at(const Eigen::VectorXd& x) const {
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
-  friction_->add_gradient(x, g);
+  const auto& points = barrier_->points();
   std::vector<double> magnitude;
   std::vector<Eigen::Vector3d> normal;
   barrier_->normal_forces(x, magnitude, normal);
-  const auto& vertices = barrier_->vertices();
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(x.size() / 3), normals = Eigen::VectorXd::Zero(x.size());
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    lambda(vertices[i].vertex) = magnitude[i];
-    normals.segment<3>(3 * vertices[i].vertex) = normal[i];
+  Eigen::VectorXd lambda(static_cast<Eigen::Index>(points.size())), normals(3 * lambda.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    lambda(static_cast<Eigen::Index>(i)) = magnitude[i];
+    normals.segment<3>(3 * static_cast<Eigen::Index>(i)) = normal[i];
   }
-  return coulomb_excess(-g, lambda, normals, options_.friction);
+  return coulomb_excess(friction_->point_forces(x, points.size()), lambda, normals, options_.friction);
 }
 
 double coulomb_excess(const Eigen::VectorXd& friction_force, const Eigen::VectorXd& normal_force,
@@ -170,9 +164,9 @@ StepStats ContactSimulation::step(Eigen::VectorXd& x, const std::vector<RigidPos
   double s = 0;
   while (s < 1) {
     if (stats.substeps >= options_.max_substeps)
-      throw Error(fmt::format("the obstacles advanced only {:.0f}% of the step in {} substeps (a vertex blocks them)",
+      throw Error(fmt::format("the obstacles advanced only {:.0f}% of the step in {} substeps (a contact point blocks them)",
                               100 * s, options_.max_substeps));
-    // The furthest advance that keeps every vertex outside the obstacles, by bisection.
+    // The furthest advance that keeps every contact point outside the obstacles, by bisection.
     double next = 1;
     std::vector<RigidPose> trial;
     for (int halving = 0;; ++halving) {
@@ -180,7 +174,7 @@ StepStats ContactSimulation::step(Eigen::VectorXd& x, const std::vector<RigidPos
       for (size_t o = 0; o < begin.size(); ++o) trial.push_back(interpolate(begin[o], target[o], next));
       barrier_->set_obstacles(obstacles_at(trial));
       if (barrier_->admissible(x)) break;
-      if (halving == 30) throw Error("no admissible obstacle advance: a vertex is inside an obstacle already");
+      if (halving == 30) throw Error("no admissible obstacle advance: a contact point is inside an obstacle already");
       next = s + (next - s) / 2;
     }
     const std::vector<RigidPose> from = poses_;

@@ -1,6 +1,6 @@
 // Quasi-static marching of a body against rigid level-set obstacles that move along prescribed
 // rigid motions: each step interpolates the obstacles' poses, advances them as far as keeps every
-// surface vertex outside them, and solves the frictional equilibrium there (barrier contact,
+// contact point of the surface outside them, and solves the frictional equilibrium there (barrier contact,
 // lagged friction re-solved with updated normal forces until the Coulomb bound holds).
 #pragma once
 
@@ -18,9 +18,14 @@ struct ContactOptions {
   double dhat = 5e-4;              // m, contact distance of the barrier
   double friction = 0.5;           // Coulomb coefficient mu
   double slip_threshold = 1e-5;    // m, tangential slip below which friction is static (IPC eps)
+  // m, largest distance between contact points on a surface triangle (contact_points.h); 0: at
+  // the vertices only. 1 mm: twice dhat, so a pad's edge, which the barrier feels over dhat, always
+  // has a point within its reach, and a 22 mm pad meets some twenty rows of points, not the four
+  // or five vertices under it.
+  double contact_spacing = 1e-3;
   // Lagged friction is re-solved with the normal forces of the last solution until the tangential
   // forces exceed mu times those normal forces by at most this fraction of the friction capacity,
-  // sum_v max(0, |f_t,v| - mu lambda_v) <= tolerance * mu * sum_v lambda_v, or the cap is reached.
+  // sum_q max(0, |f_t,q| - mu lambda_q) <= tolerance * mu * sum_q lambda_q (per contact point q), or the cap is reached.
   double coulomb_tolerance = 0.01;
   int max_lagged_updates = 20;     // solves per step at most
   int max_substeps = 64;           // cap on obstacle advances per step
@@ -37,15 +42,15 @@ struct StepStats {
   void add(const StepStats& other);
 };
 
-// Relative excess of friction over the Coulomb bound, sum_v max(0, |f_t,v| - mu lambda_v) /
-// (mu sum_v lambda_v), of per-vertex friction forces and normal forces (3 per vertex and 1 per
-// vertex, with unit normals, 3 per vertex); 0 without contact.
+// Relative excess of friction over the Coulomb bound, sum_q max(0, |f_t,q| - mu lambda_q) /
+// (mu sum_q lambda_q), of per-point friction forces and normal forces (3 per point and 1 per
+// point, with unit normals, 3 per point); 0 without contact.
 double coulomb_excess(const Eigen::VectorXd& friction_force, const Eigen::VectorXd& normal_force,
                       const Eigen::VectorXd& normals, double mu);
 
 class ContactSimulation {
  public:
-  // Contact acts on the boundary vertices of `mesh`; `solver` holds the elastic body, loads and
+  // Contact acts on points of the boundary of `mesh` (contact_points.h); `solver` holds the elastic body, loads and
   // prescribed dofs. Obstacles keep their level sets (not owned) and start at `poses`.
   ContactSimulation(const TetMesh& mesh, StaticSolver& solver, std::vector<const LevelSet*> obstacles,
                     std::vector<RigidPose> poses, const ContactOptions& options);

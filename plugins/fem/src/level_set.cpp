@@ -15,6 +15,11 @@ namespace pipeline::fem {
 
 struct LevelSet::Impl {
   openvdb::DoubleGrid::Ptr grid;
+  // Beyond this box every voxel the interpolation reads is the background value (the band plus
+  // two voxels of margin), so a point there is answered without touching the tree: most contact
+  // points are far from every obstacle.
+  Eigen::Vector3d lo, hi;
+  double background = 0;
 };
 
 LevelSet::LevelSet(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& faces, double voxel_size,
@@ -43,6 +48,10 @@ LevelSet::LevelSet(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& fac
   auto transform = openvdb::math::Transform::createLinearTransform(voxel_size);
   impl_->grid = openvdb::tools::meshToLevelSet<openvdb::DoubleGrid>(*transform, points, triangles,
                                                                     static_cast<float>(half_band / voxel_size));
+  impl_->background = impl_->grid->background();
+  const double margin = half_band + 2 * voxel_size;
+  impl_->lo = vertices.colwise().minCoeff().transpose().array() - margin;
+  impl_->hi = vertices.colwise().maxCoeff().transpose().array() + margin;
 }
 
 LevelSet::~LevelSet() = default;
@@ -50,6 +59,10 @@ LevelSet::LevelSet(LevelSet&&) noexcept = default;
 LevelSet& LevelSet::operator=(LevelSet&&) noexcept = default;
 
 double LevelSet::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  if ((p.array() < impl_->lo.array()).any() || (p.array() > impl_->hi.array()).any()) {
+    if (gradient) gradient->setZero();
+    return impl_->background;
+  }
   // Voxel centres sit at integer index coordinates (OpenVDB's cell-centred convention).
   const Eigen::Vector3d q = p / voxel_size_;
   const Eigen::Vector3d base = q.array().floor();

@@ -2,6 +2,7 @@
 
 #include "boundary.h"
 #include "level_set.h"
+#include "series_spring.h"
 #include "shapes.h"
 
 #include <pipe/blas_threads.h>
@@ -94,12 +95,13 @@ Eigen::MatrixX3d surface_forces(const TetMesh& mesh, const Eigen::MatrixX3i& sur
 
 PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
                                     const PrimitiveSetup& setup, const std::function<void(size_t, size_t)>& report,
-                                    std::vector<StepStats>* stats) {
+                                    std::vector<PrimitiveStats>* stats) {
   if (mesh.surface_vertex_count <= 0)
     throw Error(fmt::format("mesh '{}' does not say which vertices are its surface's; tetrahedralize the surface "
                             "with fem.tetrahedralize",
                             mesh.name));
   if (setup.steps < 1) throw Error("steps must be at least 1");
+  if (setup.arm_stiffness < 0) throw Error(fmt::format("arm_stiffness must be >= 0 N/m, got {}", setup.arm_stiffness));
   for (Eigen::Index f = 0; f < mesh.boundary_faces.rows(); ++f)
     for (int k = 0; k < 3; ++k)
       if (mesh.boundary_faces(f, k) >= mesh.surface_vertex_count && surface_faces.rows() == 0)
@@ -165,6 +167,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
 
   // Grasp: close onto the object by `squeeze` per pad, in `steps` steps.
   Eigen::VectorXd grasped = body.rest_positions();
+  Eigen::Vector3d grasp_force = Eigen::Vector3d::Zero();  // the pads' and palm's total on the object
   std::vector<RigidPose> poses = gripper_poses(state, gripper);
   {
     const auto solver = make_solver();
@@ -177,6 +180,8 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     }
     state.opening -= 2 * setup.squeeze;
     poses = sim.poses();
+    const Eigen::VectorXd f = sim.contact_forces(grasped);
+    for (Eigen::Index v = 0; v < body.vertex_count(); ++v) grasp_force += f.segment<3>(3 * v);
   }
 
   PrimitiveForces out;
@@ -186,25 +191,58 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   // The primitives start from the same grasp and do not interact: they run in parallel, each
   // with its own solver, and land in dictionary order.
   std::vector<PrimitiveForce> results(dictionary.size());
-  std::vector<StepStats> totals(dictionary.size());
+  std::vector<PrimitiveStats> totals(dictionary.size());
   std::mutex report_mutex;
   size_t done = 0;
   parallel_blocks(static_cast<std::ptrdiff_t>(dictionary.size()), 1, setup.threads, [&](const BlockRange& block) {
     const PrimitiveMotion& motion = dictionary[block.index];
     const auto solver = make_solver();
-    Eigen::VectorXd x = grasped;
-    ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
-    StepStats& total = totals[block.index];
-    for (int k = 1; k <= setup.steps; ++k) {
-      const double s = static_cast<double>(k) / setup.steps;
-      GripperState next = state;
-      next.origin += s * motion.translation;
-      next.rotation = Eigen::AngleAxisd(s * motion.rotation, Eigen::Vector3d::UnitZ()).toRotationMatrix() * state.rotation;
-      next.opening += s * motion.opening_change;
-      if (next.opening > gripper.stroke) throw Error(fmt::format("{} opens beyond the gripper's stroke", motion.name));
-      total.add(sim.step(x, gripper_poses(next, gripper)));
+    PrimitiveStats& total = totals[block.index];
+    // From the grasp through `steps` quasi-static steps to `travel` (m) along the translation,
+    // the whole command unless the arm is compliant; x and the contact forces at the end.
+    const double command = motion.translation.norm();
+    Eigen::VectorXd x, f;
+    auto march = [&](double travel) {
+      x = grasped;
+      ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
+      const Eigen::Vector3d translation = command > 0 ? Eigen::Vector3d(motion.translation * (travel / command))
+                                                      : Eigen::Vector3d::Zero();
+      for (int k = 1; k <= setup.steps; ++k) {
+        const double s = static_cast<double>(k) / setup.steps;
+        GripperState next = state;
+        next.origin += s * translation;
+        next.rotation = Eigen::AngleAxisd(s * motion.rotation, Eigen::Vector3d::UnitZ()).toRotationMatrix() * state.rotation;
+        next.opening += s * motion.opening_change;
+        if (next.opening > gripper.stroke) throw Error(fmt::format("{} opens beyond the gripper's stroke", motion.name));
+        total.contact.add(sim.step(x, gripper_poses(next, gripper)));
+      }
+      f = sim.contact_forces(x);
+    };
+    if (command > 0 && setup.arm_stiffness > 0) {
+      const Eigen::Vector3d along = motion.translation / command;
+      // The arm settled on the grasp before the primitive (its controller holds that pose, as the
+      // recorded pushes read as a change from the wrist's force before them), so its spring
+      // carries the change of the contact force from the grasp: (F - F_grasp) . u = k (t - s).
+      auto imbalance = [&](double travel) {
+        march(travel);
+        Eigen::Vector3d pushed = -grasp_force;
+        for (Eigen::Index v = 0; v < body.vertex_count(); ++v) pushed += f.segment<3>(3 * v);
+        return pushed.dot(along) - setup.arm_stiffness * (command - travel);
+      };
+      // The first trial: a fraction of the barrier's range, over which a stiff object's contact
+      // builds up (it only decides where the bracket starts, not where it ends).
+      const SpringBalance b = balance_series_spring(
+          fmt::format("{} ({})", motion.name, motion.description), imbalance,
+          -setup.arm_stiffness * command, command, setup.contact.dhat / 8,
+          setup.compliance_tolerance * setup.arm_stiffness * command, setup.max_compliance_solves);
+      total.compliant = true;
+      total.compliance_solves = b.solves;
+      total.travel = b.travel;
+    } else {
+      march(command);
+      total.compliance_solves = 1;
+      total.travel = command > 0 ? command : motion.rotation != 0 ? std::abs(motion.rotation) : std::abs(motion.opening_change);
     }
-    const Eigen::VectorXd f = sim.contact_forces(x);
     PrimitiveForce& p = results[block.index];
     p.primitive = motion.name;
     p.description = motion.description;
@@ -213,10 +251,12 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
       p.total_force += fv;
       p.total_torque += x.segment<3>(3 * v).cross(fv);
     }
+    total.force_change = p.total_force - grasp_force;
     p.force = surface_forces(mesh, surface_faces, f);
     p.magnitude = p.force.rowwise().norm();
-    p.iterations = total.newton_iterations;
-    p.relative_residual = total.force_scale > 0 ? total.residual / total.force_scale : total.residual;
+    p.iterations = total.contact.newton_iterations;
+    p.relative_residual = total.contact.force_scale > 0 ? total.contact.residual / total.contact.force_scale
+                                                        : total.contact.residual;
     std::lock_guard<std::mutex> lock(report_mutex);
     if (report) report(++done, dictionary.size());
   });

@@ -36,13 +36,34 @@ struct PrimitiveSetup {
   double base_band = 1e-3;       // m: vertices this close to the object's lowest z are fixed
   double grip_height = 0.0;      // m of the object's side the pads cover from its top; 0: 60% of its height
   double squeeze = 3e-4;         // m each pad moves in past first contact to grasp
-  double translation_step = 2e-3;  // m, a1..a6
+  // m, a1..a6: the arm's commanded travel (the original push and its release move the wrist 10 mm,
+  // notes/baxter-actions.md section 4).
+  double translation_step = 1e-2;
+  // N/m, Cartesian stiffness of the arm at the tool, in series with the gripper for a1..a6: the
+  // gripper moves only s of the commanded t, where the arm's spring, stretched by what is left,
+  // balances the change of the object's resistance along the motion u since the grasp,
+  // k (t - s) = (F - F_grasp) . u. 450 N/m is the value
+  // baxter.world uses, read from the recorded pushes (plugins/baxter/README.md). 0: the gripper
+  // follows the command exactly (a rigid arm).
+  double arm_stiffness = 450;
+  // The series balance holds when |F . u - k (t - s)| <= this fraction of k t; at most
+  // max_compliance_solves marches per primitive.
+  double compliance_tolerance = 0.01;
+  int max_compliance_solves = 30;
   double rotation_step = 0.1;      // rad, a7, a8
   double gripper_step = 3e-4;      // m each pad moves, a9, a10
   int steps = 2;                   // quasi-static steps per primitive
   double voxel_size = 2.5e-4;      // m, level-set resolution
   unsigned threads = 1;            // primitives simulated at the same time
   ContactOptions contact;
+};
+
+struct PrimitiveStats {
+  StepStats contact;            // summed over the marches of the primitive
+  bool compliant = false;       // the arm's spring shortened the travel (a1..a6 with arm_stiffness > 0)
+  int compliance_solves = 0;    // marches from the grasp to balance the arm's spring (1 if rigid)
+  double travel = 0;            // m or rad the gripper moved (less than commanded if compliant)
+  Eigen::Vector3d force_change = Eigen::Vector3d::Zero();  // N, total contact force less the grasp's
 };
 
 struct PrimitiveMotion {
@@ -53,7 +74,7 @@ struct PrimitiveMotion {
 };
 
 // a1..a10: +x, -x, +y, -y, +z, -z, clockwise and counter-clockwise seen from above (about the
-// tool axis), open, close.
+// tool axis), open, close. The commanded motions; a compliant arm shortens a1..a6.
 std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& setup);
 
 // Grasps the object (its base fixed) from above and simulates each primitive from that grasp.
@@ -65,7 +86,7 @@ std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& setup);
 PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i& surface_faces,
                                     const PrimitiveSetup& setup,
                                     const std::function<void(size_t, size_t)>& report = {},
-                                    std::vector<StepStats>* stats = nullptr);
+                                    std::vector<PrimitiveStats>* stats = nullptr);
 
 // Sums per-vertex forces of the tet mesh onto the vertex set of its input surface: vertices
 // TetGen added on the surface pass their force to the corners of the input triangle they lie

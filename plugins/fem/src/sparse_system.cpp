@@ -1,5 +1,9 @@
 #include "sparse_system.h"
 
+#include <pipe/error.h>
+
+#include <fmt/format.h>
+
 #include <algorithm>
 
 namespace pipeline::fem {
@@ -10,6 +14,8 @@ int offset_of(const Eigen::SparseMatrix<double>& m, int row, int col) {
   const int* inner = m.innerIndexPtr();
   const int begin = m.outerIndexPtr()[col], end = m.outerIndexPtr()[col + 1];
   const int* at = std::lower_bound(inner + begin, inner + end, row);
+  if (at == inner + end || *at != row)
+    throw Error(fmt::format("sparse system: entry ({}, {}) is outside the sparsity pattern", row, col));
   return static_cast<int>(at - inner);
 }
 
@@ -97,6 +103,24 @@ void SparseSystem::add_vertex(Eigen::Index v, const Eigen::Matrix3d& K) {
       if (row >= 0) coupling_(row) += K(r, c) * (*increment_)(static_cast<Eigen::Index>(col_dof));
     }
   }
+}
+
+void SparseSystem::add_pair(Eigen::Index a, Eigen::Index b, const Eigen::Matrix3d& K) {
+  double* values = matrix_.valuePtr();
+  // Entry (r of a, c of b) is K(r, c); its mirror (c of b, r of a) is the same number, and the
+  // lower triangle keeps whichever of the two lies below the diagonal.
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) {
+      const auto row_dof = static_cast<size_t>(3 * a + r), col_dof = static_cast<size_t>(3 * b + c);
+      const int row = free_index_[row_dof], col = free_index_[col_dof];
+      if (row >= 0 && col >= 0) {
+        values[offset_of(matrix_, std::max(row, col), std::min(row, col))] += K(r, c);
+      } else if (increment_ && row >= 0) {
+        coupling_(row) += K(r, c) * (*increment_)(static_cast<Eigen::Index>(col_dof));
+      } else if (increment_ && col >= 0) {
+        coupling_(col) += K(r, c) * (*increment_)(static_cast<Eigen::Index>(row_dof));
+      }
+    }
 }
 
 }  // namespace pipeline::fem

@@ -24,6 +24,9 @@ class SparseSystem {
   void begin(const Eigen::VectorXd* prescribed_increment);
   void add_tet(Eigen::Index t, const Eigen::Matrix<double, 12, 12>& K);
   void add_vertex(Eigen::Index v, const Eigen::Matrix3d& K);
+  // Adds K to the block of rows of vertex a and columns of vertex b (a != b) and K^T to its mirror
+  // image; a and b must share a tet (contact points on a boundary triangle do).
+  void add_pair(Eigen::Index a, Eigen::Index b, const Eigen::Matrix3d& K);
 
   const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }
   // K_FD * delta_D on the free equations.

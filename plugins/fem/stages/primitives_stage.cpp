@@ -50,11 +50,15 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
   setup.translation_step = ctx.param(translation_step);
   setup.rotation_step = ctx.param(rotation_step);
   setup.gripper_step = ctx.param(gripper_step);
+  setup.arm_stiffness = ctx.param(arm_stiffness);
+  setup.compliance_tolerance = ctx.param(compliance_tolerance);
+  setup.max_compliance_solves = ctx.param(max_compliance_solves);
   setup.steps = ctx.param(steps);
   setup.voxel_size = ctx.param(voxel_size);
   setup.contact.dhat = ctx.param(dhat);
   setup.contact.friction = ctx.param(friction);
   setup.contact.slip_threshold = ctx.param(slip_threshold);
+  setup.contact.contact_spacing = ctx.param(contact_spacing);
   setup.contact.coulomb_tolerance = ctx.param(coulomb_tolerance);
   setup.contact.max_lagged_updates = ctx.param(max_lagged_updates);
   setup.contact.newton.relative_tolerance = ctx.param(relative_tolerance);
@@ -62,7 +66,7 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
   setup.contact.newton.check_cancelled = [&ctx] { ctx.check_cancelled(); };
   setup.threads = ctx.threads();
 
-  std::vector<StepStats> stats;
+  std::vector<PrimitiveStats> stats;
   PrimitiveForces result = simulate_primitives(
       *object, surface_faces, setup,
       [&ctx](size_t done, size_t total) {
@@ -71,15 +75,21 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
       &stats);
   for (size_t i = 0; i < result.primitives.size(); ++i) {
     const PrimitiveForce& p = result.primitives[i];
-    const StepStats& s = stats[i];
+    const StepStats& s = stats[i].contact;
     // A vertex carries load when its force is at least a millinewton.
     const auto loaded = (p.magnitude.array() >= 1e-3).count();
     ctx.log().info("{} ({}): total force ({:.3g}, {:.3g}, {:.3g}) N, torque ({:.3g}, {:.3g}, {:.3g}) N m; {} of {} "
-                   "surface vertices loaded; {} Newton iterations, {} friction solves in {} substeps, Coulomb excess "
+                   "surface vertices loaded; {}; {} Newton iterations, {} friction solves in {} substeps, Coulomb excess "
                    "{:.2g} (tolerance {:.2g})",
                    p.primitive, p.description, p.total_force.x(), p.total_force.y(), p.total_force.z(), p.total_torque.x(),
-                   p.total_torque.y(), p.total_torque.z(), loaded, p.magnitude.size(), p.iterations, s.lagged_solves,
-                   s.substeps, s.coulomb_excess, setup.contact.coulomb_tolerance);
+                   p.total_torque.y(), p.total_torque.z(), loaded, p.magnitude.size(),
+                   stats[i].compliant
+                       ? fmt::format("the gripper moved {:.3g} mm of the commanded {:.3g} ({} marches to balance the arm's "
+                                     "{:g} N/m)",
+                                     1e3 * stats[i].travel, 1e3 * setup.translation_step, stats[i].compliance_solves,
+                                     setup.arm_stiffness)
+                       : std::string("displacement-controlled"),
+                   p.iterations, s.lagged_solves, s.substeps, s.coulomb_excess, setup.contact.coulomb_tolerance);
     if (s.unconverged_friction > 0)
       ctx.log().warn("{}: friction did not meet the Coulomb tolerance in {} of {} substeps within {} solves each", p.primitive,
                      s.unconverged_friction, s.substeps, setup.contact.max_lagged_updates);

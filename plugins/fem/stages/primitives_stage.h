@@ -40,7 +40,25 @@ struct SimulatePrimitivesStage : Stage {
   Param<double> grip_height = param("grip_height", 0.0, "How far down from the top the pads reach; 0: 60% of the height.").min(0).unit("m");
   Param<double> squeeze = param("squeeze", 3e-4, "How far each pad closes past first contact to grasp.").range(0, 0.01).unit("m");
   Param<double> base_band = param("base_band", 1e-3, "Vertices this close to the lowest z are fixed (the lid on its bottle).").range(0, 0.1).unit("m");
-  Param<double> translation_step = param("translation_step", 2e-3, "Travel of a1..a6.").range(0, 0.05).unit("m");
+  Param<double> translation_step =
+      param("translation_step", 1e-2, "Commanded travel of a1..a6 (the original push's 10 mm, notes/baxter-actions.md 4).")
+          .range(0, 0.05)
+          .unit("m");
+  Param<double> arm_stiffness =
+      param("arm_stiffness", 450.0, "Cartesian stiffness of the arm in series with the gripper for a1..a6 (baxter.world's, "
+                                    "from the recorded pushes); 0: rigid, the gripper travels the whole command.")
+          .range(0, 1e9)
+          .unit("N/m");
+  Param<double> compliance_tolerance =
+      param("compliance_tolerance", 0.01, "The arm's spring balances the object when the force left is at most this "
+                                          "fraction of stiffness x commanded travel.")
+          .range(1e-6, 0.5);
+  Param<int> max_compliance_solves =
+      param("max_compliance_solves", 30, "Cap on the marches from the grasp that balance the arm's spring.").range(1, 1000);
+  Param<double> contact_spacing =
+      param("contact_spacing", 1e-3, "Largest distance between contact points on a surface triangle; 0: vertices only.")
+          .range(0, 0.1)
+          .unit("m");
   Param<double> rotation_step = param("rotation_step", 0.1, "Turn of a7, a8.").range(0, 1.6).unit("rad");
   Param<double> gripper_step = param("gripper_step", 3e-4, "Travel of each pad for a9, a10.").range(0, 0.01).unit("m");
   Param<int> steps = param("steps", 2, "Quasi-static steps per primitive.").range(1, 100);

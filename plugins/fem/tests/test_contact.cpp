@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "boundary.h"
+#include "contact_points.h"
 #include "contact_simulation.h"
 #include "level_set.h"
 #include "shapes.h"
@@ -26,7 +27,9 @@ struct PressedBlock {
   Eigen::VectorXd x;
   std::vector<Eigen::Index> base;
 
-  explicit PressedBlock(double friction, int max_lagged_updates = 4, double coulomb_tolerance = 1e-4) {
+  explicit PressedBlock(double friction, int max_lagged_updates = 4, double coulomb_tolerance = 1e-4,
+                        double contact_spacing = ContactOptions{}.contact_spacing, double plate_width = 0.04,
+                        double plate_x = kSide / 2) {
     Surface s = box_surface({0, 0, 0}, {kSide, kSide, kSide}, {4, 4, 4});
     TetgenOptions options;
     options.max_volume = 0.3 * std::pow(kSide / 4, 3);
@@ -36,17 +39,18 @@ struct PressedBlock {
     base = face_vertices(mesh, faces_with_marker(mesh, 5));
     for (Eigen::Index v : base)
       for (int a = 0; a < 3; ++a) solver->prescribe(3 * v + a, mesh.vertices(v, a));
-    // A 40 x 40 x 5 mm plate in its own frame, its lower face at z = 0.
-    Surface p = box_surface({-0.02, -0.02, 0}, {0.02, 0.02, 0.005}, {1, 1, 1});
+    // A plate_width (x) by 40 mm (y) by 5 mm plate in its own frame, its lower face at z = 0.
+    Surface p = box_surface({-plate_width / 2, -0.02, 0}, {plate_width / 2, 0.02, 0.005}, {1, 1, 1});
     plate = std::make_unique<LevelSet>(p.vertices, p.faces, 2.5e-4, 1e-3);
     ContactOptions contact;
     contact.dhat = 5e-4;
     contact.friction = friction;
     contact.max_lagged_updates = max_lagged_updates;
     contact.coulomb_tolerance = coulomb_tolerance;
+    contact.contact_spacing = contact_spacing;
     contact.newton.relative_tolerance = 1e-10;
     RigidPose start;
-    start.translation = {kSide / 2, kSide / 2, kSide + 0.8 * contact.dhat};
+    start.translation = {plate_x, kSide / 2, kSide + 0.8 * contact.dhat};
     sim = std::make_unique<ContactSimulation>(mesh, *solver, std::vector<const LevelSet*>{plate.get()},
                                               std::vector<RigidPose>{start}, contact);
     x = body->rest_positions();
@@ -139,6 +143,94 @@ TEST(FemContact, FrictionSticksBelowMuAndNeverExceedsIt) {
   EXPECT_GT(slide_ratio, 0.9 * mu);
   const Eigen::Vector3d reaction = block.base_reaction();
   EXPECT_LT((slide + reaction).norm(), 1e-6 * slide.norm());
+}
+
+TEST(FemContact, ContactPointsShareTheSurfaceAreaOncePerPoint) {
+  // A 20 mm cube of 5 mm squares (two right triangles each, longest edge 7.07 mm).
+  Surface s = box_surface({0, 0, 0}, {kSide, kSide, kSide}, {4, 4, 4});
+  TetgenOptions options;
+  options.max_volume = 0.3 * std::pow(kSide / 4, 3);
+  const TetMesh mesh = tetrahedralize(s.vertices, s.faces, s.markers, "block", options).mesh;
+  const double young = 1e6, dhat = 5e-4, area = 6 * kSide * kSide;
+  auto total_area = [&](const std::vector<ContactPoint>& points) {
+    double a = 0;
+    for (const ContactPoint& p : points) a += p.kappa * dhat / young;
+    return a;
+  };
+  const std::vector<ContactPoint> at_vertices = surface_contact_points(mesh, young, dhat, 0);
+  EXPECT_EQ(static_cast<Eigen::Index>(at_vertices.size()), s.vertices.rows());
+  EXPECT_NEAR(total_area(at_vertices), area, 1e-12);
+  // 1 mm spacing splits each triangle's edges in s = 8: points on shared edges and vertices are
+  // counted once, V + E (s - 1) + F (s - 1)(s - 2) / 2 of them.
+  const std::vector<ContactPoint> fine = surface_contact_points(mesh, young, dhat, 1e-3);
+  const Eigen::Index V = s.vertices.rows(), F = s.faces.rows(), E = 3 * F / 2, k = 8;
+  EXPECT_EQ(static_cast<Eigen::Index>(fine.size()), V + E * (k - 1) + F * (k - 1) * (k - 2) / 2);
+  EXPECT_NEAR(total_area(fine), area, 1e-12);
+  for (const ContactPoint& p : fine) {
+    EXPECT_NEAR(p.weight.sum(), 1.0, 1e-15);
+    EXPECT_GE(p.weight.minCoeff(), 0.0);
+  }
+}
+
+TEST(FemContact, PointHessianIsTheDerivativeOfItsForceOnItsTriangle) {
+  // One tet whose top face lies 0.25 mm under a plate; one contact point inside that face. The
+  // plate is flat, so the Gauss-Newton barrier Hessian is exact: compare with differences of the
+  // gradient, blocks between different vertices included.
+  Eigen::MatrixX4i tets(1, 4);
+  tets << 0, 1, 2, 3;
+  Eigen::VectorXd x(12);
+  x << 0, 0, 0.01, 0.01, 0, 0.01, 0, 0.01, 0.01, 0, 0, 0;
+  Surface p = box_surface({-0.02, -0.02, 0}, {0.02, 0.02, 0.005}, {1, 1, 1});
+  const LevelSet plate(p.vertices, p.faces, 2.5e-4, 1e-3);
+  RigidPose pose;
+  pose.translation = {0.003, 0.003, 0.01 + 2.5e-4};
+  ContactPoint point;
+  point.vertex = {0, 1, 2};
+  point.weight = {0.2, 0.3, 0.5};
+  point.kappa = 1e4;
+  BarrierContact barrier({point}, 5e-4);
+  barrier.set_obstacles({{&plate, pose}});
+  SparseSystem system(tets, 4, std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+  system.begin(nullptr);
+  barrier.add_hessian(x, system);
+  const Eigen::MatrixXd lower = Eigen::MatrixXd(system.matrix());
+  const Eigen::MatrixXd H = lower + lower.transpose() - Eigen::MatrixXd(lower.diagonal().asDiagonal());
+  Eigen::MatrixXd numeric(12, 12);
+  for (int d = 0; d < 12; ++d) {
+    Eigen::VectorXd plus = x, minus = x, g_plus = Eigen::VectorXd::Zero(12), g_minus = Eigen::VectorXd::Zero(12);
+    plus(d) += 1e-8;
+    minus(d) -= 1e-8;
+    barrier.add_gradient(plus, g_plus);
+    barrier.add_gradient(minus, g_minus);
+    numeric.col(d) = (g_plus - g_minus) / 2e-8;
+  }
+  ASSERT_GT(H.norm(), 1.0);
+  EXPECT_LT((H - numeric).norm(), 1e-5 * H.norm()) << H << "\n\n" << numeric;
+  EXPECT_GT(std::abs(H(2, 5)), 0.1 * std::abs(H(2, 2)));  // vertex 0 z against vertex 1 z
+}
+
+TEST(FemContact, ABarBetweenVerticesIsFeltOnlyByPointsOnTheFaces) {
+  // A 2 mm wide bar pressed 0.3 mm into the top face along a line 2.5 mm from the nearest
+  // vertices (5 mm grid): no vertex comes within the barrier's reach, so vertex contact lets the
+  // bar through; the contact points between the vertices stop it.
+  const double x_between = 7.5e-3;
+  PressedBlock vertices_only(0.0, 4, 1e-4, 0.0, 2e-3, x_between), sampled(0.0, 4, 1e-4, 1e-3, 2e-3, x_between);
+  vertices_only.move_plate({0, 0, -3e-4 - 0.8 * 5e-4});
+  sampled.move_plate({0, 0, -3e-4 - 0.8 * 5e-4});
+  EXPECT_EQ(vertices_only.total_contact_force().norm(), 0.0);
+  const Eigen::Vector3d pressed = sampled.total_contact_force();
+  EXPECT_LT(pressed.z(), -0.1);  // newtons
+  EXPECT_LT((pressed + sampled.base_reaction()).norm(), 1e-6 * pressed.norm());
+  // The force goes to the vertices of the faces under the bar (and of the side faces it crosses
+  // at the top edge), by their weights: all on the grid lines either side of the bar.
+  const Eigen::VectorXd f = sampled.sim->contact_forces(sampled.x);
+  int loaded = 0;
+  for (Eigen::Index v = 0; v < sampled.body->vertex_count(); ++v)
+    if (f.segment<3>(3 * v).norm() > 1e-3) {
+      ++loaded;
+      EXPECT_NEAR(sampled.mesh.vertices(v, 0), x_between, 2.5e-3 + 1e-12);
+    }
+  EXPECT_GE(loaded, 10);  // two rows of five vertices either side of the bar
 }
 
 TEST(FemContact, CoulombExcessSumsTheFrictionBeyondMuTimesTheNormalForce) {

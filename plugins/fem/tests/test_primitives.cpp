@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "primitives.h"
+#include "series_spring.h"
 #include "shapes.h"
 #include "tetgen_mesher.h"
 
 #include <pipe/error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -21,7 +23,8 @@ TEST(FemPrimitives, TenPrimitivesOnACylinder) {
   TetMesh mesh = tetrahedralize(lid.vertices, lid.faces, lid.markers, "lid", options).mesh;
   PrimitiveSetup setup;
   setup.steps = 1;
-  PrimitiveForces result = simulate_primitives(mesh, lid.faces, setup);
+  std::vector<PrimitiveStats> stats;
+  PrimitiveForces result = simulate_primitives(mesh, lid.faces, setup, {}, &stats);
   ASSERT_EQ(result.primitives.size(), 10u);
   EXPECT_EQ(result.vertices.rows(), lid.vertices.rows());
   std::map<std::string, const PrimitiveForce*> by;
@@ -40,13 +43,30 @@ TEST(FemPrimitives, TenPrimitivesOnACylinder) {
   };
   EXPECT_GT(squeeze(*by["a10"]), 1.5 * squeeze(*by["a3"]));
   EXPECT_LT(squeeze(*by["a9"]), 0.3 * squeeze(*by["a3"]));
-  // Moving the gripper drags the lid with it (friction): the net force follows the motion.
-  EXPECT_GT(by["a1"]->total_force.x(), 0.1);
-  EXPECT_LT(by["a2"]->total_force.x(), -0.1);
-  EXPECT_GT(by["a3"]->total_force.y(), 0.1);
-  EXPECT_LT(by["a4"]->total_force.y(), -0.1);
-  EXPECT_GT(by["a5"]->total_force.z(), 0.1);
-  EXPECT_LT(by["a6"]->total_force.z(), -0.1);
+  // Moving the gripper drags the lid with it (friction, and the palm for -z): the net force
+  // changes from the grasp's along the motion.
+  ASSERT_EQ(stats.size(), 10u);
+  EXPECT_GT(stats[0].force_change.x(), 0.1);
+  EXPECT_LT(stats[1].force_change.x(), -0.1);
+  EXPECT_GT(stats[2].force_change.y(), 0.1);
+  EXPECT_LT(stats[3].force_change.y(), -0.1);
+  EXPECT_GT(stats[4].force_change.z(), 0.1);
+  EXPECT_LT(stats[5].force_change.z(), -0.1);
+  // The arm's spring in series: each move's force changed from the grasp's by what the spring,
+  // stretched by the command less the gripper's travel, carries; the lid is far stiffer than the
+  // arm, so the gripper moves a small part of the 10 mm and the change is about k x 10 mm = 4.5 N.
+  for (size_t m = 0; m < 6; ++m) {
+    const PrimitiveStats& s = stats[m];
+    const Eigen::Vector3d along = primitive_dictionary(setup)[m].translation.normalized();
+    const double spring = setup.arm_stiffness * (setup.translation_step - s.travel);
+    EXPECT_TRUE(s.compliant);
+    EXPECT_NEAR(s.force_change.dot(along), spring, setup.compliance_tolerance * setup.arm_stiffness * setup.translation_step)
+        << result.primitives[m].primitive;
+    EXPECT_GT(s.travel, 0.0);
+    EXPECT_LT(s.travel, 0.05 * setup.translation_step) << result.primitives[m].primitive;
+    EXPECT_GE(s.compliance_solves, 2);
+  }
+  for (size_t m = 6; m < 10; ++m) EXPECT_FALSE(stats[m].compliant);
   // Turning the gripper twists the lid the same way.
   EXPECT_LT(by["a7"]->total_torque.z(), -1e-4);
   EXPECT_GT(by["a8"]->total_torque.z(), 1e-4);
@@ -58,6 +78,36 @@ TEST(FemPrimitives, TenPrimitivesOnACylinder) {
     EXPECT_EQ(parallel.primitives[m].primitive, result.primitives[m].primitive);
     EXPECT_EQ(parallel.primitives[m].force, result.primitives[m].force) << result.primitives[m].primitive;
   }
+}
+
+TEST(FemPrimitives, SeriesSpringBalancesAContactThatFirstHasToClose) {
+  // An object that resists only after a 50 um gap, then with 1e6 N/m, against a 450 N/m arm
+  // commanded 10 mm: the balance is k (t - s) = K (s - gap).
+  const double k = 450, K = 1e6, gap = 5e-5, command = 0.01, tolerance = 0.01 * k * command;
+  std::vector<double> calls;
+  auto imbalance = [&](double travel) {
+    calls.push_back(travel);
+    return K * std::max(0.0, travel - gap) - k * (command - travel);
+  };
+  const SpringBalance b = balance_series_spring("test", imbalance, -k * command, command, 6e-5, tolerance, 30);
+  EXPECT_NEAR(b.travel, (k * command + K * gap) / (K + k), tolerance / K);
+  EXPECT_LE(std::abs(b.imbalance), tolerance);
+  EXPECT_EQ(calls.back(), b.travel);  // the simulation's last state is the balance
+  EXPECT_EQ(b.solves, static_cast<int>(calls.size()));
+  EXPECT_LE(b.solves, 12);
+  // The cap is an error that names the primitive and gives the history.
+  try {
+    balance_series_spring("a6 (move -z)", imbalance, -k * command, command, 1e-7, tolerance, 3);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a6 (move -z): the arm's spring and the object did not balance within 3"),
+              std::string::npos)
+        << e.what();
+  }
+  // An object that pulls the gripper along cannot be balanced by the spring.
+  EXPECT_THROW(balance_series_spring("pull", [&](double t) { return -1.0 - k * (command - t); }, -k * command - 1,
+                                     command, 1e-3, tolerance, 30),
+               Error);
 }
 
 TEST(FemPrimitives, ObjectWiderThanTheStrokeIsAnError) {
