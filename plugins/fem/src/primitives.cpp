@@ -168,7 +168,13 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   // Grasp: close onto the object by `squeeze` per pad, in `steps` steps.
   Eigen::VectorXd grasped = body.rest_positions();
   Eigen::Vector3d grasp_force = Eigen::Vector3d::Zero();  // the pads' and palm's total on the object
+  double grasp_lift = 0;
   std::vector<RigidPose> poses = gripper_poses(state, gripper);
+  auto total_of = [&](const Eigen::VectorXd& f) {
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    for (Eigen::Index v = 0; v < body.vertex_count(); ++v) t += f.segment<3>(3 * v);
+    return t;
+  };
   {
     const auto solver = make_solver();
     ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
@@ -180,8 +186,32 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     }
     state.opening -= 2 * setup.squeeze;
     poses = sim.poses();
-    const Eigen::VectorXd f = sim.contact_forces(grasped);
-    for (Eigen::Index v = 0; v < body.vertex_count(); ++v) grasp_force += f.segment<3>(3 * v);
+    grasp_force = total_of(sim.contact_forces(grasped));
+  }
+  // Squeezed, the object bulges against the palm and drags on the pads; a compliant arm does not
+  // hold that down (at 450 N/m, tens of newtons would need centimetres of spring): the gripper
+  // rises by h until the arm's spring, stretched by h, carries the object's push,
+  // F(h) . z + k h = 0 (the recorded closings change the wrist's force by at most 2 N).
+  if (setup.arm_stiffness > 0 && grasp_force.z() < 0) {
+    const auto solver = make_solver();
+    const Eigen::VectorXd squeezed = grasped;
+    const GripperState closed = state;
+    auto imbalance = [&](double lift) {
+      grasped = squeezed;
+      ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
+      GripperState next = closed;
+      next.origin.z() += lift;
+      sim.step(grasped, gripper_poses(next, gripper));
+      grasp_force = total_of(sim.contact_forces(grasped));
+      return grasp_force.z() + setup.arm_stiffness * lift;
+    };
+    const SpringBalance b = balance_series_spring(
+        "the grasp", imbalance, grasp_force.z(), grip, setup.contact.dhat / 8,
+        setup.compliance_tolerance * setup.arm_stiffness * std::max(setup.translation_step, setup.contact.dhat),
+        setup.max_compliance_solves);
+    grasp_lift = b.travel;
+    state.origin.z() += grasp_lift;
+    poses = gripper_poses(state, gripper);
   }
 
   PrimitiveForces out;
@@ -252,6 +282,8 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
       p.total_torque += x.segment<3>(3 * v).cross(fv);
     }
     total.force_change = p.total_force - grasp_force;
+    total.grasp_force = grasp_force;
+    total.grasp_lift = grasp_lift;
     p.force = surface_forces(mesh, surface_faces, f);
     p.magnitude = p.force.rowwise().norm();
     p.iterations = total.contact.newton_iterations;

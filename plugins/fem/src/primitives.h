@@ -64,6 +64,10 @@ struct PrimitiveStats {
   int compliance_solves = 0;    // marches from the grasp to balance the arm's spring (1 if rigid)
   double travel = 0;            // m or rad the gripper moved (less than commanded if compliant)
   Eigen::Vector3d force_change = Eigen::Vector3d::Zero();  // N, total contact force less the grasp's
+  // The common grasp's: its total contact force (N) and how far the arm's spring let the gripper
+  // rise from where it squeezed (m).
+  Eigen::Vector3d grasp_force = Eigen::Vector3d::Zero();
+  double grasp_lift = 0;
 };
 
 struct PrimitiveMotion {

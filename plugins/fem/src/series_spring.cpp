@@ -10,11 +10,11 @@
 namespace pipeline::fem {
 
 SpringBalance balance_series_spring(const std::string& what, const std::function<double(double)>& imbalance,
-                                    double at_zero, double command, double first, double tolerance, int max_solves) {
-  if (!(command > 0) || !(first > 0) || !(tolerance > 0) || max_solves < 1)
-    throw Error(fmt::format("{}: the series spring needs a positive command ({} m), first travel ({} m) and tolerance "
-                            "({} N), and at least one solve ({})",
-                            what, command, first, tolerance, max_solves));
+                                    double at_zero, double limit, double first, double tolerance, int max_solves) {
+  if (!(limit > 0) || !(first > 0) || !(tolerance > 0) || max_solves < 1)
+    throw Error(fmt::format("{}: the series spring needs a positive travel limit ({} m), first travel ({} m) and "
+                            "tolerance ({} N), and at least one solve ({})",
+                            what, limit, first, tolerance, max_solves));
   SpringBalance b;
   std::string history;
   auto evaluate = [&](double travel) {
@@ -28,21 +28,21 @@ SpringBalance balance_series_spring(const std::string& what, const std::function
     history += fmt::format("{}{:.4g}: {:.4g}", history.empty() ? "" : ", ", travel, b.imbalance);
     return std::abs(b.imbalance) <= tolerance;
   };
-  if (at_zero >= -tolerance) {  // the object already resists as much as the whole command pulls
+  if (at_zero >= -tolerance) {  // balanced (or pushed back) from the start
     evaluate(0);
     return b;
   }
   // Bracket: grow the travel until the object resists more than the spring pulls.
-  double lo = 0, g_lo = at_zero, hi = std::min(first, command);
+  double lo = 0, g_lo = at_zero, hi = std::min(first, limit);
   for (;;) {
     if (evaluate(hi)) return b;
     if (b.imbalance > 0) break;
-    if (hi >= command)
-      throw Error(fmt::format("{}: even the whole commanded travel ({} m) meets less resistance than the arm's spring "
+    if (hi >= limit)
+      throw Error(fmt::format("{}: even the whole travel ({} m) meets less resistance than the arm's spring pulls "
                               "(imbalance {:.3g} N)",
-                              what, command, b.imbalance));
+                              what, limit, b.imbalance));
     lo = hi, g_lo = b.imbalance;
-    hi = std::min(2 * hi, command);
+    hi = std::min(2 * hi, limit);
   }
   double g_hi = b.imbalance;
   int kept = 0;  // which end the last two steps kept (-1 lo, +1 hi), for Illinois' halving

@@ -73,6 +73,9 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
         ctx.progress(static_cast<double>(done) / static_cast<double>(total), fmt::format("primitive {} of {}", done, total));
       },
       &stats);
+  if (!stats.empty())
+    ctx.log().info("grasp: total force ({:.3g}, {:.3g}, {:.3g}) N after the arm's spring let the gripper rise {:.3g} mm",
+                   stats[0].grasp_force.x(), stats[0].grasp_force.y(), stats[0].grasp_force.z(), 1e3 * stats[0].grasp_lift);
   for (size_t i = 0; i < result.primitives.size(); ++i) {
     const PrimitiveForce& p = result.primitives[i];
     const StepStats& s = stats[i].contact;

@@ -67,6 +67,13 @@ TEST(FemPrimitives, TenPrimitivesOnACylinder) {
     EXPECT_GE(s.compliance_solves, 2);
   }
   for (size_t m = 6; m < 10; ++m) EXPECT_FALSE(stats[m].compliant);
+  // Squeezed, the lid bulges against the palm; the arm lets the gripper rise until its spring
+  // carries the lid's push, which is then of the order of k x the rise, not tens of newtons.
+  const PrimitiveStats& grasp = stats[0];
+  EXPECT_GT(grasp.grasp_lift, 0.0);
+  EXPECT_NEAR(grasp.grasp_force.z(), -setup.arm_stiffness * grasp.grasp_lift,
+              setup.compliance_tolerance * setup.arm_stiffness * setup.translation_step);
+  EXPECT_LT(grasp.grasp_force.norm(), 1.0);
   // Turning the gripper twists the lid the same way.
   EXPECT_LT(by["a7"]->total_torque.z(), -1e-4);
   EXPECT_GT(by["a8"]->total_torque.z(), 1e-4);
