@@ -86,10 +86,17 @@ stages:
     use: fem.tetrahedralize
     in: {surface: mesh.lid}
     with: {max_volume: 5.0e-8, preserve_surface: true}
+  # The paper's primitives are changes of the end-effector pose (Sec. 3.3), simulated as such: the
+  # gripper is moved, not pushed through a compliant arm (arm_stiffness 0), by the 2 mm step this
+  # pipeline has always used (no source). With the fem plugin's default, the Baxter arm's 450 N/m
+  # in series, a translation adds a few newtons to a grasp of about 150 N a pad, every force field
+  # looks like the grasp, and eq. 8 picks closing the gripper (a10) for every unit: M opens
+  # 0 / 0 / 96.2 % (issue 16; plugins/fem/README.md).
   primitive_forces:
     use: fem.simulate_primitives
     in: {mesh: lid_volume.mesh, surface: mesh.lid}
-    with: {robot: ../../shared/data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2}
+    with: {robot: ../../shared/data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2,
+           arm_stiffness: 0, translation_step: 0.002}
   robot: {use: baxter.primitives, with: {robot_file: ../../shared/data/robots/baxter.yaml}}
   plan:
     use: baxter.mirror_plan
