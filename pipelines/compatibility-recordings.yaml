@@ -13,20 +13,20 @@ stages:
     use: glove.simulate
     with:
       trials: 9
-      hand: ../../shared/data/openbottle/glove/hand.yaml
-      calibration: ../../shared/data/openbottle/glove/calibration.yaml
-      bottles_file: ../../shared/data/openbottle/bottles.yaml
+      hand: ../data/openbottle/glove/hand.yaml
+      calibration: ../data/openbottle/glove/calibration.yaml
+      bottles_file: ../data/openbottle/bottles.yaml
   glove_streams: {use: glove.read_stream, in: {directory: simulate.directory}}
   vicon: {use: mocap.read_vicon, in: {directory: simulate.directory}, with: {max_gap: 0.1}}
   align: {use: mocap.align, in: {glove: glove_streams.streams, mocap: vicon.recordings}}
   forces:
     use: glove.calibrate
     in: {streams: glove_streams.streams}
-    with: {calibration: ../../shared/data/openbottle/glove/calibration.yaml, law: exponential}
+    with: {calibration: ../data/openbottle/glove/calibration.yaml, law: exponential}
   poses:
     use: glove.hand_pose
     in: {streams: glove_streams.streams}
-    with: {hand: ../../shared/data/openbottle/glove/hand.yaml, calibration_frames: 5}
+    with: {hand: ../data/openbottle/glove/hand.yaml, calibration_frames: 5}
   windows:
     use: glove.windows
     in: {demonstrations: align.demonstrations, poses: poses.poses, forces: forces.forces}

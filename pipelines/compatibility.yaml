@@ -71,7 +71,7 @@ stages:
   bottom_up: {use: nn.bottom_up, in: {planner: planner.planner, mapping: embodiment.mapping}}
 
   # --- The robot: plan each next action and execute it in the simulated bottle world (section V) --
-  robot: {use: baxter.primitives, with: {robot_file: ../../shared/data/robots/baxter.yaml}}
+  robot: {use: baxter.primitives, with: {robot_file: ../data/robots/baxter.yaml}}
   world: {use: baxter.world}
   td_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/1, trials: 20}}
   td_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/2, trials: 20}}

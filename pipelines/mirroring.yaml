@@ -22,23 +22,23 @@ stages:
     with:
       bottles: [bottle1]
       trials: 8
-      hand: ../../shared/data/openbottle/glove/hand.yaml
-      calibration: ../../shared/data/openbottle/glove/calibration.yaml
-      bottles_file: ../../shared/data/openbottle/bottles.yaml
+      hand: ../data/openbottle/glove/hand.yaml
+      calibration: ../data/openbottle/glove/calibration.yaml
+      bottles_file: ../data/openbottle/bottles.yaml
   glove: {use: glove.read_stream, in: {directory: simulate.directory}}
   vicon: {use: mocap.read_vicon, in: {directory: simulate.directory}, with: {max_gap: 0.1}}
   align: {use: mocap.align, in: {glove: glove.streams, mocap: vicon.recordings}}
   forces:
     use: glove.calibrate
     in: {streams: glove.streams}
-    with: {calibration: ../../shared/data/openbottle/glove/calibration.yaml, law: exponential}
+    with: {calibration: ../data/openbottle/glove/calibration.yaml, law: exponential}
   poses:
     use: glove.hand_pose
     in: {streams: glove.streams}
-    with: {hand: ../../shared/data/openbottle/glove/hand.yaml, calibration_frames: 5}
+    with: {hand: ../data/openbottle/glove/hand.yaml, calibration_frames: 5}
   mesh:
     use: glove.bottle_mesh
-    with: {bottle: bottle1, bottles: ../../shared/data/openbottle/bottles.yaml}
+    with: {bottle: bottle1, bottles: ../data/openbottle/bottles.yaml}
 
   # --- Section 3.1: forces on the object, force types, states, hoi units --------------------------
   project:
@@ -95,9 +95,9 @@ stages:
   primitive_forces:
     use: fem.simulate_primitives
     in: {mesh: lid_volume.mesh, surface: mesh.lid}
-    with: {robot: ../../shared/data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2,
+    with: {robot: ../data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2,
            arm_stiffness: 0, translation_step: 0.002}
-  robot: {use: baxter.primitives, with: {robot_file: ../../shared/data/robots/baxter.yaml}}
+  robot: {use: baxter.primitives, with: {robot_file: ../data/robots/baxter.yaml}}
   plan:
     use: baxter.mirror_plan
     in:
@@ -152,4 +152,3 @@ stages:
       trials: [baseline_bottle1.trials, baseline_bottle2.trials, baseline_bottle3.trials,
                mirror_bottle1.trials, mirror_bottle2.trials, mirror_bottle3.trials]
       world: world.world
-    with: {demonstrations: ../../shared/data/openbottle/grammar}

@@ -3,7 +3,7 @@
 pipeline: baxter-scripted
 seed: 1
 stages:
-  robot: {use: baxter.primitives, with: {robot_file: ../../../shared/data/robots/baxter.yaml}}
+  robot: {use: baxter.primitives, with: {robot_file: ../../data/robots/baxter.yaml}}
   world: {use: baxter.world}
   bottle1:
     use: baxter.execute

@@ -10,23 +10,23 @@ stages:
     with:
       bottles: [bottle1]
       trials: 3
-      hand: ../../../shared/data/openbottle/glove/hand.yaml
-      calibration: ../../../shared/data/openbottle/glove/calibration.yaml
-      bottles_file: ../../../shared/data/openbottle/bottles.yaml
+      hand: ../../data/openbottle/glove/hand.yaml
+      calibration: ../../data/openbottle/glove/calibration.yaml
+      bottles_file: ../../data/openbottle/bottles.yaml
   glove:   {use: glove.read_stream, in: {directory: simulate.directory}}
   vicon:   {use: mocap.read_vicon, in: {directory: simulate.directory}, with: {max_gap: 0.1}}
   align:   {use: mocap.align, in: {glove: glove.streams, mocap: vicon.recordings}}
   forces:
     use: glove.calibrate
     in: {streams: glove.streams}
-    with: {calibration: ../../../shared/data/openbottle/glove/calibration.yaml, law: exponential}
+    with: {calibration: ../../data/openbottle/glove/calibration.yaml, law: exponential}
   poses:
     use: glove.hand_pose
     in: {streams: glove.streams}
-    with: {hand: ../../../shared/data/openbottle/glove/hand.yaml, calibration_frames: 5}
+    with: {hand: ../../data/openbottle/glove/hand.yaml, calibration_frames: 5}
   mesh:
     use: glove.bottle_mesh
-    with: {bottle: bottle1, bottles: ../../../shared/data/openbottle/bottles.yaml}
+    with: {bottle: bottle1, bottles: ../../data/openbottle/bottles.yaml}
   project:
     use: glove.project_forces
     in: {forces: forces.forces, poses: poses.poses, demonstrations: align.demonstrations, mesh: mesh.lid}

@@ -13,7 +13,7 @@ seed: 1
 stages:
   bottle:
     use: glove.bottle_mesh
-    with: {bottle: bottle1, bottles: ../../../shared/data/openbottle/bottles.yaml, segments: 32}
+    with: {bottle: bottle1, bottles: ../../data/openbottle/bottles.yaml, segments: 32}
   lid_volume:
     use: fem.tetrahedralize
     in: {surface: bottle.lid}
@@ -22,7 +22,7 @@ stages:
     use: fem.simulate_primitives
     in: {mesh: lid_volume.mesh, surface: bottle.lid}
     with:
-      robot: ../../../shared/data/robots/baxter.yaml
+      robot: ../../data/robots/baxter.yaml
       young_modulus: 2.0e+7
       poisson_ratio: 0.4
       friction: 0.5

@@ -17,12 +17,12 @@ stages:
     with:
       bottles: [bottle1]
       trials: 2
-      hand: ../../../shared/data/openbottle/glove/hand.yaml
-      calibration: ../../../shared/data/openbottle/glove/calibration.yaml
-      bottles_file: ../../../shared/data/openbottle/bottles.yaml
+      hand: ../../data/openbottle/glove/hand.yaml
+      calibration: ../../data/openbottle/glove/calibration.yaml
+      bottles_file: ../../data/openbottle/bottles.yaml
   csv_glove: {use: glove.read_stream, in: {directory: simulate.directory}}
   csv_vicon: {use: mocap.read_vicon, in: {directory: simulate.directory}, with: {max_gap: 0}}
-  robot: {use: baxter.primitives, with: {robot_file: ../../../shared/data/robots/baxter.yaml}}
+  robot: {use: baxter.primitives, with: {robot_file: ../../data/robots/baxter.yaml}}
   world: {use: baxter.world}
   trial:
     use: baxter.execute
@@ -31,7 +31,7 @@ stages:
   csv_forces:
     use: glove.calibrate
     in: {streams: csv_glove.streams}
-    with: {calibration: ../../../shared/data/openbottle/glove/calibration.yaml, firmware_quirk: true}
+    with: {calibration: ../../data/openbottle/glove/calibration.yaml, firmware_quirk: true}
   # Stamped from a 2017 wall-clock second, as the lab's bags are: a bag cannot hold time 0, and the
   # simulator's recordings start there (the readers subtract the same origin).
   record_demos:

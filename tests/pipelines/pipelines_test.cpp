@@ -133,6 +133,42 @@ TEST(Pipelines, EveryGraphFileValidates) {
   EXPECT_GE(files, 10u);
 }
 
+// data/ holds copies of the recordings folder's small configuration files (data/README.md).
+TEST(Pipelines, ShippedConfigurationMatchesTheRecordingsFolder) {
+  const fs::path shipped = pipe_test::source_dir() / "data", recordings = pipe_test::source_dir() / ".." / "shared" / "data";
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(shipped)) {
+    if (!e.is_regular_file() || e.path().filename() == "README.md") continue;
+    const fs::path relative = fs::relative(e.path(), shipped);
+    ASSERT_TRUE(fs::exists(recordings / relative)) << relative << " is not in the recordings folder";
+    EXPECT_EQ(pipeline::io::read_file(e.path()), pipeline::io::read_file(recordings / relative)) << relative;
+    ++files;
+  }
+  EXPECT_EQ(files, 5u);
+}
+
+// The embedded default needs nothing outside the project: in a copy of the graph files and data/
+// with no ../shared beside it, mirroring.yaml and its variants on the simulated demonstrator
+// validate, which checks that every file a stage reads exists.
+TEST(Pipelines, MirroringNeedsNothingOutsideTheProject) {
+  const pipe_test::TempDir dir;
+  const fs::path project = dir / "clone";
+  fs::create_directories(project);
+  fs::copy(pipelines_dir(), project / "pipelines", fs::copy_options::recursive);
+  fs::copy(pipe_test::source_dir() / "data", project / "data", fs::copy_options::recursive);
+  ASSERT_FALSE(fs::exists(dir / "shared"));
+  for (const char* file : {"mirroring.yaml", "mirroring-baseline.yaml", "mirroring-value-iteration.yaml",
+                           "examples/hoi.yaml", "examples/primitives.yaml", "examples/mirroring-repair.yaml",
+                           "examples/demonstrations.yaml", "examples/fem-clamped-block.yaml"}) {
+    const auto r = pipe_test::run_pipe("validate " + (project / "pipelines" / file).string());
+    EXPECT_EQ(r.exit_code, 0) << file << "\n" << r.output;
+  }
+  // compatibility.yaml reads the real recordings, and says which is missing.
+  const auto r = pipe_test::run_pipe("validate " + (project / "pipelines" / "compatibility.yaml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("shared/data/openbottle"), std::string::npos) << r.output;
+}
+
 TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
   const pipe_test::TempDir dir;
   const std::string file = (pipelines_dir() / "mirroring.yaml").string();

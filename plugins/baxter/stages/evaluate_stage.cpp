@@ -7,6 +7,21 @@
 
 namespace pipeline::baxter {
 
+namespace {
+
+// Without the human demonstrations only Table 1's success rates can be told; any other method's
+// classes would silently lose "exact match", so its trials are refused.
+Demonstrations needing_no_demonstrations(const TrialRecords& trials) {
+  for (const auto& t : trials.trials)
+    if (t.method != "baseline" && t.method != "mirroring")
+      throw Error(fmt::format("parameter 'demonstrations' is not set, but the outcome classes of method '{}' need the "
+                              "human demonstrations (a folder with sentences.txt and annotation_mapping.txt)",
+                              t.method));
+  return {};
+}
+
+}  // namespace
+
 struct EvaluateStage : Stage {
   EvaluateStage()
       : Stage("baxter.evaluate",
@@ -23,8 +38,9 @@ struct EvaluateStage : Stage {
   Output<Table> episodes =
       output<Table>("episodes", "Openings and exact successes per block of consecutive trials (online and combined).");
   Param<std::filesystem::path> demonstrations =
-      param("demonstrations", std::filesystem::path(), "Folder with the human demonstrations (sentences.txt, annotation_mapping.txt).")
-          .required()
+      param("demonstrations", std::filesystem::path(),
+            "Folder with the human demonstrations (sentences.txt, annotation_mapping.txt): the outcome classes of "
+            "Tables I-III, 7.1 and 7.2 need them. Table 1 (baseline, mirroring) counts openings only and runs without.")
           .existing();
   Param<int64_t> episode_block =
       param("episode_block", int64_t{5}, "Consecutive trials per row of the table over episodes (the thesis ran about 20 a bottle).")
@@ -34,7 +50,8 @@ struct EvaluateStage : Stage {
     TrialRecords all;
     for (const auto& t : ctx.get(trials)) all.trials.insert(all.trials.end(), t->trials.begin(), t->trials.end());
     if (all.trials.empty()) throw Error("input 'trials': no trials to evaluate");
-    const Demonstrations demos = read_demonstrations(ctx.param(demonstrations));
+    const Demonstrations demos =
+        ctx.param(demonstrations).empty() ? needing_no_demonstrations(all) : read_demonstrations(ctx.param(demonstrations));
     Tables tables = make_tables(all, *ctx.get(world), demos);
     EpisodeTable by_episode = episode_table(all, *ctx.get(world), demos, {"online", "combined"}, static_cast<int>(ctx.param(episode_block)));
     tables.markdown += by_episode.markdown;

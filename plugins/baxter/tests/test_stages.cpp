@@ -56,6 +56,25 @@ TEST(BaxterStages, ScriptedTrialsEvaluatedIntoTables) {
                         {{"demonstrations", (pipe_test::openbottle_dir() / "grammar").string()}});
   EXPECT_NE(eval.get<Text>("report")->text.find("Table III"), std::string::npos);
   EXPECT_EQ(eval.get<Table>("table")->rows(), 4u);
+
+  // Without the demonstrations Table III cannot tell an exact match: refused, naming the method.
+  try {
+    run_stage(*make("baxter.evaluate"), {{"trials", {trials}}, {"world", {world}}});
+    FAIL() << "evaluated Table III without the human demonstrations";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'demonstrations' is not set, but the outcome classes of method 'combined'"),
+              std::string::npos)
+        << e.what();
+  }
+  // Table 1 counts openings only, and needs none.
+  auto mirrored = run_stage(*exec, in,
+                            {{"bottle", "mirroring/1"}, {"method", "plan"}, {"label", "mirroring"}, {"trials", 2},
+                             {"actions", {"approach", "push", "twist", "pull"}}},
+                            5)
+                      .get<TrialRecords>("trials");
+  auto table1 = run_stage(*make("baxter.evaluate"), {{"trials", {mirrored}}, {"world", {world}}});
+  EXPECT_NE(table1.get<Text>("report")->text.find("Table 1: M (mirroring)"), std::string::npos);
+  EXPECT_EQ(table1.get<Table>("table")->rows(), 1u);
 }
 
 TEST(BaxterStages, FailureModesAreSetInYamlAndSwitchedOffTogether) {
