@@ -21,6 +21,7 @@ pipe_add_test(test_core
     core/hostile_graph_test.cpp
     core/process_test.cpp
     core/immutability_test.cpp
+    core/limits_test.cpp
   LIBRARIES pipe::engine pipe::testing)
 target_link_libraries(test_core PRIVATE GTest::gmock)
 target_compile_definitions(test_core PRIVATE

@@ -1,8 +1,10 @@
 // Engine overhead per stage: a 1000-stage chain and a 1000-wide fan-out of trivial stages, run
 // without the cache (no I/O at all), with a cold cache (every stage stored) and a warm one
-// (every stage loaded and verified). The counter per_stage (seconds per stage) is the figure to watch; the
-// goal is under 50 µs per stage without cache I/O.
+// (every stage loaded and verified). The counter per_stage (wall seconds per stage) is the figure to
+// watch; the goal is under 50 µs per stage without cache I/O. The CPU column is the whole
+// process's (every worker thread), which a loaded machine disturbs less than the wall time.
 #include "engine/graph.h"
+#include "engine/report_graph.h"
 #include "engine/runner.h"
 
 #include <pipe/sdk.h>
@@ -83,7 +85,25 @@ void run_bench(benchmark::State& state, const std::string& yaml, Mode mode) {
   fs::remove_all(root);
 }
 
+// Graphviz's dot layout of the report's drawing alone, by stage count: what a drawing costs is
+// why the report stops drawing graphs above report_graph.h's kMaxDrawnStages.
+void draw_bench(benchmark::State& state, bool fan) {
+  const int n = static_cast<int>(state.range(0));
+  const Graph g = graph_of(fan ? fan_yaml(n - 1) : chain_yaml(n));
+  RunReport run;
+  run.stages.resize(g.nodes.size());
+  for (auto& s : run.stages) s.status = StageStatus::Ran;
+  for (auto _ : state) benchmark::DoNotOptimize(render_graph_svg(g, run));
+  state.counters["per_stage"] =
+      benchmark::Counter(static_cast<double>(g.nodes.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
+
+static void BM_DrawGraph_Chain(benchmark::State& s) { draw_bench(s, false); }
+static void BM_DrawGraph_FanOut(benchmark::State& s) { draw_bench(s, true); }
+BENCHMARK(BM_DrawGraph_Chain)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DrawGraph_FanOut)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 static void BM_Chain_NoCache(benchmark::State& s) { run_bench(s, chain_yaml(1000), Mode::NoCache); }
 static void BM_FanOut_NoCache(benchmark::State& s) { run_bench(s, fan_yaml(1000), Mode::NoCache); }
@@ -92,11 +112,11 @@ static void BM_FanOut_ColdCache(benchmark::State& s) { run_bench(s, fan_yaml(100
 static void BM_Chain_WarmCache(benchmark::State& s) { run_bench(s, chain_yaml(1000), Mode::WarmCache); }
 static void BM_FanOut_WarmCache(benchmark::State& s) { run_bench(s, fan_yaml(1000), Mode::WarmCache); }
 
-BENCHMARK(BM_Chain_NoCache)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_FanOut_NoCache)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Chain_ColdCache)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_FanOut_ColdCache)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_Chain_WarmCache)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_FanOut_WarmCache)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Chain_NoCache)->MeasureProcessCPUTime()->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FanOut_NoCache)->MeasureProcessCPUTime()->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Chain_ColdCache)->MeasureProcessCPUTime()->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_FanOut_ColdCache)->MeasureProcessCPUTime()->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Chain_WarmCache)->MeasureProcessCPUTime()->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_FanOut_WarmCache)->MeasureProcessCPUTime()->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 BENCHMARK_MAIN();

@@ -3,6 +3,7 @@
 #include "session.h"
 
 #include "engine/diagnostics.h"
+#include "engine/isolated_stage.h"
 
 #include <fmt/format.h>
 
@@ -26,7 +27,7 @@ std::string type_text(const ParamSpec& p) {
   return p.type == ParamType::List ? fmt::format("list of {}", to_string(p.element)) : to_string(p.type);
 }
 
-void print_describe(const StageType& t) {
+void print_describe(const StageType& t, const HostRegistry& registry) {
   const StageSpec& s = t.spec;
   std::printf("%s\n  plugin %s %s (%s)\n\n", s.name.c_str(), t.plugin.c_str(), t.version.c_str(), t.file.c_str());
   std::printf("%s\n", s.doc.c_str());
@@ -45,6 +46,11 @@ void print_describe(const StageType& t) {
                 p.default_value.is_null() ? "(required)" : p.default_value.dump().c_str(), param_constraints(p).c_str());
     std::printf("  %-22s %s\n", "", p.doc.c_str());
   }
+  // Limits belong to a stage in a graph file, not to its type; whether the type can take them does.
+  const std::string problem = limits_problem(s, registry);
+  std::printf("\nLimits:\n  %s\n", problem.empty() ? "a graph file may give it `limits: {time: 10m, memory: 8G}`; it then runs in a "
+                                                     "process of its own (docs/graph-files.md)"
+                                                   : ("it cannot take `limits:` (" + problem + ")").c_str());
 }
 
 nlohmann::json describe_json(const StageType& t) {
@@ -114,7 +120,7 @@ void add_inspect_commands(CLI::App& app, Session& session, int& exit_code) {
       return;
     }
     if (*json) std::printf("%s\n", describe_json(*t).dump(2).c_str());
-    else print_describe(*t);
+    else print_describe(*t, session.registry());
   });
 }
 

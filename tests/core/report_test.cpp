@@ -1,11 +1,15 @@
 // The run report's pieces: escaping, Markdown and CSV tables as HTML, and the page a run leaves
 // behind — also, and above all, when the run failed.
 #include "engine/report.h"
+#include "engine/report_graph.h"
 #include "engine/report_html.h"
 #include "test_env.h"
 #include "test_stages.h"
 
 #include <pipe/io.h>
+#include <pipe/process.h>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
@@ -165,6 +169,41 @@ TEST(Report, CachedStagesAndTheirArtifactsAppearOnTheRerun) {
   EXPECT_TRUE(contains(page, "<section class=\"stage s-cached\" id=\"stage-x\">"));
   EXPECT_TRUE(contains(page, "<td>x</td><td><code>test.source</code></td><td>cached</td>"));
   EXPECT_TRUE(contains(io::read_file(second.run_dir / "pipeline.svg"), "cached"));
+}
+
+// Issue 24, item 7: laying out a graph of a thousand stages was most of a run's time, for a
+// drawing no one could read on the page.
+TEST(Report, AGraphTooLargeToDrawIsSavedAsDotAndThePageSaysSo) {
+  auto registry = pipe_test::make_test_registry();
+  std::string yaml = "pipeline: large\nstages:\n  c0: {use: test.source, with: {n: 1}}\n";
+  for (size_t i = 1; i <= kMaxDrawnStages; ++i)
+    yaml += fmt::format("  c{}: {{use: test.count, in: {{in: c{}.out}}}}\n", i, i - 1);
+  const Graph g = pipe_test::graph_from_text(*registry, yaml);
+  pipe_test::TempDir dir;
+  const RunReport r = pipe_test::run_quietly(g, *registry, dir.path());
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_FALSE(fs::exists(r.run_dir / "pipeline.svg"));
+  const std::string page = io::read_file(r.report);
+  EXPECT_TRUE(contains(page, fmt::format("{} stages are more than a drawing on this page shows legibly", kMaxDrawnStages + 1))) << page;
+  EXPECT_TRUE(contains(page, "<a href=\"pipeline.dot\">pipeline.dot</a>"));
+  EXPECT_TRUE(contains(page, "id=\"stage-c100\"")) << "every stage is still on the page";
+  // The DOT is the drawing that was not made: Graphviz reads it, with every stage and arrow.
+  const std::string dot = io::read_file(r.run_dir / "pipeline.dot");
+  EXPECT_TRUE(contains(dot, "c100 [shape=box")) << dot.substr(0, 400);
+  EXPECT_TRUE(contains(dot, "label=\"c1\\ntest.count\\nran · ")) << dot.substr(0, 400);
+  if (!find_program("dot").empty()) {
+    const ProcessResult drawn = run_process({"dot", "-Tsvg", "pipeline.dot"}, r.run_dir, std::chrono::seconds(120));
+    ASSERT_TRUE(drawn.succeeded()) << drawn.output.substr(0, 400);
+    size_t boxes = 0;
+    for (size_t at = drawn.output.find("class=\"node\""); at != std::string::npos; at = drawn.output.find("class=\"node\"", at + 1)) ++boxes;
+    EXPECT_EQ(boxes, kMaxDrawnStages + 1);
+    EXPECT_TRUE(contains(drawn.output, "out → in"));
+  }
+  // One stage fewer is drawn, as before.
+  yaml.resize(yaml.rfind("  c100:"));
+  const RunReport drawn = pipe_test::run_quietly(pipe_test::graph_from_text(*registry, yaml), *registry, dir.path());
+  EXPECT_TRUE(fs::exists(drawn.run_dir / "pipeline.svg"));
+  EXPECT_FALSE(fs::exists(drawn.run_dir / "pipeline.dot"));
 }
 
 TEST(Report, ArtifactsAreInlinedOrListedAndTheirNamesCannotInjectMarkup) {

@@ -161,6 +161,17 @@ struct AllParams : Stage {
   }
 };
 
+struct Allocate : Stage {
+  Allocate() : Stage("test.allocate", "Allocates and touches `megabytes` MiB, logs a warning, outputs the count.") {}
+  Output<Matrix> out = output<Matrix>("out", "1x1: the MiB allocated.");
+  Param<int> megabytes = param("megabytes", 1, "MiB to allocate.").range(1, 65536);
+  void run(Context& ctx) const override {
+    ctx.log().warn("allocating {} MiB", ctx.param(megabytes));
+    std::vector<char> block(static_cast<size_t>(ctx.param(megabytes)) << 20, '\1');
+    ctx.set(out, Matrix(Eigen::MatrixXd::Constant(1, 1, block[block.size() / 2] * ctx.param(megabytes))));
+  }
+};
+
 }  // namespace
 
 std::unique_ptr<HostRegistry> make_test_registry() {
@@ -178,6 +189,7 @@ std::unique_ptr<HostRegistry> make_test_registry() {
   r->stage<ThrowInt>();
   r->stage<WriteFile>();
   r->stage<ReadFile>();
+  r->stage<Allocate>();
   r->value_type<Handle>("A test handle.");
   return r;
 }

@@ -164,9 +164,13 @@ static fs::path index_file(const fs::path& root, const std::string& pipeline, co
 }
 
 void Cache::remember(const std::string& pipeline, const std::string& stage_id, const std::string& key, const nlohmann::json& components) {
+  const nlohmann::json entry = {{"key", key}, {"components", components}};
+  // A rerun with nothing changed finds what it would write: reading it is cheaper than
+  // rewriting and renaming it for every stage.
+  if (previous(pipeline, stage_id) == entry) return;
   fs::create_directories(root_);
   tag();
-  io::write_json(index_file(root_, pipeline, stage_id), {{"key", key}, {"components", components}});
+  io::write_json(index_file(root_, pipeline, stage_id), entry);
 }
 
 std::optional<nlohmann::json> Cache::previous(const std::string& pipeline, const std::string& stage_id) const {

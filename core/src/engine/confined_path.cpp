@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
+#include <sys/stat.h>
 
 namespace pipeline {
 inline namespace v0 {
@@ -13,24 +13,40 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The absolute path with '..' and links resolved, without a trailing separator.
-fs::path resolved(const fs::path& p, std::error_code& ec) {
-  fs::path out = fs::weakly_canonical(fs::absolute(p, ec), ec);
-  if (out.has_relative_path() && out.filename().empty()) out = out.parent_path();
-  return out;
+// Why `name` cannot stay below a root by its spelling alone; empty if it can.
+const char* lexical_problem(const fs::path& name) {
+  if (name.empty()) return "is empty";
+  if (name.has_root_path()) return "is absolute";
+  for (const fs::path& part : name) {
+    // An empty part is a trailing separator; '.' and '..' are no names of their own.
+    if (part.empty() || part == "." || part == "..") return "has a '.', '..' or empty component";
+  }
+  return nullptr;
+}
+
+Error refusal(const fs::path& root, const fs::path& name, const std::string& why) {
+  return Error(fmt::format("refusing to write {}: '{}' {}, which could lead outside {}", (root / name).string(), name.string(), why,
+                           root.string()));
 }
 
 }  // namespace
 
+fs::path lexically_confined_path(const fs::path& root, const fs::path& name) {
+  if (const char* problem = lexical_problem(name)) throw refusal(root, name, problem);
+  return root / name;
+}
+
 fs::path confined_path(const fs::path& root, const fs::path& name) {
-  const fs::path path = root / name;
-  std::error_code ec;
-  const fs::path real_root = resolved(root, ec);
-  const fs::path real = ec ? fs::path() : resolved(path, ec);
-  const bool inside = !ec && std::distance(real_root.begin(), real_root.end()) < std::distance(real.begin(), real.end()) &&
-                      std::equal(real_root.begin(), real_root.end(), real.begin());
-  if (!inside)
-    throw Error(fmt::format("refusing to write {}: '{}' leads outside {}", path.string(), name.string(), root.string()));
+  const fs::path path = lexically_confined_path(root, name);
+  // Below the root, every existing component must be a real directory or file: a link is the
+  // only way a lexically inner path can lead out. Once a component is absent, so is the rest.
+  fs::path prefix = root;
+  for (const fs::path& part : name) {
+    prefix /= part;
+    struct stat st;
+    if (::lstat(prefix.c_str(), &st) != 0) break;
+    if (S_ISLNK(st.st_mode)) throw refusal(root, name, fmt::format("passes through the symbolic link {}", prefix.string()));
+  }
   return path;
 }
 

@@ -1,5 +1,7 @@
 #include "graph.h"
 
+#include "isolated_stage.h"
+
 #include <fmt/format.h>
 #include <xxhash.h>
 
@@ -33,6 +35,8 @@ nlohmann::json Graph::resolved() const {
       in[spec.inputs[p].name] = spec.inputs[p].multiple ? refs : refs[0];
     }
     stages[n.id] = {{"use", spec.name}, {"plugin", n.type->plugin}, {"version", n.type->version}, {"with", n.params}, {"in", in}};
+    if (n.limits.seconds) stages[n.id]["limits"]["time"] = n.limits.time_text;
+    if (n.limits.bytes) stages[n.id]["limits"]["memory"] = n.limits.memory_text;
   }
   return {{"pipeline", name}, {"seed", seed}, {"files", files}, {"stages", stages}};
 }
@@ -164,6 +168,13 @@ Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry) {
     for (const auto& out : spec.outputs)
       if (!registry.value_type(out.type))
         d.error(s.use_mark, fmt::format("output '{}' of '{}' has type '{}', which no plugin registers", out.name, spec.name, out.type));
+    // A stage with limits runs in a process of its own and hands its outputs back through files.
+    node.limits = s.limits;
+    if (s.limits.any())
+      if (const std::string problem = limits_problem(spec, registry); !problem.empty())
+        d.error(s.limits_mark, fmt::format("stage '{}' cannot take limits: it runs in a process of its own under them and its "
+                                           "outputs come back through their codecs, but {}",
+                                           s.id, problem));
     node.stage = node.type->factory();
   }
   if (d.empty()) {

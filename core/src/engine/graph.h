@@ -31,6 +31,7 @@ struct Node {
   nlohmann::json params;                   // every parameter, defaults filled in
   std::vector<std::vector<Edge>> inputs;   // per input port of the spec, its producers
   uint64_t seed = 0;                       // derived from the graph seed and the id
+  StageLimits limits;                      // none unless the graph file gives them
 };
 
 struct Graph {

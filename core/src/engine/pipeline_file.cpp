@@ -63,6 +63,35 @@ void parse_input_refs(const YAML::Node& value, const std::string& file, std::vec
     one(value);
 }
 
+// `limits: {time: 10m, memory: 8G}`, either key optional.
+void parse_limits(const YAML::Node& value, const std::string& file, StageDecl& s, Diagnostics& d) {
+  s.limits_mark = mark_of(value, file);
+  if (!value.IsMap()) {
+    d.error(s.limits_mark, "'limits' takes a map such as {time: 10m, memory: 8G}");
+    return;
+  }
+  static const std::vector<std::string> keys = {"time", "memory"};
+  for (const auto& [k, v] : entries(value, file, "limit", d)) {
+    const std::string key = k.Scalar();
+    const Mark vm = mark_of(v, file);
+    std::string problem;
+    if (key != "time" && key != "memory") {
+      d.error(mark_of(k, file), fmt::format("unknown limit '{}'{}; a stage's limits are time and memory", key, did_you_mean(key, keys)));
+      continue;
+    }
+    if (!v.IsScalar()) {
+      d.error(vm, fmt::format("limit '{}' takes a value such as {}", key, key == "time" ? "10m" : "8G"));
+      continue;
+    }
+    if (key == "time") {
+      if (auto seconds = parse_time_limit(v.Scalar(), problem)) s.limits.seconds = seconds, s.limits.time_text = v.Scalar();
+    } else if (auto bytes = parse_memory_limit(v.Scalar(), problem)) {
+      s.limits.bytes = bytes, s.limits.memory_text = v.Scalar();
+    }
+    if (!problem.empty()) d.error(vm, fmt::format("stage '{}': {}", s.id, problem));
+  }
+}
+
 StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::Node& body, const std::string& file,
                       const std::filesystem::path& base_dir, Diagnostics& d) {
   StageDecl s;
@@ -72,7 +101,7 @@ StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::No
     d.error(id_mark, fmt::format("stage '{}' must be a map with 'use:' and optional 'with:' and 'in:'", id));
     return s;
   }
-  static const std::vector<std::string> keys = {"use", "with", "in", "doc"};
+  static const std::vector<std::string> keys = {"use", "with", "in", "limits", "doc"};
   for (const auto& [k, v] : entries(body, file, "key", d)) {
     const std::string key = k.Scalar();
     const Mark km = mark_of(k, file);
@@ -105,8 +134,10 @@ StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::No
         s.in[ik.Scalar()] = std::move(refs);
         s.in_marks[ik.Scalar()] = mark_of(ik, file);
       }
+    } else if (key == "limits") {
+      parse_limits(v, file, s, d);
     } else if (key != "doc") {
-      d.error(km, fmt::format("unknown key '{}' in stage '{}'{}; a stage has use, with, in, doc", key, id, did_you_mean(key, keys)));
+      d.error(km, fmt::format("unknown key '{}' in stage '{}'{}; a stage has use, with, in, limits, doc", key, id, did_you_mean(key, keys)));
     }
   }
   if (s.use.empty() && !body["use"]) s.use_mark = id_mark;
@@ -125,6 +156,9 @@ void merge_stage(StageDecl& base, StageDecl&& over) {
   for (auto& [k, v] : over.with) base.with[k] = std::move(v);
   for (auto& [k, v] : over.in) base.in[k] = std::move(v);
   for (auto& [k, v] : over.in_marks) base.in_marks[k] = v;
+  if (over.limits_mark.line) base.limits_mark = over.limits_mark;
+  if (over.limits.seconds) base.limits.seconds = over.limits.seconds, base.limits.time_text = over.limits.time_text;
+  if (over.limits.bytes) base.limits.bytes = over.limits.bytes, base.limits.memory_text = over.limits.memory_text;
 }
 
 PipelineDecl parse_document(const YAML::Node& root, const std::string& file, const std::filesystem::path& base_dir,

@@ -7,12 +7,14 @@
 //   stages:
 //     demos:  {use: glove.simulate, with: {count: 10}}
 //     forces: {use: glove.project_forces, in: {demos: demos.demonstrations}}
+//     mesh:   {use: fem.mesh, limits: {time: 10m, memory: 8G}}   # optional budget (limits.h)
 //
-// Overriding a stage merges `with` and `in` key by key; a new `use` replaces the stage type and
+// Overriding a stage merges `with`, `in` and `limits` key by key; a new `use` replaces the stage type and
 // drops the parent's `with` (its parameters belonged to the old type); `name: ~` removes a stage.
 #pragma once
 
 #include "diagnostics.h"
+#include "limits.h"
 #include "params.h"
 
 #include <cstdint>
@@ -40,6 +42,8 @@ struct StageDecl {
   std::map<std::string, Mark> in_marks;
   // `port: ~` under `in:` and `name: ~` under `with:`: drop what a parent graph set.
   std::map<std::string, Mark> dropped_inputs, dropped_params;
+  StageLimits limits;
+  Mark limits_mark;  // where `limits:` was written; line 0 if it was not
 };
 
 struct PipelineDecl {

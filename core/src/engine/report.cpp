@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <set>
 
 namespace pipeline {
 inline namespace v0 {
@@ -135,7 +136,6 @@ std::string artifacts_html(const fs::path& run_dir, const std::string& stage_id)
     return "";
   }
   std::error_code ec;
-  if (!fs::is_directory(fs::symlink_status(dir, ec))) return "";
   std::vector<fs::path> files, links;
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     std::error_code e;
@@ -220,16 +220,31 @@ std::string toc_html(const RunReport& run) {
   return out + "</ol>\n</li>\n<li><a href=\"#record\">Run record</a></li>\n</ol>\n</nav>\n";
 }
 
-std::string graph_html(const std::string& svg, const std::string& error) {
+// The stages that left an artifact directory (a real one, not a link): one listing for the
+// whole page, not a look-up per stage, most of which leave none.
+std::set<std::string> stages_with_artifacts(const fs::path& run_dir) {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(run_dir / "artifacts", ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+    if (std::error_code e; !it->is_symlink(e) && it->is_directory(e)) out.insert(it->path().filename().string());
+  return out;
+}
+
+std::string graph_html(const std::string& svg, const std::string& error, size_t stages) {
   std::string out = "<section id=\"graph\">\n<h2>Pipeline graph</h2>\n";
-  if (svg.empty()) return out + fmt::format("<p>The graph could not be drawn:</p>\n<pre>{}</pre>\n</section>\n", html_escape(error));
+  if (!error.empty()) return out + fmt::format("<p>The graph could not be drawn:</p>\n<pre>{}</pre>\n</section>\n", html_escape(error));
+  if (svg.empty())
+    return out + fmt::format("<p>{} stages are more than a drawing on this page shows legibly (it draws up to {}); the graph, "
+                             "coloured by status, is in <a href=\"pipeline.dot\">pipeline.dot</a> (<code>dot -Tsvg pipeline.dot "
+                             "-o pipeline.svg</code> draws it). The stages are listed below in the order of the graph.</p>\n</section>\n",
+                             stages, kMaxDrawnStages);
   out += image("image/svg+xml", svg, "the pipeline graph", "<a href=\"pipeline.svg\">pipeline.svg</a>");
   out += "<p class=\"legend\">";
   for (StageStatus s : {StageStatus::Ran, StageStatus::Cached, StageStatus::Failed, StageStatus::NotRun}) out += tag(s);
   return out + "Arrows are labelled <code>output → input</code>.</p>\n</section>\n";
 }
 
-std::string stage_html(const Graph& graph, const RunReport& run, size_t i) {
+std::string stage_html(const Graph& graph, const RunReport& run, size_t i, bool has_artifacts) {
   const Node& node = graph.nodes[i];
   const StageReport& s = run.stages[i];
   std::string out = fmt::format("<section class=\"stage s-{}\" id=\"{}\">\n<h3>{} {}</h3>\n<dl>\n", report_status(s.status),
@@ -245,7 +260,7 @@ std::string stage_html(const Graph& graph, const RunReport& run, size_t i) {
     for (const auto& w : s.warnings) out += "<li>" + html_escape(w) + "</li>\n";
     out += "</ul>\n";
   }
-  return out + artifacts_html(run.run_dir, s.id) + "</section>\n";
+  return out + (has_artifacts ? artifacts_html(run.run_dir, s.id) : "") + "</section>\n";
 }
 
 std::string record_html(const nlohmann::json& record) {
@@ -283,8 +298,12 @@ std::string record_html(const nlohmann::json& record) {
 fs::path write_report(const Graph& graph, const RunReport& run, const nlohmann::json& record) {
   std::string svg, graph_error;
   try {
-    svg = render_graph_svg(graph, run);
-    io::write_file_atomic(run.run_dir / "pipeline.svg", svg);
+    if (graph.nodes.size() <= kMaxDrawnStages) {
+      svg = render_graph_svg(graph, run);
+      io::write_file_atomic(run.run_dir / "pipeline.svg", svg);
+    } else {
+      io::write_file_atomic(run.run_dir / "pipeline.dot", graph_dot(graph, run));
+    }
   } catch (const std::exception& e) {
     graph_error = e.what();
   }
@@ -303,9 +322,10 @@ fs::path write_report(const Graph& graph, const RunReport& run, const nlohmann::
 )",
                                  html_escape(graph.name), kStyle);
   page += summary_html(graph, run, record, toc_html(run));
-  page += graph_html(svg, graph_error);
+  page += graph_html(svg, graph_error, graph.nodes.size());
   page += "<section id=\"stages\">\n<h2>Stages</h2>\n<p class=\"facts\">In the order of the graph: every stage after the stages it reads from.</p>\n";
-  for (size_t i = 0; i < graph.nodes.size(); ++i) page += stage_html(graph, run, i);
+  const std::set<std::string> with_artifacts = stages_with_artifacts(run.run_dir);
+  for (size_t i = 0; i < graph.nodes.size(); ++i) page += stage_html(graph, run, i, with_artifacts.count(run.stages[i].id) > 0);
   page += "</section>\n" + record_html(record);
   page += fmt::format("<footer>Written by pipe {} beside <a href=\"run.json\">run.json</a>, <a href=\"log.txt\">log.txt</a> and "
                       "<a href=\"artifacts/\">artifacts/</a>. Everything on this page is inline; it needs no network.</footer>\n"

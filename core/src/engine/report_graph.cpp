@@ -10,6 +10,7 @@
 
 #include <dlfcn.h>
 
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <mutex>
@@ -73,12 +74,6 @@ Style style_of(StageStatus status) {
   return {"#f1f1f1", "#9e9e9e", ",dotted"};
 }
 
-// cgraph takes char* everywhere but copies what it keeps.
-void set(void* object, const char* name, const std::string& value) {
-  std::string n = name, v = value, empty;
-  agsafeset(object, n.data(), v.data(), empty.data());
-}
-
 // A plain label, one line per string. Graphviz reads backslash escapes in labels (\N for the
 // node name, ...), so backslashes are doubled; its SVG output escapes the text for XML.
 // (HTML-like labels would allow bold ids, but Graphviz's HTML label parser leaks.)
@@ -91,63 +86,126 @@ std::string label(std::initializer_list<std::string> lines) {
   return out;
 }
 
-}  // namespace
+using Attributes = std::vector<std::pair<const char*, std::string>>;
 
-std::string render_graph_svg(const Graph& graph, const RunReport& run) {
-  std::lock_guard<std::mutex> lock(graphviz_mutex);
-  graphviz_errors.clear();
-  agseterr(AGERR);
-  agseterrf(collect_error);
-  auto fail = [](const char* what) {
-    return Error(fmt::format("Graphviz could not {} the pipeline graph{}{}", what, graphviz_errors.empty() ? "" : ": ",
-                             graphviz_errors));
+// The drawing's content, apart from how it is handed to Graphviz: laid out through cgraph, or
+// written as DOT text (which cgraph would take 10 µs a stage to build and write).
+struct Drawing {
+  Attributes graph;
+  std::vector<std::pair<std::string, Attributes>> nodes;  // id, attributes
+  struct Arrow {
+    size_t from, to;
+    Attributes attributes;
   };
+  std::vector<Arrow> arrows;
+};
 
-  std::unique_ptr<GVC_t, int (*)(GVC_t*)> gvc(gvContextPlugins(graphviz_plugins(), 0), gvFreeContext);
-  std::string name = graph.name;
-  std::unique_ptr<Agraph_t, int (*)(Agraph_t*)> g(agopen(name.data(), Agdirected, nullptr), agclose);
-  if (!gvc || !g) throw fail("create");
+Drawing describe(const Graph& graph, const RunReport& run) {
+  Drawing d;
   // Left to right reads best for a short chain; a larger graph drawn top to bottom keeps a
   // readable size on a page that scrolls down.
-  set(g.get(), "rankdir", graph.nodes.size() > 8 ? "TB" : "LR");
-  set(g.get(), "bgcolor", "transparent");
-  set(g.get(), "nodesep", "0.3");
-  set(g.get(), "fontname", "Helvetica");
-
-  std::vector<Agnode_t*> nodes;
+  d.graph = {{"rankdir", graph.nodes.size() > 8 ? "TB" : "LR"}, {"bgcolor", "transparent"}, {"nodesep", "0.3"}, {"fontname", "Helvetica"}};
   for (size_t i = 0; i < graph.nodes.size(); ++i) {
     const Node& node = graph.nodes[i];
     const StageReport& stage = run.stages.at(i);
-    std::string id = node.id;
-    Agnode_t* n = agnode(g.get(), id.data(), 1);
-    nodes.push_back(n);
     const Style style = style_of(stage.status);
-    set(n, "shape", "box");
-    set(n, "style", std::string("rounded,filled") + style.extra);
-    set(n, "fillcolor", style.fill);
-    set(n, "color", style.border);
-    set(n, "penwidth", stage.status == StageStatus::Failed ? "2.5" : "1.2");
-    set(n, "fontname", "Helvetica");
-    set(n, "margin", "0.15,0.06");
-    set(n, "fontsize", "11");
     std::string status = report_status(stage.status);
     if (stage.status == StageStatus::Ran || stage.status == StageStatus::Failed)
       status += " · " + duration_text(stage.seconds);
-    set(n, "label", label({node.id, node.type->spec.name, status}));
+    d.nodes.push_back({node.id,
+                       {{"shape", "box"},
+                        {"style", std::string("rounded,filled") + style.extra},
+                        {"fillcolor", style.fill},
+                        {"color", style.border},
+                        {"penwidth", stage.status == StageStatus::Failed ? "2.5" : "1.2"},
+                        {"fontname", "Helvetica"},
+                        {"margin", "0.15,0.06"},
+                        {"fontsize", "11"},
+                        {"label", label({node.id, node.type->spec.name, status})}}});
   }
   for (size_t i = 0; i < graph.nodes.size(); ++i) {
     const Node& node = graph.nodes[i];
     for (size_t p = 0; p < node.inputs.size(); ++p)
-      for (const Edge& e : node.inputs[p]) {
-        Agedge_t* edge = agedge(g.get(), nodes[e.node], nodes[i], nullptr, 1);
-        set(edge, "fontname", "Helvetica");
-        set(edge, "fontsize", "9");
-        set(edge, "color", "#555555");
-        set(edge, "fontcolor", "#444444");
-        set(edge, "label", label({graph.nodes[e.node].type->spec.outputs[e.port].name + " → " + node.type->spec.inputs[p].name}));
-      }
+      for (const Edge& e : node.inputs[p])
+        d.arrows.push_back({e.node, i,
+                            {{"fontname", "Helvetica"},
+                             {"fontsize", "9"},
+                             {"color", "#555555"},
+                             {"fontcolor", "#444444"},
+                             {"label", label({graph.nodes[e.node].type->spec.outputs[e.port].name + " → " + node.type->spec.inputs[p].name})}}});
   }
+  return d;
+}
 
+// cgraph takes char* everywhere but copies what it keeps.
+void set(void* object, const char* name, const std::string& value) {
+  std::string n = name, v = value, empty;
+  agsafeset(object, n.data(), v.data(), empty.data());
+}
+
+using GraphPtr = std::unique_ptr<Agraph_t, int (*)(Agraph_t*)>;
+
+// The drawing in cgraph, for a layout; the caller holds graphviz_mutex.
+GraphPtr to_cgraph(const std::string& name, const Drawing& d, const std::function<Error(const char*)>& fail) {
+  std::string graph_name = name;
+  GraphPtr g(agopen(graph_name.data(), Agdirected, nullptr), agclose);
+  if (!g) throw fail("create");
+  for (const auto& [key, value] : d.graph) set(g.get(), key, value);
+  std::vector<Agnode_t*> nodes;
+  for (const auto& [id, attributes] : d.nodes) {
+    std::string node_name = id;
+    nodes.push_back(agnode(g.get(), node_name.data(), 1));
+    for (const auto& [key, value] : attributes) set(nodes.back(), key, value);
+  }
+  for (const auto& arrow : d.arrows) {
+    Agedge_t* edge = agedge(g.get(), nodes[arrow.from], nodes[arrow.to], nullptr, 1);
+    for (const auto& [key, value] : arrow.attributes) set(edge, key, value);
+  }
+  return g;
+}
+
+// A DOT string literal, quoted as cgraph's own writer quotes it. (agstrcanon would take the
+// string for an HTML label when the bytes before it happen to say so: it expects cgraph's own
+// strings.) agcanon's buffer is cgraph's: the caller holds graphviz_mutex.
+std::string quoted(const std::string& text) {
+  std::string in = text;
+  return agcanon(in.data(), 0);
+}
+
+std::string attribute_list(const Attributes& attributes) {
+  std::string out = "[";
+  for (const auto& [key, value] : attributes) out += fmt::format("{}{}={}", out.size() > 1 ? ", " : "", key, quoted(value));
+  return out + "]";
+}
+
+std::string to_dot(const std::string& name, const Drawing& d) {
+  std::string out = fmt::format("digraph {} {{\n  graph {};\n", quoted(name), attribute_list(d.graph));
+  for (const auto& [id, attributes] : d.nodes) out += fmt::format("  {} {};\n", quoted(id), attribute_list(attributes));
+  for (const auto& arrow : d.arrows)
+    out += fmt::format("  {} -> {} {};\n", quoted(d.nodes[arrow.from].first), quoted(d.nodes[arrow.to].first),
+                       attribute_list(arrow.attributes));
+  return out + "}\n";
+}
+
+// Starts a drawing: Graphviz's errors collected for `fail`.
+std::function<Error(const char*)> start_collecting_errors() {
+  graphviz_errors.clear();
+  agseterr(AGERR);
+  agseterrf(collect_error);
+  return [](const char* what) {
+    return Error(fmt::format("Graphviz could not {} the pipeline graph{}{}", what, graphviz_errors.empty() ? "" : ": ",
+                             graphviz_errors));
+  };
+}
+
+}  // namespace
+
+std::string render_graph_svg(const Graph& graph, const RunReport& run) {
+  std::lock_guard<std::mutex> lock(graphviz_mutex);
+  const auto fail = start_collecting_errors();
+  std::unique_ptr<GVC_t, int (*)(GVC_t*)> gvc(gvContextPlugins(graphviz_plugins(), 0), gvFreeContext);
+  if (!gvc) throw fail("create");
+  GraphPtr g = to_cgraph(graph.name, describe(graph, run), fail);
   if (gvLayout(gvc.get(), g.get(), "dot") != 0) {
     gvFreeLayout(gvc.get(), g.get());
     throw fail("lay out");
@@ -160,6 +218,12 @@ std::string render_graph_svg(const Graph& graph, const RunReport& run) {
   gvFreeLayout(gvc.get(), g.get());
   if (svg.empty()) throw fail("render");
   return svg;
+}
+
+std::string graph_dot(const Graph& graph, const RunReport& run) {
+  const Drawing d = describe(graph, run);
+  std::lock_guard<std::mutex> lock(graphviz_mutex);  // for agcanon's buffer
+  return to_dot(graph.name, d);
 }
 
 }  // namespace v0

@@ -5,6 +5,7 @@
 #include "execute.h"
 #include "file_copy.h"
 #include "hash.h"
+#include "isolated_stage.h"
 #include "report.h"
 #include "value_files.h"
 
@@ -129,6 +130,15 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
   // run.json says what the run is doing from its start: "running" until it ends "completed",
   // "failed" or "interrupted" (Ctrl-C, SIGTERM). One still saying "running" with no pipe process
   // alive was killed outright (kill -9, power loss).
+  // Built once: the configuration of a large graph is most of the record.
+  nlohmann::json record = {{"pipeline", graph.name},
+                           {"pipe_version", PIPE_VERSION},
+                           {"command", options.command_line},
+                           {"started", started_at},
+                           {"jobs", jobs},
+                           {"cache", options.use_cache ? fs::absolute(options.cache_dir).string() : "disabled"},
+                           {"plugins", options.plugins},
+                           {"config", graph.resolved()}};
   auto write_record = [&](const char* status) {
     nlohmann::json stages = nlohmann::json::array();
     for (size_t i = 0; i < n; ++i) {
@@ -140,20 +150,11 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
       if (!s.explanation.empty()) j["explanation"] = s.explanation;
       stages.push_back(std::move(j));
     }
-    nlohmann::json record = {{"pipeline", graph.name},
-                             {"status", status},
-                             {"pipe_version", PIPE_VERSION},
-                             {"command", options.command_line},
-                             {"started", started_at},
-                             {"exit_status", report.exit_code},
-                             {"seconds", report.seconds},
-                             {"jobs", jobs},
-                             {"cache", options.use_cache ? fs::absolute(options.cache_dir).string() : "disabled"},
-                             {"plugins", options.plugins},
-                             {"config", graph.resolved()},
-                             {"stages", stages}};
+    record["status"] = status;
+    record["exit_status"] = report.exit_code;
+    record["seconds"] = report.seconds;
+    record["stages"] = std::move(stages);
     io::write_json(report.run_dir / "run.json", record);
-    return record;
   };
   write_record("running");
 
@@ -196,21 +197,22 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
       inv.threads = stage_threads;
       inv.sinks = sinks;
       inv.level = options.level;
-      inv.artifacts = confined_path(report.run_dir / "artifacts", node.id);
-      const fs::path outputs_dir = confined_path(report.run_dir / "outputs", node.id);
+      // The run directory is new and this run's alone (make_run_dir): below it, names need only
+      // the lexical check.
+      inv.artifacts = lexically_confined_path(report.run_dir / "artifacts", node.id);
+      const fs::path outputs_dir = lexically_confined_path(report.run_dir / "outputs", node.id);
       inv.cancel = options.cancel;
       inv.progress = board.get();
       inv.inputs.resize(spec.inputs.size());
-      nlohmann::json input_hashes = nlohmann::json::object();
       for (size_t p = 0; p < spec.inputs.size(); ++p)
-        for (const Edge& e : node.inputs[p]) {
-          inv.inputs[p].push_back(report.outputs[e.node][e.port]);
-          input_hashes[spec.inputs[p].name].push_back(report.hashes[e.node][e.port]);
-        }
+        for (const Edge& e : node.inputs[p]) inv.inputs[p].push_back(report.outputs[e.node][e.port]);
 
       const bool can_cache = options.use_cache && cacheable(spec, registry);
       nlohmann::json components;
       if (options.use_cache) {
+        nlohmann::json input_hashes = nlohmann::json::object();
+        for (size_t p = 0; p < spec.inputs.size(); ++p)
+          for (const Edge& e : node.inputs[p]) input_hashes[spec.inputs[p].name].push_back(report.hashes[e.node][e.port]);
         nlohmann::json codecs = nlohmann::json::object();
         for (const auto& out : spec.outputs) {
           const auto* t = registry.value_type(out.type);
@@ -262,7 +264,8 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
       log.info("{}: running {}{}", node.id, spec.name, options.explain && !r.explanation.empty() ? " (" + r.explanation + ")" : "");
       StageOutcome outcome;
       try {
-        outcome = execute_stage(inv);
+        outcome = node.limits.any() ? execute_isolated(inv, node.limits, registry, lexically_confined_path(scratch / "isolated", node.id))
+                                    : execute_stage(inv);
       } catch (...) {
         board->finish(node.id);
         throw;
@@ -366,7 +369,7 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
   report.exit_code = failed ? 1 : cancelled ? 130 : 0;
   report.seconds = std::chrono::duration<double>(Clock::now() - started).count();
 
-  const nlohmann::json record = write_record(report.exit_code == 0 ? "completed" : report.exit_code == 130 ? "interrupted" : "failed");
+  write_record(report.exit_code == 0 ? "completed" : report.exit_code == 130 ? "interrupted" : "failed");
   std::error_code ec;
   fs::remove_all(scratch, ec);
   // The report is a view of the run: failing to write it is logged, never turned into a failed run.

@@ -71,13 +71,17 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
   }
   if (bytes.size() < offset + header_len) throw fail("truncated header");
   const std::string header = bytes.substr(offset, header_len);
+  // Compiled once: compiling them was most of the time reading a small array took (every cache
+  // hit reads its payloads).
+  static const std::regex descr("'descr'\\s*:\\s*'([<>|=]?)([a-z])(\\d+)'"), fortran_order("'fortran_order'\\s*:\\s*True"),
+      shape_of("'shape'\\s*:\\s*\\(([^)]*)\\)");
   std::smatch m;
-  if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([<>|=]?)([a-z])(\\d+)'"))) throw fail("no 'descr' in header");
+  if (!std::regex_search(header, m, descr)) throw fail("no 'descr' in header");
   const std::string endian = m[1], kind = m[2];
   const int width = std::stoi(m[3]);
   if (endian == ">") throw fail("big-endian data is not supported");
-  const bool fortran = std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True"));
-  if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)"))) throw fail("no 'shape' in header");
+  const bool fortran = std::regex_search(header, fortran_order);
+  if (!std::regex_search(header, m, shape_of)) throw fail("no 'shape' in header");
   std::vector<size_t> shape;
   std::stringstream dims(m[1].str());
   for (std::string dim; std::getline(dims, dim, ',');) {
