@@ -80,6 +80,25 @@ TEST(Identifiers, ConfinedPathRefusesWhatLeadsOutside) {
   // A link inside the root that points out of it does not make a way out.
   fs::create_directory_symlink(dir.path(), dir / "root" / "up");
   EXPECT_THROW(confined_path(dir / "root", "up/x"), Error);
+  EXPECT_THROW(confined_path(dir / "root", "a/./b"), Error);
+  // The root itself may be a link (a cache on another disk).
+  EXPECT_EQ(confined_path(dir / "root" / "up", "x"), dir / "root" / "up" / "x");
+  // Below the run directory only the spelling is checked, without a system call.
+  EXPECT_EQ(lexically_confined_path(dir / "root", "up"), dir / "root" / "up");
+  for (const char* bad : {"", "../x", "a/../../x", "/etc/passwd", ".", "a/"})
+    EXPECT_THROW(lexically_confined_path(dir / "root", bad), Error) << bad;
+}
+
+TEST(HostileGraph, AStageIdForgedInCodeCannotLeadTheRunsWritesOut) {
+  auto registry = pipe_test::make_test_registry();
+  pipe_test::TempDir dir;
+  Graph g = pipe_test::graph_from_text(*registry, "pipeline: forged\nstages:\n  x: {use: test.write_file}\n");
+  g.nodes[0].id = "../../escaped";
+  const RunReport r = pipe_test::run_quietly(g, *registry, dir / "work");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.stages[0].error, "refusing to write")) << r.stages[0].error;
+  EXPECT_FALSE(fs::exists(dir / "escaped"));
+  EXPECT_FALSE(fs::exists(dir / "work" / "escaped"));
 }
 
 TEST(HostileGraph, StageIdsThatArePathsOrShellAreRefusedWithTheirLine) {

@@ -136,7 +136,7 @@ TEST(Limits, AStagePastItsMemoryLimitFailsWithWhatItUsed) {
   EXPECT_EQ(r.exit_code, 1);
   const StageReport& big = stage(r, "big");
   EXPECT_EQ(big.status, StageStatus::Failed);
-  EXPECT_THAT(big.error, HasSubstr("stage 'big' exceeded its memory limit of 256M: an allocation failed with"));
+  EXPECT_THAT(big.error, HasSubstr("stage 'big' exceeded its memory limit of 256M: an allocation beyond it failed"));
   EXPECT_THAT(big.error, HasSubstr("peak resident"));
   EXPECT_EQ(stage(r, "x").status, StageStatus::Ran);
   EXPECT_EQ(io::read_json(r.run_dir / "run.json")["status"], "failed");

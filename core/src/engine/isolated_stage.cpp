@@ -10,19 +10,22 @@
 #include <spdlog/logger.h>
 #include <spdlog/sinks/base_sink.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
 #include <new>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <thread>
 #include <unistd.h>
-#include <vector>
 
 namespace pipeline {
 inline namespace v0 {
@@ -73,12 +76,15 @@ class PipeSink : public spdlog::sinks::base_sink<std::mutex> {
 
 // The process's address space in bytes (VmSize), which RLIMIT_AS bounds.
 uint64_t address_space() {
-  unsigned long pages = 0;
-  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
-    if (std::fscanf(f, "%lu", &pages) != 1) pages = 0;
+  const char* field = "VmSize:";
+  unsigned long kib = 0;
+  if (FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof line, f))
+      if (std::strncmp(line, field, std::strlen(field)) == 0 && std::sscanf(line + std::strlen(field), "%lu", &kib) == 1) break;
     std::fclose(f);
   }
-  return static_cast<uint64_t>(pages) * static_cast<uint64_t>(::sysconf(_SC_PAGESIZE));
+  return static_cast<uint64_t>(kib) * 1024;
 }
 
 // The child: runs the stage, writes its outputs into `dir`, reports, and never returns. It
@@ -88,14 +94,17 @@ uint64_t address_space() {
 // been held by another thread at that moment, so the child asks the registry only about a value
 // of another type than its port's (an interface's implementation).
 [[noreturn]] void child(const StageInvocation& inv, const StageLimits& limits, const HostRegistry& registry,
-                        const std::vector<const ValueType*>& declared, const fs::path& dir, int fd) {
+                        const std::vector<const ValueType*>& declared, const fs::path& dir, int fd, pid_t parent) {
   ::setpgid(0, 0);  // its own process group: a kill at the deadline takes the processes it started too
+  // A killed pipe (kill -9) takes the child with it. The thread that forked waits for the child,
+  // so it outlives it: the signal comes only if the whole process dies.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(5);
   nlohmann::json result;
   int code = 0;
-  uint64_t baseline = 0;
   try {
     if (limits.bytes) {
-      baseline = address_space();
+      const uint64_t baseline = address_space();
       const rlimit limit{static_cast<rlim_t>(baseline + *limits.bytes), static_cast<rlim_t>(baseline + *limits.bytes)};
       if (::setrlimit(RLIMIT_AS, &limit) != 0) throw Error(fmt::format("cannot set the memory limit: {}", std::strerror(errno)));
     }
@@ -119,7 +128,7 @@ uint64_t address_space() {
     }
     result = {{"files", files}, {"warnings", outcome.warnings}};
   } catch (const std::bad_alloc&) {
-    result = {{"memory", address_space() - baseline}};
+    result = {{"memory", true}};
     code = 3;
   } catch (const std::exception& e) {
     result = {{"error", e.what()}};
@@ -139,18 +148,25 @@ uint64_t address_space() {
 // Reads what the child sent so far, logging its lines; keeps the result frame.
 class FrameReader {
  public:
-  FrameReader(const StageInvocation& inv) : log_(inv.id, inv.sinks.begin(), inv.sinks.end()) { log_.set_level(inv.level); }
+  explicit FrameReader(const StageInvocation& inv) : log_(inv.id, inv.sinks.begin(), inv.sinks.end()) { log_.set_level(inv.level); }
 
-  // False at the end of the stream (every writer closed it).
-  bool read(int fd) {
+  enum class Got { Data, Nothing, End };
+  // Reads once: a child that logs without pause must not keep the parent from its clock. End
+  // when every writer closed the pipe.
+  Got read(int fd) {
     char chunk[1 << 14];
-    for (;;) {
-      const ssize_t n = ::read(fd, chunk, sizeof chunk);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) return true;  // EAGAIN: nothing more for now
-      if (n == 0) return false;
-      buffer_.append(chunk, static_cast<size_t>(n));
-      parse();
+    ssize_t n;
+    do n = ::read(fd, chunk, sizeof chunk);
+    while (n < 0 && errno == EINTR);
+    if (n == 0) return Got::End;
+    if (n < 0) return Got::Nothing;  // EAGAIN
+    buffer_.append(chunk, static_cast<size_t>(n));
+    parse();
+    return Got::Data;
+  }
+  // After the child ended: what it left in the pipe.
+  void drain(int fd) {
+    while (read(fd) == Got::Data) {
     }
   }
   const std::string& result() const { return result_; }
@@ -204,6 +220,7 @@ StageOutcome execute_isolated(const StageInvocation& inv, const StageLimits& lim
   std::vector<const ValueType*> declared;
   for (const PortSpec& port : inv.stage->spec().outputs) declared.push_back(registry.value_type(port.type));
   const auto started = Clock::now();
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -213,7 +230,7 @@ StageOutcome execute_isolated(const StageInvocation& inv, const StageLimits& lim
   }
   if (pid == 0) {
     ::close(fds[0]);
-    child(inv, limits, registry, declared, scratch, fds[1]);
+    child(inv, limits, registry, declared, scratch, fds[1], parent);
   }
   ::close(fds[1]);
   ::setpgid(pid, pid);  // also here, so that a kill right after the fork finds the group
@@ -228,6 +245,7 @@ StageOutcome execute_isolated(const StageInvocation& inv, const StageLimits& lim
   for (;;) {
     const pid_t done = ::wait4(pid, &status, WNOHANG, &usage);
     if (done == pid) break;
+    if (done < 0 && errno == ECHILD) break;  // reaped elsewhere (SIGCHLD ignored): the result frame tells
     const auto now = Clock::now();
     if (!out_of_time && !cancelled && (now >= deadline || (inv.cancel && inv.cancel->load()))) {
       (now >= deadline ? out_of_time : cancelled) = true;
@@ -239,12 +257,12 @@ StageOutcome execute_isolated(const StageInvocation& inv, const StageLimits& lim
     const int timeout = static_cast<int>(std::max<long long>(1, std::min<long long>(50, left)));
     if (open) {
       pollfd p{fds[0], POLLIN, 0};
-      if (::poll(&p, 1, timeout) > 0) open = reader.read(fds[0]);
+      if (::poll(&p, 1, timeout) > 0) open = reader.read(fds[0]) != FrameReader::Got::End;
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(timeout));
     }
   }
-  if (open) reader.read(fds[0]);
+  if (open) reader.drain(fds[0]);
   ::close(fds[0]);
   reader.flush();
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
@@ -259,8 +277,8 @@ StageOutcome execute_isolated(const StageInvocation& inv, const StageLimits& lim
   } catch (const std::exception&) {
   }
   if (result.contains("memory"))
-    throw Error(fmt::format("stage '{}' exceeded its memory limit of {}: an allocation failed with {} in use (peak resident {})", inv.id,
-                            limits.memory_text, bytes_text(result["memory"].get<uint64_t>()), peak));
+    throw Error(fmt::format("stage '{}' exceeded its memory limit of {}: an allocation beyond it failed (peak resident {} after {})",
+                            inv.id, limits.memory_text, peak, duration_text(seconds)));
   if (result.contains("error")) throw Error(result["error"].get<std::string>());
   if (!result.contains("files")) {
     const std::string how = WIFSIGNALED(status) ? "was ended by " + signal_text(WTERMSIG(status))
