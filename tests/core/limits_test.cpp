@@ -97,6 +97,23 @@ TEST(Limits, AStageWithinItsLimitsRunsApartAndItsOutputsComeBackAndAreCached) {
   EXPECT_EQ(second.hashes[0], first.hashes[0]);
 }
 
+TEST(Limits, ArtifactsAStageWritesApartAreTheRunsAndTheCaches) {
+  auto registry = pipe_test::make_test_registry();
+  pipe_test::TempDir dir;
+  const Graph g = pipe_test::graph_from_text(*registry,
+                                             "pipeline: apart\nstages:\n"
+                                             "  w: {use: test.write_file, with: {text: from the child}, limits: {time: 1m}}\n"
+                                             "  r: {use: test.read_file, in: {dir: w.dir}}\n");
+  const RunReport first = pipe_test::run_quietly(g, *registry, dir.path());
+  ASSERT_EQ(first.exit_code, 0) << stage(first, "w").error << stage(first, "r").error;
+  EXPECT_EQ(io::read_file(first.run_dir / "artifacts" / "w" / "data" / "greeting.txt"), "from the child");
+  EXPECT_EQ(dynamic_cast<const Text&>(*first.outputs[1][0]).text, "from the child");
+  // Taken from the cache, the artifacts come back into the new run.
+  const RunReport second = pipe_test::run_quietly(g, *registry, dir.path());
+  EXPECT_EQ(stage(second, "w").status, StageStatus::Cached);
+  EXPECT_EQ(io::read_file(second.run_dir / "artifacts" / "w" / "data" / "greeting.txt"), "from the child");
+}
+
 TEST(Limits, AStagePastItsTimeLimitFailsAloneAndFinishedStagesStayCached) {
   auto registry = pipe_test::make_test_registry();
   pipe_test::TempDir dir;
