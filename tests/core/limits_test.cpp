@@ -173,6 +173,17 @@ TEST(Limits, AFailingStageUnderLimitsFailsWithItsOwnMessage) {
   EXPECT_EQ(stage(r, "f").error, "recording.csv row 3: NaN in column Fz");
 }
 
+TEST(Limits, AStageThatKillsItsProcessUnderLimitsFailsAloneWithTheSignal) {
+  auto registry = pipe_test::make_test_registry();
+  pipe_test::TempDir dir;
+  const RunReport r = pipe_test::run_quietly(
+      pipe_test::graph_from_text(*registry, "pipeline: a\nstages:\n  x: {use: test.source}\n  a: {use: test.abort, limits: {time: 1m}}\n"),
+      *registry, dir.path());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(stage(r, "a").error, HasSubstr("stage 'a' was ended by signal 6"));
+  EXPECT_EQ(stage(r, "x").status, StageStatus::Ran);
+}
+
 TEST(Limits, CancellingARunStopsAStageRunningUnderLimits) {
   auto registry = pipe_test::make_test_registry();
   pipe_test::TempDir dir;

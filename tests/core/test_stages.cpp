@@ -1,6 +1,7 @@
 #include "test_stages.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -172,6 +173,12 @@ struct Allocate : Stage {
   }
 };
 
+struct Abort : Stage {
+  Abort() : Stage("test.abort", "Aborts the process it runs in (only ever run under limits).") {}
+  Output<Matrix> out = output<Matrix>("out", "Never set.");
+  void run(Context&) const override { std::abort(); }
+};
+
 }  // namespace
 
 std::unique_ptr<HostRegistry> make_test_registry() {
@@ -190,6 +197,7 @@ std::unique_ptr<HostRegistry> make_test_registry() {
   r->stage<WriteFile>();
   r->stage<ReadFile>();
   r->stage<Allocate>();
+  r->stage<Abort>();
   r->value_type<Handle>("A test handle.");
   return r;
 }
