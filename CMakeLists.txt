@@ -13,6 +13,7 @@ option(PIPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(PIPE_BUILD_TESTS "Build the test suite" ON)
 option(PIPE_BUILD_BENCH "Build the benchmarks" ON)
 option(PIPE_BUILD_PLUGINS "Build the plugins under plugins/ (OFF: the core and its tests only)" ON)
+option(PIPE_FUZZ "Build only the libFuzzer targets of fuzz/ and what they need (clang; fuzz/README.md)" OFF)
 
 # One output layout for the build tree and the install tree, so `pipe` finds its plugins
 # relative to its own executable in both.
@@ -29,6 +30,22 @@ if(PIPE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(PIPE_FUZZ)
+  # Everything is instrumented for libFuzzer's coverage and checked by ASan and UBSan; only the
+  # fuzz targets link libFuzzer's main. The core is built only as far as the targets need it.
+  # -O1 and line tables only, whatever the build type (libFuzzer's advice): fast enough instrumented
+  # code, stack traces with lines, a much faster compile than -O2 -g, and assertions kept.
+  foreach(_config DEBUG RELEASE RELWITHDEBINFO MINSIZEREL)
+    set(CMAKE_CXX_FLAGS_${_config} "-O1 -gline-tables-only")
+  endforeach()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  set(PIPE_BUILD_TESTS OFF)
+  set(PIPE_BUILD_PLUGINS OFF)
+  set(PIPE_BUILD_BENCH OFF)
+  set(_pipe_core_exclude EXCLUDE_FROM_ALL)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(PipeDependencies)
@@ -39,7 +56,11 @@ if(PIPE_BUILD_TESTS)
   include(PipeTesting)
 endif()
 
-add_subdirectory(core)
+add_subdirectory(core ${_pipe_core_exclude})
+if(PIPE_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
 if(PIPE_BUILD_TESTS)
   add_subdirectory(tests/support)
 endif()

@@ -60,6 +60,36 @@ TEST(Values, NpyReaderRejectsTruncatedFiles) {
   }
 }
 
+// Headers fuzz_npy found (fuzz/README.md): a shape entry that is no number threw
+// std::invalid_argument out of std::stoull, naming nothing; a shape whose element count overflows
+// must not pass the size check and allocate for it.
+TEST(Values, NpyReaderRejectsMalformedShapesNamingTheFile) {
+  pipe_test::TempDir dir;
+  io::write_npy(dir / "m.npy", Eigen::MatrixXd::Ones(2, 3));
+  const std::string good = io::read_file(dir / "m.npy");
+  auto error_with_shape = [&](const std::string& shape) {
+    std::string bytes = good;
+    bytes.replace(bytes.find("(2, 3)"), 6, shape);
+    io::write_file_atomic(dir / "bad.npy", bytes);
+    try {
+      io::read_npy(dir / "bad.npy");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_with_shape("(\xcc\xd3)").find("bad.npy: not a readable .npy file: shape entry"), std::string::npos)
+      << error_with_shape("(\xcc\xd3)");
+  EXPECT_NE(error_with_shape("(99999999999999999999999, 3)").find("shape entry"), std::string::npos);
+  EXPECT_NE(error_with_shape("(4294967296, 4294967297)").find("bad.npy: not a readable .npy file: truncated data"),
+            std::string::npos)
+      << error_with_shape("(4294967296, 4294967297)");
+  std::string wide = good;
+  wide.replace(wide.find("<f8"), 3, "<f99999999999");
+  io::write_file_atomic(dir / "wide.npy", wide);
+  EXPECT_THROW(io::read_npy(dir / "wide.npy"), Error);
+}
+
 TEST(Values, CsvRoundTripWithTextAndNumbers) {
   pipe_test::TempDir dir;
   Table t;

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -74,7 +76,10 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
   std::smatch m;
   if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([<>|=]?)([a-z])(\\d+)'"))) throw fail("no 'descr' in header");
   const std::string endian = m[1], kind = m[2];
-  const int width = std::stoi(m[3]);
+  const std::string width_text = m[3];
+  int width = 0;
+  if (std::from_chars(width_text.data(), width_text.data() + width_text.size(), width).ec != std::errc() || width > 16)
+    throw fail(fmt::format("dtype width '{}' is not a number of bytes", width_text));
   if (endian == ">") throw fail("big-endian data is not supported");
   const bool fortran = std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True"));
   if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)"))) throw fail("no 'shape' in header");
@@ -82,14 +87,24 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
   std::stringstream dims(m[1].str());
   for (std::string dim; std::getline(dims, dim, ',');) {
     dim.erase(0, dim.find_first_not_of(" \t"));
-    if (!dim.empty()) shape.push_back(std::stoull(dim));
+    dim.erase(dim.find_last_not_of(" \t") + 1);
+    if (dim.empty()) continue;
+    size_t n = 0;
+    const auto [end, ec] = std::from_chars(dim.data(), dim.data() + dim.size(), n);
+    if (ec != std::errc() || end != dim.data() + dim.size()) throw fail(fmt::format("shape entry '{}' is not a size", dim));
+    shape.push_back(n);
   }
   if (shape.size() > 2) throw fail(fmt::format("{} dimensions; only 1-D and 2-D arrays are supported", shape.size()));
   const size_t rows = shape.empty() ? 1 : shape[0];
   const size_t cols = shape.size() == 2 ? shape[1] : 1;
-  const size_t count = rows * cols;
   const char* data = bytes.data() + offset + header_len;
   const size_t available = bytes.size() - offset - header_len;
+  // The shape is checked against the bytes present before anything is allocated for it; the
+  // divisions keep a product that would overflow from passing the check.
+  const size_t element_capacity = available / static_cast<size_t>(std::max(width, 1));
+  if (cols != 0 && rows > element_capacity / cols)
+    throw fail(fmt::format("truncated data: {} bytes for a {} x {} array of {} bytes each", available, rows, cols, width));
+  const size_t count = rows * cols;
   if (available < count * static_cast<size_t>(width))
     throw fail(fmt::format("truncated data: {} bytes for {} elements of {} bytes", available, count, width));
   std::vector<double> values;
