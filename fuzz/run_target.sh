@@ -12,6 +12,7 @@ name=${name#fuzz_}
 here=$(cd "$(dirname "$0")" && pwd)
 out=$(cd "$(dirname "$binary")" && pwd)
 mkdir -p "$out/corpus/$name" "$out/artifacts"
+export LSAN_OPTIONS="suppressions=$here/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 # -timeout: one input longer than this is a hang. -rss_limit_mb: ASan's shadow plus the readers
 # stays well under it; a reader allocating for a size a header claims does not.
 exec "$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \

@@ -6,6 +6,7 @@
 #include <pipe/error.h>
 #include <pipe/io.h>
 #include <pipe/types.h>
+#include <pipe/vocab/tet_mesh.h>
 #include <pipe/yaml.h>
 
 #include <gtest/gtest.h>
@@ -117,6 +118,31 @@ TEST(Values, DistributionIsAPlainJsonObject) {
   ASSERT_TRUE(back);
   EXPECT_EQ(back->probabilities, d.probabilities);
   EXPECT_EQ(back->argmax(), "grasp");
+}
+
+// fuzz_value_codecs found a TetMesh whose tets.npy held NaN: casting it to int was undefined
+// behaviour. Integer arrays of every vocabulary codec are now checked entry by entry.
+TEST(Values, IntegerArraysOfCodecsRefuseNanAndOutOfRangeEntries) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  TetMesh mesh;
+  mesh.name = "tet";
+  mesh.vertices = Eigen::MatrixX3d::Identity(4, 3);
+  mesh.tets = Eigen::MatrixX4i(1, 4);
+  mesh.tets << 0, 1, 2, 3;
+  mesh.boundary_faces = Eigen::MatrixX3i::Zero(0, 3);
+  write_value(mesh, *registry.value_type("TetMesh"), dir / "mesh");
+  for (const double bad : {std::nan(""), 1e12, 0.5}) {
+    Eigen::MatrixXd tets(1, 4);
+    tets << 0, 1, 2, bad;
+    io::write_npy(dir / "mesh" / "tets.npy", tets);
+    try {
+      read_value(dir / "mesh", "TetMesh", registry);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("tets.npy: row 0 column 3 is not an integer"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Values, ReaderRefusesUnknownFormatVersionsNamingBoth) {

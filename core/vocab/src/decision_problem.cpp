@@ -1,5 +1,7 @@
 #include <pipe/vocab/decision_problem.h>
 
+#include "integer_arrays.h"
+
 #include <pipe/error.h>
 #include <pipe/io.h>
 
@@ -49,7 +51,7 @@ ValuePtr read_problem(const fs::path& dir, int) {
   const fs::path index_file = dir / "index.json";
   const nlohmann::json index = io::read_json(index_file);
   auto p = std::make_shared<DecisionProblem>();
-  p->next_state = io::read_npy(dir / "next_state.npy").cast<int>();
+  p->next_state = vocab::integer_array(io::read_npy(dir / "next_state.npy"), (dir / "next_state.npy").string());
   p->state_values = io::read_npy(dir / "state_values.npy");
   p->force_means = io::read_npy(dir / "force_means.npy");
   try {

@@ -1,5 +1,7 @@
 #include <pipe/vocab/force_clustering.h>
 
+#include "integer_arrays.h"
+
 #include <pipe/error.h>
 #include <pipe/io.h>
 
@@ -46,7 +48,7 @@ ValuePtr read_force_clustering(const fs::path& dir, int) {
     const fs::path file = dir / fmt::format("labels_{}.npy", i);
     const Eigen::MatrixXd m = io::read_npy(file);
     if (m.cols() != 1) throw Error(fmt::format("{}: expected a vector of labels", file.string()));
-    const Eigen::VectorXi labels = m.col(0).cast<int>();
+    const Eigen::VectorXi labels = vocab::integer_array(m, file.string()).col(0);
     for (Eigen::Index f = 0; f < labels.size(); ++f)
       if (labels[f] < 0 || labels[f] >= c->centroids.rows())
         throw Error(fmt::format("{}: row {}: label {} outside 0..{}", file.string(), f, labels[f], c->centroids.rows() - 1));

@@ -1,5 +1,7 @@
 #include <pipe/vocab/force_types.h>
 
+#include "integer_arrays.h"
+
 #include <pipe/error.h>
 #include <pipe/io.h>
 
@@ -62,7 +64,7 @@ ValuePtr read_force_types(const fs::path& dir, int) {
     const fs::path file = dir / fmt::format("labels_{}.npy", i);
     const Eigen::MatrixXd m = io::read_npy(file);
     if (m.cols() != 1) throw Error(fmt::format("{}: expected a vector of labels", file.string()));
-    t->labels.push_back(m.col(0).cast<int>());
+    t->labels.push_back(vocab::integer_array(m, file.string()).col(0));
   }
   for (size_t i = 0; i < t->segments.size(); ++i) {
     const ForceSegment& s = t->segments[i];

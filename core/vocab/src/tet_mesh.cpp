@@ -1,5 +1,7 @@
 #include <pipe/vocab/tet_mesh.h>
 
+#include "integer_arrays.h"
+
 #include <pipe/error.h>
 #include <pipe/io.h>
 
@@ -25,15 +27,8 @@ Eigen::MatrixXd as_double(const Int& m) {
 Eigen::MatrixXi as_int(const Eigen::MatrixXd& m, const std::filesystem::path& file, Eigen::Index cols) {
   if (m.rows() > 0 && m.cols() != cols)
     throw Error(fmt::format("{}: expected {} columns, found {}", file.string(), cols, m.cols()));
-  Eigen::MatrixXi out(m.rows(), cols);
-  for (Eigen::Index r = 0; r < m.rows(); ++r)
-    for (Eigen::Index c = 0; c < cols; ++c) {
-      double v = m(r, c);
-      if (v != static_cast<double>(static_cast<int>(v)))
-        throw Error(fmt::format("{}: row {} column {} is not an integer ({})", file.string(), r, c, v));
-      out(r, c) = static_cast<int>(v);
-    }
-  return out;
+  if (m.rows() == 0) return Eigen::MatrixXi(0, cols);
+  return vocab::integer_array(m, file.string());
 }
 
 void write_tet_mesh(const Value& value, const std::filesystem::path& dir) {

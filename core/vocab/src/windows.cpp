@@ -1,3 +1,5 @@
+#include "integer_arrays.h"
+
 #include <pipe/error.h>
 #include <pipe/io.h>
 #include <pipe/types.h>
@@ -54,9 +56,9 @@ ValuePtr read_windows(const std::filesystem::path& dir, int) {
   if (w->pre.rows() != n || w->post.rows() != n)
     throw Error(fmt::format("{}: pre.npy, post.npy and labels.csv differ in length", dir.string()));
   auto ints = [&](const char* name) {
-    Eigen::VectorXi v(n);
     const auto& col = t.numbers(name);
-    for (Eigen::Index i = 0; i < n; ++i) v(i) = static_cast<int>(col[static_cast<size_t>(i)]);
+    const Eigen::VectorXi v = vocab::integer_array(Eigen::Map<const Eigen::VectorXd>(col.data(), n),
+                                                   fmt::format("{}, column '{}'", (dir / "labels.csv").string(), name)).col(0);
     return v;
   };
   auto doubles = [&](const char* name) {

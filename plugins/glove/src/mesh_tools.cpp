@@ -1,6 +1,7 @@
 #include "mesh_tools.h"
 
 #include <pipe/error.h>
+#include <pipe/io.h>
 #include <pipe/yaml.h>
 
 #include <Eigen/Geometry>
@@ -10,6 +11,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -79,6 +82,14 @@ void check_closed_mesh(const TriangleMesh& m, const std::string& source) {
 TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   if (!std::filesystem::is_regular_file(file)) throw Error(fmt::format("{}: no such file", file.string()));
   if (!(scale > 0) || !std::isfinite(scale)) throw Error(fmt::format("{}: scale must be positive", file.string()));
+  // Debian 12's assimp (5.2) reads a PLY whose header never ends forever (fuzz/README.md): such a
+  // file is refused before assimp sees it. assimp takes a file for PLY by its extension or its
+  // leading "ply".
+  const std::string bytes = io::read_file(file);
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if ((extension == ".ply" || bytes.compare(0, 3, "ply") == 0) && bytes.find("end_header") == std::string::npos)
+    throw Error(fmt::format("{}: cannot read a mesh: a PLY header must end with an 'end_header' line", file.string()));
   Assimp::Importer importer;
   // Keep normals and UVs out of vertex identity, so that seams do not split the surface.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS | aiComponent_COLORS |

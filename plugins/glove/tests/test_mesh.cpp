@@ -130,6 +130,21 @@ TEST(GloveMesh, OpenFlippedAndInvertedMeshesAreErrors) {
   EXPECT_NE(error_of([&] { load_mesh(dir / "none.ply"); }).find("no such file"), std::string::npos);
 }
 
+// fuzz_mesh_files found that assimp never returns from a PLY whose header has no end_header
+// line (the input below, whatever its extension); load_mesh refuses it instead.
+TEST(GloveMesh, PlyWithoutEndHeaderIsAnErrorNotAHang) {
+  pipe_test::TempDir dir;
+  const std::string unended =
+      "ply\nformat ascii 1.0\nelement ve2tex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 0\n0 0 1\n3 0 2 1\n3 0 1 3\n4 0 3 2\n3 1 2 3\n";
+  for (const char* name : {"cut.ply", "cut.mesh"}) {
+    std::ofstream(dir / name) << unended;
+    const std::string msg = error_of([&] { load_mesh(dir / name); });
+    EXPECT_NE(msg.find(name), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'end_header'"), std::string::npos) << msg;
+  }
+}
+
 TEST(GloveProjection, SpreadsEachContactNearItAndConservesTheTotal) {
   const BottleGeometry g = bottle("bottle1");
   const TriangleMesh lid = lid_mesh(g, 32);
