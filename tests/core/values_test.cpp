@@ -145,6 +145,33 @@ TEST(Values, IntegerArraysOfCodecsRefuseNanAndOutOfRangeEntries) {
   }
 }
 
+// fuzz_value_codecs found JSON of the wrong shape escaping as nlohmann::json::type_error, whose
+// message names neither the file nor the value: a GloveStreams index.json with a number for a
+// recording's prefix, and a sidecar with a number for the type.
+TEST(Values, JsonOfTheWrongShapeIsAnErrorNamingTheFile) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  const std::filesystem::path streams = dir / "streams";
+  std::filesystem::create_directories(streams);
+  const nlohmann::json recording = {{"id", "r"}, {"prefix", 7}};
+  io::write_json(streams / "index.json", {{"type", "GloveStreams"}, {"recordings", nlohmann::json::array({recording})}});
+  try {
+    read_value(streams, "GloveStreams", registry);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(streams.string() + ": not a readable GloveStreams: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("type must be string"), std::string::npos) << e.what();
+  }
+  write_value(Matrix(Eigen::MatrixXd::Zero(1, 1)), *registry.value_type("Matrix"), dir / "m.npy");
+  io::write_json(dir / "m.npy.meta.json", {{"type", 1}, {"format_version", 1}});
+  try {
+    read_value(dir / "m.npy", "Matrix", registry);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("m.npy.meta.json: 'type' must be a string"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Values, ReaderRefusesUnknownFormatVersionsNamingBoth) {
   HostRegistry registry;
   pipe_test::TempDir dir;

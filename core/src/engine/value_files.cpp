@@ -53,6 +53,8 @@ ValuePtr read_value(const fs::path& payload, const std::string& expected, const 
     const auto meta = io::read_json(sidecar(payload));
     if (!meta.contains("type") || !meta.contains("format_version"))
       throw Error(fmt::format("{}: sidecar lacks 'type' or 'format_version'", sidecar(payload).string()));
+    if (!meta["type"].is_string() || !meta["format_version"].is_number_integer())
+      throw Error(fmt::format("{}: 'type' must be a string and 'format_version' an integer", sidecar(payload).string()));
     type_name = meta["type"].get<std::string>();
     version = meta["format_version"].get<int>();
     if (expected != Value::kTypeName && type_name != expected)
@@ -68,7 +70,14 @@ ValuePtr read_value(const fs::path& payload, const std::string& expected, const 
   if (version < codec.min_version || version > codec.version)
     throw Error(fmt::format("{} was written in {} format version {}; this pipe reads versions {} to {}", payload.string(), type_name,
                             version, codec.min_version, codec.version));
-  ValuePtr value = codec.read(payload, version);
+  ValuePtr value;
+  try {
+    value = codec.read(payload, version);
+  } catch (const nlohmann::json::exception& e) {
+    // Codecs read their JSON with nlohmann's checked accessors (at, get); a missing key or a
+    // value of the wrong type in a file is the file's fault, and the message names the file.
+    throw Error(fmt::format("{}: not a readable {}: {}", payload.string(), type_name, e.what()));
+  }
   if (!value) throw Error(fmt::format("{}: the {} codec returned nothing", payload.string(), type_name));
   return value;
 }
