@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -62,7 +63,9 @@ class TetgenReader {
   }
 
   int integer(double v, const char* what) const {
-    if (v != static_cast<double>(static_cast<long long>(v)) || v < -2147483647.0 || v > 2147483647.0)
+    // The range test comes first (and is false for NaN): casting a double outside the target type's
+    // range is undefined behaviour (fuzz_tetgen_files found 7.8e24).
+    if (!(v >= -2147483647.0 && v <= 2147483647.0) || v != std::floor(v))
       throw Error(fmt::format("{}:{}: {} must be an integer, found {}", path_.string(), last_line_, what, v));
     return static_cast<int>(v);
   }

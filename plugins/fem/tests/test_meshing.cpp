@@ -137,6 +137,14 @@ TEST(FemMeshing, BadFilesNameFileAndLine) {
   std::ofstream(dir / "c.ele") << "1 10 0\n0 0 1 2 3 0 0 0 0 0 0\n";
   EXPECT_NE(error_of([&] { read_tetgen(dir / "c"); }).find("only linear tetrahedra"), std::string::npos);
   EXPECT_NE(error_of([&] { read_tetgen(dir / "missing"); }).find("missing.node: cannot open"), std::string::npos);
+  // fuzz_tetgen_files: an index beyond long long was cast before its range was checked (undefined
+  // behaviour, which the sanitizer build of this test reports).
+  std::ofstream(dir / "d.node") << "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n";
+  std::ofstream(dir / "d.ele") << "1 4 0\n0 0 1 2 7777777777777777777777777.\n";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "d"); }).find("d.ele:2:"), std::string::npos) << error_of([&] { read_tetgen(dir / "d"); });
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "d"); }).find("must be an integer"), std::string::npos);
+  std::ofstream(dir / "e.node") << "nan 3 0 0\n";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "e"); }).find("e.node:1:"), std::string::npos) << error_of([&] { read_tetgen(dir / "e"); });
 }
 
 TEST(FemMeshing, OpenSurfaceIsAnError) {
