@@ -88,6 +88,18 @@ TEST(GrammarJaogFile, MalformedFilesNameLineAndExpectation) {
                {"g.txt", "line 64", "the file ends, expected Or node 54"});
 }
 
+// fuzz_jaog_grammar: a header count was trusted to size the node table before any node was read
+// ("OrNode# 7888884" took over 10 s; counts near LONG_MAX overflowed their sum).
+TEST(GrammarJaogFile, CountsBeyondTheFileAreRefusedBeforeAllocating) {
+  const std::string head = "Terminal# 2\nAndNode# 2\nOrNode# ";
+  const std::string tail =
+      "\nStartSymbol 5\naog.app.sequence.FollowingRelation\naog.app.sequence.SequenceCombiner\nTerminals\n0\ta\n1\tb\n"
+      "AndNodes\n2\t[ 00n0 ]\n";
+  expect_error([&] { pg::parse_jaog_grammar(head + "7888884" + tail, "g.txt"); },
+               {"g.txt", "line 4", "7888884 Or nodes, but only"});
+  expect_error([&] { pg::parse_jaog_grammar(head + "9223372036854775807" + tail, "g.txt"); }, {"g.txt", "but only"});
+}
+
 TEST(GrammarJaogCorpus, SharedCorpusReadsAndRoundTrips) {
   const std::string text = pipeline::io::read_file(grammar_dir() / "sentences.txt");
   const pipeline::Corpus c = pg::parse_jaog_corpus(text, "sentences.txt");

@@ -140,6 +140,12 @@ AndOrGrammar parse_jaog_grammar(const std::string& text, const std::string& sour
   const long ands = header_value(in, "AndNode#");
   const long ors = header_value(in, "OrNode#");
   const long start = header_value(in, "StartSymbol");
+  // Every node is one line: counts beyond the lines left are refused before anything is sized by
+  // them (fuzz_jaog_grammar: "OrNode# 7888884" allocated millions of nodes, larger ones overflow).
+  const long lines_left = static_cast<long>(in.remaining());
+  if (terminals > lines_left || ands > lines_left || ors > lines_left || terminals + ands + ors > lines_left)
+    in.fail(fmt::format("the header announces {} terminals, {} And nodes and {} Or nodes, but only {} lines follow",
+                        terminals, ands, ors, lines_left));
   const long total = terminals + ands + ors;
   if (start < terminals || start >= total)
     in.fail(fmt::format("StartSymbol {} is not a nonterminal id ({}..{})", start, terminals, total - 1));

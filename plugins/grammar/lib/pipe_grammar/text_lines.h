@@ -22,6 +22,8 @@ class TextLines {
   const std::string& peek() const { return lines_.at(next_); }
   // Line number (1-based) of the line last taken.
   size_t line() const { return next_; }
+  // Lines not yet taken: a bound on how many entries a count in a header can truly announce.
+  size_t remaining() const { return lines_.size() - next_; }
   // Skips lines that are empty or only whitespace.
   void skip_blank();
 
