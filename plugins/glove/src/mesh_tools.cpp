@@ -94,9 +94,28 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   // Keep normals and UVs out of vertex identity, so that seams do not split the surface.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS | aiComponent_COLORS |
                                                           aiComponent_TANGENTS_AND_BITANGENTS);
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices |
-                         aiProcess_PreTransformVertices | aiProcess_FindDegenerates | aiProcess_SortByPType);
+  const aiScene* read = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  if (read) {
+    // Debian 12's assimp PLY importer can leave faces without corners in a mesh it flags as
+    // polygons, and its triangulation then aborts the process on an assertion (fuzz_mesh_files):
+    // such faces are an error, and the flags are recomputed from the faces before post-processing.
+    for (unsigned mi = 0; mi < read->mNumMeshes; ++mi) {
+      aiMesh* mesh = read->mMeshes[mi];
+      mesh->mPrimitiveTypes = 0;
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const unsigned n = mesh->mFaces[f].mNumIndices;
+        if (n == 0) throw Error(fmt::format("{}: cannot read a mesh: face {} has no vertices", file.string(), f));
+        mesh->mPrimitiveTypes |= n == 1   ? aiPrimitiveType_POINT
+                                 : n == 2 ? aiPrimitiveType_LINE
+                                 : n == 3 ? aiPrimitiveType_TRIANGLE
+                                          : aiPrimitiveType_POLYGON;
+      }
+    }
+  }
+  const aiScene* scene =
+      read ? importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices |
+                                          aiProcess_PreTransformVertices | aiProcess_FindDegenerates | aiProcess_SortByPType)
+           : nullptr;
   if (!scene || !scene->HasMeshes())
     throw Error(fmt::format("{}: cannot read a mesh: {}", file.string(), importer.GetErrorString()));
   std::vector<Eigen::Vector3d> vertices;

@@ -145,6 +145,19 @@ TEST(GloveMesh, PlyWithoutEndHeaderIsAnErrorNotAHang) {
   }
 }
 
+// fuzz_mesh_files found a PLY (a face line cut into a second header) on which assimp's
+// triangulation aborted the whole process on an assertion; load_mesh refuses it.
+TEST(GloveMesh, PlyWhoseFacesLoseTheirCornersIsAnErrorNotAnAbort) {
+  pipe_test::TempDir dir;
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  std::ofstream(dir / "cut.ply") << header << "3 0 2 1\n3 0 1 3ndices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                 << "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string msg = error_of([&] { load_mesh(dir / "cut.ply"); });
+  EXPECT_NE(msg.find("cut.ply: cannot read a mesh"), std::string::npos) << msg;
+}
+
 TEST(GloveProjection, SpreadsEachContactNearItAndConservesTheTotal) {
   const BottleGeometry g = bottle("bottle1");
   const TriangleMesh lid = lid_mesh(g, 32);
