@@ -6,6 +6,7 @@
 #include <pipe/error.h>
 #include <pipe/io.h>
 #include <pipe/types.h>
+#include <pipe/vocab/tet_mesh.h>
 #include <pipe/yaml.h>
 
 #include <gtest/gtest.h>
@@ -98,6 +99,36 @@ TEST(Values, NpyReaderRejectsTruncatedFiles) {
   }
 }
 
+// Headers fuzz_npy found (fuzz/README.md): a shape entry that is no number threw
+// std::invalid_argument out of std::stoull, naming nothing; a shape whose element count overflows
+// must not pass the size check and allocate for it.
+TEST(Values, NpyReaderRejectsMalformedShapesNamingTheFile) {
+  pipe_test::TempDir dir;
+  io::write_npy(dir / "m.npy", Eigen::MatrixXd::Ones(2, 3));
+  const std::string good = io::read_file(dir / "m.npy");
+  auto error_with_shape = [&](const std::string& shape) {
+    std::string bytes = good;
+    bytes.replace(bytes.find("(2, 3)"), 6, shape);
+    io::write_file_atomic(dir / "bad.npy", bytes);
+    try {
+      io::read_npy(dir / "bad.npy");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_with_shape("(\xcc\xd3)").find("bad.npy: not a readable .npy file: shape entry"), std::string::npos)
+      << error_with_shape("(\xcc\xd3)");
+  EXPECT_NE(error_with_shape("(99999999999999999999999, 3)").find("shape entry"), std::string::npos);
+  EXPECT_NE(error_with_shape("(4294967296, 4294967297)").find("bad.npy: not a readable .npy file: truncated data"),
+            std::string::npos)
+      << error_with_shape("(4294967296, 4294967297)");
+  std::string wide = good;
+  wide.replace(wide.find("<f8"), 3, "<f99999999999");
+  io::write_file_atomic(dir / "wide.npy", wide);
+  EXPECT_THROW(io::read_npy(dir / "wide.npy"), Error);
+}
+
 TEST(Values, CsvRoundTripWithTextAndNumbers) {
   pipe_test::TempDir dir;
   Table t;
@@ -125,6 +156,58 @@ TEST(Values, DistributionIsAPlainJsonObject) {
   ASSERT_TRUE(back);
   EXPECT_EQ(back->probabilities, d.probabilities);
   EXPECT_EQ(back->argmax(), "grasp");
+}
+
+// fuzz_value_codecs found a TetMesh whose tets.npy held NaN: casting it to int was undefined
+// behaviour. Integer arrays of every vocabulary codec are now checked entry by entry.
+TEST(Values, IntegerArraysOfCodecsRefuseNanAndOutOfRangeEntries) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  TetMesh mesh;
+  mesh.name = "tet";
+  mesh.vertices = Eigen::MatrixX3d::Identity(4, 3);
+  mesh.tets = Eigen::MatrixX4i(1, 4);
+  mesh.tets << 0, 1, 2, 3;
+  mesh.boundary_faces = Eigen::MatrixX3i::Zero(0, 3);
+  write_value(mesh, *registry.value_type("TetMesh"), dir / "mesh");
+  for (const double bad : {std::nan(""), 1e12, 0.5}) {
+    Eigen::MatrixXd tets(1, 4);
+    tets << 0, 1, 2, bad;
+    io::write_npy(dir / "mesh" / "tets.npy", tets);
+    try {
+      read_value(dir / "mesh", "TetMesh", registry);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("tets.npy: row 0 column 3 is not an integer"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// fuzz_value_codecs found JSON of the wrong shape escaping as nlohmann::json::type_error, whose
+// message names neither the file nor the value: a GloveStreams index.json with a number for a
+// recording's prefix, and a sidecar with a number for the type.
+TEST(Values, JsonOfTheWrongShapeIsAnErrorNamingTheFile) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  const std::filesystem::path streams = dir / "streams";
+  std::filesystem::create_directories(streams);
+  const nlohmann::json recording = {{"id", "r"}, {"prefix", 7}};
+  io::write_json(streams / "index.json", {{"type", "GloveStreams"}, {"recordings", nlohmann::json::array({recording})}});
+  try {
+    read_value(streams, "GloveStreams", registry);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(streams.string() + ": not a readable GloveStreams: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("type must be string"), std::string::npos) << e.what();
+  }
+  write_value(Matrix(Eigen::MatrixXd::Zero(1, 1)), *registry.value_type("Matrix"), dir / "m.npy");
+  io::write_json(dir / "m.npy.meta.json", {{"type", 1}, {"format_version", 1}});
+  try {
+    read_value(dir / "m.npy", "Matrix", registry);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("m.npy.meta.json: 'type' must be a string"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Values, ReaderRefusesUnknownFormatVersionsNamingBoth) {

@@ -1,6 +1,7 @@
 #include "mesh_tools.h"
 
 #include <pipe/error.h>
+#include <pipe/io.h>
 #include <pipe/yaml.h>
 
 #include <Eigen/Geometry>
@@ -10,6 +11,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -79,13 +82,40 @@ void check_closed_mesh(const TriangleMesh& m, const std::string& source) {
 TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   if (!std::filesystem::is_regular_file(file)) throw Error(fmt::format("{}: no such file", file.string()));
   if (!(scale > 0) || !std::isfinite(scale)) throw Error(fmt::format("{}: scale must be positive", file.string()));
+  // Debian 12's assimp (5.2) reads a PLY whose header never ends forever (fuzz/README.md): such a
+  // file is refused before assimp sees it. assimp takes a file for PLY by its extension or its
+  // leading "ply".
+  const std::string bytes = io::read_file(file);
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if ((extension == ".ply" || bytes.compare(0, 3, "ply") == 0) && bytes.find("end_header") == std::string::npos)
+    throw Error(fmt::format("{}: cannot read a mesh: a PLY header must end with an 'end_header' line", file.string()));
   Assimp::Importer importer;
   // Keep normals and UVs out of vertex identity, so that seams do not split the surface.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS | aiComponent_COLORS |
                                                           aiComponent_TANGENTS_AND_BITANGENTS);
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices |
-                         aiProcess_PreTransformVertices | aiProcess_FindDegenerates | aiProcess_SortByPType);
+  const aiScene* read = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  if (read) {
+    // Debian 12's assimp PLY importer can leave faces without corners in a mesh it flags as
+    // polygons, and its triangulation then aborts the process on an assertion (fuzz_mesh_files):
+    // such faces are an error, and the flags are recomputed from the faces before post-processing.
+    for (unsigned mi = 0; mi < read->mNumMeshes; ++mi) {
+      aiMesh* mesh = read->mMeshes[mi];
+      mesh->mPrimitiveTypes = 0;
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const unsigned n = mesh->mFaces[f].mNumIndices;
+        if (n == 0) throw Error(fmt::format("{}: cannot read a mesh: face {} has no vertices", file.string(), f));
+        mesh->mPrimitiveTypes |= n == 1   ? aiPrimitiveType_POINT
+                                 : n == 2 ? aiPrimitiveType_LINE
+                                 : n == 3 ? aiPrimitiveType_TRIANGLE
+                                          : aiPrimitiveType_POLYGON;
+      }
+    }
+  }
+  const aiScene* scene =
+      read ? importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices |
+                                          aiProcess_PreTransformVertices | aiProcess_FindDegenerates | aiProcess_SortByPType)
+           : nullptr;
   if (!scene || !scene->HasMeshes())
     throw Error(fmt::format("{}: cannot read a mesh: {}", file.string(), importer.GetErrorString()));
   std::vector<Eigen::Vector3d> vertices;
