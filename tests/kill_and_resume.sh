@@ -46,6 +46,9 @@ resume() {
       if (timeout -s KILL "${delays[k]}" "$pipe" run "$graph" --cache-dir "$work/$name-cache" --out "$work/$name-$group-$i" -q) \
         > /dev/null 2>&1; then
         completed=$((completed + 1))
+        # A finished run leaves a warm cache, on which the next runs would finish before their
+        # kill: start the group's cache over, so every kill falls while entries are written.
+        "$pipe" cache --cache-dir "$work/$name-cache" clear > /dev/null
       else
         killed=$((killed + 1))
       fi
