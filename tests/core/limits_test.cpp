@@ -143,6 +143,11 @@ TEST(Limits, AStagePastItsTimeLimitFailsAloneAndFinishedStagesStayCached) {
 }
 
 TEST(Limits, AStagePastItsMemoryLimitFailsWithWhatItUsed) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's allocator reports an allocation over the address-space limit and aborts
+  // the process instead of throwing std::bad_alloc, so the stage dies by a signal, not by its budget.
+  GTEST_SKIP() << "memory limits are not measurable under AddressSanitizer";
+#endif
   auto registry = pipe_test::make_test_registry();
   pipe_test::TempDir dir;
   const char* yaml =
