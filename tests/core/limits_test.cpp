@@ -2,7 +2,7 @@
 // stage in a process of its own; exceeding a limit fails that stage with the stage, the limit and
 // what it used in the message, the run says failed, and what finished stays in the cache.
 #include "test_stages.h"
-#include "engine/limits.h"
+#include "engine/stage_limits.h"
 #include "test_env.h"
 
 #include <pipe/io.h>

@@ -9,7 +9,7 @@
 
 #include "execute.h"
 #include "host_registry.h"
-#include "limits.h"
+#include "stage_limits.h"
 
 #include <filesystem>
 #include <string>

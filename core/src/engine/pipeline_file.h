@@ -14,7 +14,7 @@
 #pragma once
 
 #include "diagnostics.h"
-#include "limits.h"
+#include "stage_limits.h"
 #include "params.h"
 
 #include <cstdint>

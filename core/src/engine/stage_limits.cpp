@@ -1,4 +1,4 @@
-#include "limits.h"
+#include "stage_limits.h"
 
 #include <fmt/format.h>
 
