@@ -15,5 +15,7 @@ mkdir -p "$out/corpus/$name" "$out/artifacts"
 export LSAN_OPTIONS="suppressions=$here/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 # -timeout: one input longer than this is a hang. -rss_limit_mb: ASan's shadow plus the readers
 # stays well under it; a reader allocating for a size a header claims does not.
-exec "$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+# A fixed seed (PIPE_FUZZ_SEED, default 1) so that a short run in the test suite explores the same
+# inputs each time instead of failing at random on a finding another run would not make.
+exec "$binary" -seed="${PIPE_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
   -artifact_prefix="$out/artifacts/$name-" "$out/corpus/$name" "$here/seeds/$name" "$@"

@@ -198,13 +198,6 @@ std::string signal_text(int signal) {
 
 }  // namespace
 
-std::string limits_problem(const StageSpec& spec, const HostRegistry& registry) {
-  for (const auto& out : spec.outputs)
-    if (const ValueType* t = registry.value_type(out.type); t && !t->info.codec)
-      return fmt::format("output '{}' is a {}, which has no codec", out.name, out.type);
-  return "";
-}
-
 StageOutcome execute_isolated(const StageInvocation& inv, const StageLimits& limits, const HostRegistry& registry,
                               const fs::path& scratch) {
   fs::create_directories(scratch);

@@ -21,9 +21,6 @@ inline namespace v0 {
 // Throws pipeline::Error naming the stage, the limit and what the stage used when it exceeds a
 // limit, the stage's own message when it fails, Cancelled when `invocation.cancel` is set while
 // it runs (the child is killed). `scratch` is created and removed.
-// Why a stage of this type cannot run under limits ("output 'x' is a T, which has no codec");
-// empty when it can.
-std::string limits_problem(const StageSpec& spec, const HostRegistry& registry);
 
 StageOutcome execute_isolated(const StageInvocation& invocation, const StageLimits& limits, const HostRegistry& registry,
                               const std::filesystem::path& scratch);

@@ -1,5 +1,7 @@
 #include "stage_limits.h"
 
+#include "host_registry.h"
+
 #include <fmt/format.h>
 
 #include <cctype>
@@ -50,6 +52,13 @@ std::string bytes_text(uint64_t bytes) {
   if (b >= 0x1p20) return fmt::format("{:.0f}M", b / 0x1p20);
   if (b >= 0x1p10) return fmt::format("{:.0f}K", b / 0x1p10);
   return fmt::format("{} B", bytes);
+}
+
+std::string limits_problem(const StageSpec& spec, const HostRegistry& registry) {
+  for (const auto& out : spec.outputs)
+    if (const ValueType* t = registry.value_type(out.type); t && !t->info.codec)
+      return fmt::format("output '{}' is a {}, which has no codec", out.name, out.type);
+  return "";
 }
 
 }  // namespace v0

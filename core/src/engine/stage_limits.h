@@ -26,5 +26,11 @@ std::optional<uint64_t> parse_memory_limit(const std::string& text, std::string&
 // "1.2G", "340M", "12K", "512 B": for messages about memory.
 std::string bytes_text(uint64_t bytes);
 
+struct StageSpec;
+class HostRegistry;
+// Why a stage of this type cannot run under limits ("output 'x' is a T, which has no codec");
+// empty when it can.
+std::string limits_problem(const StageSpec& spec, const HostRegistry& registry);
+
 }  // namespace v0
 }  // namespace pipeline

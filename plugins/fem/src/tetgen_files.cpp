@@ -62,6 +62,15 @@ class TetgenReader {
     return values;
   }
 
+  // A count the header announces, checked against the lines the file has left before anything
+  // is allocated for it (a 10-byte file announcing 777555555 points took gigabytes).
+  int count(double v, const char* what) const {
+    const int n = integer(v, what);
+    if (n > 0 && static_cast<size_t>(n) > lines_.size() - next_)
+      fail(fmt::format("{} is {}, but only {} lines follow", what, n, lines_.size() - next_));
+    return n;
+  }
+
   int integer(double v, const char* what) const {
     // The range test comes first (and is false for NaN): casting a double outside the target type's
     // range is undefined behaviour (fuzz_tetgen_files found 7.8e24).
@@ -115,7 +124,7 @@ TetMesh read_tetgen(const std::filesystem::path& base) {
   node_path += ".node";
   TetgenReader nodes(node_path);
   auto header = nodes.numbers(1, "the header (points, dimension, attributes, markers)");
-  const int n = nodes.integer(header[0], "the number of points");
+  const int n = nodes.count(header[0], "the number of points");
   if (n <= 0) nodes.fail("the mesh has no points");
   if (header.size() > 1 && header[1] != 3) nodes.fail(fmt::format("dimension must be 3, found {}", header[1]));
   const int attributes = header.size() > 2 ? nodes.integer(header[2], "the number of attributes") : 0;
@@ -140,7 +149,7 @@ TetMesh read_tetgen(const std::filesystem::path& base) {
   ele_path += ".ele";
   TetgenReader eles(ele_path);
   auto ele_header = eles.numbers(2, "the header (tetrahedra, nodes per tetrahedron, attributes)");
-  const int m = eles.integer(ele_header[0], "the number of tetrahedra");
+  const int m = eles.count(ele_header[0], "the number of tetrahedra");
   const int per = eles.integer(ele_header[1], "the number of nodes per tetrahedron");
   if (m <= 0) eles.fail("the mesh has no tetrahedra");
   if (per != 4)
@@ -166,7 +175,7 @@ TetMesh read_tetgen(const std::filesystem::path& base) {
   if (std::filesystem::exists(face_path)) {
     TetgenReader faces(face_path);
     auto face_header = faces.numbers(1, "the header (faces, marker flag)");
-    const int k = faces.integer(face_header[0], "the number of faces");
+    const int k = faces.count(face_header[0], "the number of faces");
     const int face_markers = face_header.size() > 1 ? faces.integer(face_header[1], "the marker flag") : 0;
     if (k < 0) faces.fail("negative number of faces");
     marked.resize(k, 3);

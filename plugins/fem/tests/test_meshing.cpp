@@ -145,6 +145,17 @@ TEST(FemMeshing, BadFilesNameFileAndLine) {
   EXPECT_NE(error_of([&] { read_tetgen(dir / "d"); }).find("must be an integer"), std::string::npos);
   std::ofstream(dir / "e.node") << "nan 3 0 0\n";
   EXPECT_NE(error_of([&] { read_tetgen(dir / "e"); }).find("e.node:1:"), std::string::npos) << error_of([&] { read_tetgen(dir / "e"); });
+  // fuzz_tetgen_files: a 10-byte file announcing 777555555 points was allocated for before its
+  // lines were counted.
+  std::ofstream(dir / "f.node") << "777555555\v";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "f"); }).find("f.node:1: the number of points is 777555555, but only 0 lines follow"),
+            std::string::npos)
+      << error_of([&] { read_tetgen(dir / "f"); });
+  std::ofstream(dir / "g.node") << "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n";
+  std::ofstream(dir / "g.ele") << "5 4 0\n0 0 1 2 3\n";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "g"); }).find("g.ele:1: the number of tetrahedra is 5, but only 1 lines follow"),
+            std::string::npos)
+      << error_of([&] { read_tetgen(dir / "g"); });
 }
 
 TEST(FemMeshing, OpenSurfaceIsAnError) {
