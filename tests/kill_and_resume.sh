@@ -33,6 +33,9 @@ resume() {
   local start end
   # The first command of a fresh build scans the plugins into the registry cache: not timed.
   "$pipe" validate "$graph" > /dev/null
+  # Nor is the first run: it pages the plugins' libraries in, which a fresh build's first run
+  # pays for once, and kill times drawn from it would fall after most runs had finished.
+  "$pipe" run "$graph" --no-cache --out "$work/$name-warm-up" -q > /dev/null
   start=$(date +%s.%N)
   "$pipe" run "$graph" --no-cache --out "$work/$name-reference" -q > /dev/null
   end=$(date +%s.%N)
