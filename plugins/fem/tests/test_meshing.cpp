@@ -22,12 +22,12 @@ namespace {
 // Options that run `script`, written as DIR/tetgen, in TetGen's place (no quality switch, so the
 // switches are -pzY).
 TetgenOptions stand_in_tetgen(const std::filesystem::path& dir, const std::string& script) {
-  const auto fake = dir / "tetgen";
-  std::ofstream(fake) << script;
-  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  const auto stand_in = dir / "tetgen";
+  std::ofstream(stand_in) << script;
+  std::filesystem::permissions(stand_in, std::filesystem::perms::owner_all);
   TetgenOptions options;
   options.max_radius_edge_ratio = 0;
-  options.executable = fake.string();
+  options.executable = stand_in.string();
   return options;
 }
 
