@@ -104,13 +104,26 @@ int steps_for_change(const PrimitiveEffect& e, double delta_distance, double del
   return std::max(1, static_cast<int>(std::lround(steps)));
 }
 
+double kl_tie_tolerance(const Eigen::VectorXd& kl_row, const std::vector<PrimitiveEffect>& effects, double floor) {
+  std::optional<Eigen::Index> clockwise, counter_clockwise;
+  for (size_t m = 0; m < effects.size(); ++m) {
+    const PrimitiveEffect& e = effects[m];
+    if (e.rise != 0 || e.gripper != 0 || e.turn == 0) continue;
+    auto& slot = e.turn < 0 ? clockwise : counter_clockwise;
+    if (!slot) slot = static_cast<Eigen::Index>(m);
+  }
+  if (!clockwise || !counter_clockwise) return floor;
+  return std::max(floor, std::abs(kl_row[*clockwise] - kl_row[*counter_clockwise]));
+}
+
 MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& sim, const HoiSequences* corpus,
                             const RobotPrimitives* robot, const MirrorOptions& o) {
   if (parse.sequences.empty() || o.sequence >= parse.sequences.size() || parse.sequences[o.sequence].empty())
     throw Error("input 'parse': the parse tree has no hoi units");
   if (sim.primitives.empty()) throw Error("input 'primitive_forces': no simulated primitives");
-  if (!robot && (o.match_state_change || o.grasp_before_contact))
-    throw Error("the mirroring planner needs the robot's primitives to match state changes or insert grasps");
+  if (!robot && (o.break_ties_by_state_change || o.match_state_change || o.grasp_before_contact))
+    throw Error("the mirroring planner needs the robot's primitives to weigh state changes or insert grasps");
+  if (!(o.tie_tolerance >= 0)) throw Error(fmt::format("tie_tolerance must be >= 0 nats, got {}", o.tie_tolerance));
   const Eigen::Index vertices = parse.force_means.cols();
   if (sim.vertices.rows() != vertices)
     throw Error(fmt::format(
@@ -153,7 +166,8 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     const Eigen::VectorXd p =
         force_distribution(parse.force_means.row(k).transpose(), o.epsilon, fmt::format("input 'parse', F_{}", k));
     double delta_distance = 0, delta_angle = 0;
-    if (o.match_state_change) {
+    const bool weigh_state = o.match_state_change || o.break_ties_by_state_change;
+    if (weigh_state) {
       const auto& s = parse.state_values;
       if (unit.pre_state < 0 || unit.post_state < 0 || unit.pre_state >= s.rows() || unit.post_state >= s.rows())
         throw Error(fmt::format("input 'parse': hoi unit {} names a state outside the {} state values", i, s.rows()));
@@ -161,19 +175,27 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
       delta_angle = s(unit.post_state, 1) - s(unit.pre_state, 1);
     }
     const auto row = static_cast<Eigen::Index>(i);
-    std::optional<size_t> best, best_admissible;
+    for (size_t m = 0; m < q.size(); ++m) r.kl(row, static_cast<Eigen::Index>(m)) = kl_divergence(p, q[m]);
+    Eigen::Index least = 0;
+    const double least_kl = r.kl.row(row).minCoeff(&least);
+    const double tolerance =
+        o.break_ties_by_state_change ? kl_tie_tolerance(r.kl.row(row).transpose(), effects, o.tie_tolerance) : 0.0;
+    // The candidates: every primitive within the tolerance of the least (the paper's rule), or
+    // every primitive (our filter); of these the least divergent that can cause the change.
+    std::optional<size_t> best_admissible;
     for (size_t m = 0; m < q.size(); ++m) {
-      const auto col = static_cast<Eigen::Index>(m);
-      r.kl(row, col) = kl_divergence(p, q[m]);
-      if (!best || r.kl(row, col) < r.kl(row, static_cast<Eigen::Index>(*best))) best = m;
-      const bool admissible = !o.match_state_change || causes_state_change(effects[m], delta_distance, delta_angle);
-      if (admissible && (!best_admissible || r.kl(row, col) < r.kl(row, static_cast<Eigen::Index>(*best_admissible))))
+      const double d = r.kl(row, static_cast<Eigen::Index>(m));
+      const bool candidate = o.match_state_change || d <= least_kl + tolerance;
+      const bool admissible = weigh_state && causes_state_change(effects[m], delta_distance, delta_angle);
+      if (candidate && admissible && (!best_admissible || d < r.kl(row, static_cast<Eigen::Index>(*best_admissible))))
         best_admissible = m;
     }
-    // A unit whose change no primitive can cause keeps the plain argmin of eq. 8.
-    const size_t chosen = best_admissible.value_or(*best);
+    // A unit whose change no candidate can cause keeps the plain argmin of eq. 8.
+    const size_t chosen = best_admissible.value_or(static_cast<size_t>(least));
+    r.least.push_back(static_cast<size_t>(least));
+    r.tie_tolerance.push_back(tolerance);
     r.chosen.push_back(chosen);
-    r.admissible_found.push_back(best_admissible.has_value());
+    r.admissible_found.push_back(!o.match_state_change || best_admissible.has_value());
     const int gripper = effects.empty() ? 0 : effects[chosen].gripper;
     if (o.grasp_before_contact && gripper == 0 && !holding) {
       PlanStep grasp;
@@ -191,9 +213,9 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     step.hoi = static_cast<int>(i);
     step.force_type = k;
     step.kl = r.kl(row, static_cast<Eigen::Index>(chosen));
-    const int repeats = o.match_state_change && best_admissible
-                            ? steps_for_change(effects[chosen], delta_distance, delta_angle)
-                            : 1;
+    const bool causes = weigh_state && (delta_distance != 0 || delta_angle != 0) &&
+                        causes_state_change(effects[chosen], delta_distance, delta_angle);
+    const int repeats = causes ? steps_for_change(effects[chosen], delta_distance, delta_angle) : 1;
     for (int n = 0; n < repeats; ++n) r.plan.steps.push_back(step);
   }
   return r;

@@ -68,23 +68,41 @@ struct MirrorResult {
   std::vector<std::string> primitive_names;
   std::vector<RepairedUnit> units;
   std::vector<size_t> chosen;          // per unit, the index of its primitive in primitive_names
-  std::vector<bool> admissible_found;  // per unit, false when no primitive could cause its state change
+  std::vector<size_t> least;           // per unit, the index of its least-KL primitive (eq. 8 alone)
+  std::vector<double> tie_tolerance;   // per unit, the KL within which primitives tie (nats)
+  std::vector<bool> admissible_found;  // per unit, false when match_state_change found no primitive that causes its change
 };
+
+// The KL (nats) within which two primitives tie for a unit: the larger of `floor` and the gap
+// between the dictionary's two turns (a clockwise and a counter-clockwise rotation and nothing
+// else). On a lid symmetric about its axis those are one motion mirrored, so the gap between
+// their divergences from a demonstration is what eq. 8 tells apart without any physical
+// difference in the primitives: the resolution of KL for that unit. `kl_row` is the unit's KL to
+// each primitive, `effects` their motions (empty: no turns known, the floor alone).
+double kl_tie_tolerance(const Eigen::VectorXd& kl_row, const std::vector<PrimitiveEffect>& effects, double floor);
 
 struct MirrorOptions {
   double epsilon = 1e-6;
   size_t sequence = 0;  // which sequence of the parse input is the parse tree
-  // Take the argmin of eq. 8 only over primitives that can cause the unit's state change (see
-  // causes_state_change), repeated as often as its own motion fits the change (steps_for_change): the
-  // glove senses normal pressure only, so P(F_k) of a twist looks like that of a hold, and a
-  // clockwise turn like a counter-clockwise one.
-  bool match_state_change = true;
+  // The paper's rule (eq. 8 decides): the least KL divergence chooses; among the primitives whose
+  // KL lies within the unit's tie tolerance of the least (kl_tie_tolerance), the one that can
+  // cause the unit's state change (causes_state_change) is chosen, e.g. the turn of the sign of
+  // the unit's change of theta when both turns tie. A chosen primitive that causes the change is
+  // repeated as often as its own motion fits it (steps_for_change).
+  bool break_ties_by_state_change = true;
+  double tie_tolerance = 0;  // nats, a floor under the turns' gap (0: the gap alone)
+  // Our addition, off by default: take the argmin of eq. 8 only over primitives that can cause
+  // the unit's state change, whatever their KL. The glove senses normal pressure only, so P(F_k)
+  // of a twist looks like that of a press (the demonstrator presses with the palm while it
+  // twists), and eq. 8 alone plans the press for the twisting units (plugins/baxter/README.md).
+  bool match_state_change = false;
   // The simulated responses are those of primitives started from a closed grasp (the fem plugin
   // grasps first): close the gripper before such a primitive when it is open.
   bool grasp_before_contact = true;
 };
 
-// `robot` gives the primitives' motions; it is needed when either option above is on.
+// `robot` gives the primitives' motions; it is needed unless all of break_ties_by_state_change,
+// match_state_change and grasp_before_contact are off.
 MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& primitives, const HoiSequences* corpus,
                             const RobotPrimitives* robot, const MirrorOptions& options);
 

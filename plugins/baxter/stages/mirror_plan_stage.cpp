@@ -46,13 +46,12 @@ void plot_force_types(const std::filesystem::path& dir, const HoiSequences& pars
   for (const auto& [type, units] : units_of_type) {
     // KL depends on the force type only, so any of its units gives the row.
     const auto row = static_cast<Eigen::Index>(units.front());
-    Eigen::Index least = 0;
-    r.kl.row(row).minCoeff(&least);
-    std::set<size_t> shown = {static_cast<size_t>(least)};
+    const size_t least = r.least[units.front()];
+    std::set<size_t> shown = {least};
     for (size_t i : units) shown.insert(r.chosen[i]);
     std::vector<plot::VertexField> fields = {{fmt::format("F_{} (N)", type), parse.force_means.row(type).transpose()}};
     for (size_t m : shown) {
-      const bool is_least = static_cast<Eigen::Index>(m) == least;
+      const bool is_least = m == least;
       const bool is_chosen = std::any_of(units.begin(), units.end(), [&](size_t i) { return r.chosen[i] == m; });
       fields.push_back({fmt::format("{}: KL {:.2f}{}{}", r.primitive_names[m], r.kl(row, static_cast<Eigen::Index>(m)),
                                     is_least ? ", least" : "", is_chosen ? ", chosen" : ""),
@@ -75,10 +74,12 @@ struct MirrorPlanStage : Stage {
               "surface vertices and smoothed by a uniform mixture (epsilon per vertex) so that zero entries have a "
               "finite divergence. State-space discontinuities (a unit's post-state differs from the next pre-state) "
               "are bridged first by the force type whose mean state change is nearest in L2 (eq. 11). Emits the KL "
-              "matrix of every hoi against every primitive (Fig. 8b). Two additions of ours, each a parameter: the "
-              "argmin runs over the primitives that can cause the unit's state change (the glove senses pressure, not "
-              "the tangential force of a twist, so eq. 8 alone cannot tell a twist from a hold or its direction), and "
-              "the gripper closes before a primitive whose response was simulated from a grasp.") {}
+              "matrix of every hoi against every primitive (Fig. 8b). KL decides: the unit's state change only breaks "
+              "ties between primitives whose divergences lie within the tie tolerance of the least (at least the gap "
+              "between the two turns, which on a lid symmetric about its axis are one motion mirrored). Two additions "
+              "of ours, each a parameter: match_state_change (off) takes the argmin over the primitives that can cause "
+              "the unit's state change instead, whatever their KL, and the gripper closes before a primitive whose "
+              "response was simulated from a grasp.") {}
   Input<HoiSequences> parse = input<HoiSequences>("parse", "The sampled parse tree as hoi units, with F_k and state values.");
   Input<PrimitiveForces> primitive_forces = input<PrimitiveForces>("primitive_forces", "Simulated force responses F_m^sim.");
   Input<RobotPrimitives> robot = input<RobotPrimitives>("robot", "The primitive dictionary the plan names.");
@@ -92,9 +93,16 @@ struct MirrorPlanStage : Stage {
   Param<bool> first_with_jump = param("first_with_jump", false,
       "Take the first sequence of 'parse', from 'sequence' on, with a state discontinuity (a unit's post-state "
       "differs from the next pre-state), so that the repair of eq. 11 runs; an error when none has one.");
-  Param<bool> match_state_change = param("match_state_change", true,
-      "Choose among the primitives whose motion can cause the unit's change of d or theta (a turn of its sign, a "
-      "rise or descent); false: eq. 8 over all primitives.");
+  Param<bool> break_ties_by_state_change = param("break_ties_by_state_change", true,
+      "Among the primitives whose KL lies within the tie tolerance of the least, choose the one whose motion can "
+      "cause the unit's change of d or theta (a turn of its sign, a rise or descent); false: the least KL alone.");
+  Param<double> tie_tolerance = param("tie_tolerance", 0.0,
+      "Floor of the tie tolerance; the tolerance is at least the gap between the KL of the clockwise and the "
+      "counter-clockwise turn (one motion mirrored on a lid symmetric about its axis).").min(0).unit("nats");
+  Param<bool> match_state_change = param("match_state_change", false,
+      "Our addition: choose among the primitives whose motion can cause the unit's change of d or theta, whatever "
+      "their KL (eq. 8 alone plans the press for the twists: the glove senses pressure, and the demonstrator "
+      "presses while it twists).");
   Param<bool> grasp_before_contact = param("grasp_before_contact", true,
       "Close the gripper before a primitive when it is open: the simulated responses start from a grasp.");
 
@@ -122,6 +130,8 @@ struct MirrorPlanStage : Stage {
                      p->sequences.size(), from);
     }
     auto c = ctx.has(corpus) ? ctx.get(corpus) : nullptr;
+    o.break_ties_by_state_change = ctx.param(break_ties_by_state_change);
+    o.tie_tolerance = ctx.param(tie_tolerance);
     o.match_state_change = ctx.param(match_state_change);
     o.grasp_before_contact = ctx.param(grasp_before_contact);
     MirrorResult r = plan_mirroring(*p, *forces, c.get(), ctx.get(robot).get(), o);
@@ -130,8 +140,8 @@ struct MirrorPlanStage : Stage {
         ctx.log().warn("hoi unit {} ({}): no primitive can cause its state change; kept the plain argmin {}", i,
                        r.units[i].unit.symbol(), r.primitive_names[r.chosen[i]]);
     Table t;
-    std::vector<double> unit, type, pre, post;
-    std::vector<std::string> origin, chosen;
+    std::vector<double> unit, type, pre, post, tolerance;
+    std::vector<std::string> origin, chosen, least;
     for (size_t i = 0; i < r.units.size(); ++i) {
       unit.push_back(static_cast<double>(i));
       type.push_back(r.units[i].unit.force_type);
@@ -139,8 +149,11 @@ struct MirrorPlanStage : Stage {
       post.push_back(r.units[i].unit.post_state);
       origin.push_back(r.units[i].origin());
       chosen.push_back(r.primitive_names[r.chosen[i]]);
+      least.push_back(r.primitive_names[r.least[i]]);
+      tolerance.push_back(r.tie_tolerance[i]);
     }
     t.add("hoi", unit).add("force_type", type).add("pre_state", pre).add("post_state", post).add("origin", origin).add("chosen", chosen);
+    t.add("least", least).add("tie_tolerance", tolerance);
     for (size_t m = 0; m < r.primitive_names.size(); ++m) {
       const Eigen::VectorXd col = r.kl.col(static_cast<Eigen::Index>(m));
       t.add("kl_" + r.primitive_names[m], std::vector<double>(col.data(), col.data() + col.size()));

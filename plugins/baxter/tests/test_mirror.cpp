@@ -29,9 +29,10 @@ PrimitiveForces four_vertex_primitives() {
   return f;
 }
 
-// Eq. 8 alone, as the paper states it.
+// Eq. 8 alone: the least KL, nothing else.
 MirrorOptions plain() {
   MirrorOptions o;
+  o.break_ties_by_state_change = false;
   o.match_state_change = false;
   o.grasp_before_contact = false;
   return o;
@@ -110,6 +111,73 @@ TEST(BaxterMirror, StateChangeDecidesWhatPressureCannot) {
             (std::vector<std::string>{"a10", "a10", "a10", "a10", "a10"}))
       << "eq. 8 alone picks the nearest distribution whatever the state change";
   EXPECT_THROW(plan_mirroring(parse, f, nullptr, nullptr, o), Error) << "the motions come from the robot";
+}
+
+TEST(BaxterMirror, KlDecidesAndTheStateChangeBreaksOnlyTies) {
+  // The two turns are one motion mirrored: their fields differ only on vertex 1, by a little. The
+  // close lies nearer F_1 than either turn, by more than the turns' gap.
+  PrimitiveForces f = four_vertex_primitives();
+  f.primitives.clear();
+  auto add = [&](const char* name, Eigen::Vector4d m) {
+    PrimitiveForce p;
+    p.primitive = name;
+    p.magnitude = m;
+    f.primitives.push_back(p);
+  };
+  add("a7", Eigen::Vector4d(1, 0.4, 3, 3));
+  add("a8", Eigen::Vector4d(1, 0.3, 3, 3));
+  add("a6", Eigen::Vector4d(5, 4, 0.1, 0));
+  add("a10", Eigen::Vector4d(0, 0, 3, 3));
+  add("a5", Eigen::Vector4d(0, 0.5, 2, 3));
+  // States in metres and radians: 0 (0, 0), 1 (1 cm, 0), 2 (1 cm, 45 deg), 3 (1 cm, 90 deg).
+  HoiSequences parse = parse_of({{0, 0, 0}, {0, 1, 1}, {1, 1, 2}, {2, 2, 1}});
+  parse.state_values << 0, 0, 0.01, 0, 0.01, 0.7854, 0.01, 2 * 0.7854;
+  parse.force_means.row(2) << 0.9, 0.4, 3, 3;  // F_2: nearly as near the one turn as the other
+  MirrorOptions o;
+  o.grasp_before_contact = false;
+  MirrorResult r = plan_mirroring(parse, f, nullptr, &test_robot(), o);
+  ASSERT_EQ(r.units.size(), 4u);
+  // Unit 2 (F_1, theta up): a10 is the least and neither turn ties with it.
+  ASSERT_EQ(r.least[2], 3u) << r.kl;
+  EXPECT_DOUBLE_EQ(r.tie_tolerance[2], std::abs(r.kl(2, 0) - r.kl(2, 1))) << "the turns' gap, the floor being 0";
+  EXPECT_GT(r.kl(2, 1) - r.kl(2, 3), r.tie_tolerance[2]);
+  // Unit 3 (F_2, theta down): the least is a7, a8 within the gap; the state change picks the
+  // direction, clockwise.
+  ASSERT_EQ(r.least[3], 0u) << r.kl;
+  EXPECT_EQ(r.plan.actions(), (std::vector<std::string>{"a6", "a10", "a10", "a7"}))
+      << "press: a6; d up with a5 beyond the tolerance: a10; theta up with the turns beyond it: a10; theta down "
+         "between tied turns: a7";
+  // The same F_2 turning theta up: a8, although a7 is the least.
+  HoiSequences up = parse;
+  up.sequences = {{{1, 2, 2}}};
+  EXPECT_EQ(plan_mirroring(up, f, nullptr, &test_robot(), o).plan.actions(), (std::vector<std::string>{"a8"}));
+  // A floor wide enough to tie a5 with a10 lets the rise serve the lift of unit 1.
+  o.tie_tolerance = 10;
+  r = plan_mirroring(parse, f, nullptr, &test_robot(), o);
+  EXPECT_EQ(r.primitive_names[r.chosen[1]], "a5");
+  // Eq. 8 alone: the least KL everywhere. Our filter: the least that causes the change.
+  EXPECT_EQ(plan_mirroring(parse, f, nullptr, &test_robot(), plain()).plan.actions(),
+            (std::vector<std::string>{"a6", "a10", "a10", "a7"}));
+  o = plain();
+  o.match_state_change = true;
+  EXPECT_EQ(plan_mirroring(parse, f, nullptr, &test_robot(), o).plan.actions(),
+            (std::vector<std::string>{"a6", "a5", "a8", "a7"}));
+  o = MirrorOptions();
+  o.tie_tolerance = -1;
+  EXPECT_THROW(plan_mirroring(parse, f, nullptr, &test_robot(), o), Error);
+}
+
+TEST(BaxterMirror, TieToleranceIsTheTurnsGap) {
+  PrimitiveEffect clockwise, counter_clockwise, rise, close;
+  clockwise.turn = -0.785;
+  counter_clockwise.turn = 0.785;
+  rise.rise = 0.01;
+  close.gripper = 1;
+  const Eigen::Vector4d kl(2.0, 3.0, 2.25, 1.0);
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, counter_clockwise, close}, 0), 0.75);
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, counter_clockwise, close}, 1.5), 1.5) << "the floor";
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, rise, close}, 0.1), 0.1) << "no counter-clockwise turn";
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {}, 0), 0.0);
 }
 
 TEST(BaxterMirror, GripperClosesBeforeAPrimitiveSimulatedFromAGrasp) {

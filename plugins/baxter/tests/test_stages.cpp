@@ -170,10 +170,15 @@ TEST(BaxterStages, MirrorPlanToTrajectory) {
   auto world = run_stage(*make("baxter.world")).get<BottleWorld>("world");
   const auto parse = two_type_parse({{{0, 0, 1}, {1, 1, 2}}});
   const auto forces = press_and_turn_forces();
-  auto r = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}});
+  auto r = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}},
+                     {{"match_state_change", true}});
   auto plan = r.get<RobotPlan>("plan");
   EXPECT_EQ(plan->actions(), (std::vector<std::string>{"a10", "a8", "a8"}))
-      << "both units turn the lid: the turn, after closing on it";
+      << "both units turn the lid: with our filter the turn, after closing on it";
+  auto paper = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}});
+  EXPECT_EQ(paper.get<RobotPlan>("plan")->actions(), (std::vector<std::string>{"a10", "a6", "a8"}))
+      << "by default KL decides: the press for the pressing type, no turn ties with it";
+  EXPECT_EQ(paper.get<Table>("kl_table")->strings("least"), (std::vector<std::string>{"a6", "a8"}));
   auto plain = run_stage(*make("baxter.mirror_plan"), {{"parse", {parse}}, {"primitive_forces", {forces}}, {"robot", {robot}}},
                          {{"match_state_change", false}, {"grasp_before_contact", false}});
   EXPECT_EQ(plain.get<RobotPlan>("plan")->actions(), (std::vector<std::string>{"a6", "a8"})) << "eq. 8 alone";
@@ -185,7 +190,7 @@ TEST(BaxterStages, MirrorPlanToTrajectory) {
 }
 
 // Figs. 3a/4: each force type of the plan on the mesh, beside the least-KL primitive and the
-// chosen one (here the state change makes them differ for type 0).
+// chosen one (here our state-change filter makes them differ for type 0).
 TEST(BaxterStages, MirrorPlanDrawsEachForceTypeBesideItsLeastAndChosenPrimitives) {
   auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
   const auto dir = std::filesystem::temp_directory_path() / "pipe_mirror_plan_figures";
@@ -193,7 +198,7 @@ TEST(BaxterStages, MirrorPlanDrawsEachForceTypeBesideItsLeastAndChosenPrimitives
   run_stage(*make("baxter.mirror_plan"),
             {{"parse", {two_type_parse({{{0, 0, 1}, {1, 1, 2}}})}}, {"primitive_forces", {press_and_turn_forces()}},
              {"robot", {robot}}},
-            {}, 0, dir);
+            {{"match_state_change", true}}, 0, dir);
   const std::string f0 = io::read_file(dir / "force_types" / "F0.svg");
   EXPECT_NE(f0.find("a6: KL"), std::string::npos);
   EXPECT_NE(f0.find(", least, from above"), std::string::npos) << "type 0 presses the first vertex, as a6 does";
