@@ -98,8 +98,13 @@ stages:
     with: {robot: ../data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2,
            arm_stiffness: 0, translation_step: 0.002}
   robot: {use: baxter.primitives, with: {robot_file: ../data/robots/baxter.yaml}}
+  # Our state-change filter (match_state_change) chooses, not eq. 8: with KL deciding (the
+  # planner's default) every unit but the pull plans the press a6, the twists included (the
+  # demonstrator presses with the palm while it twists, the glove senses pressure only), and
+  # mirroring opens 0 / 0 / 0 % (issue 16, item 4; plugins/baxter/README.md).
   plan:
     use: baxter.mirror_plan
+    with: {match_state_change: true}
     in:
       parse: parse_tree.parse
       primitive_forces: primitive_forces.forces

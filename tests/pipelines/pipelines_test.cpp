@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <regex>
 #include <set>
@@ -48,6 +49,31 @@ std::map<std::pair<std::string, std::string>, double> per_cell(const fs::path& t
 
 std::map<std::pair<std::string, std::string>, double> trials_per_cell(const fs::path& table_csv) {
   return per_cell(table_csv, "trials");
+}
+
+// What the simulated demonstrator was doing while each force type acted: the ground-truth action
+// (the simulator's <id>.segments.csv) its segments overlap longest.
+std::map<int, std::string> demonstrated_action_of_types(const fs::path& run) {
+  const nlohmann::json types = pipeline::io::read_json(run / "outputs" / "force_types" / "force_types" / "index.json");
+  std::map<std::string, pipeline::Table> truth;
+  std::map<int, std::map<std::string, double>> overlap;
+  for (const auto& s : types.at("segments")) {
+    const std::string id = types.at("demo_ids").at(s.at("demo").get<size_t>()).get<std::string>();
+    if (!truth.count(id))
+      truth[id] = pipeline::io::read_csv(run / "artifacts" / "simulate" / "recordings" / (id + ".segments.csv"));
+    const pipeline::Table& t = truth[id];
+    for (size_t i = 0; i < t.rows(); ++i) {
+      const double o = std::min(t.numbers("t_end")[i], s.at("t_end").get<double>()) -
+                       std::max(t.numbers("t_begin")[i], s.at("t_begin").get<double>());
+      if (o > 0) overlap[s.at("type").get<int>()][t.strings("action")[i]] += o;
+    }
+  }
+  std::map<int, std::string> out;
+  for (const auto& [type, actions] : overlap)
+    out[type] = std::max_element(actions.begin(), actions.end(), [](const auto& a, const auto& b) {
+                  return a.second < b.second;
+                })->first;
+  return out;
 }
 
 // The simulator's Tracker-layout Vicon file rewritten as Nexus 2 exports it (issue 17, item 5):
@@ -268,6 +294,49 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
   for (double type : kl_table.numbers("force_type")) {
     const auto figure = dir / "cold" / "artifacts" / "plan" / "force_types" / ("F" + std::to_string(static_cast<int>(type)) + ".svg");
     EXPECT_TRUE(fs::exists(figure)) << figure;
+  }
+
+  // Eq. 8 alone (issue 16, item 4), on the run's KL matrix (Fig. 8b), each force type named by
+  // what the demonstrator did while it acted: the pressing types' least divergent primitive is the
+  // downward move, and opening the gripper is the most divergent (within the unit's tie tolerance)
+  // for every pressing and twisting type. Not asserted, because they do not hold (plugins/baxter/
+  // README.md): the twisting types' least divergent primitive is the press too (the demonstrator
+  // presses with the palm while it twists, and the glove senses pressure only), and the pulling
+  // type's is a sideways move (its sensed force lies on one side of the lid).
+  {
+    const fs::path run = dir / "cold";
+    const pipeline::Table kl = pipeline::io::read_csv(run / "outputs" / "plan" / "kl_table.csv");
+    const nlohmann::json primitives =
+        pipeline::io::read_json(run / "outputs" / "primitive_forces" / "forces" / "primitives.json").at("primitives");
+    const auto action = demonstrated_action_of_types(run);
+    const int no_force =
+        pipeline::io::read_json(run / "outputs" / "force_types" / "force_types" / "index.json").at("no_force_type").get<int>();
+    int pressing = 0, holding = 0;
+    for (size_t i = 0; i < kl.rows(); ++i) {
+      const int type = static_cast<int>(kl.numbers("force_type")[i]);
+      std::string least, most, open;
+      const double inf = std::numeric_limits<double>::infinity();
+      double least_kl = inf, most_kl = -inf, open_kl = std::numeric_limits<double>::quiet_NaN();
+      for (const auto& p : primitives) {
+        const std::string name = p.at("primitive").get<std::string>(), what = p.at("description").get<std::string>();
+        const double d = kl.numbers("kl_" + name)[i];
+        if (d < least_kl) least_kl = d, least = what;
+        if (d > most_kl) most_kl = d, most = what;
+        if (what.rfind("open gripper", 0) == 0) open_kl = d;
+      }
+      const std::string& did = action.at(type);
+      if (did == "push") {
+        ++pressing;
+        EXPECT_EQ(least.rfind("move -z", 0), 0u) << "hoi unit " << i << ", pressing type " << type << ": " << least;
+      }
+      if (type != no_force && (did == "push" || did == "twist")) {
+        ++holding;
+        EXPECT_GE(open_kl, most_kl - kl.numbers("tie_tolerance")[i])
+            << "hoi unit " << i << ", type " << type << " (" << did << "): the most divergent is " << most;
+      }
+    }
+    EXPECT_GT(pressing, 0);
+    EXPECT_GT(holding, pressing);
   }
 
   // Deterministic outputs (issue 24, item 5): the whole pipeline again without the cache writes

@@ -16,21 +16,24 @@ namespace pipeline::baxter {
 namespace {
 
 // The paper's Fig. 8b: the KL divergence of every primitive along the parse tree's hoi units,
-// the chosen primitives joined by a thick red line.
+// the chosen primitives joined by a thick red line, and the least divergent by a black one where
+// the choice was not the least's (our state-change filter).
 void plot_kl(const std::filesystem::path& file, const MirrorResult& r) {
   std::vector<plot::Series> series;
-  std::vector<double> units, chosen;
+  std::vector<double> units, chosen, least;
   std::vector<std::string> ticks;
   for (size_t i = 0; i < r.units.size(); ++i) {
     units.push_back(static_cast<double>(i));
     const auto row = static_cast<Eigen::Index>(i);
     chosen.push_back(r.kl(row, static_cast<Eigen::Index>(r.chosen[i])));
+    least.push_back(r.kl(row, static_cast<Eigen::Index>(r.least[i])));
     ticks.push_back(fmt::format("{}{}", r.units[i].unit.symbol(), r.units[i].inserted ? "*" : ""));
   }
   for (size_t m = 0; m < r.primitive_names.size(); ++m) {
     const Eigen::VectorXd col = r.kl.col(static_cast<Eigen::Index>(m));
     series.push_back({r.primitive_names[m], units, std::vector<double>(col.data(), col.data() + col.size()), "", 1.0});
   }
+  if (r.chosen != r.least) series.push_back({"least (eq. 8)", units, least, "#000000", 2.0});
   series.push_back({"chosen", units, chosen, "#d62728", 3.0});
   plot::line_chart(file, "KL divergence of each primitive along the parse tree (* inserted by repair)", "hoi unit",
                    "KL(P(F_k) || P(F_m^sim))", series, ticks);
