@@ -13,20 +13,24 @@
 namespace pipeline::baxter {
 namespace {
 
-PrimitiveForces four_vertex_primitives() {
+// Simulated responses on a four-vertex cap: each primitive's force magnitude per vertex.
+PrimitiveForces four_vertex_primitives(const std::vector<std::pair<const char*, Eigen::Vector4d>>& fields) {
   PrimitiveForces f;
   f.mesh_name = "cap";
   f.vertices = Eigen::MatrixX3d::Zero(4, 3);
-  auto add = [&](const char* name, Eigen::Vector4d m) {
+  for (const auto& [name, m] : fields) {
     PrimitiveForce p;
     p.primitive = name;
     p.magnitude = m;
     f.primitives.push_back(p);
-  };
-  add("a6", Eigen::Vector4d(5, 4, 0.1, 0));   // pressing the top (vertices 0, 1)
-  add("a8", Eigen::Vector4d(0, 0.2, 3, 3));   // twisting the side (vertices 2, 3)
-  add("a9", Eigen::Vector4d(0, 0, 0, 0));     // open gripper: no contact
+  }
   return f;
+}
+
+PrimitiveForces four_vertex_primitives() {
+  return four_vertex_primitives({{"a6", Eigen::Vector4d(5, 4, 0.1, 0)},    // pressing the top (vertices 0, 1)
+                                 {"a8", Eigen::Vector4d(0, 0.2, 3, 3)},    // twisting the side (vertices 2, 3)
+                                 {"a9", Eigen::Vector4d(0, 0, 0, 0)}});    // open gripper: no contact
 }
 
 // Eq. 8 alone: the least KL, nothing else.
@@ -85,18 +89,10 @@ TEST(BaxterMirror, StateDiscontinuityIsBridgedByTheNearestStateChange) {
 TEST(BaxterMirror, StateChangeDecidesWhatPressureCannot) {
   // A twist and a hold press the same vertices; only the unit's change of theta tells them
   // apart, and its sign the direction.
-  PrimitiveForces f = four_vertex_primitives();
-  f.primitives.clear();
-  auto add = [&](const char* name, Eigen::Vector4d m) {
-    PrimitiveForce p;
-    p.primitive = name;
-    p.magnitude = m;
-    f.primitives.push_back(p);
-  };
-  add("a7", Eigen::Vector4d(0, 0.3, 3, 3));
-  add("a8", Eigen::Vector4d(0, 0.3, 3, 3.1));
-  add("a10", Eigen::Vector4d(0, 0.1, 3, 3));  // the closest to F_1
-  add("a5", Eigen::Vector4d(0, 0.1, 2, 2));
+  const PrimitiveForces f = four_vertex_primitives({{"a7", Eigen::Vector4d(0, 0.3, 3, 3)},
+                                                     {"a8", Eigen::Vector4d(0, 0.3, 3, 3.1)},
+                                                     {"a10", Eigen::Vector4d(0, 0.1, 3, 3)},  // the closest to F_1
+                                                     {"a5", Eigen::Vector4d(0, 0.1, 2, 2)}});
   // States in metres and radians: 0 (0, 0), 1 (1 cm, 0), 2 (1 cm, 45 deg), 3 (1 cm, 90 deg); the
   // robot's moves are 1 cm, its turns 45 degrees (PrimitiveOptions).
   HoiSequences parse = parse_of({{0, 1, 1}, {1, 1, 2}, {2, 1, 2}, {2, 1, 1}, {1, 1, 3}});
@@ -116,19 +112,11 @@ TEST(BaxterMirror, StateChangeDecidesWhatPressureCannot) {
 TEST(BaxterMirror, KlDecidesAndTheStateChangeBreaksOnlyTies) {
   // The two turns are one motion mirrored: their fields differ only on vertex 1, by a little. The
   // close lies nearer F_1 than either turn, by more than the turns' gap.
-  PrimitiveForces f = four_vertex_primitives();
-  f.primitives.clear();
-  auto add = [&](const char* name, Eigen::Vector4d m) {
-    PrimitiveForce p;
-    p.primitive = name;
-    p.magnitude = m;
-    f.primitives.push_back(p);
-  };
-  add("a7", Eigen::Vector4d(1, 0.4, 3, 3));
-  add("a8", Eigen::Vector4d(1, 0.3, 3, 3));
-  add("a6", Eigen::Vector4d(5, 4, 0.1, 0));
-  add("a10", Eigen::Vector4d(0, 0, 3, 3));
-  add("a5", Eigen::Vector4d(0, 0.5, 2, 3));
+  const PrimitiveForces f = four_vertex_primitives({{"a7", Eigen::Vector4d(1, 0.4, 3, 3)},
+                                                     {"a8", Eigen::Vector4d(1, 0.3, 3, 3)},
+                                                     {"a6", Eigen::Vector4d(5, 4, 0.1, 0)},
+                                                     {"a10", Eigen::Vector4d(0, 0, 3, 3)},
+                                                     {"a5", Eigen::Vector4d(0, 0.5, 2, 3)}});
   // States in metres and radians: 0 (0, 0), 1 (1 cm, 0), 2 (1 cm, 45 deg), 3 (1 cm, 90 deg).
   HoiSequences parse = parse_of({{0, 0, 0}, {0, 1, 1}, {1, 1, 2}, {2, 2, 1}});
   parse.state_values << 0, 0, 0.01, 0, 0.01, 0.7854, 0.01, 2 * 0.7854;
