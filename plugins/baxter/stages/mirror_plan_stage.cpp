@@ -90,7 +90,8 @@ struct MirrorPlanStage : Stage {
   Input<VertexForces> vertex_forces = optional_input<VertexForces>("vertex_forces", "The demonstrations' vertex forces, to check the vertex set of F_k.");
   Output<RobotPlan> plan = output<RobotPlan>("plan", "One primitive per hoi unit, repaired units included.");
   Output<Matrix> kl = output<Matrix>("kl", "KL divergence, hoi unit x primitive.");
-  Output<Table> kl_table = output<Table>("kl_table", "The KL matrix with the units' force types and origins.");
+  Output<Table> kl_table = output<Table>(
+      "kl_table", "The KL matrix with the units' force types, origins, chosen and least-KL primitives and tie tolerances.");
   Param<double> epsilon = param("epsilon", 1e-6, "Smoothing mass per vertex added to both distributions.").range(1e-12, 1e-2);
   Param<int64_t> sequence = param("sequence", int64_t{0}, "Which sequence of 'parse' is the parse tree.").min(0);
   Param<bool> first_with_jump = param("first_with_jump", false,
