@@ -8,6 +8,7 @@ add_library(pipe_baxter_lib STATIC
   src/trajectory_builder.cpp
   src/world_config.cpp
   src/bottle_sim.cpp
+  src/gripper_reading.cpp
   src/action_runner.cpp
   src/recordings.cpp
   src/mirror_planner.cpp
@@ -32,7 +33,7 @@ pipe_add_plugin(baxter SOURCES stages/plugin.cpp ${BAXTER_STAGES} LIBRARIES pipe
 
 if(PIPE_BUILD_TESTS)
   pipe_add_test(test_baxter_robot SOURCES tests/test_kinematics.cpp tests/test_trajectory.cpp LIBRARIES pipe_baxter_lib)
-  pipe_add_test(test_baxter_world SOURCES tests/test_world.cpp tests/test_sensor.cpp tests/test_failure_modes.cpp LIBRARIES pipe_baxter_lib)
+  pipe_add_test(test_baxter_world SOURCES tests/test_world.cpp tests/test_sensor.cpp tests/test_gripper_reading.cpp tests/test_sensor_noise.cpp tests/test_failure_modes.cpp LIBRARIES pipe_baxter_lib)
   pipe_add_test(test_baxter_planning
     SOURCES tests/test_mirror.cpp tests/test_compat.cpp tests/test_evaluation.cpp tests/test_episodes.cpp
     LIBRARIES pipe_baxter_lib)

@@ -75,8 +75,10 @@ void write_world(const Value& value, const fs::path& path) {
              {{"offset", arr<6>(s.offset)}, {"payload_lever", arr<3>(s.payload_lever)},
               {"payload_error", s.payload_error}, {"motion_gain", arr<6>(s.motion_gain)}, {"base_bias", arr<3>(s.base_bias)},
               {"height_gain", arr<6>(s.height_gain)},
-              {"noise", arr<6>(s.noise)}, {"noise_correlation", s.noise_correlation},
-              {"gripper_spread", s.gripper_spread}}},
+              {"white_noise", arr<6>(s.white_noise)}, {"bias", arr<6>(s.bias)}, {"bias_travel", s.bias_travel},
+              {"motion_noise", arr<6>(s.motion_noise)}, {"motion_noise_time", s.motion_noise_time},
+              {"gripper_spread", s.gripper_spread}, {"gripper_period", s.gripper_period},
+              {"gripper_delay_min", s.gripper_delay_min}, {"gripper_delay_max", s.gripper_delay_max}}},
             {"failure",
              {{"handover", w.failure.handover}, {"handover_failure", w.failure.handover_failure},
               {"handover_attempts", w.failure.handover_attempts},
@@ -132,9 +134,15 @@ ValuePtr read_world(const fs::path& path, int) {
     w->sensor.motion_gain = arr<6>(s, "motion_gain");
     w->sensor.base_bias = arr<3>(s, "base_bias");
     w->sensor.height_gain = arr<6>(s, "height_gain");
-    w->sensor.noise = arr<6>(s, "noise");
-    w->sensor.noise_correlation = s.at("noise_correlation").get<double>();
+    w->sensor.white_noise = arr<6>(s, "white_noise");
+    w->sensor.bias = arr<6>(s, "bias");
+    w->sensor.bias_travel = s.at("bias_travel").get<double>();
+    w->sensor.motion_noise = arr<6>(s, "motion_noise");
+    w->sensor.motion_noise_time = s.at("motion_noise_time").get<double>();
     w->sensor.gripper_spread = s.value("gripper_spread", 0.0);
+    w->sensor.gripper_period = s.at("gripper_period").get<double>();
+    w->sensor.gripper_delay_min = s.at("gripper_delay_min").get<double>();
+    w->sensor.gripper_delay_max = s.at("gripper_delay_max").get<double>();
     if (j.contains("failure")) {  // files written before the failure modes keep their defaults
       const json& f = j.at("failure");
       FailureModes& m = w->failure;
@@ -154,8 +162,11 @@ ValuePtr read_world(const fs::path& path, int) {
 }
 
 void register_world_types(Registry& r) {
+  // Version 2: the sensor's time-correlated noise became white noise, a bias that changes with the
+  // arm's travel and a disturbance while it moves, and the gripper reading got its rate and delay; version 1 files do not say
+  // what those are.
   r.value_type<BottleWorld>("Simulated bottles with lock mechanics, physical noise sources and the wrist sensor model",
-                            Codec{1, 1, "json", write_world, read_world});
+                            Codec{2, 2, "json", write_world, read_world});
 }
 
 }  // namespace
@@ -163,7 +174,7 @@ void register_world_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_world_types)
 
 std::shared_ptr<const BottleWorld> read_bottle_world(const std::filesystem::path& path) {
-  return std::static_pointer_cast<const BottleWorld>(read_world(path, 1));
+  return std::static_pointer_cast<const BottleWorld>(read_world(path, 2));
 }
 
 void write_bottle_world(const BottleWorld& world, const std::filesystem::path& path) { write_world(world, path); }

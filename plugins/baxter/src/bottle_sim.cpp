@@ -70,18 +70,20 @@ SimulatedBottle::SimulatedBottle(const RobotPrimitives& robot, const BottleWorld
                                  const Joints& start, std::mt19937_64* rng)
     : robot_(robot), arm_(robot.arm), bottle_(world.bottle(bottle_id)), world_(world.physics), sensor_(world.sensor), failure_(world.failure),
       trial_(TrialPhysics::draw(world, bottle_, rng)), rng_(rng), q_(start), squeeze_command_(robot.gripper.force),
-      opening_(robot.gripper.stroke) {
+      opening_(robot.gripper.stroke), gripper_reading_(world.sensor, rng) {
   cap_top_ = world_.cap_position + trial_.cap_error;
   const Eigen::Isometry3d tool = arm_.tool(q_);
   roll_ = tool_roll(tool);
   last_tool_ = tool.translation();
   lid_angle_ = 0;
   grasp_position_ = grasp_pose().translation();
-  if (rng_) {  // start the sensor noise in its stationary distribution
+  if (rng_) {  // start the sensor's bias in its stationary distribution
     std::normal_distribution<double> n(0, 1);
-    for (int i = 0; i < 6; ++i) noise_[i] = sensor_.noise[i] * n(*rng_);
+    for (int i = 0; i < 6; ++i) bias_[i] = sensor_.bias[i] * n(*rng_);
   }
 }
+
+Eigen::Vector2d SimulatedBottle::held_xy() const { return Eigen::Rotation2Dd(roll_ - grasp_roll_) * grasp_xy_; }
 
 Eigen::Isometry3d SimulatedBottle::grasp_pose() const {
   // The perceived grasp: fingertip centre at the cap's mid height, tool pointing down, from the
@@ -125,6 +127,7 @@ void SimulatedBottle::run(const JointTrajectory& t) {
 
 void SimulatedBottle::step(const Joints& q, bool close, double force, double dt, const std::string& label) {
   time_ += dt;
+  const double joint_travel = (q - q_).norm();  // rad, moves the sensor bias
   q_ = q;
   const Eigen::Isometry3d tool = arm_.tool(q);
   const Eigen::Vector3d p = tool.translation() - cap_top_;
@@ -142,6 +145,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
   // Fingers.
   if (close != command_closed_) {
     command_closed_ = close;
+    gripper_reading_.command();
     if (!close && grasped_) {
       grasped_ = false;
       event(lid_off_ ? "released the lid" : "released the cap");
@@ -149,6 +153,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
     if (!close) closed_on_nothing_ = false;
   }
   const double travel = robot_.gripper.speed * dt;
+  const double opening_before = opening_;
   if (!close) {
     opening_ = std::min(robot_.gripper.stroke, opening_ + travel);
   } else if (!grasped_) {
@@ -165,6 +170,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
         grasped_ = true;
         grasp_z_ = p.z();
         grasp_xy_ = p.head<2>();
+        grasp_roll_ = roll_;
         // Where the pads stop varies from closure to closure (the cap is not perfectly round,
         // the pads land at another height): the real readings on a cap vary as much.
         if (rng_) {
@@ -185,6 +191,8 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
       opening_ = next;
     }
   }
+
+  const bool fingers_moved = opening_ != opening_before;
 
   Eigen::Vector3d force_on_tool = Eigen::Vector3d::Zero();  // base frame
   axial_force_ = 0;
@@ -227,12 +235,16 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
     }
     axial_force_ = axial;
     // Lateral: the compliant arm pulls on the held cap.
-    Eigen::Vector2d lateral = k_arm * (p.head<2>() - grasp_xy_);
+    // Lateral: the compliant arm pulls on the held cap. A wrist roll about a tool axis off the
+    // cap's axis carries the held point round it (by 2 sin(roll / 2) times the offset), so a twist
+    // loads the cap sideways as much as the approach missed its axis.
+    Eigen::Vector2d lateral = k_arm * (p.head<2>() - held_xy());
     const double lateral_capacity = remaining(grip_capacity, axial, held_torque_ / radius);
     if (lateral.norm() > lateral_capacity) {
-      grasp_xy_ = p.head<2>() - lateral.normalized() * lateral_capacity / k_arm;
+      const Eigen::Vector2d held = p.head<2>() - lateral.normalized() * lateral_capacity / k_arm;
+      grasp_xy_ = Eigen::Rotation2Dd(grasp_roll_ - roll_) * held;
       lateral = lateral.normalized() * lateral_capacity;
-      if ((p.head<2>() - grasp_xy_).norm() > radius && grasped_) {
+      if ((p.head<2>() - held).norm() > radius && grasped_) {
         grasped_ = false;
         closed_on_nothing_ = true;
         event("a sideways move pulled the fingers off the cap");
@@ -290,7 +302,12 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
   if (grasped_) {
     contact.head<3>() = tool.linear().transpose() * force_on_tool;
     contact.tail<3>() = Eigen::Vector3d(0, 0, held_torque_);  // about the tool axis
-    released_wrench_ = contact;
+    // What the arm keeps when the fingers open: the recordings keep Fz and Tz through ungrasp and
+    // neutral, but Fx and Fy step back within 0.2 s of the fingers opening (bottle69 ungrasp_right:
+    // by up to 8 N after a twist).
+    released_wrench_.setZero();
+    released_wrench_[2] = contact[2];
+    released_wrench_[5] = contact[5];
   } else {
     // The arm's series-elastic deflection stays, held by joint stiction, after the fingers let
     // go, until the arm moves again (the recordings keep Fz and Tz through ungrasp and neutral
@@ -302,14 +319,15 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
 
   SensorSample s;
   s.time = time_;
-  s.wrench = sense(tool, speed + 0.01 * std::abs(droll) / dt, contact);
+  s.wrench = sense(tool, speed + 0.01 * std::abs(droll) / dt, joint_travel, joint_travel > 0 || fingers_moved, dt, contact);
   const auto& g = robot_.gripper;
-  s.gripper = std::round(g.reading_open + (g.reading_closed - g.reading_open) * (1 - opening_ / g.stroke));
+  s.gripper = gripper_reading_.sample(
+      time_, std::round(g.reading_open + (g.reading_closed - g.reading_open) * (1 - opening_ / g.stroke)));
   s.label = label;
   log_.push_back(std::move(s));
 }
 
-Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool, double speed,
+Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool, double speed, double travel, bool moving, double dt,
                                                    const Eigen::Matrix<double, 6, 1>& contact) {
   Eigen::Matrix<double, 6, 1> r = sensor_.offset + contact;
   // Gravity compensation with a wrong payload: the residual weight seen in the tool frame.
@@ -324,10 +342,20 @@ Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool
   // Unmodelled joint friction while moving appears in the wrench estimate.
   r += sensor_.motion_gain * std::min(speed, 1.0);
   if (rng_) {
+    // Joint stiction holds the estimate's bias while the arm is still; moving the joints changes
+    // it (an AR(1) in the joints' travel, not in time). A moving arm or moving fingers add a
+    // disturbance of their own (an AR(1) in time) that dies away once they stop (the gripper's
+    // actions spread beyond the white noise as much as the approach: ungrasp_right and unpinch
+    // 0.6-0.9 N Fx at lags of 0.5-3 s), and every sample has white noise.
     std::normal_distribution<double> n(0, 1);
-    const double rho = sensor_.noise_correlation, innovation = std::sqrt(1 - rho * rho);
-    for (int i = 0; i < 6; ++i) noise_[i] = rho * noise_[i] + innovation * sensor_.noise[i] * n(*rng_);
-    r += noise_;
+    const double rho = std::exp(-travel / sensor_.bias_travel), innovation = std::sqrt(1 - rho * rho);
+    const double rho_m = std::exp(-dt / sensor_.motion_noise_time), innovation_m = std::sqrt(1 - rho_m * rho_m);
+    for (int i = 0; i < 6; ++i) {
+      motion_noise_[i] *= rho_m;
+      if (travel > 0) bias_[i] = rho * bias_[i] + innovation * sensor_.bias[i] * n(*rng_);
+      if (moving) motion_noise_[i] += innovation_m * sensor_.motion_noise[i] * n(*rng_);
+      r[i] += bias_[i] + motion_noise_[i] + sensor_.white_noise[i] * n(*rng_);
+    }
   }
   return r;
 }

@@ -19,6 +19,7 @@
 #pragma once
 
 #include "executor.h"
+#include "gripper_reading.h"
 #include "kinematics.h"
 
 #include <pipe/vocab/bottle_world.h>
@@ -75,7 +76,10 @@ class SimulatedBottle final : public Executor {
   void event(const std::string& what);
   // The failed hand-over grasps' time, spent before the left arm's first motion of the trial.
   void hand_over(const std::string& label);
-  Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, const Eigen::Matrix<double, 6, 1>& contact);
+  // travel: rad the joints moved in this step (the norm over the joints), over dt s; moving: the
+  // joints or the fingers moved.
+  Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, double travel, bool moving, double dt,
+                                    const Eigen::Matrix<double, 6, 1>& contact);
   Eigen::Vector3d grasp_position_;  // perceived grasp point, where the sensor model is linearised
 
   const RobotPrimitives& robot_;
@@ -97,7 +101,11 @@ class SimulatedBottle final : public Executor {
   bool grasped_ = false, closed_on_nothing_ = false;
   bool handed_over_ = false;
   double grasp_z_ = 0;      // tool z relative to the cap top when the fingers closed
+  // Tool xy relative to the cap axis where the fingers hold it, at the tool roll `grasp_roll_`: the
+  // fingers hold the cap at a point fixed in the tool frame, so it turns with the wrist.
   Eigen::Vector2d grasp_xy_ = Eigen::Vector2d::Zero();
+  double grasp_roll_ = 0;
+  Eigen::Vector2d held_xy() const;  // grasp_xy_ turned by the roll since
   double roll_ = 0;         // unwrapped tool roll about the base z
   double lid_angle_ = 0;    // outer lid angle about the base z
   double unscrewed_ = 0;
@@ -106,7 +114,9 @@ class SimulatedBottle final : public Executor {
   double held_torque_ = 0;  // torque wound up in the wrist while it holds a resisting lid
   double axial_force_ = 0;
   Eigen::Matrix<double, 6, 1> released_wrench_ = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::Matrix<double, 6, 1> noise_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> bias_ = Eigen::Matrix<double, 6, 1>::Zero();  // the sensor's stiction-held bias
+  Eigen::Matrix<double, 6, 1> motion_noise_ = Eigen::Matrix<double, 6, 1>::Zero();
+  GripperReading gripper_reading_;
   Eigen::Vector3d last_tool_ = Eigen::Vector3d::Zero();
   std::vector<SensorSample> log_;
   std::vector<std::string> events_;

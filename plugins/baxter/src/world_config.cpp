@@ -108,12 +108,36 @@ BottleWorld default_world() {
   // The 9 cm pull raises Fx by ~3 N and Ty by ~1 N m (pull segments against 'move').
   s.height_gain << 33, 0, 0, 0, 11, 0;
   s.motion_gain << -20, 8, -10, -1.5, -4, 0.6;
-  s.noise << 0.9, 0.7, 0.5, 0.22, 0.3, 0.15;
-  s.noise_correlation = 0.99;
+  // The noise of the still arm, measured on both days' still segments (134: the gripper commands
+  // from 1 s in, the move from 4 s in, once the wrist has turned). Within a segment it is white:
+  // half the variance of sample-to-sample differences hardly grows from a lag of 10 ms to 1 s
+  // (Fx 0.26 to 0.32 N on grasp_right), and its square root is, as a median over the segments:
+  s.white_noise << 0.267, 0.168, 0.088, 0.047, 0.061, 0.018;
+  // Between segments the level moves: the still tails of `move` (gripper open, no contact) spread
+  // across executions by these (the pooled sd within bottle and day, 43 executions) ...
+  s.bias << 1.47, 0.69, 0.31, 0.23, 0.33, 0.10;
+  // ... and the level before a move (the still end of ungrasp_right, unpinch, neutral) and after
+  // it (the move's still end: 3 rad of wrist roll in between) correlate by 0.64, the median of Fx..Ty
+  // (0.55-0.73; Tz carries the released wind-up): exp(-3 rad / 6.8 rad) = 0.64.
+  s.bias_travel = 6.8;
+  // While the arm moves the readings wander more: on the approach (41, both days, medians) half the
+  // variance of differences 3 s apart exceeds the white part by these squared, and the excess at
+  // 0.5 s is 0.42-0.60 of it (median 0.52), an AR(1)'s with a 0.7 s correlation time. (It holds
+  // what motion_gain explains too, so it is an upper bound.)
+  s.motion_noise << 1.13, 0.92, 0.77, 0.21, 0.29, 0.08;
+  s.motion_noise_time = 0.7;
   // The closed reading during a twist varies across the executions of robot/*.csv by 0.5 and 0.6
   // units (bottle64, bottle69; 1.8 on bottle68, whose tabs make the cap out of round), at
   // 85 mm / 243 units = 0.35 mm a unit.
   s.gripper_spread = 0.55 * 0.085 / 243;
+  // The reading changes every 0.11 s while the fingers close (the mode of the 324 intervals between
+  // changes in 66 closures of both days: 0.10-0.12 s in 286), and its first change comes 0.08-0.30 s
+  // after grasp_right or pinch starts (62 of the 66; the other 4 started part-closed): a delay
+  // uniform over [0.08, 0.19] s plus the status's phase (up to 0.11 s). The recordings cannot tell
+  // whether the fingers or their report are late; the model delays the report.
+  s.gripper_period = 0.11;
+  s.gripper_delay_min = 0.08;
+  s.gripper_delay_max = 0.19;
   return w;
 }
 
@@ -151,8 +175,15 @@ void validate_world(const BottleWorld& w) {
   if (!(w.failure.handover_attempt_time >= 0))
     throw Error(fmt::format("failure.handover_attempt_time must not be negative, is {}", w.failure.handover_attempt_time));
   if (!(w.sensor.gripper_spread >= 0)) throw Error("sensor.gripper_spread must not be negative");
-  if (!(w.sensor.noise_correlation >= 0 && w.sensor.noise_correlation < 1))
-    throw Error("sensor.noise_correlation must be in [0, 1)");
+  if (!(w.sensor.bias_travel > 0)) throw Error(fmt::format("sensor.bias_travel must be positive, is {}", w.sensor.bias_travel));
+  if (!(w.sensor.white_noise.minCoeff() >= 0) || !(w.sensor.bias.minCoeff() >= 0) || !(w.sensor.motion_noise.minCoeff() >= 0))
+    throw Error("sensor.white_noise, sensor.bias and sensor.motion_noise must not be negative");
+  if (!(w.sensor.motion_noise_time > 0))
+    throw Error(fmt::format("sensor.motion_noise_time must be positive, is {}", w.sensor.motion_noise_time));
+  if (!(w.sensor.gripper_period >= 0)) throw Error(fmt::format("sensor.gripper_period must not be negative, is {}", w.sensor.gripper_period));
+  if (!(w.sensor.gripper_delay_min >= 0 && w.sensor.gripper_delay_max >= w.sensor.gripper_delay_min))
+    throw Error(fmt::format("sensor.gripper_delay_min {} and _max {} must satisfy 0 <= min <= max", w.sensor.gripper_delay_min,
+                            w.sensor.gripper_delay_max));
 }
 
 }  // namespace pipeline::baxter

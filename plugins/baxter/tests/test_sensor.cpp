@@ -265,51 +265,67 @@ std::map<std::pair<std::string, std::string>, Cell> cells() {
   return out;
 }
 
-// Where the simulation leaves the envelope of the two days, and why (README, sensor section). A
-// cell is "<bottle> <action> <channel> mean" or "... sd". The test fails when another cell leaves
-// the envelope and when a listed one comes back into it, so that the list stays true.
+// Where the simulation leaves the envelope of the two days (seed 41), and why (README, sensor
+// section). A cell is "<bottle> <action> <channel> mean" or "... sd". The test fails when another
+// cell leaves the envelope and when a listed one comes back into it, so that the list stays true.
 const std::set<std::string> kKnownOutside{
-    // The wrench estimate's noise on a still arm is white in the recordings (sample-to-sample
-    // differences: Fx 0.26, Fy 0.17, Fz 0.085, Tx 0.048, Ty 0.058, Tz 0.018) on a bias that changes
-    // between actions (the still segments' means spread 1-2 N, 0.3-0.5 N, 0.2-0.4 N m across
-    // trials); the model's single AR(1) (1 s) spreads as much within an action as across them.
-    "bottle64 grasp_right Fz sd", "bottle64 grasp_right Tz sd", "bottle64 move Fy sd", "bottle64 move Fz sd",
-    "bottle64 move Tx sd", "bottle64 move Ty sd", "bottle64 push Tz sd", "bottle68 grasp_right Fx sd",
-    "bottle68 grasp_right Fy sd", "bottle68 grasp_right Tx sd", "bottle68 grasp_right Ty sd",
-    "bottle68 grasp_right Tz sd", "bottle68 move Fx sd", "bottle68 move Fy sd", "bottle68 move Fz sd",
-    "bottle68 move Tx sd", "bottle68 move Ty sd", "bottle68 pinch Fx sd", "bottle68 pinch Ty sd",
-    "bottle68 pinch Tz sd", "bottle69 grasp_right Tz sd", "bottle69 move Fz sd", "bottle69 move Ty sd",
-    "bottle69 approach Fz sd",
-    // Joint friction while moving, one gain per channel (sensor.motion_gain), spreads the
-    // approach's Fx twice as much as the recordings (2.6 N against 0.7-2.4).
-    "bottle64 approach Fx sd", "bottle68 approach Fx sd", "bottle69 approach Fx sd", "bottle68 approach Ty sd",
-    // Tz in a twist: the recordings read about 0.4 N m over rest for the first 3 s, the full
-    // wind-up after (bottle64_3: 0.7 N m for 3.2 s, then 1.9); the model winds the thread torque
-    // up at once, so its Tz hardly varies within a twist.
-    "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle68 move Tz sd", "bottle69 move Tz sd",
-    // The motion-free spread of a held wind-up is the AR(1)'s again (recordings 0.03-0.06 N m).
-    "bottle68 unpinch Tz sd", "bottle69 ungrasp_right Tz sd",
-    // Pulls and twists move the real wrist more than the model's straight pulls and turns.
-    "bottle64 pull Fz sd", "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle69 pull Fy sd",
-    "bottle69 pull Fz sd", "bottle69 twist Fy sd", "bottle64 neutral Fx sd", "bottle68 pull Fy mean",
-    "bottle68 twist Fz mean",
-    // The closing gripper: the real reading stays open 0.16-0.3 s into the action, then takes a
-    // new value every 0.11 s; the simulated one is read every 10 ms.
-    "bottle68 grasp_right gripper sd", "bottle68 pinch gripper sd", "bottle68 unpinch gripper sd",
-    "bottle69 grasp_right gripper sd",
-    // bottle64's last grasp_right (after the second twist and neutral) reads Fx -5.2 and -2.9 N on
-    // the two days, Tx 0.7 and 0.6 N m: a configuration error the height-linearised model lacks.
-    "bottle64 grasp_right Fx mean", "bottle64 grasp_right Fy mean", "bottle64 grasp_right Tx mean"};
+    // The approach from the natural pose spreads more than the recordings: the joint-friction term
+    // (one gain per channel) and the moving arm's disturbance, whose magnitude was measured on the
+    // approach and so also holds what the friction term explains.
+    "bottle64 approach Fx sd", "bottle64 approach Fz sd", "bottle64 approach Ty sd",
+    "bottle68 approach Fx sd", "bottle68 approach Fz sd", "bottle68 approach Tx sd",
+    "bottle68 approach Ty sd", "bottle68 approach Tz sd", "bottle69 approach Fx sd",
+    "bottle69 approach Fz sd", "bottle69 approach Ty sd",
+    // The move (wrist roll back with the fingers open): the moving arm's disturbance, measured on the
+    // approach, spreads a wrist-only roll more than the recordings do (Fx..Ty); the real Tz releases
+    // the held wind-up over about 1 s, dips below rest and recovers over 4 s, the model's at once.
+    "bottle64 move Fx sd", "bottle64 move Fy sd", "bottle64 move Fz sd", "bottle64 move Ty sd",
+    "bottle64 move Tz sd", "bottle68 move Fx sd", "bottle68 move Fy sd", "bottle68 move Fz sd",
+    "bottle68 move Ty sd", "bottle68 move Tz sd", "bottle69 move Fy sd", "bottle69 move Fz sd",
+    "bottle69 move Fx sd", "bottle69 move Tx sd", "bottle69 move Ty sd", "bottle69 move Tz sd",
+    // Tz in a twist: the recordings turn the wrist 2.2-4.2 s into the twist (the Tz rise's half-way
+    // point, median 3.75 s over 60 twists of robot/; Fy, which turns with the base-fixed force error,
+    // turns then too), after 0.2-0.4 N m over rest; the simulated twist turns at once. The start of
+    // the twist's roll is the primitive's timing (primitives.cpp), not the sensor's.
+    "bottle68 twist Tz sd", "bottle69 twist Tz sd",
+    // Spreads of the wrench the closing fingers raise too much: the taper's squeeze on the push cap
+    // (bottle64 grasp_right and push Fz), the fingers' disturbance on bottle68's grasp and pinch.
+    "bottle64 grasp_right Fz sd", "bottle64 push Fz sd", "bottle68 grasp_right Fy sd",
+    "bottle68 grasp_right Ty sd", "bottle68 grasp_right Tz sd", "bottle68 pinch Ty sd",
+    // Contact transients the model lacks, so its spreads are too small: the real push, pull and twist
+    // load the wrist sideways and about x and y more than straight pushes, pulls and turns do, and
+    // opening the fingers after a twist releases a sideways load that then creeps for about 3 s
+    // (bottle69 ungrasp_right Fx: a step of up to 8 N, then 2 N more).
+    "bottle64 grasp_right Tx sd", "bottle64 neutral Fx sd", "bottle64 neutral Tx sd",
+    "bottle64 neutral Ty sd", "bottle64 pull Fy sd", "bottle64 pull Fz sd", "bottle64 pull Tx sd",
+    "bottle64 pull Tz sd", "bottle64 push Fx sd", "bottle64 push Fy sd", "bottle64 push Tx sd",
+    "bottle64 push Ty sd", "bottle64 twist Tx sd", "bottle68 pull Fy sd", "bottle68 pull Fz sd",
+    "bottle68 pull Tx sd", "bottle68 pull Tz sd", "bottle68 twist Fz sd", "bottle68 unpinch Tx sd",
+    "bottle69 pull Fy sd", "bottle69 pull Fz sd", "bottle69 pull Tx sd", "bottle69 twist Fy sd",
+    "bottle69 twist Fz sd", "bottle69 twist Tx sd", "bottle69 ungrasp_right Fx sd",
+    "bottle69 ungrasp_right Fy sd", "bottle69 ungrasp_right Tx sd", "bottle69 ungrasp_right Ty sd",
+    "bottle69 ungrasp_right Tz sd",
+    // Means: bottle64's last grasp_right (after the second twist and neutral) reads Fx -5.2 and -2.9 N
+    // on the two days, Tx 0.7 and 0.6 N m (a configuration error the height-linearised model
+    // lacks); bottle68 rests at Tz 0.39 +- 0.12 N m in its pinch against the model's 0.24 (the offset
+    // is all bottles' moves'); its unpinch (1.71 +- 0.14 N m against 1.57) and its twist's Fz (7.37 +-
+    // 0.89 N against 8.26) sit at the envelope's edge.
+    "bottle64 grasp_right Fx mean", "bottle64 grasp_right Fy mean", "bottle64 grasp_right Tx mean",
+    "bottle68 pinch Tz mean", "bottle68 twist Fz mean", "bottle68 unpinch Tz mean"};
 
-double median(std::vector<double> v) {
+// The q-quantile of v, linear between order statistics.
+double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  const double at = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<size_t>(std::floor(at));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 // Per (bottle, action, channel): the simulated mean lies in the union of the days' mean +- sd (the
 // days disagree: after a twist, Tz rests 1.22 N m above zero on robot/ and 0.44 in February), and
-// the median of the simulated per-execution spreads lies within the range of the real ones of
-// both days. Cells with fewer than 3 real executions (bottle64's pinch: February's 09fail alone,
+// the per-execution spreads agree as two samples: the median of the simulated ones within the range
+// of the real ones of both days, and the two interquartile ranges overlapping. Cells with fewer than 3 real executions (bottle64's pinch: February's 09fail alone,
 // cut after 2 s) are printed, not judged.
 TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
   std::set<std::string> outside;
@@ -329,15 +345,21 @@ TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
       for (const auto& v : cell.real_trial_sd) r.push_back(v[c]);
       for (const auto& v : cell.simulated_trial_sd) s.push_back(v[c]);
       const double m = cell.simulated.mean[c], rmin = *std::min_element(r.begin(), r.end()),
-                   rmax = *std::max_element(r.begin(), r.end()), smed = median(s);
+                   rmax = *std::max_element(r.begin(), r.end()), smed = quantile(s, 0.5);
+      const double r25 = quantile(r, 0.25), r75 = quantile(r, 0.75), s25 = quantile(s, 0.25), s75 = quantile(s, 0.75);
       // The gripper reads whole units: half a unit of rounding either way.
       const double resolution = c == 6 ? 0.5 : 0.0;
       const bool mean_out = m < lo - resolution || m > hi + resolution;
-      const bool sd_out = smed < rmin - resolution || smed > rmax + resolution;
+      // The spreads as two samples: the simulated median within the real range, and the middle
+      // halves (interquartile ranges) of the two overlapping.
+      const bool sd_out = smed < rmin - resolution || smed > rmax + resolution || s75 < r25 - resolution ||
+                          s25 > r75 + resolution;
       const std::string name = fmt::format("{} {} {}", key.first, key.second, kChannels[c]);
-      std::cout << fmt::format("{:<30}|{} {:>6.2f} {:>5.2f} | trial sd real {:>5.2f} [{:>5.2f} {:>5.2f}] sim {:>5.2f} {}{}\n",
-                               name, days, m, cell.simulated.stddev[c], median(r), rmin, rmax, smed,
-                               mean_out ? "MEAN-OUT " : "", sd_out ? "SD-OUT" : "");
+      std::cout << fmt::format(
+          "{:<30}|{} {:>6.2f} {:>5.2f} | trial sd real {:>5.2f} [{:>5.2f} {:>5.2f}] iqr [{:>5.2f} {:>5.2f}] sim {:>5.2f} "
+          "iqr [{:>5.2f} {:>5.2f}] {}{}\n",
+          name, days, m, cell.simulated.stddev[c], quantile(r, 0.5), rmin, rmax, r25, r75, smed, s25, s75,
+          mean_out ? "MEAN-OUT " : "", sd_out ? "SD-OUT" : "");
       if (r.size() < 3) continue;
       ++judged;
       if (mean_out) outside.insert(name + " mean");

@@ -80,7 +80,9 @@ struct FailureModes {
 
 // The wrist wrench reading: the estimate's offset, a payload mismatch of the gravity
 // compensation (so the reading depends on the wrist orientation), friction of moving joints,
-// the contact wrench, and coloured noise.
+// the contact wrench, a bias that joint stiction holds while the arm is still and that changes
+// as it moves, a disturbance while it moves, and white noise on every sample. The gripper's reading is its status message,
+// refreshed at its own rate and late after a command.
 struct SensorModel {
   Eigen::Matrix<double, 6, 1> offset = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Vector3d payload_lever = Eigen::Vector3d::Zero();  // m, payload centre in the tool frame
@@ -88,9 +90,17 @@ struct SensorModel {
   Eigen::Matrix<double, 6, 1> motion_gain = Eigen::Matrix<double, 6, 1>::Zero();  // per unit tool speed
   Eigen::Vector3d base_bias = Eigen::Vector3d::Zero();  // N, a force error fixed in the base frame
   Eigen::Matrix<double, 6, 1> height_gain = Eigen::Matrix<double, 6, 1>::Zero();  // per m of tool height above the cap
-  Eigen::Matrix<double, 6, 1> noise = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std
-  double noise_correlation = 0.98;  // AR(1) coefficient per step
+  Eigen::Matrix<double, 6, 1> white_noise = Eigen::Matrix<double, 6, 1>::Zero();  // std of each sample's own noise
+  Eigen::Matrix<double, 6, 1> bias = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std of the stiction-held bias
+  double bias_travel = 1;           // rad of joint travel (norm over the joints) over which the bias decorrelates by 1/e
+  // A disturbance of the moving arm: an AR(1) in time while the joints or the fingers move, dying
+  // away (with the same time) once they stop.
+  Eigen::Matrix<double, 6, 1> motion_noise = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std
+  double motion_noise_time = 1;     // s, its correlation time
   double gripper_spread = 0;        // m, std of where the pads stop on a cap, drawn per closure
+  double gripper_period = 0;        // s between two gripper readings (0: every step)
+  double gripper_delay_min = 0;     // s, a gripper command shows in the reading after a delay
+  double gripper_delay_max = 0;     //    drawn uniformly in [min, max] per command
 };
 
 struct PIPE_VOCAB_API BottleWorld : Value {
