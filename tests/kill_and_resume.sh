@@ -33,6 +33,9 @@ resume() {
   local start end
   # The first command of a fresh build scans the plugins into the registry cache: not timed.
   "$pipe" validate "$graph" > /dev/null
+  # Nor is the first run: it pages the plugins' libraries in, which a fresh build's first run
+  # pays for once, and kill times drawn from it would fall after most runs had finished.
+  "$pipe" run "$graph" --no-cache --out "$work/$name-warm-up" -q > /dev/null
   start=$(date +%s.%N)
   "$pipe" run "$graph" --no-cache --out "$work/$name-reference" -q > /dev/null
   end=$(date +%s.%N)
@@ -46,6 +49,9 @@ resume() {
       if (timeout -s KILL "${delays[k]}" "$pipe" run "$graph" --cache-dir "$work/$name-cache" --out "$work/$name-$group-$i" -q) \
         > /dev/null 2>&1; then
         completed=$((completed + 1))
+        # A finished run leaves a warm cache, on which the next runs would finish before their
+        # kill: start the group's cache over, so every kill falls while entries are written.
+        "$pipe" cache --cache-dir "$work/$name-cache" clear > /dev/null
       else
         killed=$((killed + 1))
       fi

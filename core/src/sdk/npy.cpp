@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -31,14 +33,27 @@ std::string npy_bytes(const double* data, size_t rows, size_t cols, bool one_dim
   return out;
 }
 
+// Converts straight from the file's bytes into the matrix, the only copy the reader makes. Eigen's
+// assignment from a row-major map does the C-order transposition block-wise; a misaligned buffer
+// (possible in a hand-made file) takes the element-wise path instead.
 template <class T>
-void copy_as_double(const char* bytes, size_t count, std::vector<double>& out) {
-  out.resize(count);
-  for (size_t i = 0; i < count; ++i) {
-    T value;
-    std::memcpy(&value, bytes + i * sizeof(T), sizeof(T));
-    out[i] = static_cast<double>(value);
+void fill(const char* bytes, bool fortran, Eigen::MatrixXd& out) {
+  const Eigen::Index rows = out.rows(), cols = out.cols();
+  if (reinterpret_cast<uintptr_t>(bytes) % alignof(T) == 0) {
+    const T* data = reinterpret_cast<const T*>(bytes);
+    if (fortran)
+      out = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>>(data, rows, cols).template cast<double>();
+    else
+      out = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(data, rows, cols).template cast<double>();
+    return;
   }
+  for (Eigen::Index r = 0; r < rows; ++r)
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      T value;
+      const Eigen::Index i = fortran ? c * rows + r : r * cols + c;
+      std::memcpy(&value, bytes + static_cast<size_t>(i) * sizeof(T), sizeof(T));
+      out(r, c) = static_cast<double>(value);
+    }
 }
 
 }  // namespace
@@ -71,39 +86,51 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
   }
   if (bytes.size() < offset + header_len) throw fail("truncated header");
   const std::string header = bytes.substr(offset, header_len);
+  // Compiled once: compiling them was most of the time reading a small array took (every cache
+  // hit reads its payloads).
+  static const std::regex descr("'descr'\\s*:\\s*'([<>|=]?)([a-z])(\\d+)'"), fortran_order("'fortran_order'\\s*:\\s*True"),
+      shape_of("'shape'\\s*:\\s*\\(([^)]*)\\)");
   std::smatch m;
-  if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([<>|=]?)([a-z])(\\d+)'"))) throw fail("no 'descr' in header");
+  if (!std::regex_search(header, m, descr)) throw fail("no 'descr' in header");
   const std::string endian = m[1], kind = m[2];
-  const int width = std::stoi(m[3]);
+  const std::string width_text = m[3];
+  int width = 0;
+  if (std::from_chars(width_text.data(), width_text.data() + width_text.size(), width).ec != std::errc() || width > 16)
+    throw fail(fmt::format("dtype width '{}' is not a number of bytes", width_text));
   if (endian == ">") throw fail("big-endian data is not supported");
-  const bool fortran = std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True"));
-  if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)"))) throw fail("no 'shape' in header");
+  const bool fortran = std::regex_search(header, fortran_order);
+  if (!std::regex_search(header, m, shape_of)) throw fail("no 'shape' in header");
   std::vector<size_t> shape;
   std::stringstream dims(m[1].str());
   for (std::string dim; std::getline(dims, dim, ',');) {
     dim.erase(0, dim.find_first_not_of(" \t"));
-    if (!dim.empty()) shape.push_back(std::stoull(dim));
+    dim.erase(dim.find_last_not_of(" \t") + 1);
+    if (dim.empty()) continue;
+    size_t n = 0;
+    const auto [end, ec] = std::from_chars(dim.data(), dim.data() + dim.size(), n);
+    if (ec != std::errc() || end != dim.data() + dim.size()) throw fail(fmt::format("shape entry '{}' is not a size", dim));
+    shape.push_back(n);
   }
   if (shape.size() > 2) throw fail(fmt::format("{} dimensions; only 1-D and 2-D arrays are supported", shape.size()));
   const size_t rows = shape.empty() ? 1 : shape[0];
   const size_t cols = shape.size() == 2 ? shape[1] : 1;
-  const size_t count = rows * cols;
   const char* data = bytes.data() + offset + header_len;
   const size_t available = bytes.size() - offset - header_len;
+  // The shape is checked against the bytes present before anything is allocated for it; the
+  // divisions keep a product that would overflow from passing the check.
+  const size_t element_capacity = available / static_cast<size_t>(std::max(width, 1));
+  if (cols != 0 && rows > element_capacity / cols)
+    throw fail(fmt::format("truncated data: {} bytes for a {} x {} array of {} bytes each", available, rows, cols, width));
+  const size_t count = rows * cols;
   if (available < count * static_cast<size_t>(width))
     throw fail(fmt::format("truncated data: {} bytes for {} elements of {} bytes", available, count, width));
-  std::vector<double> values;
-  if (kind == "f" && width == 8) copy_as_double<double>(data, count, values);
-  else if (kind == "f" && width == 4) copy_as_double<float>(data, count, values);
-  else if (kind == "i" && width == 8) copy_as_double<int64_t>(data, count, values);
-  else if (kind == "i" && width == 4) copy_as_double<int32_t>(data, count, values);
-  else if (kind == "u" && width == 1) copy_as_double<uint8_t>(data, count, values);
-  else if (kind == "b" && width == 1) copy_as_double<uint8_t>(data, count, values);
-  else throw fail(fmt::format("dtype {}{} is not supported (f8, f4, i8, i4, u1, b1 are)", kind, width));
   Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  for (size_t r = 0; r < rows; ++r)
-    for (size_t c = 0; c < cols; ++c)
-      out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = fortran ? values[c * rows + r] : values[r * cols + c];
+  if (kind == "f" && width == 8) fill<double>(data, fortran, out);
+  else if (kind == "f" && width == 4) fill<float>(data, fortran, out);
+  else if (kind == "i" && width == 8) fill<int64_t>(data, fortran, out);
+  else if (kind == "i" && width == 4) fill<int32_t>(data, fortran, out);
+  else if ((kind == "u" || kind == "b") && width == 1) fill<uint8_t>(data, fortran, out);
+  else throw fail(fmt::format("dtype {}{} is not supported (f8, f4, i8, i4, u1, b1 are)", kind, width));
   return out;
 }
 

@@ -22,12 +22,12 @@ namespace {
 // Options that run `script`, written as DIR/tetgen, in TetGen's place (no quality switch, so the
 // switches are -pzY).
 TetgenOptions stand_in_tetgen(const std::filesystem::path& dir, const std::string& script) {
-  const auto fake = dir / "tetgen";
-  std::ofstream(fake) << script;
-  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  const auto stand_in = dir / "tetgen";
+  std::ofstream(stand_in) << script;
+  std::filesystem::permissions(stand_in, std::filesystem::perms::owner_all);
   TetgenOptions options;
   options.max_radius_edge_ratio = 0;
-  options.executable = fake.string();
+  options.executable = stand_in.string();
   return options;
 }
 
@@ -137,6 +137,25 @@ TEST(FemMeshing, BadFilesNameFileAndLine) {
   std::ofstream(dir / "c.ele") << "1 10 0\n0 0 1 2 3 0 0 0 0 0 0\n";
   EXPECT_NE(error_of([&] { read_tetgen(dir / "c"); }).find("only linear tetrahedra"), std::string::npos);
   EXPECT_NE(error_of([&] { read_tetgen(dir / "missing"); }).find("missing.node: cannot open"), std::string::npos);
+  // fuzz_tetgen_files: an index beyond long long was cast before its range was checked (undefined
+  // behaviour, which the sanitizer build of this test reports).
+  std::ofstream(dir / "d.node") << "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n";
+  std::ofstream(dir / "d.ele") << "1 4 0\n0 0 1 2 7777777777777777777777777.\n";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "d"); }).find("d.ele:2:"), std::string::npos) << error_of([&] { read_tetgen(dir / "d"); });
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "d"); }).find("must be an integer"), std::string::npos);
+  std::ofstream(dir / "e.node") << "nan 3 0 0\n";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "e"); }).find("e.node:1:"), std::string::npos) << error_of([&] { read_tetgen(dir / "e"); });
+  // fuzz_tetgen_files: a 10-byte file announcing 777555555 points was allocated for before its
+  // lines were counted.
+  std::ofstream(dir / "f.node") << "777555555\v";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "f"); }).find("f.node:1: the number of points is 777555555, but only 0 lines follow"),
+            std::string::npos)
+      << error_of([&] { read_tetgen(dir / "f"); });
+  std::ofstream(dir / "g.node") << "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n";
+  std::ofstream(dir / "g.ele") << "5 4 0\n0 0 1 2 3\n";
+  EXPECT_NE(error_of([&] { read_tetgen(dir / "g"); }).find("g.ele:1: the number of tetrahedra is 5, but only 1 lines follow"),
+            std::string::npos)
+      << error_of([&] { read_tetgen(dir / "g"); });
 }
 
 TEST(FemMeshing, OpenSurfaceIsAnError) {
