@@ -336,25 +336,42 @@ TEST(Pipelines, CompatibilityCombinedPlanningAgainstEachTermAlone) {
   // networks' bottom-up term together open the bottles with a human's action sequence more often
   // than either alone. Ours holds it against the bottom-up term; against the top-down term the
   // grammar of highest posterior (issue 19) already gives the demonstrations' first actions, and
-  // combined planning ties it (35 and 35 of 100): the test asserts what the pipeline shows,
-  // combined not significantly worse than top-down and significantly better than bottom-up.
+  // combined planning ties it: the test asserts what the pipeline shows, combined not
+  // significantly worse than top-down and significantly better than bottom-up. It asserts it on
+  // 100 trials a bottle (compatibility-more-trials.yaml): at the shipped 20, a change anywhere in
+  // the simulated world draws every trial anew, and a true tie of 100 trials a method falls below
+  // z = -1.96 one time in forty (the sensor model of issue 15 did: 20 against 33 at 20 trials a
+  // bottle, 161 against 168 of 500 at 100).
   const pipe_test::TempDir dir;
-  const auto r = pipe_test::run_pipe("run " + (pipelines_dir() / "compatibility.yaml").string() + " --cache-dir " +
-                                     (dir / "cache").string() + " --out " + (dir / "run").string());
+  const std::string cache = " --cache-dir " + (dir / "cache").string();
+  const auto r = pipe_test::run_pipe("run " + (pipelines_dir() / "compatibility.yaml").string() + cache + " --out " +
+                                     (dir / "run").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const pipeline::Table t = pipeline::io::read_csv(dir / "run" / "outputs" / "tables" / "table.csv");
-  std::map<std::string, double> exact, trials;
-  for (size_t i = 0; i < t.rows(); ++i) {
-    trials[t.strings("method")[i]] += t.numbers("count")[i];
-    if (t.strings("outcome")[i] == "success") exact[t.strings("method")[i]] += t.numbers("count")[i];
-  }
-  ASSERT_EQ(trials["combined"], 100);
-  ASSERT_EQ(trials["top_down"], 100);
-  ASSERT_EQ(trials["bottom_up"], 100);
-  EXPECT_GT(z_statistic(exact["combined"], exact["top_down"], 100), -1.96)
-      << exact["combined"] << " against " << exact["top_down"] << " of 100 trials";
-  EXPECT_GT(z_statistic(exact["combined"], exact["bottom_up"], 100), 1.96)
-      << exact["combined"] << " against " << exact["bottom_up"] << " of 100 trials";
+  const auto successes = [](const fs::path& table_file) {
+    const pipeline::Table t = pipeline::io::read_csv(table_file);
+    std::map<std::string, std::pair<double, double>> exact_of_trials;
+    for (size_t i = 0; i < t.rows(); ++i) {
+      auto& [exact, trials] = exact_of_trials[t.strings("method")[i]];
+      trials += t.numbers("count")[i];
+      if (t.strings("outcome")[i] == "success") exact += t.numbers("count")[i];
+    }
+    return exact_of_trials;
+  };
+  for (const auto& [method, exact_of_trials] : successes(dir / "run" / "outputs" / "tables" / "table.csv"))
+    EXPECT_EQ(exact_of_trials.second, 100) << method;
+
+  const auto more = pipe_test::run_pipe("run " + (pipelines_dir() / "compatibility-more-trials.yaml").string() + cache +
+                                        " --out " + (dir / "more").string());
+  ASSERT_EQ(more.exit_code, 0) << more.output;
+  EXPECT_EQ(more.output.find("autoencoder: running"), std::string::npos) << "the networks come from the cache";
+  auto exact = successes(dir / "more" / "outputs" / "tables" / "table.csv");
+  ASSERT_EQ(exact["combined"].second, 500);
+  ASSERT_EQ(exact["top_down"].second, 500);
+  ASSERT_EQ(exact["bottom_up"].second, 500);
+  EXPECT_GT(z_statistic(exact["combined"].first, exact["top_down"].first, 500), -1.96)
+      << exact["combined"].first << " against " << exact["top_down"].first << " of 500 trials";
+  EXPECT_GT(z_statistic(exact["combined"].first, exact["bottom_up"].first, 500), 1.96)
+      << exact["combined"].first << " against " << exact["bottom_up"].first << " of 500 trials";
 
   // The networks the shipped configuration trains (issue 18): held-out next-action accuracy over
   // five folds of whole demonstrations (measured mean 0.922, sd 0.030; the goal of 0.93 is not
