@@ -15,6 +15,7 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -79,6 +80,22 @@ void check_closed_mesh(const TriangleMesh& m, const std::string& source) {
                             source, m.name, volume));
 }
 
+namespace {
+// The word on a line of its own (blanks and a CR around it allowed): assimp reads on forever
+// past "end_header" inside another line as much as past none at all (fuzz_mesh_files).
+bool has_end_header_line(const std::string& bytes) {
+  constexpr std::string_view kWord = "end_header", kBlanks = " \t\r";
+  for (size_t at = bytes.find(kWord); at != std::string::npos; at = bytes.find(kWord, at + 1)) {
+    const size_t begin = bytes.find_last_not_of(kBlanks, at == 0 ? std::string::npos : at - 1);
+    const size_t end = bytes.find_first_not_of(kBlanks, at + kWord.size());
+    const bool starts_line = at == 0 || begin == std::string::npos || bytes[begin] == '\n';
+    const bool ends_line = end == std::string::npos || bytes[end] == '\n';
+    if (starts_line && ends_line) return true;
+  }
+  return false;
+}
+}  // namespace
+
 TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   if (!std::filesystem::is_regular_file(file)) throw Error(fmt::format("{}: no such file", file.string()));
   if (!(scale > 0) || !std::isfinite(scale)) throw Error(fmt::format("{}: scale must be positive", file.string()));
@@ -88,7 +105,7 @@ TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
   const std::string bytes = io::read_file(file);
   std::string extension = file.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  if ((extension == ".ply" || bytes.compare(0, 3, "ply") == 0) && bytes.find("end_header") == std::string::npos)
+  if ((extension == ".ply" || bytes.compare(0, 3, "ply") == 0) && !has_end_header_line(bytes))
     throw Error(fmt::format("{}: cannot read a mesh: a PLY header must end with an 'end_header' line", file.string()));
   Assimp::Importer importer;
   // Keep normals and UVs out of vertex identity, so that seams do not split the surface.

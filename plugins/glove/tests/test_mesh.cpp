@@ -137,12 +137,24 @@ TEST(GloveMesh, PlyWithoutEndHeaderIsAnErrorNotAHang) {
   const std::string unended =
       "ply\nformat ascii 1.0\nelement ve2tex 4\nproperty float x\nproperty float y\nproperty float z\n"
       "element face 0\n0 0 1\n3 0 2 1\n3 0 1 3\n4 0 3 2\n3 1 2 3\n";
-  for (const char* name : {"cut.ply", "cut.mesh"}) {
-    std::ofstream(dir / name) << unended;
-    const std::string msg = error_of([&] { load_mesh(dir / name); });
-    EXPECT_NE(msg.find(name), std::string::npos) << msg;
-    EXPECT_NE(msg.find("'end_header'"), std::string::npos) << msg;
+  // The second, from a later run: the word inside another line (assimp hung on it too).
+  const std::string inside_a_line =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 4\nsemtlippropeend_headert ucharipr";
+  for (const std::string& text : {unended, inside_a_line}) {
+    for (const char* name : {"cut.ply", "cut.mesh"}) {
+      std::ofstream(dir / name) << text;
+      const std::string msg = error_of([&] { load_mesh(dir / name); });
+      EXPECT_NE(msg.find(name), std::string::npos) << msg;
+      EXPECT_NE(msg.find("'end_header'"), std::string::npos) << msg;
+    }
   }
+  // On a line of its own, blanks and a CR around it are fine.
+  std::ofstream(dir / "blanks.ply") << "ply\r\nformat ascii 1.0\r\nelement vertex 4\r\nproperty float x\r\n"
+                                    << "property float y\r\nproperty float z\r\nelement face 4\r\n"
+                                    << "property list uchar int vertex_indices\r\n  end_header \r\n"
+                                    << "0 0 0\r\n1 0 0\r\n0 1 0\r\n0 0 1\r\n3 0 2 1\r\n3 0 1 3\r\n3 0 3 2\r\n3 1 2 3\r\n";
+  EXPECT_EQ(load_mesh(dir / "blanks.ply").vertices.rows(), 4);
 }
 
 // fuzz_mesh_files found a PLY (a face line cut into a second header) on which assimp's
