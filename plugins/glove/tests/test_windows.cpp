@@ -181,3 +181,35 @@ TEST(GloveWindows, BadContentIsAnErrorNamingTheFieldAndRow) {
   write_windows_mat(file, valid_windows(1), 133, false);
   EXPECT_NE(error_of([&] { read_window_file(file); }).find("'windows'"), std::string::npos);
 }
+
+// What a real hand loads (plugins/glove/README.md, issue 16 item 4), the basis the simulated
+// demonstrator's grips are judged by: only the pinch is sensed on both sides of the lid (thumb
+// distal with the index distal); in a grasp, pull or twist the thumb distal and a fingertip are
+// loaded together in at most a quarter of the rows, and the palm carries most of the sensed force.
+TEST(GloveWindows, RealGripsAreSensedTwoSidedOnlyInThePinchAndMostlyOnThePalm) {
+  constexpr Eigen::Index kForces = 133;  // the 26 forces among the 159 values, firmware order
+  auto together = [](const Eigen::MatrixXd& rows) {
+    double n = 0;
+    for (Eigen::Index r = 0; r < rows.rows(); ++r) {
+      const bool thumb = rows(r, kForces + 1) > 0;
+      const bool fingertip = rows(r, kForces + 3) > 0 || rows(r, kForces + 5) > 0 || rows(r, kForces + 7) > 0 ||
+                             rows(r, kForces + 9) > 0;
+      n += thumb && fingertip;
+    }
+    return n / static_cast<double>(rows.rows());
+  };
+  auto palm_share = [](const Eigen::MatrixXd& rows) {
+    const double fingers = rows.middleCols(kForces, 10).sum(), palm = rows.middleCols(kForces + 10, 16).sum();
+    return palm / (palm + fingers);
+  };
+  const HumanWindows pinch = read_window_file(human("pinch_windows.mat"));
+  EXPECT_GE(together(pinch.post), 0.9);
+  EXPECT_GE(together(pinch.pre), 0.8);
+  for (const char* action : {"grasp_right", "pull", "twist"}) {
+    const HumanWindows w = read_window_file(human(std::string(action) + "_windows.mat"));
+    for (const Eigen::MatrixXd* rows : {&w.pre, &w.post}) {
+      EXPECT_LE(together(*rows), 0.25) << action;
+      EXPECT_GE(palm_share(*rows), 0.7) << action;
+    }
+  }
+}
