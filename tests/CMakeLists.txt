@@ -22,11 +22,13 @@ pipe_add_test(test_core
     core/process_test.cpp
     core/immutability_test.cpp
     core/limits_test.cpp
+    core/plugin_build_test.cpp
   LIBRARIES pipe::engine pipe::testing)
 target_link_libraries(test_core PRIVATE GTest::gmock)
 target_compile_definitions(test_core PRIVATE
   PIPE_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
-  PIPE_BUILT_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}")
+  PIPE_BUILT_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}"
+  PIPE_TEST_CMAKE="${CMAKE_COMMAND}")
 add_dependencies(test_core pipe_cli pipe_plugin_example test_plugin_bad_abi test_plugin_no_symbol test_plugin_bad_build_id
                  test_plugin_dup_a test_plugin_dup_b test_plugin_artifacts test_plugin_null_build_id test_plugin_null_name
                  test_plugin_empty_version test_plugin_null_register)

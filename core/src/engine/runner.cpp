@@ -1,5 +1,6 @@
 #include "runner.h"
 
+#include "build_id.h"
 #include "cache.h"
 #include "confined_path.h"
 #include "execute.h"
@@ -41,6 +42,14 @@ const char* to_string(StageStatus status) {
 }
 
 namespace {
+
+// What a plugin's results are keyed on: its build ID, else its bytes; the SDK's version for a
+// stage type without a file (the host's own).
+std::string plugin_build(const std::string& file) {
+  if (!std::filesystem::is_regular_file(file)) return PIPE_VERSION;
+  const std::string id = elf_build_id(file);
+  return id.empty() ? hash_path(file) : "build-id " + id;
+}
 
 // The local time now, in a strftime format.
 std::string timestamp(const char* format = "%Y%m%d-%H%M%S") {
@@ -172,13 +181,12 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
   log.set_level(options.level);
 
   Cache cache(options.cache_dir);
-  // A rebuilt plugin keeps its version but not its behaviour: its results are keyed on its bytes.
+  // A rebuilt plugin keeps its version but not its behaviour: its results are keyed on its build
+  // (the linker's build ID, which an install's RPATH edit leaves alone), else on its bytes.
   std::map<std::string, std::string> plugin_builds;
   if (options.use_cache)
     for (const Node& node : graph.nodes)
-      if (!plugin_builds.count(node.type->file))
-        plugin_builds[node.type->file] =
-            std::filesystem::is_regular_file(node.type->file) ? hash_path(node.type->file) : PIPE_VERSION;
+      if (!plugin_builds.count(node.type->file)) plugin_builds[node.type->file] = plugin_build(node.type->file);
   const unsigned stage_threads = std::max(1u, jobs);
 
   // Runs node i on a worker; everything it touches besides its own report slot is read-only
