@@ -19,9 +19,7 @@ struct PrimitiveOptions {
   // N, the pinch's fingertip squeeze on a squeeze lock's tabs: the Robotiq 2F-85's maximum
   // (robots/baxter.yaml force_range), since the tabs' spring is not known to the robot.
   double pinch_force = 235;
-  // m/s: the recordings' fingers close at about 68 mm/s (the reading climbs about 21 units of
-  // 0.35 mm every 0.11 s status, 86 units in 0.44 s; robot/ and robot_feb17/).
-  double grip_speed = 0.068;
+  double grip_speed = 0.05;        // m/s; no source: the recordings close at about 0.068 (README)
   double pause = 2.0;              // s between atomic actions
   Eigen::VectorXd natural_pose;    // empty: the original init pose of the left arm
 };
