@@ -20,6 +20,16 @@ stages:
   planner_folds: ~
   embodiment: ~
   embodiment_feb17: ~
+  embodiment_fold1: ~
+  embodiment_fold2: ~
+  embodiment_fold3: ~
+  embodiment_fold4: ~
+  embodiment_folds: ~
+  embodiment_feb17_fold1: ~
+  embodiment_feb17_fold2: ~
+  embodiment_feb17_fold3: ~
+  embodiment_feb17_fold4: ~
+  embodiment_feb17_folds: ~
   feb17_applied: ~
   bottom_up: ~
   bu_1: ~

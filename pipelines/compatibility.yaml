@@ -63,6 +63,18 @@ stages:
     use: nn.train_embodiment
     in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}
     with: {hidden: [256], split_seed: 0}
+  # Both directions on all five folds of executions (fold 0 is the stage above; one fold holds
+  # 6 executions of robot/ or 2-3 of February, so a single fold's figures move by a few samples).
+  embodiment_fold1: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 1}}
+  embodiment_fold2: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 2}}
+  embodiment_fold3: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 3}}
+  embodiment_fold4: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 4}}
+  embodiment_folds: {use: nn.fold_report, in: {folds: [embodiment.metrics, embodiment_fold1.metrics, embodiment_fold2.metrics, embodiment_fold3.metrics, embodiment_fold4.metrics]}}
+  embodiment_feb17_fold1: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 1}}
+  embodiment_feb17_fold2: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 2}}
+  embodiment_feb17_fold3: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 3}}
+  embodiment_feb17_fold4: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 4}}
+  embodiment_feb17_folds: {use: nn.fold_report, in: {folds: [embodiment_feb17.metrics, embodiment_feb17_fold1.metrics, embodiment_feb17_fold2.metrics, embodiment_feb17_fold3.metrics, embodiment_feb17_fold4.metrics]}}
   # The February executions through the networks the robot uses (trained on robot/ only): mapped
   # embeddings, next-action distributions and their accuracy, calibrated by robot/'s resting wrench.
   feb17_applied:

@@ -364,15 +364,20 @@ TEST(Pipelines, CompatibilityCombinedPlanningAgainstEachTermAlone) {
   EXPECT_GE(folds["accuracy"]["mean"].get<double>(), 0.90);
   EXPECT_GT(folds["accuracy"]["mean"].get<double>(), folds["current_action_baseline_accuracy"]["mean"].get<double>() + 0.2);
   EXPECT_GT(folds["accuracy"]["mean"].get<double>(), folds["logistic_regression_accuracy"]["mean"].get<double>() - 0.03);
-  // The mapping on robot executions it never saw, of its own day and of another day: closer to
-  // the human cell means than the best constant, and a better next action than the current
-  // action's prior.
+  // The mapping on robot executions it never saw, of its own day and of another day, trained on
+  // robot/ and (the reverse) on February, over the five folds of executions: closer to the human
+  // cell means than the best constant, and a better next action than the current action's prior.
   const auto mapping = pipeline::io::read_json(dir / "run" / "outputs" / "embodiment" / "metrics.json");
-  for (const char* part : {"held_out_executions", "other_day"}) {
-    EXPECT_LT(mapping[part]["residual"].get<double>(), mapping[part]["constant_predictor_residual"].get<double>()) << part;
-    EXPECT_GT(mapping[part]["mapped_next_action_accuracy"].get<double>(),
-              mapping[part]["current_action_prior_accuracy"].get<double>())
-        << part;
+  for (const char* direction : {"embodiment_folds", "embodiment_feb17_folds"}) {
+    const auto report = pipeline::io::read_json(dir / "run" / "outputs" / direction / "report.json");
+    EXPECT_EQ(report["folds"], 5) << direction;
+    for (const char* part : {"held_out_executions", "other_day"}) {
+      const auto& m = report[part];
+      EXPECT_LT(m["residual"]["mean"].get<double>(), m["constant_predictor_residual"]["mean"].get<double>())
+          << direction << ", " << part;
+      EXPECT_GT(m["mapped_next_action_accuracy"]["mean"].get<double>(), m["current_action_prior_accuracy"]["mean"].get<double>())
+          << direction << ", " << part;
+    }
   }
   // nn.apply shows every February sample through the networks trained on robot/.
   const auto applied = pipeline::io::read_json(dir / "run" / "outputs" / "feb17_applied" / "metrics.json");

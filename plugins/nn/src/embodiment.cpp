@@ -35,13 +35,26 @@ EmbodimentResult train_embodiment(const Eigen::MatrixXd& robot_train, const Eige
   mapping->initialise(generator);
 
   const Normalisation normalisation = Normalisation::fit(robot_train);
-  const torch::Tensor x_train = to_tensor(normalisation.apply(robot_train));
+  const Eigen::MatrixXd z_train = normalisation.apply(robot_train);
+  const InputRange range = InputRange::fit(z_train);
+  const bool clamp = options.clamp_to_training_range;
+  const torch::Tensor x_train = to_tensor(z_train);
   const torch::Tensor y_train = to_tensor(code_train);
-  const torch::Tensor x_validation = to_tensor(normalisation.apply(robot_validation));
+  const Eigen::MatrixXd z_validation = normalisation.apply(robot_validation);
+  const torch::Tensor x_validation = to_tensor(clamp ? range.apply(z_validation) : z_validation);
   const torch::Tensor y_validation = to_tensor(code_validation);
 
+  if (options.wrench_noise.size() > 0 && options.wrench_noise.size() != 6)
+    throw Error(fmt::format("{}: wrench noise has {} values, expected 6 (Fx..Tz)", what, options.wrench_noise.size()));
+  // The noise in standardised units; the gripper reading gets none.
+  Eigen::RowVectorXd noise = Eigen::RowVectorXd::Zero(kRobotStateSize);
+  if (options.wrench_noise.size() == 6) noise.head(6) = options.wrench_noise.array() / normalisation.std.head(6).array();
+  const bool noisy = noise.maxCoeff() > 0;
+  const torch::Tensor noise_scale = to_tensor(noise);
   const BatchLoss batch_loss = [&](const torch::Tensor& batch) {
-    return torch::mse_loss(mapping->forward(x_train.index_select(0, batch)), y_train.index_select(0, batch));
+    torch::Tensor x = x_train.index_select(0, batch);
+    if (noisy) x = x + noise_scale * torch::randn(x.sizes(), generator, torch::kFloat32);
+    return torch::mse_loss(mapping->forward(x), y_train.index_select(0, batch));
   };
   const ValidationLoss validation_loss = [&] {
     torch::NoGradGuard no_grad;
@@ -52,12 +65,14 @@ EmbodimentResult train_embodiment(const Eigen::MatrixXd& robot_train, const Eige
 
   torch::jit::Module module("__torch__.pipe.EmbodimentMapping");
   normalisation.register_buffers(module, "input");
+  if (clamp) range.register_buffers(module, "input");
+  const std::string clamp_line = clamp ? "    x = torch.min(torch.max(x, self.input_low), self.input_high)\n" : "";
   module.define(fmt::format(R"(
 def forward(self, x):
     x = (x - self.input_mean) / self.input_std
-{}    return x
+{}{}    return x
 )",
-                            script_mlp(module, mapping, "mapping", "x")));
+                            clamp_line, script_mlp(module, mapping, "mapping", "x")));
   result.network.torchscript = save_module(module);
   result.network.description = {
       {"architecture", kEmbodimentArchitecture},
@@ -67,12 +82,33 @@ def forward(self, x):
       {"hidden", options.hidden},
       {"activation", options.activation},
       {"normalisation", normalisation.to_json()},
+      {"clamped_to_training_range", clamp},
+      {"wrench_noise", std::vector<double>(options.wrench_noise.data(), options.wrench_noise.data() + options.wrench_noise.size())},
       {"training",
        {{"seed", options.seed},
         {"epochs", result.curve.train.size()},
         {"best_epoch", result.curve.best_epoch + 1},
         {"best_validation_loss", result.curve.best_validation()}}}};
+  if (clamp) result.network.description["training_range"] = range.to_json();
   return result;
+}
+
+Eigen::RowVectorXd bias_spread(const RobotSamples& robot) {
+  const int move = action_index("move", "bias_spread");
+  std::map<int, std::vector<Eigen::Index>> cells;
+  for (size_t i = 0; i < robot.size(); ++i)
+    if (robot.current[i] == move) cells[robot.next[i]].push_back(static_cast<Eigen::Index>(i));
+  Eigen::RowVectorXd sum_squares = Eigen::RowVectorXd::Zero(6);
+  Eigen::Index degrees = 0;
+  for (const auto& [next, rows] : cells) {
+    if (rows.size() < 2) continue;
+    Eigen::MatrixXd wrench(static_cast<Eigen::Index>(rows.size()), 6);
+    for (size_t k = 0; k < rows.size(); ++k) wrench.row(static_cast<Eigen::Index>(k)) = robot.post.row(rows[k]).head(6);
+    sum_squares += (wrench.rowwise() - wrench.colwise().mean()).array().square().colwise().sum().matrix();
+    degrees += wrench.rows() - 1;
+  }
+  if (degrees == 0) throw Error("bias_spread: no two robot samples after 'move' share a next action");
+  return (sum_squares / static_cast<double>(degrees)).cwiseSqrt();
 }
 
 Embodiment::Embodiment(const TorchScriptNetwork& network, const std::string& what)

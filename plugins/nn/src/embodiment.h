@@ -24,6 +24,13 @@ struct EmbodimentOptions {
   std::string activation = "relu";
   TrainingOptions training;
   uint64_t seed = 0;
+  // Clamp the standardised inputs to the training rows' range (InputRange), in training's
+  // validation and in the archive, so a state beyond every training state is not extrapolated.
+  bool clamp_to_training_range = true;
+  // Standard deviation of Gaussian noise added to each training state's wrench (Fx..Tz, N and
+  // N m; empty: none): the spread of the sensor's bias between executions (bias_spread), so the
+  // mapping does not learn one day's offsets as if they told the cells apart.
+  Eigen::RowVectorXd wrench_noise;
 };
 
 struct EmbodimentResult {
@@ -34,6 +41,12 @@ struct EmbodimentResult {
 EmbodimentResult train_embodiment(const Eigen::MatrixXd& robot_train, const Eigen::MatrixXd& code_train,
                                   const Eigen::MatrixXd& robot_validation, const Eigen::MatrixXd& code_validation,
                                   const EmbodimentOptions& options, const EpochCallback& on_epoch = {});
+
+// The spread of the wrist sensor's bias between executions: the pooled within-cell standard
+// deviation of the wrench (Fx..Tz) at the post-conditions of `move`, when the arm stands still at
+// the cap with the gripper open and nothing touches it, so that whatever varies is the sensor's
+// offset. Throws when fewer than two such samples share a cell.
+Eigen::RowVectorXd bias_spread(const RobotSamples& robot);
 
 class Embodiment {
  public:

@@ -30,4 +30,24 @@ nlohmann::json Normalisation::to_json() const {
           {"std", std::vector<double>(std.data(), std.data() + std.size())}};
 }
 
+InputRange InputRange::fit(const Eigen::MatrixXd& standardised_rows) {
+  return {standardised_rows.colwise().minCoeff(), standardised_rows.colwise().maxCoeff()};
+}
+
+Eigen::MatrixXd InputRange::apply(const Eigen::MatrixXd& standardised_rows) const {
+  Eigen::MatrixXd out = standardised_rows;
+  for (Eigen::Index r = 0; r < out.rows(); ++r) out.row(r) = out.row(r).cwiseMax(low).cwiseMin(high);
+  return out;
+}
+
+void InputRange::register_buffers(torch::jit::Module& module, const std::string& prefix) const {
+  module.register_buffer(prefix + "_low", to_tensor(low).squeeze(0));
+  module.register_buffer(prefix + "_high", to_tensor(high).squeeze(0));
+}
+
+nlohmann::json InputRange::to_json() const {
+  return {{"low", std::vector<double>(low.data(), low.data() + low.size())},
+          {"high", std::vector<double>(high.data(), high.data() + high.size())}};
+}
+
 }  // namespace pipeline::nn

@@ -19,4 +19,17 @@ struct Normalisation {
   nlohmann::json to_json() const;
 };
 
+// The range of standardised training rows, per feature. A ReLU network extrapolates linearly
+// without bound beyond the states it was trained on; clamping its standardised inputs to this
+// range makes a reading past the training range answer as the nearest one seen.
+struct InputRange {
+  Eigen::RowVectorXd low, high;
+
+  static InputRange fit(const Eigen::MatrixXd& standardised_rows);
+  Eigen::MatrixXd apply(const Eigen::MatrixXd& standardised_rows) const;
+  // Adds buffers <prefix>_low and <prefix>_high to the module.
+  void register_buffers(torch::jit::Module& module, const std::string& prefix) const;
+  nlohmann::json to_json() const;
+};
+
 }  // namespace pipeline::nn

@@ -1,5 +1,6 @@
 #include "workflow.h"
 
+#include "actions.h"
 #include "baselines.h"
 #include "report.h"
 
@@ -127,13 +128,25 @@ RobotSamples select_samples(const RobotSamples& robot, const std::vector<int64_t
 }
 
 nlohmann::json TransferScores::to_json() const {
+  nlohmann::json by_cell = nlohmann::json::array();
+  const auto& names = action_vocabulary();
+  for (const Cell& c : cells)
+    by_cell.push_back({{"action", names[static_cast<size_t>(c.current)]},
+                       {"next_action", names[static_cast<size_t>(c.next)]},
+                       {"samples", c.samples},
+                       {"scored_samples", c.scored},
+                       {"residual", c.scored ? c.residual_sum / static_cast<double>(c.scored) : 0.0},
+                       {"constant_predictor_residual", c.scored ? c.constant_residual_sum / static_cast<double>(c.scored) : 0.0},
+                       {"mapped_next_action_correct", c.mapped_correct},
+                       {"current_action_prior_correct", c.prior_correct}});
   return {{"samples", samples},
           {"scored_samples", scored},
           {"residual", residual},
           {"constant_predictor_residual", constant_residual},
           {"mapped_next_action_accuracy", mapped_accuracy},
           {"current_action_prior_accuracy", prior_accuracy},
-          {"mean_code_next_action_accuracy", mean_code_accuracy}};
+          {"mean_code_next_action_accuracy", mean_code_accuracy},
+          {"cells", by_cell}};
 }
 
 TransferScores transfer_scores(const Embodiment& mapping, const Planner& planner, const Autoencoder& autoencoder,
@@ -142,9 +155,9 @@ TransferScores transfer_scores(const Embodiment& mapping, const Planner& planner
   if (test.size() == 0 || train.size() == 0) throw Error("transfer scores: no training or no test robot samples");
   if (test_states.rows() != static_cast<Eigen::Index>(test.size()))
     throw Error(fmt::format("transfer scores: {} states for {} test samples", test_states.rows(), test.size()));
-  using Cell = std::pair<int, int>;
+  using CellKey = std::pair<int, int>;
   const Eigen::MatrixXd codes = autoencoder.encode(human.post);
-  std::map<Cell, std::pair<Eigen::RowVectorXd, int>> sums;
+  std::map<CellKey, std::pair<Eigen::RowVectorXd, int>> sums;
   for (size_t i = 0; i < human.size(); ++i) {
     auto& [sum, n] = sums[{human.current[i], human.next[i]}];
     if (n++ == 0) sum = Eigen::RowVectorXd::Zero(codes.cols());
@@ -165,19 +178,35 @@ TransferScores transfer_scores(const Embodiment& mapping, const Planner& planner
   TransferScores s;
   s.samples = test.size();
   const Eigen::MatrixXd mapped = mapping.map(test_states);
-  for (size_t i = 0; i < test.size(); ++i)
+  const std::vector<int> predicted = planner.predict(mapped, test.current);
+  const std::vector<int> prior = current_action_baseline(train.current, train.next, test.current);
+  std::map<CellKey, TransferScores::Cell> cells;
+  for (size_t i = 0; i < test.size(); ++i) {
+    TransferScores::Cell& cell = cells[{test.current[i], test.next[i]}];
+    cell.current = test.current[i];
+    cell.next = test.next[i];
+    ++cell.samples;
+    cell.mapped_correct += predicted[i] == test.next[i];
+    cell.prior_correct += prior[i] == test.next[i];
     if (const auto t = target(test.current[i], test.next[i])) {
       const auto row = static_cast<Eigen::Index>(i);
-      s.residual += (mapped.row(row) - *t).squaredNorm() / static_cast<double>(codes.cols());
-      s.constant_residual += (constant - *t).squaredNorm() / static_cast<double>(codes.cols());
+      const double residual = (mapped.row(row) - *t).squaredNorm() / static_cast<double>(codes.cols());
+      const double constant_residual = (constant - *t).squaredNorm() / static_cast<double>(codes.cols());
+      s.residual += residual;
+      s.constant_residual += constant_residual;
+      cell.residual_sum += residual;
+      cell.constant_residual_sum += constant_residual;
+      ++cell.scored;
       ++s.scored;
     }
+  }
   if (s.scored > 0) {
     s.residual /= static_cast<double>(s.scored);
     s.constant_residual /= static_cast<double>(s.scored);
   }
-  s.mapped_accuracy = accuracy(test.next, planner.predict(mapped, test.current));
-  s.prior_accuracy = accuracy(test.next, current_action_baseline(train.current, train.next, test.current));
+  for (const auto& [key, cell] : cells) s.cells.push_back(cell);
+  s.mapped_accuracy = accuracy(test.next, predicted);
+  s.prior_accuracy = accuracy(test.next, prior);
   const Eigen::RowVectorXd mean_code = mapping.map(train.post).colwise().mean();
   s.mean_code_accuracy =
       accuracy(test.next, planner.predict(mean_code.replicate(static_cast<Eigen::Index>(test.size()), 1), test.current));

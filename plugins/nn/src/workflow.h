@@ -70,6 +70,15 @@ struct TransferScores {
   size_t samples = 0, scored = 0;
   double residual = 0, constant_residual = 0;
   double mapped_accuracy = 0, prior_accuracy = 0, mean_code_accuracy = 0;
+  // The same figures per (action, next action) cell of the test samples, so that a transfer that
+  // fails shows where: its residual sums (over the cell's scored samples, 0 for a cell no human
+  // window has) and how many of its next actions the mapped state and the prior get right.
+  struct Cell {
+    int current = 0, next = 0;
+    size_t samples = 0, scored = 0, mapped_correct = 0, prior_correct = 0;
+    double residual_sum = 0, constant_residual_sum = 0;
+  };
+  std::vector<Cell> cells;
   nlohmann::json to_json() const;
 };
 // `test_states` are the states mapped for `test` (its post-conditions, or calibrated_states of them).

@@ -277,6 +277,80 @@ TEST_F(NnNetworks, EmbodimentBeatsAConstantPredictorAndFeedsTheBottomUpTerm) {
           << "row " << i << ", " << action;
 }
 
+// The mapping clamps its standardised inputs to the range of its training states, so a reading far
+// beyond them (another day's wind-up torque, an unseen cap size) answers as the nearest training
+// edge instead of a linear extrapolation; inside the range the clamp changes nothing.
+TEST_F(NnNetworks, EmbodimentClampsStatesBeyondItsTrainingRange) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  Eigen::MatrixXd robot(200, 7), code(200, 3);
+  for (int i = 0; i < 200; ++i) {
+    for (int c = 0; c < 7; ++c) robot(i, c) = uniform(rng) * (c == 6 ? 50.0 : 4.0) + (c == 6 ? 70.0 : -2.0);
+    for (int c = 0; c < 3; ++c) code(i, c) = 0.2 * robot(i, c) + 0.01 * robot(i, 6);
+  }
+  // Validation rows inside the training rows' range, so both trainings see the same losses.
+  Eigen::MatrixXd train = robot.topRows(160), validation = robot.bottomRows(40);
+  for (int c = 0; c < 7; ++c) {
+    train(0, c) = c == 6 ? 20.0 : -6.0;
+    train(1, c) = c == 6 ? 120.0 : 2.0;
+  }
+  EmbodimentOptions o;
+  o.hidden = {16};
+  o.training = quick(40);
+  o.training.learning_rate = 3e-3;
+  const EmbodimentResult clamped = train_embodiment(train, code.topRows(160), validation, code.bottomRows(40), o);
+  o.clamp_to_training_range = false;
+  const EmbodimentResult free = train_embodiment(train, code.topRows(160), validation, code.bottomRows(40), o);
+  const Embodiment with(clamped.network), without(free.network);
+  EXPECT_EQ(with.map(validation), without.map(validation)) << "inside the training range the clamp changes nothing";
+  EXPECT_TRUE(clamped.network.description["clamped_to_training_range"].get<bool>());
+  EXPECT_EQ(clamped.network.description["training_range"]["high"].size(), 7u);
+
+  // Training noise of the sensor bias's spread (six values, Fx..Tz) trains another network from the
+  // same seed; any other count is refused.
+  o.clamp_to_training_range = true;
+  o.wrench_noise = Eigen::RowVectorXd::Constant(6, 0.5);
+  const Embodiment noisy(train_embodiment(train, code.topRows(160), validation, code.bottomRows(40), o).network);
+  EXPECT_GT((noisy.map(validation) - with.map(validation)).cwiseAbs().maxCoeff(), 1e-4);
+  o.wrench_noise = Eigen::RowVectorXd::Constant(5, 0.5);
+  EXPECT_THAT([&] { train_embodiment(train, code.topRows(160), validation, code.bottomRows(40), o); },
+              ThrowsMessage<Error>(HasSubstr("wrench noise has 5 values")));
+
+  // Far past the training edge on Tz (column 5) and the gripper: the same as at the edge.
+  Eigen::MatrixXd edge = validation.topRows(1), beyond = edge;
+  edge(0, 5) = train.col(5).maxCoeff();
+  edge(0, 6) = train.col(6).maxCoeff();
+  beyond(0, 5) = edge(0, 5) + 40.0;
+  beyond(0, 6) = edge(0, 6) + 500.0;
+  EXPECT_LT((with.map(beyond) - with.map(edge)).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_GT((without.map(beyond) - without.map(edge)).cwiseAbs().maxCoeff(), 0.1) << "unclamped, the mapping extrapolates";
+}
+
+// The sensor bias's spread is measured where only the bias varies: the still, open, contact-free
+// ends of `move`, pooled within each next action, so how the cells differ does not count.
+TEST_F(NnNetworks, BiasSpreadIsThePooledSpreadOfTheWrenchWhenMoveEnds) {
+  const int move = action_index("move", "test"), grasp = action_index("grasp_right", "test"),
+            push = action_index("push", "test"), twist = action_index("twist", "test");
+  RobotSamples r;
+  r.post = Eigen::MatrixXd::Zero(7, 7);
+  r.current = {move, move, move, move, move, twist, move};
+  r.next = {grasp, grasp, push, push, push, grasp, twist};
+  r.trial = std::vector<std::string>(7, "t");
+  // move -> grasp_right: Fx -1, +1; move -> push: Fx 10, 12, 14 (an offset of the cell); the twist
+  // and the lone move -> twist do not count.
+  r.post.col(0) << -1, 1, 10, 12, 14, 500, -300;
+  r.post.col(5) << 0.2, 0.2, 3, 3, 3, 9, 9;
+  const Eigen::RowVectorXd spread = bias_spread(r);
+  ASSERT_EQ(spread.size(), 6);
+  // Pooled: (2 + 8) squared deviations over (1 + 2) degrees of freedom.
+  EXPECT_NEAR(spread(0), std::sqrt(10.0 / 3.0), 1e-12);
+  EXPECT_NEAR(spread(5), 0.0, 1e-12);
+  r.post.block(2, 0, 3, 6).array() += 7.0;  // the whole push cell moved: the same spread
+  EXPECT_NEAR(bias_spread(r)(0), std::sqrt(10.0 / 3.0), 1e-12);
+  r.current = {move, twist, move, twist, twist, twist, move};
+  EXPECT_THAT([&] { bias_spread(r); }, ThrowsMessage<Error>(HasSubstr("no two robot samples after 'move'")));
+}
+
 TEST_F(NnNetworks, BadInputGivesClearErrors) {
   const AutoencoderResult r = toy_autoencoder(1, 5);
   const Autoencoder ae(r.network, "input 'autoencoder'");

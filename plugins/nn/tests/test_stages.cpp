@@ -138,6 +138,32 @@ TEST(NnStages, TrainAllThreeAndMakeTheBottomUpTerm) {
                              "cell_mean_constant_predictor_residual", "mapped_next_action_accuracy",
                              "current_action_next_action_accuracy"})
     EXPECT_TRUE(em.contains(figure)) << figure;
+  // The per-cell breakdown adds up to the totals.
+  for (const char* part : {"held_out_executions", "other_day"}) {
+    size_t samples = 0, correct = 0, prior_correct = 0;
+    for (const auto& cell : em[part]["cells"]) {
+      samples += cell["samples"].get<size_t>();
+      correct += cell["mapped_next_action_correct"].get<size_t>();
+      prior_correct += cell["current_action_prior_correct"].get<size_t>();
+    }
+    EXPECT_EQ(samples, em[part]["samples"].get<size_t>()) << part;
+    EXPECT_DOUBLE_EQ(static_cast<double>(correct) / static_cast<double>(samples), em[part]["mapped_next_action_accuracy"].get<double>()) << part;
+    EXPECT_DOUBLE_EQ(static_cast<double>(prior_correct) / static_cast<double>(samples), em[part]["current_action_prior_accuracy"].get<double>()) << part;
+  }
+  // Trained with the sensor bias's spread between executions as noise (the default), the
+  // mapping's description carries it.
+  const auto& description = embodiment.get<EmbodimentMapping>("mapping")->network.description;
+  EXPECT_EQ(description["wrench_noise"].size(), 6u);
+  EXPECT_TRUE(description["clamped_to_training_range"].get<bool>());
+  // The fold report reads the embodiment's metrics too; two runs of one fold stand in for two folds.
+  const auto embodiment_folds =
+      ::pipeline::testing::run_stage(fold_report, {{"folds", {embodiment.get<Json>("metrics"), embodiment.get<Json>("metrics")}}});
+  const auto& es = embodiment_folds.get<Json>("report")->json;
+  for (const char* part : {"held_out_executions", "other_day"})
+    EXPECT_DOUBLE_EQ(es[part]["residual"]["mean"].get<double>(), em[part]["residual"].get<double>()) << part;
+  EXPECT_TRUE(embodiment_folds.get<Table>("per_fold")->has("other_day.mapped_next_action_accuracy"));
+  EXPECT_THAT([&] { ::pipeline::testing::run_stage(fold_report, {{"folds", {embodiment.get<Json>("metrics"), planner.get<Json>("metrics")}}}); },
+              ThrowsMessage<Error>(HasSubstr("entry 2: no 'held_out_executions/residual'")));
   // A cell mean lies closer to the overall mean than single windows do.
   EXPECT_LT(em["cell_mean_constant_predictor_residual"].get<double>(), em["constant_predictor_residual"].get<double>());
   const ::pipeline::testing::Inputs embodiment_inputs = {{"windows", {windows}},

@@ -111,14 +111,23 @@ struct TrainEmbodiment : TrainingStage {
       "calibrate_days", true,
       "Score other_day with its wrenches moved by the difference of the two days' mean resting wrench (the first "
       "row of each execution): the wrist sensor's offset drifts between days by several newtons.");
+  Param<bool> clamp_to_training_range = param(
+      "clamp_to_training_range", true,
+      "Clamp each standardised input of the mapping to the range of its training states, inside the archive (so "
+      "nn.apply and the bottom-up term do the same): a ReLU mapping extrapolates linearly beyond them.");
+  Param<bool> bias_noise = param(
+      "bias_noise", true,
+      "Train on wrenches with Gaussian noise of the sensor bias's spread between executions, measured on the training "
+      "executions (the pooled within-cell sd of the wrench when `move` ends: still, gripper open, no contact).");
   void run(Context& ctx) const override;
 };
 
 struct FoldReport : Stage {
   FoldReport();
-  InputList<Json> folds = input_list<Json>("folds", "nn.train_planner metrics, one per held-out fold of the same folds.");
-  Output<Json> report = output<Json>("report", "Mean, standard deviation and per-fold values of each accuracy.");
-  Output<Table> per_fold = output<Table>("per_fold", "One row per fold: window counts and the accuracies.");
+  InputList<Json> folds = input_list<Json>(
+      "folds", "nn.train_planner or nn.train_embodiment metrics (all of one kind), one per held-out fold of the same folds.");
+  Output<Json> report = output<Json>("report", "Mean, standard deviation and per-fold values of each figure.");
+  Output<Table> per_fold = output<Table>("per_fold", "One row per fold: sample counts and the figures.");
   void run(Context& ctx) const override;
 };
 

@@ -9,6 +9,7 @@
 #include <pipe/error.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <set>
@@ -59,6 +60,20 @@ void TrainEmbodiment::run(Context& ctx) const {
   options.activation = ctx.param(activation);
   options.training = training_options(ctx, *this);
   options.seed = ctx.rng()();
+  options.clamp_to_training_range = ctx.param(clamp_to_training_range);
+  if (ctx.param(bias_noise)) {
+    // The executions the (refitted) mapping learns from; a random pair split has none held out.
+    const RobotSamples trained_on =
+        by_execution ? select_samples(robot_data, ctx.param(refit) ? training_and_validation(robot_split) : robot_split.train)
+                     : robot_data;
+    try {
+      options.wrench_noise = bias_spread(trained_on);
+    } catch (const Error& e) {
+      throw Error(fmt::format("parameter bias_noise: {} in input 'robot' (set bias_noise: false to train without it)", e.what()));
+    }
+    ctx.log().info("bias noise (sd of the wrench when 'move' ends, N and N m): {}",
+                   fmt::join(options.wrench_noise.data(), options.wrench_noise.data() + 6, " "));
+  }
 
   const auto& s = data.split;
   const Eigen::MatrixXd& target = data.targets(parse_embodiment_targets(ctx.param(targets)));
