@@ -18,8 +18,8 @@ stages:
   corpus:
     use: grammar.read_corpus
     with:
-      path: ../../shared/data/openbottle/grammar/sentences.txt
-      mapping: ../../shared/data/openbottle/grammar/annotation_mapping.txt
+      path: $data/openbottle/grammar/sentences.txt
+      mapping: $data/openbottle/grammar/annotation_mapping.txt
   # Two departures in the discrepancy search: Score_A -181.51 against -183.51 with one (grammar README).
   grammar: {use: grammar.induce, in: {corpus: corpus.corpus}, with: {discrepancies: 2}}
   grammar_drawing: {use: grammar.export, in: {grammar: grammar.grammar}, with: {format: svg}}
@@ -29,10 +29,10 @@ stages:
   top_down: {use: grammar.top_down, in: {grammar: grammar.grammar}}
 
   # --- Bottom-up: the networks of section IV-C, trained on the real recordings ------------------
-  windows: {use: glove.read_windows, with: {path: ../../shared/data/openbottle/human}}
-  robot_samples: {use: nn.read_robot, with: {directory: ../../shared/data/openbottle/robot, pattern: success}}
+  windows: {use: glove.read_windows, with: {path: $data/openbottle/human}}
+  robot_samples: {use: nn.read_robot, with: {directory: $data/openbottle/robot, pattern: success}}
   # Another day's executions (with failures), never trained on by the mapping the robot uses.
-  robot_feb17: {use: nn.read_robot, with: {directory: ../../shared/data/openbottle/robot_feb17, pattern: ""}}
+  robot_feb17: {use: nn.read_robot, with: {directory: $data/openbottle/robot_feb17, pattern: ""}}
   autoencoder:
     use: nn.train_autoencoder
     in: {windows: windows.windows}
@@ -105,4 +105,4 @@ stages:
     in:
       trials: [td_1.trials, td_2.trials, td_3.trials, td_4.trials, td_5.trials, bu_1.trials, bu_2.trials, bu_3.trials, bu_4.trials, bu_5.trials, both_1.trials, both_2.trials, both_3.trials, both_4.trials, both_5.trials]
       world: world.world
-    with: {demonstrations: ../../shared/data/openbottle/grammar}
+    with: {demonstrations: $data/openbottle/grammar}

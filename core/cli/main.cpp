@@ -1,6 +1,7 @@
 // `pipe`: run, validate, inspect and test dataflow graphs of plugin stages.
 #include "session.h"
 
+#include "engine/data_root.h"
 #include "engine/diagnostics.h"
 
 #include <pipe/plugin.h>
@@ -54,6 +55,10 @@ int main(int argc, char** argv) {
   CLI::App app{"pipe: plugin dataflow pipelines from human demonstrations to robot manipulation"};
   app.set_version_flag("--version", std::string("pipe " PIPE_VERSION " (") + PIPE_SDK_BUILD_ID + ")");
   app.add_option("--plugin-path", session.plugin_dirs, "Directory to load plugins from, before PIPE_PLUGIN_PATH and the built-in ones")
+      ->type_name("DIR");
+  app.add_option_function<std::string>(
+         "--data", [](const std::string& dir) { pipeline::set_data_root(dir); },
+         "Folder of the recordings that $data/... paths name (default: PIPE_DATA, else ../shared/data)")
       ->type_name("DIR");
   app.add_flag("-v,--verbose", session.verbose, "More log output (repeat for debug)");
   app.add_flag("-q,--quiet", session.quiet, "Only warnings and errors");

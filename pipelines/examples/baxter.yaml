@@ -23,4 +23,4 @@ stages:
   tables:
     use: baxter.evaluate
     in: {trials: [bottle1.trials, bottle2.trials, bottle5.trials], world: world.world}
-    with: {demonstrations: ../../../shared/data/openbottle/grammar}
+    with: {demonstrations: $data/openbottle/grammar}

@@ -16,10 +16,10 @@ seed: 1
 stages:
   windows:
     use: glove.read_windows
-    with: {path: ../../../shared/data/openbottle/human}
+    with: {path: $data/openbottle/human}
   robot:
     use: nn.read_robot
-    with: {directory: ../../../shared/data/openbottle/robot, pattern: success}
+    with: {directory: $data/openbottle/robot, pattern: success}
   autoencoder:
     use: nn.train_autoencoder
     in: {windows: windows.windows}

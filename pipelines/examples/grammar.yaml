@@ -8,8 +8,8 @@ stages:
   corpus:
     use: grammar.read_corpus
     with:
-      path: ../../../shared/data/openbottle/grammar/sentences.txt
-      mapping: ../../../shared/data/openbottle/grammar/annotation_mapping.txt
+      path: $data/openbottle/grammar/sentences.txt
+      mapping: $data/openbottle/grammar/annotation_mapping.txt
   induce:
     use: grammar.induce
     in: {corpus: corpus.corpus}

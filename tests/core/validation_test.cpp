@@ -2,6 +2,7 @@
 // with file:line:column and the offending key.
 #include "test_stages.h"
 #include "test_env.h"
+#include "engine/data_root.h"
 
 #include <pipe/io.h>
 
@@ -110,6 +111,33 @@ stages:
                                     (dir / "gone.csv").string()));
   EXPECT_EQ(errors.size(), 2u);
   EXPECT_TRUE(errors_of("pipeline: t\nstages:\n  p: {use: test.params, with: {config: " + present + "}}\n").empty());
+}
+
+// `$data/...` names a file under the data root (--data, PIPE_DATA, ../shared/data), and a
+// missing one says where the root is and how to move it.
+TEST(Validation, DataPathsResolveUnderTheDataRootAndSayHowToSetIt) {
+  const pipe_test::TempDir dir;
+  const std::filesystem::path root = dir / "recordings";
+  std::filesystem::create_directories(root / "openbottle");
+  io::write_file_atomic(root / "openbottle" / "hand.yaml", "a: 1\n");
+  set_data_root(root);
+  EXPECT_EQ(data_root_origin(), "--data");
+  EXPECT_EQ(data_path("$data/openbottle/hand.yaml"), root / "openbottle" / "hand.yaml");
+  EXPECT_EQ(data_path("$data"), root);
+  EXPECT_FALSE(data_path("$database/x").has_value());
+  EXPECT_FALSE(data_path("data/x").has_value());
+  EXPECT_TRUE(errors_of("pipeline: t\nstages:\n  p: {use: test.params, with: {config: $data/openbottle/hand.yaml}}\n").empty());
+
+  const auto errors = errors_of("pipeline: t\nstages:\n  p: {use: test.params, with: {inputs: [$data/openbottle/robot]}}\n");
+  EXPECT_TRUE(has_error(errors, "element 0: no such file or directory: " + (root / "openbottle" / "robot").string() + " ($data is " +
+                                    root.string() + ", from --data; pass pipe --data DIR or set PIPE_DATA to the folder "
+                                    "that holds 'openbottle/robot', see data/README.md)"));
+  // A missing path outside the data root gets no hint.
+  const auto outside = errors_of("pipeline: t\nstages:\n  p: {use: test.params, with: {config: " + (dir / "gone.yaml").string() + "}}\n");
+  ASSERT_EQ(outside.size(), 1u);
+  EXPECT_EQ(outside[0].find("$data is"), std::string::npos) << outside[0];
+  set_data_root({});
+  EXPECT_NE(data_root_origin(), "--data");
 }
 
 TEST(Validation, MissingRequiredInput) {

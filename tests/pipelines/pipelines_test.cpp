@@ -189,10 +189,23 @@ TEST(Pipelines, MirroringNeedsNothingOutsideTheProject) {
     const auto r = pipe_test::run_pipe("validate " + (project / "pipelines" / file).string());
     EXPECT_EQ(r.exit_code, 0) << file << "\n" << r.output;
   }
-  // compatibility.yaml reads the real recordings, and says which is missing.
-  const auto r = pipe_test::run_pipe("validate " + (project / "pipelines" / "compatibility.yaml").string());
+  // compatibility.yaml reads the real recordings under the data root, and says which is missing
+  // and how to point the root at them.
+  const auto r = pipe_test::run_pipe("--data " + (dir / "shared" / "data").string() + " validate " +
+                                     (project / "pipelines" / "compatibility.yaml").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("shared/data/openbottle"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no such file or directory: " + (dir / "shared" / "data" / "openbottle").string()), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("from --data; pass pipe --data DIR or set PIPE_DATA"), std::string::npos) << r.output;
+  // From the project's folder with ../shared beside it, the default data root finds them.
+  const auto beside = pipe_test::run_command("cd '" + project.string() + "' && env -u PIPE_DATA '" +
+                                             pipe_test::pipe_binary().string() + "' validate pipelines/compatibility.yaml");
+  EXPECT_EQ(beside.exit_code, 2) << beside.output;
+  EXPECT_NE(beside.output.find("from the default"), std::string::npos) << beside.output;
+  fs::create_directory_symlink(pipe_test::shared_dir(), dir / "shared");
+  const auto found = pipe_test::run_command("cd '" + project.string() + "' && env -u PIPE_DATA '" +
+                                            pipe_test::pipe_binary().string() + "' validate pipelines/compatibility.yaml");
+  EXPECT_EQ(found.exit_code, 0) << found.output;
 }
 
 TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {

@@ -61,6 +61,9 @@ CommandResult run_command(const std::string& command_line) {
 CommandResult run_pipe(const std::string& arguments, const std::filesystem::path& cwd) {
   std::string line;
   if (!cwd.empty()) line = "cd '" + cwd.string() + "' && ";
+  // The graph files' $data/... paths name the recordings in the shared folder wherever a test runs.
+  if (!std::getenv("PIPE_DATA"))
+    line += "PIPE_DATA='" + (from_env("PIPE_SHARED_DIR", PIPE_DEFAULT_SHARED_DIR) / "data").string() + "' ";
   line += "'" + pipe_binary().string() + "' " + arguments;
   return run_command(line);
 }

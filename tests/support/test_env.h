@@ -34,7 +34,8 @@ struct CommandResult {
 };
 // Runs a shell command line and captures its output.
 CommandResult run_command(const std::string& command_line);
-// Runs the built `pipe` with these arguments (each shell-quoted), in `cwd` if given.
+// Runs the built `pipe` with these arguments (each shell-quoted), in `cwd` if given, with PIPE_DATA
+// the shared folder's data/ unless the environment sets it.
 CommandResult run_pipe(const std::string& arguments, const std::filesystem::path& cwd = {});
 
 }  // namespace pipe_test

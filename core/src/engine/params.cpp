@@ -1,5 +1,7 @@
 #include "params.h"
 
+#include "data_root.h"
+
 #include <pipe/yaml_bounds.h>
 
 #include <fmt/format.h>
@@ -91,7 +93,8 @@ std::string convert(ParamType type, const ParamSpec& spec, const YAML::Node& nod
     case ParamType::Path: {
       if (!node.IsScalar()) return fmt::format("expected a path, got {}", describe(node));
       std::filesystem::path p = node.Scalar();
-      if (!p.empty() && p.is_relative() && !base_dir.empty()) p = base_dir / p;
+      if (auto under_data = data_path(node.Scalar())) p = *under_data;
+      else if (!p.empty() && p.is_relative() && !base_dir.empty()) p = base_dir / p;
       out = p.empty() ? std::string() : p.lexically_normal().string();
       return "";
     }
@@ -140,7 +143,7 @@ std::string missing_path(const nlohmann::json& value) {
   if (!value.is_string() || value.get<std::string>().empty()) return "";
   std::error_code ec;
   if (std::filesystem::exists(value.get<std::string>(), ec)) return "";
-  return fmt::format("no such file or directory: {}", value.get<std::string>());
+  return fmt::format("no such file or directory: {}{}", value.get<std::string>(), data_root_hint(value.get<std::string>()));
 }
 
 }  // namespace
