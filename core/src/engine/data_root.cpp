@@ -3,47 +3,34 @@
 #include <fmt/format.h>
 
 #include <cstdlib>
-#include <mutex>
+#include <utility>
 
 namespace pipeline {
 inline namespace v0 {
 
 namespace {
 constexpr const char* kPrefix = "$data";
-constexpr const char* kDefault = "../shared/data";
 
-std::mutex& root_mutex() {
-  static std::mutex m;
-  return m;
-}
+// Set once by the command line, before any graph file is read.
 std::filesystem::path& chosen_root() {
   static std::filesystem::path root;
   return root;
 }
+
+// The root as given, and where it came from.
+std::pair<std::filesystem::path, std::string> given_root() {
+  if (!chosen_root().empty()) return {chosen_root(), "--data"};
+  if (const char* env = std::getenv("PIPE_DATA"); env && *env) return {env, "PIPE_DATA"};
+  return {"../shared/data", "the default"};
+}
 }  // namespace
 
-void set_data_root(const std::filesystem::path& dir) {
-  std::lock_guard<std::mutex> lock(root_mutex());
-  chosen_root() = dir;
-}
+void set_data_root(const std::filesystem::path& dir) { chosen_root() = dir; }
 
-std::string data_root_origin() {
-  std::lock_guard<std::mutex> lock(root_mutex());
-  if (!chosen_root().empty()) return "--data";
-  const char* env = std::getenv("PIPE_DATA");
-  return env && *env ? "PIPE_DATA" : "the default";
-}
+std::string data_root_origin() { return given_root().second; }
 
 std::filesystem::path data_root() {
-  std::filesystem::path root;
-  {
-    std::lock_guard<std::mutex> lock(root_mutex());
-    root = chosen_root();
-  }
-  if (root.empty()) {
-    const char* env = std::getenv("PIPE_DATA");
-    root = env && *env ? env : kDefault;
-  }
+  const std::filesystem::path root = given_root().first;
   std::error_code ec;
   const std::filesystem::path absolute = std::filesystem::absolute(root, ec);
   return (ec ? root : absolute).lexically_normal();

@@ -11,7 +11,8 @@
 namespace pipeline {
 inline namespace v0 {
 
-// What `pipe --data DIR` sets; an empty path goes back to PIPE_DATA or the default.
+// What `pipe --data DIR` sets, before any graph file is read; an empty path goes back to
+// PIPE_DATA or the default.
 void set_data_root(const std::filesystem::path& dir);
 
 // The data root, absolute, and where it came from ("--data", "PIPE_DATA" or "the default").

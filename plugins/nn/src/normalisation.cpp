@@ -6,6 +6,14 @@
 
 namespace pipeline::nn {
 
+namespace {
+// A row's entries as a JSON list, and as the buffer `prefix_name` of the scripted module.
+std::vector<double> values(const Eigen::RowVectorXd& row) { return {row.data(), row.data() + row.size()}; }
+void register_row(torch::jit::Module& module, const std::string& name, const Eigen::RowVectorXd& row) {
+  module.register_buffer(name, to_tensor(row).squeeze(0));
+}
+}  // namespace
+
 Normalisation Normalisation::fit(const Eigen::MatrixXd& rows) {
   Normalisation n;
   n.mean = rows.colwise().mean();
@@ -21,13 +29,12 @@ Eigen::MatrixXd Normalisation::apply(const Eigen::MatrixXd& rows) const {
 }
 
 void Normalisation::register_buffers(torch::jit::Module& module, const std::string& prefix) const {
-  module.register_buffer(prefix + "_mean", to_tensor(mean).squeeze(0));
-  module.register_buffer(prefix + "_std", to_tensor(std).squeeze(0));
+  register_row(module, prefix + "_mean", mean);
+  register_row(module, prefix + "_std", std);
 }
 
 nlohmann::json Normalisation::to_json() const {
-  return {{"mean", std::vector<double>(mean.data(), mean.data() + mean.size())},
-          {"std", std::vector<double>(std.data(), std.data() + std.size())}};
+  return {{"mean", values(mean)}, {"std", values(std)}};
 }
 
 InputRange InputRange::fit(const Eigen::MatrixXd& standardised_rows) {
@@ -41,13 +48,12 @@ Eigen::MatrixXd InputRange::apply(const Eigen::MatrixXd& standardised_rows) cons
 }
 
 void InputRange::register_buffers(torch::jit::Module& module, const std::string& prefix) const {
-  module.register_buffer(prefix + "_low", to_tensor(low).squeeze(0));
-  module.register_buffer(prefix + "_high", to_tensor(high).squeeze(0));
+  register_row(module, prefix + "_low", low);
+  register_row(module, prefix + "_high", high);
 }
 
 nlohmann::json InputRange::to_json() const {
-  return {{"low", std::vector<double>(low.data(), low.data() + low.size())},
-          {"high", std::vector<double>(high.data(), high.data() + high.size())}};
+  return {{"low", values(low)}, {"high", values(high)}};
 }
 
 }  // namespace pipeline::nn
