@@ -43,12 +43,17 @@ resume() {
   local delays
   mapfile -t delays < <(awk -v n="$kills" -v a="$start" -v b="$end" \
     'BEGIN { srand(17); for (i = 0; i < n; i++) printf "%.3f\n", 0.02 + 0.7 * rand() * (b - a) }')
-  local completed=0 killed=0 k=0
+  # A run that finishes before its kill says the machine now runs faster than when the reference
+  # was timed (other tests were sharing the cores then): later kill times shrink by a quarter.
+  local completed=0 killed=0 k=0 scale=1
   for group in $(seq 1 $((kills / 5))); do
     for i in 1 2 3 4 5; do
-      if (timeout -s KILL "${delays[k]}" "$pipe" run "$graph" --cache-dir "$work/$name-cache" --out "$work/$name-$group-$i" -q) \
+      local delay
+      delay=$(awk -v d="${delays[k]}" -v s="$scale" 'BEGIN { printf "%.3f", d * s }')
+      if (timeout -s KILL "$delay" "$pipe" run "$graph" --cache-dir "$work/$name-cache" --out "$work/$name-$group-$i" -q) \
         > /dev/null 2>&1; then
         completed=$((completed + 1))
+        scale=$(awk -v s="$scale" 'BEGIN { printf "%.4f", s * 0.75 }')
         # A finished run leaves a warm cache, on which the next runs would finish before their
         # kill: start the group's cache over, so every kill falls while entries are written.
         "$pipe" cache --cache-dir "$work/$name-cache" clear > /dev/null
