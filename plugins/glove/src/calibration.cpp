@@ -87,6 +87,24 @@ double number(const YAML::Node& node, const char* key, const std::string& where)
   }
 }
 
+// Newtons per unit of the firmware law's output. The file's optional `firmware_unit` says it;
+// without it the law gives grams-force, whatever the comments of the authors' file and the glove
+// driver's README say (newtons): the real recordings' force columns
+// (openbottle/human/*_windows.mat), which are that law's output, read up to 1402 on one sensor
+// and 2300-3600 summed over the palm in a push, which are 14 N and 22-35 N in grams (the wrist's
+// tens of newtons) and impossible in newtons; their smallest non-zero values sit just above c1,
+// so c1 is the law's floor in the same unit; and the thesis calibrated the sensors with 0.1-2.0 kg
+// weights (sec. 2.1.2), a range the law's output spans in grams.
+double firmware_newtons_per_unit(const YAML::Node& root, const std::string& name) {
+  const YAML::Node unit = root["firmware_unit"];
+  if (!unit) return kStandardGravity / 1000;
+  const std::string u = unit.IsScalar() ? unit.as<std::string>() : "";
+  if (u == "gram-force") return kStandardGravity / 1000;
+  if (u == "newton") return 1.0;
+  throw Error(fmt::format("{}:{}: field 'firmware_unit' is '{}'; expected 'gram-force' or 'newton'", name,
+                          unit.Mark().line + 1, u));
+}
+
 }  // namespace
 
 GloveCalibration load_calibration(const std::filesystem::path& file) {
@@ -95,6 +113,7 @@ GloveCalibration load_calibration(const std::filesystem::path& file) {
   if (root["law"] && root["law"].as<std::string>() != "exponential")
     throw Error(fmt::format("{}: field 'law' is '{}', only the firmware's exponential law is known", name,
                             root["law"].as<std::string>()));
+  const double firmware_newtons = firmware_newtons_per_unit(root, name);
   const YAML::Node sensors = root["sensors"];
   if (!sensors || !sensors.IsSequence()) throw Error(fmt::format("{}: missing list 'sensors'", name));
   if (sensors.size() != static_cast<size_t>(GloveLayout::kForceSensors))
@@ -113,12 +132,7 @@ GloveCalibration load_calibration(const std::filesystem::path& file) {
       info.col = s["cell"][1].as<int>();
     }
     info.firmware.law = Law::Exponential;
-    // The firmware's law gives grams-force, whatever the file's comment says: the real
-    // recordings' force columns (openbottle/human/*_windows.mat), which are its output, read up
-    // to 1402 on one sensor and 2300-3600 summed over the palm in a push, which are 14 N and
-    // 22-35 N in grams (the wrist's tens of newtons) and impossible in newtons; their smallest
-    // non-zero values sit just above c1, so c1 is the law's floor in the same unit.
-    info.firmware.newtons_per_unit = kStandardGravity / 1000;
+    info.firmware.newtons_per_unit = firmware_newtons;
     info.firmware.bias = number(s, "bias", where);
     info.firmware.c1 = number(s, "c1", where);
     info.firmware.c2 = number(s, "c2", where);

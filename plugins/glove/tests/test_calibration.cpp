@@ -3,6 +3,7 @@
 #include "calibration.h"
 
 #include <pipe/error.h>
+#include <pipe/io.h>
 
 
 #include <test_env.h>
@@ -37,6 +38,33 @@ TEST(GloveCalibration, FirmwareLawAtKnownVoltages) {
   EXPECT_NEAR(index_distal.force(1.465), 0.20181, 1e-5);
   EXPECT_EQ(index_distal.force(0.965), 0.0);  // at the bias: no force
   EXPECT_EQ(index_distal.force(0.2), 0.0);
+}
+
+// A glove whose driver really publishes newtons says so in its calibration file; the unit then
+// reaches every user of the firmware law (calibrate, the driver-layout streams, the simulator).
+TEST(GloveCalibration, TheFileNamesTheFirmwareLawsUnit) {
+  const std::string body = pipeline::io::read_file(pipe_test::openbottle_dir() / "glove" / "calibration.yaml");
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "firmware_unit";
+  std::filesystem::create_directories(dir);
+  const auto with_unit = [&](const std::string& line) {
+    const std::filesystem::path f = dir / "calibration.yaml";
+    pipeline::io::write_file_atomic(f, line + body);
+    return f;
+  };
+  const double v = 1.465, grams = real().sensors[3].firmware.force(v) / 9.80665e-3;
+  EXPECT_NEAR(load_calibration(with_unit("firmware_unit: gram-force\n")).sensors[3].firmware.force(v),
+              9.80665e-3 * grams, 1e-12);
+  const GloveCalibration newtons = load_calibration(with_unit("firmware_unit: newton\n"));
+  EXPECT_NEAR(newtons.sensors[3].firmware.force(v), grams, 1e-9);
+  EXPECT_NEAR(newtons.sensors[3].firmware.voltage(grams), v, 1e-9);
+  EXPECT_EQ(newtons.logarithmic.newtons_per_unit, 9.80665);  // the thesis' laws keep their kilograms
+  try {
+    load_calibration(with_unit("firmware_unit: pound\n"));
+    FAIL() << "an unknown unit was accepted";
+  } catch (const pipeline::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration.yaml:1: field 'firmware_unit' is 'pound'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(GloveCalibration, ThesisLawsAtKnownVoltages) {
