@@ -100,15 +100,16 @@ if(PIPE_BUILD_PLUGINS)
   endforeach()
 endif()
 
+# The example plugin of docs/writing-a-plugin.md is in every build tree, so the README's first
+# graph file (pipelines/hello.yaml) runs after the quick start; it is not installed (an
+# installed pipe finds it through PIPE_PLUGIN_PATH once built out of tree, as the guide shows).
+if(NOT PIPE_FUZZ AND EXISTS ${PROJECT_SOURCE_DIR}/docs/example-plugin/CMakeLists.txt)
+  add_subdirectory(docs/example-plugin)
+endif()
 if(PIPE_BUILD_TESTS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
     add_subdirectory(tests)
   endif()
-  if(EXISTS ${PROJECT_SOURCE_DIR}/docs/example-plugin/CMakeLists.txt)
-    add_subdirectory(docs/example-plugin)
-  endif()
-else()
-  file(REMOVE ${PROJECT_BINARY_DIR}/${PIPE_PLUGIN_SUBDIR}/pipe-example.so)
 endif()
 if(PIPE_BUILD_BENCH)
   if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)

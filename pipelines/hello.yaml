@@ -1,5 +1,6 @@
 # The smallest pipeline: a seeded random matrix, scaled twice. Uses the example plugin of
-# docs/writing-a-plugin.md.
+# docs/writing-a-plugin.md (built in every build tree, not installed: an installed pipe finds it
+# once built out of tree, through PIPE_PLUGIN_PATH, as the guide shows).
 pipeline: hello
 seed: 7
 stages:

@@ -39,6 +39,9 @@ add_test(NAME out_of_tree_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600)
 
+add_test(NAME example_plugin_in_every_build
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_plugin_in_every_build.sh ${PROJECT_SOURCE_DIR})
+
 # The paper pipelines end to end through `pipe` (needs the plugins).
 if(PIPE_BUILD_PLUGINS)
   pipe_add_test(test_pipelines SOURCES pipelines/pipelines_test.cpp LIBRARIES pipe::sdk)
