@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace pipeline::baxter {
@@ -117,9 +118,12 @@ struct Row {
   std::vector<Outcome> classes;
 };
 
+// A method's rows in a paper's table. Methods whose tables share a title share one table, each
+// row named by the method's label, as the mirroring paper's Table 1 has rows B and M.
 struct Shape {
   std::string title;
   std::vector<Row> rows;
+  std::string method_label;  // empty: the table is this method's alone
 };
 
 Shape shape(const std::string& method) {
@@ -130,14 +134,15 @@ Shape shape(const std::string& method) {
   const std::vector<Row> five{success, {"success (extra actions)", {Outcome::SuccessExtra}},
                               {"success (wrong actions)", {Outcome::SuccessWrong}}, failure_action, failure_execution};
   const Row rate{"success rate", {Outcome::Success, Outcome::SuccessExtra, Outcome::SuccessWrong}};
-  if (method == "baseline") return {"Mirroring paper, Table 1: B (trajectory baseline)", {rate}};
-  if (method == "mirroring") return {"Mirroring paper, Table 1: M (mirroring)", {rate}};
-  if (method == "top_down") return {"Compatibility paper, Table I: top-down only planning", four};
-  if (method == "bottom_up") return {"Compatibility paper, Table II: bottom-up only planning", four};
-  if (method == "combined") return {"Compatibility paper, Table III: top-down and bottom-up planning", four};
-  if (method == "sampling") return {"Thesis, Table 7.1: sampling sequences from the T-AOG", five};
-  if (method == "online") return {"Thesis, Table 7.2: online learning", five};
-  return {"Method " + method, four};
+  const std::string table1 = "Mirroring paper, Table 1: success rate, B the trajectory baseline, M mirroring";
+  if (method == "baseline") return {table1, {rate}, "B"};
+  if (method == "mirroring") return {table1, {rate}, "M"};
+  if (method == "top_down") return {"Compatibility paper, Table I: top-down only planning", four, ""};
+  if (method == "bottom_up") return {"Compatibility paper, Table II: bottom-up only planning", four, ""};
+  if (method == "combined") return {"Compatibility paper, Table III: top-down and bottom-up planning", four, ""};
+  if (method == "sampling") return {"Thesis, Table 7.1: sampling sequences from the T-AOG", five, ""};
+  if (method == "online") return {"Thesis, Table 7.2: online learning", five, ""};
+  return {"Method " + method, four, ""};
 }
 
 std::string percent(double p) { return fmt::format("{:.1f}%", 100 * p); }
@@ -161,51 +166,67 @@ Tables make_tables(const TrialRecords& trials, const BottleWorld& world, const D
   std::vector<std::string> order{"baseline", "mirroring", "top_down", "bottom_up", "combined", "sampling", "online"};
   for (const auto& [m, _] : counts)
     if (std::find(order.begin(), order.end(), m) == order.end()) order.push_back(m);
-  for (const std::string& m : order) {
-    if (!counts.count(m)) continue;
-    const auto& per_bottle = counts.at(m);
-    const Shape table = shape(m);
+  std::vector<std::string> present;
+  for (const std::string& m : order)
+    if (counts.count(m)) present.push_back(m);
+  for (size_t first = 0; first < present.size();) {
+    // The methods of one table, and the bottles any of them ran.
+    const std::string title = shape(present[first]).title;
+    size_t last = first;
+    std::set<std::string> bottle_ids;
+    for (; last < present.size() && shape(present[last]).title == title; ++last)
+      for (const auto& [id, _] : counts.at(present[last])) bottle_ids.insert(id);
     size_t table_cells = 0, table_inside = 0;
-    md += "### " + table.title + "\n\n| |";
-    for (const auto& [id, _] : per_bottle) md += fmt::format(" Bottle {} |", world.bottle(id).number);
+    md += "### " + title + "\n\n| |";
+    for (const std::string& id : bottle_ids) md += fmt::format(" Bottle {} |", world.bottle(id).number);
     md += "\n|---|";
-    for (size_t i = 0; i < per_bottle.size(); ++i) md += "---|";
+    for (size_t i = 0; i < bottle_ids.size(); ++i) md += "---|";
     md += "\n";
-    for (const Row& row : table.rows) {
-      md += "| " + row.label + " |";
-      for (const auto& [id, classes] : per_bottle) {
-        size_t k = 0;
-        for (Outcome c : row.classes) k += classes.count(c) ? classes.at(c) : 0;
-        const size_t total = totals[m][id];
-        const Proportion p = wilson(k, total);
-        const auto reported = paper_value(m, row.label, world.bottle(id).number);
-        md += fmt::format(" {} [{:.1f}, {:.1f}] ({}/{})", percent(p.rate), 100 * p.low, 100 * p.high, k, total);
-        double in = std::nan("");
-        if (reported) {
-          in = *reported >= p.low - 1e-9 && *reported <= p.high + 1e-9;
-          ++table_cells;
-          table_inside += in > 0;
-          md += fmt::format("; paper {} {}", percent(*reported), in > 0 ? "(in)" : "(out)");
+    for (size_t t = first; t < last; ++t) {
+      const std::string& m = present[t];
+      const Shape table = shape(m);
+      for (const Row& row : table.rows) {
+        md += "| " + (table.method_label.empty() ? row.label : table.method_label) + " |";
+        for (const std::string& id : bottle_ids) {
+          const auto classes = counts.at(m).find(id);
+          if (classes == counts.at(m).end()) {
+            md += " |";
+            continue;
+          }
+          size_t k = 0;
+          for (Outcome c : row.classes) k += classes->second.count(c) ? classes->second.at(c) : 0;
+          const size_t total = totals[m][id];
+          const Proportion p = wilson(k, total);
+          const auto reported = paper_value(m, row.label, world.bottle(id).number);
+          md += fmt::format(" {} [{:.1f}, {:.1f}] ({}/{})", percent(p.rate), 100 * p.low, 100 * p.high, k, total);
+          double in = std::nan("");
+          if (reported) {
+            in = *reported >= p.low - 1e-9 && *reported <= p.high + 1e-9;
+            ++table_cells;
+            table_inside += in > 0;
+            md += fmt::format("; paper {} {}", percent(*reported), in > 0 ? "(in)" : "(out)");
+          }
+          md += " |";
+          method.push_back(m);
+          bottle.push_back(id);
+          outcome.push_back(row.label);
+          count.push_back(static_cast<double>(k));
+          n.push_back(static_cast<double>(total));
+          rate.push_back(p.rate);
+          low.push_back(p.low);
+          high.push_back(p.high);
+          paper.push_back(reported ? *reported : std::nan(""));
+          inside.push_back(in);
         }
-        md += " |";
-        method.push_back(m);
-        bottle.push_back(id);
-        outcome.push_back(row.label);
-        count.push_back(static_cast<double>(k));
-        n.push_back(static_cast<double>(total));
-        rate.push_back(p.rate);
-        low.push_back(p.low);
-        high.push_back(p.high);
-        paper.push_back(reported ? *reported : std::nan(""));
-        inside.push_back(in);
+        md += "\n";
       }
-      md += "\n";
     }
     md += "\nCells: rate [95% Wilson interval] (count/trials); the paper's value, in or out of the interval.";
     if (table_cells) md += fmt::format(" The paper's value lies inside the interval in {} of {} cells.", table_inside, table_cells);
     md += "\n\n";
     out.paper_cells += table_cells;
     out.paper_inside += table_inside;
+    first = last;
   }
   if (out.paper_cells)
     md += fmt::format("In all: the paper's value lies inside the 95% interval in {} of {} cells.\n", out.paper_inside,

@@ -87,6 +87,15 @@ TEST(BaxterEvaluation, TablesInThePapersShapes) {
   EXPECT_LT(t.markdown.find("Table 1"), t.markdown.find("Table III")) << "in the papers' order";
   EXPECT_LT(t.markdown.find("Table III"), t.markdown.find("Table 7.2")) << "in the papers' order";
   EXPECT_NE(t.markdown.find("(1/2)"), std::string::npos);
+  // Table 1 as the paper lays it out: one table, the baseline's row B above mirroring's row M.
+  const size_t table1 = t.markdown.find("### Mirroring paper, Table 1");
+  ASSERT_NE(table1, std::string::npos);
+  EXPECT_EQ(t.markdown.find("### Mirroring paper, Table 1", table1 + 1), std::string::npos) << "one Table 1";
+  const size_t b = t.markdown.find("\n| B | 0.0%", table1), m = t.markdown.find("\n| M | 100.0%", table1);
+  ASSERT_NE(b, std::string::npos) << t.markdown;
+  ASSERT_NE(m, std::string::npos) << t.markdown;
+  EXPECT_LT(b, m);
+  EXPECT_LT(m, t.markdown.find("### ", table1 + 1)) << "M in the same table";
   // combined: 4 classes on one bottle; mirroring and baseline: 1 each; online: 5.
   EXPECT_EQ(t.cells.rows(), 4u + 1u + 1u + 5u);
   const auto& rate = t.cells.numbers("rate");

@@ -73,7 +73,7 @@ TEST(BaxterStages, ScriptedTrialsEvaluatedIntoTables) {
                             5)
                       .get<TrialRecords>("trials");
   auto table1 = run_stage(*make("baxter.evaluate"), {{"trials", {mirrored}}, {"world", {world}}});
-  EXPECT_NE(table1.get<Text>("report")->text.find("Table 1: M (mirroring)"), std::string::npos);
+  EXPECT_NE(table1.get<Text>("report")->text.find("\n| M | "), std::string::npos);
   EXPECT_EQ(table1.get<Table>("table")->rows(), 1u);
 }
 
