@@ -2,9 +2,12 @@
 // the console stays silent (the page's Content-Security-Policy turns any script or outside load
 // into a console message), no script element or event handler reached the DOM, and a screenshot
 // shows the page. Skips only when Chromium is not installed (scripts/setup.sh installs it).
+#include "browser_check.h"
 #include "test_env.h"
+#include "engine/report_html.h"
 
 #include <pipe/io.h>
+#include <pipe/plot.h>
 #include <pipe/process.h>
 
 #include <gtest/gtest.h>
@@ -13,7 +16,12 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
+using pipe_test::chromium_installed;
+using pipe_test::check_in_browser;
+using pipe_test::expect_screenshot;
+using pipe_test::PageCheck;
 using pipe_test::run_pipe;
+using pipe_test::screenshot_dir;
 
 namespace {
 
@@ -23,118 +31,6 @@ std::string quoted(const std::string& s) {
   return out + "'";
 }
 std::string quoted(const fs::path& p) { return quoted(p.string()); }
-
-bool chromium_installed() { return !pipeline::find_program("chromium").empty(); }
-
-// One headless Chromium with a fresh profile and HOME under `scratch` (it never sees the real
-// home), no name resolution (the page must need no network), killed after 60 s. Started from an
-// argument vector (`env` sets the variables), so no path is ever read by a shell.
-pipe_test::CommandResult chromium(const fs::path& scratch, const std::vector<std::string>& arguments) {
-  static int launches = 0;
-  const fs::path home = scratch / "home", profile = scratch / ("profile-" + std::to_string(launches++));
-  fs::create_directories(home);
-  std::vector<std::string> argv = {"env",
-                                   "HOME=" + home.string(),
-                                   "XDG_CONFIG_HOME=" + (home / ".config").string(),
-                                   "XDG_CACHE_HOME=" + (home / ".cache").string(),
-                                   "XDG_DATA_HOME=" + (home / ".local").string(),
-                                   "chromium",
-                                   "--headless",
-                                   "--no-sandbox",
-                                   "--disable-gpu",
-                                   "--user-data-dir=" + profile.string(),
-                                   "--no-first-run",
-                                   "--no-default-browser-check",
-                                   "--disable-extensions",
-                                   "--disable-sync",
-                                   "--disable-background-networking",
-                                   "--disable-component-update",
-                                   "--host-resolver-rules=MAP * ~NOTFOUND",
-                                   "--enable-logging=stderr",
-                                   "--v=0"};
-  argv.insert(argv.end(), arguments.begin(), arguments.end());
-  const pipeline::ProcessResult r = pipeline::run_process(argv, scratch, std::chrono::seconds(60));
-  return {r.signal ? 128 + r.signal : r.exit_code, r.output};
-}
-
-// A page that loads the report in a frame and, once it has loaded (images included), writes
-// what it found into its own DOM for --dump-dom. It is not part of the report.
-const char* kInspector = R"(<!DOCTYPE html>
-<html><head><meta charset="utf-8"><title>inspector</title></head><body>
-<iframe id="page" src="REPORT_URL" width="1280" height="2000"></iframe>
-<pre id="verdict">the report did not load</pre>
-<script>
-document.getElementById('page').addEventListener('load', function () {
-  var doc = this.contentDocument, broken = [], handlers = [];
-  for (var img of doc.images) if (!img.complete || img.naturalWidth === 0) broken.push(img.alt);
-  for (var el of doc.querySelectorAll('*'))
-    for (var a of el.attributes) if (/^on/i.test(a.name)) handlers.push(el.tagName + ' ' + a.name);
-  var verdict = JSON.stringify({title: doc.title, images: doc.images.length, broken: broken, handlers: handlers,
-      scripts: doc.querySelectorAll('script').length, embedded: doc.querySelectorAll('iframe,object,embed,link,video,audio').length});
-  document.getElementById('verdict').textContent =
-      'VERDICT ' + verdict.replace(/[<>&]/g, function (c) { return '\\u' + c.charCodeAt(0).toString(16).padStart(4, '0'); });
-});
-</script></body></html>
-)";
-
-struct PageCheck {
-  nlohmann::json verdict;            // what the inspector found
-  std::vector<std::string> console;  // console messages of the report, from both launches
-  std::string output;                // everything Chromium printed, for failure messages
-};
-
-std::vector<std::string> console_lines(const std::string& output) {
-  std::vector<std::string> lines;
-  std::istringstream in(output);
-  for (std::string line; std::getline(in, line);)
-    if (line.find(":CONSOLE") != std::string::npos) lines.push_back(line);
-  return lines;
-}
-
-// Inspects `page` through the inspector, then screenshots the page itself at 1280 x 2000.
-PageCheck check_in_browser(const fs::path& page, const fs::path& screenshot, const fs::path& scratch) {
-  PageCheck check;
-  std::string inspector = kInspector;
-  inspector.replace(inspector.find("REPORT_URL"), 10, "file://" + fs::absolute(page).string());
-  pipeline::io::write_file_atomic(scratch / "inspector.html", inspector);
-  const auto dom = chromium(scratch, {"--allow-file-access-from-files", "--virtual-time-budget=10000", "--dump-dom",
-                                      "file://" + (scratch / "inspector.html").string()});
-  const auto shot = chromium(scratch, {"--window-size=1280,2000", "--screenshot=" + screenshot.string(),
-                                       "file://" + fs::absolute(page).string()});
-  check.output = "inspector (exit " + std::to_string(dom.exit_code) + "):\n" + dom.output + "\nscreenshot (exit " +
-                 std::to_string(shot.exit_code) + "):\n" + shot.output;
-  for (const auto* run : {&dom, &shot})
-    for (auto& line : console_lines(run->output)) check.console.push_back(line);
-  const size_t at = dom.output.find("VERDICT ");
-  if (at != std::string::npos) {
-    const size_t end = dom.output.find("</pre>", at);
-    check.verdict = nlohmann::json::parse(dom.output.substr(at + 8, end - at - 8), nullptr, false);
-  }
-  return check;
-}
-
-// A screenshot is a PNG of the window's size with something on it: a blank 1280 x 2000 page
-// compresses to a few kilobytes, the report to well over a hundred.
-void expect_screenshot(const fs::path& png) {
-  ASSERT_TRUE(fs::exists(png)) << png;
-  const std::string bytes = pipeline::io::read_file(png);
-  ASSERT_GT(bytes.size(), 24u);
-  EXPECT_EQ(bytes.substr(0, 8), "\x89PNG\r\n\x1a\n");
-  auto be32 = [&](size_t at) {
-    return uint32_t(uint8_t(bytes[at])) << 24 | uint32_t(uint8_t(bytes[at + 1])) << 16 | uint32_t(uint8_t(bytes[at + 2])) << 8 |
-           uint32_t(uint8_t(bytes[at + 3]));
-  };
-  EXPECT_EQ(be32(16), 1280u);
-  EXPECT_EQ(be32(20), 2000u);
-  EXPECT_GT(bytes.size(), 30000u) << png << " looks blank";
-}
-
-// Where screenshots stay after the test, for a person to look at.
-fs::path screenshot_dir() {
-  const fs::path dir = fs::current_path() / "test-output";
-  fs::create_directories(dir);
-  return dir;
-}
 
 const char* kPipeline = R"(pipeline: report-demo
 seed: 3
@@ -173,6 +69,41 @@ TEST(ReportInBrowser, TheInspectorNoticesBrokenImagesScriptsAndConsoleErrors) {
   EXPECT_EQ(check.verdict["scripts"], 1);
   EXPECT_EQ(check.verdict["handlers"], nlohmann::json({"IMG onerror"}));
   EXPECT_FALSE(check.console.empty()) << "the blocked image and script must show on the console\n" << check.output;
+}
+
+// The legibility checks can fail: an image of one colour, text that the page shrinks below 8 px
+// and an axis without its label are each reported, and a chart from pipe/plot.h passes.
+TEST(ReportInBrowser, TheInspectorNoticesEmptyImagesTinyTextAndUnlabelledAxes) {
+  if (!chromium_installed()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it)";
+  pipe_test::TempDir dir;
+  const auto svg = [](const std::string& body) {
+    return pipeline::data_uri("image/svg+xml", "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"400\" height=\"100\" "
+                                               "viewBox=\"0 0 400 100\" font-size=\"12\">" + body + "</svg>");
+  };
+  pipeline::plot::line_chart(dir / "chart.svg", "a chart", "time (s)", "force (N)",
+                             {{"noisy", {0, 1, 2, 3, 4, 5}, {1, 3, 2, 4, 3, 5}, "", 1.5, pipeline::plot::Series::Style::line, 3}});
+  const std::string page = "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>legibility</title></head><body>\n"
+      "<img alt=\"blank\" src=\"" + svg("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>") + "\">\n"
+      "<img alt=\"shrunk\" style=\"width: 100px\" src=\"" + svg("<text x=\"10\" y=\"50\">legible at 12 px, not at 3</text>") + "\">\n"
+      "<img alt=\"axis\" src=\"" + svg("<line class=\"axis\" data-axis=\"x\" x1=\"0\" y1=\"90\" x2=\"400\" y2=\"90\" stroke=\"black\"/>"
+                                           "<text class=\"axis-label\" data-axis=\"y\" x=\"10\" y=\"20\">only y</text>") + "\">\n"
+      "<img alt=\"chart\" src=\"" + pipeline::data_uri("image/svg+xml", pipeline::io::read_file(dir / "chart.svg")) + "\">\n"
+      "<p style=\"font-size: 6px\">small print</p>\n"
+      "<details><summary>folded</summary><p style=\"font-size: 7px\">folded small print</p></details>\n</body></html>\n";
+  pipeline::io::write_file_atomic(dir / "legibility.html", page);
+  const PageCheck check = check_in_browser(dir / "legibility.html", dir / "legibility.png", dir.path());
+  ASSERT_TRUE(check.verdict.is_object()) << check.output;
+  EXPECT_EQ(check.verdict["images"], 4);
+  EXPECT_EQ(check.verdict["broken"], nlohmann::json::array()) << check.verdict;
+  EXPECT_EQ(check.verdict["unchecked"], nlohmann::json::array()) << check.verdict;
+  EXPECT_EQ(check.verdict["empty"], nlohmann::json({"blank"})) << check.verdict;
+  EXPECT_EQ(check.verdict["unlabelled"], nlohmann::json({"axis x"})) << check.verdict;
+  const std::string tiny = check.verdict["tiny"].dump();
+  EXPECT_EQ(check.verdict["tiny"].size(), 3u) << tiny;
+  EXPECT_NE(tiny.find("shrunk: \\\"legible at 12 px, not at 3\\\" 3.0 px"), std::string::npos) << tiny;
+  EXPECT_NE(tiny.find("small print\\\" 6.0 px"), std::string::npos) << tiny;
+  EXPECT_NE(tiny.find("folded small print\\\" 7.0 px"), std::string::npos) << "folded text is checked too: " << tiny;
+  EXPECT_EQ(tiny.find("chart"), std::string::npos) << tiny;
 }
 
 TEST(ReportInBrowser, AFailedRunAndItsCachedRerunShowEveryArtifact) {

@@ -138,9 +138,9 @@ stages:
   EXPECT_TRUE(contains(page, "Stage <a href=\"#stage-bad\">bad</a> (test.fail) failed:</p>\n<pre>recording.csv row 3: NaN in column Fz</pre>"))
       << page;
   EXPECT_TRUE(contains(page, "3 stages: 1 ran, 0 cached, 1 failed, 1 skipped"));
-  EXPECT_TRUE(contains(page, "<section class=\"stage s-ran\" id=\"stage-x\">"));
-  EXPECT_TRUE(contains(page, "<section class=\"stage s-failed\" id=\"stage-bad\">"));
-  EXPECT_TRUE(contains(page, "<section class=\"stage s-skipped\" id=\"stage-after\">"));
+  EXPECT_TRUE(contains(page, "<details class=\"stage s-ran\" id=\"stage-x\">"));
+  EXPECT_TRUE(contains(page, "<details class=\"stage s-failed\" id=\"stage-bad\" open>"));
+  EXPECT_TRUE(contains(page, "<details class=\"stage s-skipped\" id=\"stage-after\">"));
   // The stages appear in the graph's order, and the run record and configuration follow.
   EXPECT_LT(page.find("id=\"stage-x\""), page.find("id=\"stage-bad\""));
   EXPECT_LT(page.find("id=\"stage-bad\""), page.find("id=\"stage-after\""));
@@ -166,7 +166,7 @@ TEST(Report, CachedStagesAndTheirArtifactsAppearOnTheRerun) {
   ASSERT_EQ(second.exit_code, 0);
   const std::string page = io::read_file(second.report);
   EXPECT_TRUE(contains(page, "2 stages: 0 ran, 2 cached, 0 failed, 0 skipped")) << page;
-  EXPECT_TRUE(contains(page, "<section class=\"stage s-cached\" id=\"stage-x\">"));
+  EXPECT_TRUE(contains(page, "<details class=\"stage s-cached\" id=\"stage-x\">"));
   EXPECT_TRUE(contains(page, "<td>x</td><td><code>test.source</code></td><td>cached</td>"));
   EXPECT_TRUE(contains(io::read_file(second.run_dir / "pipeline.svg"), "cached"));
 }
@@ -245,4 +245,45 @@ TEST(Report, ArtifactsAreInlinedOrListedAndTheirNamesCannotInjectMarkup) {
   EXPECT_TRUE(contains(page, ", 500 rows)"));
   EXPECT_TRUE(contains(page, ">sub/notes.txt</a>"));
   EXPECT_LT(page.find("alt=\"&lt;img"), page.find("summary.md</a>")) << "images come before tables";
+}
+
+// What a reader comes for first: files under a stage's results/ folder head the page, each
+// under its stage's name, and every stage's own section is folded, except a failed one.
+TEST(Report, ResultsComeFirstAndStageDetailsAreFolded) {
+  auto registry = pipe_test::make_test_registry();
+  Graph g = pipe_test::graph_from_text(*registry, "pipeline: results\nstages:\n  table: {use: test.source}\n  other: {use: test.source}\n");
+  pipe_test::TempDir dir;
+  RunReport r = pipe_test::run_quietly(g, *registry, dir.path());
+  ASSERT_EQ(r.exit_code, 0);
+  const fs::path art = r.run_dir / "artifacts" / "table";
+  io::write_file_atomic(art / "results" / "table1.md", "| | Bottle 1 |\n|---|---|\n| M | 69.2% |\n");
+  io::write_file_atomic(art / "details.md", "| step | loss |\n|---|---|\n| 1 | 0.5 |\n");
+  io::write_file_atomic(art / "resultsish" / "not_a_result.md", "| a |\n|---|\n| 1 |\n");
+  write_report(g, r, io::read_json(r.run_dir / "run.json"));
+
+  const std::string page = io::read_file(r.run_dir / "report.html");
+  const size_t results = page.find("<section id=\"results\">"), graph = page.find("<section id=\"graph\">"),
+               stages = page.find("<section id=\"stages\">");
+  ASSERT_NE(results, std::string::npos) << page;
+  EXPECT_LT(results, graph) << "results before the graph";
+  EXPECT_TRUE(contains(page, "<li><a href=\"#results\">Results</a></li>")) << "and in the contents";
+  const size_t headline = page.find("results/table1.md</a>");
+  ASSERT_NE(headline, std::string::npos);
+  EXPECT_LT(headline, graph) << "the result is shown in Results";
+  EXPECT_EQ(page.find("results/table1.md</a>", headline + 1), std::string::npos) << "and only there";
+  EXPECT_GT(page.find(">details.md</a>"), stages) << "other files stay with their stage";
+  EXPECT_GT(page.find(">resultsish/not_a_result.md</a>"), stages) << "only the folder named results is";
+  EXPECT_TRUE(contains(page, "<details class=\"stage s-ran\" id=\"stage-table\">")) << "folded";
+  EXPECT_TRUE(contains(page, "<details class=\"stage s-ran\" id=\"stage-other\">"));
+}
+
+TEST(Report, AFailedStagesSectionIsOpen) {
+  auto registry = pipe_test::make_test_registry();
+  Graph g = pipe_test::graph_from_text(*registry, "pipeline: fails\nstages:\n  bad: {use: test.fail}\n");
+  pipe_test::TempDir dir;
+  RunReport r = pipe_test::run_quietly(g, *registry, dir.path());
+  ASSERT_NE(r.exit_code, 0);
+  const std::string page = io::read_file(r.run_dir / "report.html");
+  EXPECT_TRUE(contains(page, "<details class=\"stage s-failed\" id=\"stage-bad\" open>")) << page;
+  EXPECT_EQ(page.find("<section id=\"results\">"), std::string::npos) << "no results, no empty section";
 }

@@ -5,6 +5,7 @@
 #include <pipe/types.h>
 
 #include <gtest/gtest.h>
+#include <browser_check.h>
 #include <test_env.h>
 
 #include <algorithm>
@@ -125,6 +126,20 @@ const std::map<std::string, std::vector<std::string>> kOwnRecordingsVariants = {
     {"mirroring-bags.yaml", {"glove", "vicon"}},
     {"compatibility-bags.yaml", {"glove_streams", "vicon"}},
 };
+
+// A paper pipeline's report, opened in headless Chromium, is whole and legible (issue 23): no
+// broken, empty or unlabelled figure, no text below 8 px, the results first.
+void expect_report_legible(const fs::path& run, const std::string& name) {
+  const std::string page = pipeline::io::read_file(run / "report.html");
+  const size_t results = page.find("<section id=\"results\">");
+  EXPECT_NE(results, std::string::npos) << "the report has no Results section";
+  EXPECT_LT(results, page.find("<section id=\"graph\">"));
+  if (!pipe_test::chromium_installed()) return;
+  const pipe_test::PageCheck check =
+      pipe_test::check_in_browser(run / "report.html", pipe_test::screenshot_dir() / (name + "_report.png"), run);
+  pipe_test::expect_legible(check);
+  EXPECT_GT(check.verdict["images"].get<int>(), 5) << check.verdict;
+}
 
 TEST(Pipelines, EveryGraphFileValidates) {
   const pipe_test::TempDir own;
@@ -300,8 +315,9 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
 
   // The figures of the paper's results are plots in the run.
   for (const char* plot : {"learning/rewards.svg", "learning/q_table.svg", "force_types/force_types.svg",
-                           "plan/kl.svg", "grammar_drawing/grammar.svg"})
+                           "plan/results/kl.svg", "grammar_drawing/grammar.svg"})
     EXPECT_TRUE(fs::exists(dir / "cold" / "artifacts" / plot)) << plot;
+  expect_report_legible(dir / "cold", "mirroring");
   // Figs. 3a/4: each force type of the plan drawn on the mesh.
   const pipeline::Table kl_table = pipeline::io::read_csv(dir / "cold" / "outputs" / "plan" / "kl_table.csv");
   for (double type : kl_table.numbers("force_type")) {
@@ -429,6 +445,7 @@ TEST(Pipelines, CompatibilityCombinedPlanningAgainstEachTermAlone) {
   const auto r = pipe_test::run_pipe("run " + (pipelines_dir() / "compatibility.yaml").string() + cache + " --out " +
                                      (dir / "run").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_report_legible(dir / "run", "compatibility");
   const auto successes = [](const fs::path& table_file) {
     const pipeline::Table t = pipeline::io::read_csv(table_file);
     std::map<std::string, std::pair<double, double>> exact_of_trials;

@@ -97,6 +97,8 @@ struct Plot : pipeline::Stage {
     pipeline::io::write_csv(dir / "first_column.csv", table);
 
     pipeline::io::write_json(dir / "nested" / "shape.json", {{"rows", data.rows()}, {"cols", data.cols()}});
+    pipeline::io::write_file_atomic(ctx.results() / "headline.md",
+                                    fmt::format("### Headline\n\n| rows | cols |\n|---|---|\n| {} | {} |\n", data.rows(), data.cols()));
     ctx.set(summary, pipeline::Text(fmt::format("{}x{} matrix", data.rows(), data.cols())));
   }
 };

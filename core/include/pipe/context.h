@@ -73,8 +73,16 @@ class PIPE_API Context {
   virtual uint64_t seed() const = 0;
   // How many threads this stage may use for its own parallel loops.
   virtual unsigned threads() const = 0;
-  // This stage's artifact directory (plots, reports), created on first use.
+  // This stage's artifact directory (plots, reports), created on first use. The run report shows
+  // its files in the stage's folded section.
   virtual const std::filesystem::path& artifacts() = 0;
+  // Where the stage puts what a reader of the run comes for (a paper's table, its headline
+  // figure): the folder `results` of artifacts(), which the report shows first, under Results.
+  std::filesystem::path results() {
+    std::filesystem::path dir = artifacts() / "results";
+    std::filesystem::create_directories(dir);
+    return dir;
+  }
   virtual const std::string& stage_id() const = 0;
 
  protected:

@@ -18,35 +18,48 @@ struct Series {
   std::vector<double> x, y;
   std::string colour;  // empty: the next colour of the palette
   double width = 1.5;
+  // How the points are joined: a polyline; steps (a value holds until the next point, for
+  // categories such as a force type over time); or markers alone (no order between points).
+  enum class Style { line, steps, markers } style = Style::line;
+  // A noisy series (a reward per episode, say) is drawn faint, with its running mean over this
+  // many points on top (centred; 0 or 1: the series alone).
+  size_t running_mean = 0;
 };
 
-// One chart with axes, five ticks per axis, one polyline per series and a legend. Non-finite
-// points are skipped. `x_ticks`, when given, names the integer x positions 0, 1, ... instead
-// of numbering them.
+// One chart with axes, five ticks per axis, one series each and a legend. Non-finite points are
+// skipped. `x_ticks`, when given, names the integer x positions 0, 1, ... instead of numbering
+// them. Axis labels should carry their unit, "time (s)". The axes and their labels carry the
+// classes `axis` and `axis-label` (with `data-axis` x or y), which the report's browser test
+// checks.
 void line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
                 const std::string& y_label, const std::vector<Series>& series,
                 const std::vector<std::string>& x_ticks = {});
 
-// A matrix as a heatmap, low values blue, high values yellow, with the value range in the
-// title. Row and column names default to their indices.
+// A matrix as a heatmap, low values dark blue, high values yellow, with a colour bar labelled
+// `value_label` (what a colour means, with its unit). A NaN cell is drawn as "no value" (grey,
+// crossed; a Q-table's unvisited state-action pairs), and the legend says what it means
+// (`missing_label`). Row and column names default to their indices.
 struct Heatmap {
   std::string title, row_label, column_label;
   Eigen::MatrixXd values;
   std::vector<std::string> row_names, column_names;
+  std::string value_label = "value";
+  std::string missing_label = "no value";
 };
 void heatmap(const std::filesystem::path& file, const Heatmap& map);
 
 // Values on the vertices of a surface (a force magnitude per vertex, say), drawn as dots seen
 // from above (x right, y up) and from the side (x right, z up): one pair of panels per field,
 // side by side on the same scale of lengths, each field coloured from dark blue (zero) to yellow
-// (its own peak), strong values drawn over weak ones. `vertices` is n x 3; every field has n
-// values, none negative or non-finite (an Error otherwise).
+// (its own peak), strong values drawn over weak ones, with a colour bar from 0 to the peak in
+// `unit`. `vertices` is n x 3; every field has n values, none negative or non-finite (an Error
+// otherwise).
 struct VertexField {
   std::string name;
   Eigen::VectorXd values;
 };
 void vertex_fields(const std::filesystem::path& file, const std::string& title, const Eigen::MatrixX3d& vertices,
-                   const std::vector<VertexField>& fields);
+                   const std::vector<VertexField>& fields, const std::string& unit = "");
 
 // The i-th colour of a ten-colour qualitative palette (wraps around).
 const std::string& palette(size_t i);

@@ -47,7 +47,10 @@ main { max-width: 1120px; margin: 0 auto; padding: 24px 32px 64px; }
 h1 { font-size: 26px; margin: 0 0 4px; }
 h2 { font-size: 20px; margin: 36px 0 12px; padding-bottom: 4px; border-bottom: 1px solid var(--line); }
 h3 { font-size: 17px; margin: 24px 0 8px; }
-.stage h3 { margin-top: 0; }
+.stage h3 { margin: 0; display: inline; }
+.stage summary { cursor: pointer; }
+.stage summary .facts { margin-left: 8px; }
+.stage[open] summary { margin-bottom: 8px; }
 h4, h5, h6 { font-size: 15px; margin: 12px 0 4px; }
 a { color: #1f5fbf; }
 code, pre, figcaption { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 13px; }
@@ -69,7 +72,8 @@ nav ol { margin: 4px 0; padding-left: 22px; }
 dl { display: grid; grid-template-columns: max-content 1fr; gap: 2px 16px; margin: 8px 0; }
 dt { color: var(--muted); } dd { margin: 0; }
 figure { margin: 16px 0; }
-figure img { display: block; max-width: 100%; height: auto; background: #fff; border: 1px solid var(--line); }
+figure img { display: block; max-width: none; background: #fff; border: 1px solid var(--line); }
+.frame { max-height: 900px; overflow: auto; }
 figcaption { color: var(--muted); margin-top: 4px; }
 .scroll { overflow-x: auto; }
 table { border-collapse: collapse; margin: 6px 0; font-size: 13px; background: #fff; }
@@ -119,21 +123,33 @@ const char* image_mime(const std::string& ext) {
 
 // An image as an <img> with a data: URI: an SVG inside <img> cannot run scripts or load
 // anything, so plots from any plugin are inert on the page.
+// Images keep their own size, never scaled down: a wide one (a grammar, a large pipeline graph)
+// scrolls sideways in its frame, so its text stays as legible as its author made it.
 std::string image(const std::string& mime, const std::string& bytes, const std::string& alt, const std::string& caption) {
-  return fmt::format("<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n", data_uri(mime, bytes),
-                     html_escape(alt), caption);
+  return fmt::format("<figure><div class=\"scroll frame\"><img src=\"{}\" alt=\"{}\"></div><figcaption>{}</figcaption></figure>\n",
+                     data_uri(mime, bytes), html_escape(alt), caption);
 }
 
-// Every file a stage left in its artifact directory, in name order: images, then tables, then
-// a list of the other files (and of those too large to inline), linked relative to the page.
+// What a stage left in its artifact directory, as HTML: the files under `results/` (the run's
+// headline tables and figures, shown first on the page) and everything else (in the stage's
+// folded section).
+struct StageArtifacts {
+  std::string results, details;
+};
+
+// Files in name order: images, then tables, then a list of the other files (and of those too
+// large to inline), linked relative to the page.
+std::string files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
+                       const std::vector<fs::path>& links);
+
 // Only files that lie in the directory the engine made for the stage are read: a symbolic link
 // (which could name any file on the machine) is listed, never followed.
-std::string artifacts_html(const fs::path& run_dir, const std::string& stage_id) {
+StageArtifacts artifacts_html(const fs::path& run_dir, const std::string& stage_id) {
   fs::path dir;
   try {
     dir = confined_path(run_dir / "artifacts", stage_id);
   } catch (const Error&) {
-    return "";
+    return {};
   }
   std::error_code ec;
   std::vector<fs::path> files, links;
@@ -144,7 +160,19 @@ std::string artifacts_html(const fs::path& run_dir, const std::string& stage_id)
   }
   std::sort(files.begin(), files.end());
   std::sort(links.begin(), links.end());
+  const auto is_result = [&](const fs::path& f) {
+    const fs::path rel = f.lexically_relative(dir);
+    return std::distance(rel.begin(), rel.end()) > 1 && *rel.begin() == "results";
+  };
+  std::vector<fs::path> result_files, other_files, result_links, other_links;
+  for (const fs::path& f : files) (is_result(f) ? result_files : other_files).push_back(f);
+  for (const fs::path& f : links) (is_result(f) ? result_links : other_links).push_back(f);
+  return {files_html(dir, stage_id, result_files, result_links), files_html(dir, stage_id, other_files, other_links)};
+}
 
+std::string files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
+                       const std::vector<fs::path>& links) {
+  std::error_code ec;
   std::string images, tables, others;
   for (const fs::path& link : links) {
     const std::string name = link.lexically_relative(dir).generic_string();
@@ -212,8 +240,10 @@ std::string summary_html(const Graph& graph, const RunReport& run, const nlohman
   return out + "</header>\n" + toc;
 }
 
-std::string toc_html(const RunReport& run) {
-  std::string out = "<nav>\n<h2>Contents</h2>\n<ol>\n<li><a href=\"#graph\">Pipeline graph</a></li>\n<li><a href=\"#stages\">Stages</a>\n<ol>\n";
+std::string toc_html(const RunReport& run, bool has_results) {
+  std::string out = fmt::format("<nav>\n<h2>Contents</h2>\n<ol>\n{}<li><a href=\"#graph\">Pipeline graph</a></li>\n"
+                                "<li><a href=\"#stages\">Stages</a>\n<ol>\n",
+                                has_results ? "<li><a href=\"#results\">Results</a></li>\n" : "");
   for (size_t i = 0; i < run.stages.size(); ++i)
     out += fmt::format("<li><a href=\"#{}\">{}</a> {}</li>\n", anchor(i, run.stages[i].id), html_escape(run.stages[i].id),
                        tag(run.stages[i].status));
@@ -244,11 +274,17 @@ std::string graph_html(const std::string& svg, const std::string& error, size_t 
   return out + "Arrows are labelled <code>output → input</code>.</p>\n</section>\n";
 }
 
-std::string stage_html(const Graph& graph, const RunReport& run, size_t i, bool has_artifacts) {
+// A stage's section, folded unless it failed: the results above say what the run found, and a
+// reader opens the stage whose details they want.
+std::string stage_html(const Graph& graph, const RunReport& run, size_t i, const std::string& artifacts) {
   const Node& node = graph.nodes[i];
   const StageReport& s = run.stages[i];
-  std::string out = fmt::format("<section class=\"stage s-{}\" id=\"{}\">\n<h3>{} {}</h3>\n<dl>\n", report_status(s.status),
-                                anchor(i, s.id), html_escape(s.id), tag(s.status));
+  std::string out = fmt::format(
+      "<details class=\"stage s-{}\" id=\"{}\"{}>\n<summary><h3>{} {}</h3> <span class=\"facts\"><code>{}</code> · {}{}</span>"
+      "</summary>\n<dl>\n",
+      report_status(s.status), anchor(i, s.id), s.status == StageStatus::Failed ? " open" : "", html_escape(s.id), tag(s.status),
+      html_escape(s.use), duration_text(s.seconds),
+      s.warnings.empty() ? "" : fmt::format(" · {} warning{}", s.warnings.size(), s.warnings.size() == 1 ? "" : "s"));
   out += fmt::format("<dt>type</dt><dd><code>{}</code> from plugin {} {}</dd>\n", html_escape(s.use), html_escape(node.type->plugin),
                      html_escape(node.type->version));
   out += fmt::format("<dt>time</dt><dd>{}</dd>\n", duration_text(s.seconds));
@@ -260,7 +296,19 @@ std::string stage_html(const Graph& graph, const RunReport& run, size_t i, bool 
     for (const auto& w : s.warnings) out += "<li>" + html_escape(w) + "</li>\n";
     out += "</ul>\n";
   }
-  return out + (has_artifacts ? artifacts_html(run.run_dir, s.id) : "") + "</section>\n";
+  return out + artifacts + "</details>\n";
+}
+
+// The files stages wrote under their `results/` folder, in the graph's order, each under the
+// name of the stage that made it.
+std::string results_html(const RunReport& run, const std::vector<StageArtifacts>& artifacts) {
+  std::string out;
+  for (size_t i = 0; i < run.stages.size(); ++i)
+    if (!artifacts[i].results.empty())
+      out += fmt::format("<h3>{} <span class=\"facts\">from stage <a href=\"#{}\">{}</a></span></h3>\n{}",
+                         html_escape(run.stages[i].id), anchor(i, run.stages[i].id), html_escape(run.stages[i].id),
+                         artifacts[i].results);
+  return out.empty() ? "" : "<section id=\"results\">\n<h2>Results</h2>\n" + out + "</section>\n";
 }
 
 std::string record_html(const nlohmann::json& record) {
@@ -321,11 +369,17 @@ fs::path write_report(const Graph& graph, const RunReport& run, const nlohmann::
 <main>
 )",
                                  html_escape(graph.name), kStyle);
-  page += summary_html(graph, run, record, toc_html(run));
-  page += graph_html(svg, graph_error, graph.nodes.size());
-  page += "<section id=\"stages\">\n<h2>Stages</h2>\n<p class=\"facts\">In the order of the graph: every stage after the stages it reads from.</p>\n";
   const std::set<std::string> with_artifacts = stages_with_artifacts(run.run_dir);
-  for (size_t i = 0; i < graph.nodes.size(); ++i) page += stage_html(graph, run, i, with_artifacts.count(run.stages[i].id) > 0);
+  std::vector<StageArtifacts> artifacts(graph.nodes.size());
+  for (size_t i = 0; i < graph.nodes.size(); ++i)
+    if (with_artifacts.count(run.stages[i].id)) artifacts[i] = artifacts_html(run.run_dir, run.stages[i].id);
+  const std::string results = results_html(run, artifacts);
+  page += summary_html(graph, run, record, toc_html(run, !results.empty()));
+  page += results;
+  page += graph_html(svg, graph_error, graph.nodes.size());
+  page += "<section id=\"stages\">\n<h2>Stages</h2>\n<p class=\"facts\">In the order of the graph: every stage after the "
+          "stages it reads from. Each opens to its details, warnings and figures.</p>\n";
+  for (size_t i = 0; i < graph.nodes.size(); ++i) page += stage_html(graph, run, i, artifacts[i].details);
   page += "</section>\n" + record_html(record);
   page += fmt::format("<footer>Written by pipe {} beside <a href=\"run.json\">run.json</a>, <a href=\"log.txt\">log.txt</a> and "
                       "<a href=\"artifacts/\">artifacts/</a>. Everything on this page is inline; it needs no network.</footer>\n"

@@ -54,6 +54,36 @@ std::string ramp(double t) {
   return fmt::format("rgb({},{},{})", c(0), c(1), c(2));
 }
 
+// A colour bar from `low` (dark blue) to `high` (yellow), its label written along it.
+std::string colour_bar(double x, double y, double height, double low, double high, const std::string& label) {
+  std::string svg = "<defs><linearGradient id=\"ramp\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
+  for (int k = 0; k <= 4; ++k) svg += fmt::format("<stop offset=\"{}\" stop-color=\"{}\"/>", k / 4.0, ramp(k / 4.0));
+  svg += "</linearGradient></defs>\n";
+  svg += fmt::format("<rect class=\"colour-bar\" x=\"{}\" y=\"{}\" width=\"12\" height=\"{}\" fill=\"url(#ramp)\" stroke=\"#999\"/>\n",
+                     x, y, height);
+  for (int k = 0; k <= 4; ++k)
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{:.3g}</text>\n", x + 16, y + height - height * k / 4 + 4,
+                       low + (high - low) * k / 4);
+  svg += fmt::format("<text class=\"axis-label\" data-axis=\"colour\" transform=\"translate({:.1f} {:.1f}) rotate(-90)\" "
+                     "text-anchor=\"middle\">{}</text>\n",
+                     x - 6, y + height / 2, xml_escape(label));
+  return svg;
+}
+
+// The centred running mean of `y` over `window` points (non-finite points left out).
+std::vector<double> running_mean(const std::vector<double>& y, size_t window) {
+  std::vector<double> out(y.size(), std::nan(""));
+  const size_t half = window / 2;
+  for (size_t i = 0; i < y.size(); ++i) {
+    double sum = 0;
+    size_t n = 0;
+    for (size_t j = i > half ? i - half : 0; j < std::min(y.size(), i + half + 1); ++j)
+      if (std::isfinite(y[j])) sum += y[j], ++n;
+    if (n) out[i] = sum / static_cast<double>(n);
+  }
+  return out;
+}
+
 }  // namespace
 
 void line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
@@ -79,8 +109,10 @@ void line_chart(const std::filesystem::path& file, const std::string& title, con
   std::string svg = svg_header(W, H, 12);
   svg += fmt::format("<text x=\"{}\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">{}</text>\n", W / 2,
                      xml_escape(title));
-  svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"black\"/>\n", left, H - bottom, plot_right);
-  svg += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"black\"/>\n", left, top, H - bottom);
+  svg += fmt::format("<line class=\"axis\" data-axis=\"x\" x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"black\"/>\n",
+                     left, H - bottom, plot_right);
+  svg += fmt::format("<line class=\"axis\" data-axis=\"y\" x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"black\"/>\n",
+                     left, top, H - bottom);
   for (int t = 0; t <= 4; ++t) {
     const double yv = y0 + (y1 - y0) * t / 4;
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{:.4g}</text>\n", left - 6, py(yv) + 4, yv);
@@ -95,70 +127,123 @@ void line_chart(const std::filesystem::path& file, const std::string& title, con
   for (size_t i = 0; i < x_ticks.size(); ++i)
     svg += fmt::format("<text transform=\"translate({:.1f} {:.1f}) rotate(-60)\" text-anchor=\"end\" font-size=\"10\">{}</text>\n",
                        px(static_cast<double>(i)) + 3, H - bottom + 12, xml_escape(x_ticks[i]));
-  svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", left + (plot_right - left) / 2,
-                     H - 8, xml_escape(x_label));
-  svg += fmt::format("<text transform=\"translate(18 {:.1f}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+  svg += fmt::format("<text class=\"axis-label\" data-axis=\"x\" x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
+                     left + (plot_right - left) / 2, H - 8, xml_escape(x_label));
+  svg += fmt::format("<text class=\"axis-label\" data-axis=\"y\" transform=\"translate(18 {:.1f}) rotate(-90)\" "
+                     "text-anchor=\"middle\">{}</text>\n",
                      top + (H - top - bottom) / 2, xml_escape(y_label));
+  const auto draw = [&](const std::vector<double>& xs, const std::vector<double>& ys, Series::Style style,
+                        const std::string& colour, double width, const char* extra) {
+    std::string points, marks;
+    bool first = true;
+    double last_y = 0;
+    for (size_t i = 0; i < std::min(xs.size(), ys.size()); ++i) {
+      if (!std::isfinite(xs[i]) || !std::isfinite(ys[i])) continue;
+      if (style == Series::Style::markers) {
+        marks += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"{}\"{}/>\n", px(xs[i]), py(ys[i]),
+                             1 + width, colour, extra);
+        continue;
+      }
+      if (style == Series::Style::steps && !first) points += fmt::format("{:.1f},{:.1f} ", px(xs[i]), py(last_y));
+      points += fmt::format("{:.1f},{:.1f} ", px(xs[i]), py(ys[i]));
+      first = false;
+      last_y = ys[i];
+    }
+    if (style == Series::Style::markers) return marks;
+    return fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" points=\"{}\"{}/>\n", colour, width,
+                       points, extra);
+  };
   for (size_t k = 0; k < series.size(); ++k) {
     const Series& s = series[k];
     const std::string& colour = s.colour.empty() ? palette(k) : s.colour;
-    std::string points;
-    for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
-      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) points += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
-    svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" points=\"{}\"/>\n", colour, s.width,
-                       points);
+    if (s.running_mean > 1) {
+      svg += draw(s.x, s.y, s.style, colour, s.width, " opacity=\"0.3\"");
+      svg += draw(s.x, running_mean(s.y, s.running_mean), Series::Style::line, colour, s.width + 0.5, "");
+    } else {
+      svg += draw(s.x, s.y, s.style, colour, s.width, "");
+    }
     if (series.size() > 1)
       svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"{}\">{}</text>\n", plot_right + 10, top + 16 + 16.0 * k,
                          colour, xml_escape(s.name));
   }
+  for (size_t k = 0; k < series.size(); ++k)
+    if (series[k].running_mean > 1) {
+      svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"#555\">faint: each point; bold: running mean of {}</text>\n",
+                         left + 8, top + 14, series[k].running_mean);
+      break;
+    }
   svg += "</svg>\n";
   io::write_file_atomic(file, svg);
 }
 
 void heatmap(const std::filesystem::path& file, const Heatmap& map) {
   const Eigen::MatrixXd& values = map.values;
-  constexpr double cell = 18, left = 70, top = 60;
-  const double W = std::max(320.0, left + cell * static_cast<double>(values.cols()) + 20);
-  const double H = top + cell * static_cast<double>(values.rows()) + 40;
-  const double low = values.size() ? values.minCoeff() : 0, high = values.size() ? values.maxCoeff() : 1;
+  constexpr double cell = 18, left = 70, top = 60, bar = 130;
+  const double H = std::max(240.0, top + cell * static_cast<double>(values.rows()) + 40);
+  const double W = std::max(320.0, left + cell * static_cast<double>(values.cols()) + 20) + bar;
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  bool missing = false;
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const double v = values.data()[i];
+    if (std::isnan(v)) missing = true;
+    else low = std::min(low, v), high = std::max(high, v);
+  }
+  if (!std::isfinite(low)) low = 0, high = 1;
   auto name = [](const std::vector<std::string>& names, Eigen::Index i) {
     return static_cast<size_t>(i) < names.size() ? xml_escape(names[static_cast<size_t>(i)]) : std::to_string(i);
   };
   std::string svg = svg_header(W, H, 11);
-  svg += fmt::format("<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{} (blue {:.3g}, yellow {:.3g})</text>\n",
-                     W / 2, xml_escape(map.title), low, high);
+  svg += fmt::format("<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n", (W - bar) / 2,
+                     xml_escape(map.title));
   for (Eigen::Index r = 0; r < values.rows(); ++r) {
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>\n", left - 4,
                        top + cell * (static_cast<double>(r) + 0.7), name(map.row_names, r));
     for (Eigen::Index c = 0; c < values.cols(); ++c) {
-      const double t = high > low ? (values(r, c) - low) / (high - low) : 0.5;
-      svg += fmt::format(
-          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{}\" height=\"{}\" fill=\"{}\"><title>{:.4g}</title></rect>\n",
-          left + cell * static_cast<double>(c), top + cell * static_cast<double>(r), cell, cell, ramp(t), values(r, c));
+      const double x = left + cell * static_cast<double>(c), y = top + cell * static_cast<double>(r), v = values(r, c);
+      if (std::isnan(v)) {
+        svg += fmt::format("<rect x=\"{0:.1f}\" y=\"{1:.1f}\" width=\"{2}\" height=\"{2}\" fill=\"#e6e6e6\"><title>{3}</title></rect>"
+                           "<path d=\"M{0:.1f} {1:.1f}l{2} {2}\" stroke=\"#aaa\"/>\n",
+                           x, y, cell, xml_escape(map.missing_label));
+        continue;
+      }
+      const double t = high > low ? (v - low) / (high - low) : 0.5;
+      svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{}\" height=\"{}\" fill=\"{}\"><title>{:.4g}</title></rect>\n",
+                         x, y, cell, cell, ramp(t), v);
     }
   }
   for (Eigen::Index c = 0; c < values.cols(); ++c)
     svg += fmt::format("<text transform=\"translate({:.1f} {:.1f}) rotate(-60)\" font-size=\"10\">{}</text>\n",
                        left + cell * (static_cast<double>(c) + 0.5), top - 4, name(map.column_names, c));
-  svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n", W / 2, H - 12,
-                     xml_escape(map.column_label));
-  svg += fmt::format("<text transform=\"translate(14 {:.1f}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n", H / 2,
-                     xml_escape(map.row_label));
+  svg += fmt::format("<text class=\"axis-label\" data-axis=\"x\" x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
+                     (W - bar) / 2, H - 12, xml_escape(map.column_label));
+  svg += fmt::format("<text class=\"axis-label\" data-axis=\"y\" transform=\"translate(14 {:.1f}) rotate(-90)\" "
+                     "text-anchor=\"middle\">{}</text>\n",
+                     H / 2, xml_escape(map.row_label));
+  svg += colour_bar(W - bar + 40, top, std::min(160.0, H - top - 70), low, high, map.value_label);
+  if (missing)
+    svg += fmt::format("<rect x=\"{0}\" y=\"{1}\" width=\"12\" height=\"12\" fill=\"#e6e6e6\"/><path d=\"M{0} {1}l12 12\" "
+                       "stroke=\"#aaa\"/><text x=\"{2}\" y=\"{3}\">{4}</text>\n",
+                       W - bar + 10, H - 40, W - bar + 26, H - 30, xml_escape(map.missing_label));
   svg += "</svg>\n";
   io::write_file_atomic(file, svg);
 }
 
 void vertex_fields(const std::filesystem::path& file, const std::string& title, const Eigen::MatrixX3d& vertices,
-                   const std::vector<VertexField>& fields) {
+                   const std::vector<VertexField>& fields, const std::string& unit) {
   for (const VertexField& f : fields) {
     if (f.values.size() != vertices.rows())
       throw Error(fmt::format("vertex field '{}' has {} values for {} vertices", f.name, f.values.size(), vertices.rows()));
     if (!f.values.allFinite() || (f.values.array() < 0).any())
       throw Error(fmt::format("vertex field '{}' has negative or non-finite values", f.name));
   }
-  constexpr double panel = 220, gap = 20, top = 50, caption = 36;
-  const double columns = std::max<double>(1, 2.0 * static_cast<double>(fields.size()));
-  const double W = gap + columns * (panel + gap), H = top + panel + caption + 10;
+  // Two fields (four panels) a row, so that the figure fits a page at its own size.
+  constexpr double panel = 220, gap = 20, top = 50, caption = 36, bar = 100;
+  constexpr size_t per_row = 2;
+  const size_t rows = std::max<size_t>(1, (fields.size() + per_row - 1) / per_row);
+  const double columns = 2.0 * static_cast<double>(std::clamp<size_t>(fields.size(), 1, per_row));
+  const double row_height = panel + caption + 10;
+  const double W = gap + columns * (panel + gap) + bar, H = top + row_height * static_cast<double>(rows);
+  const std::string with_unit = unit.empty() ? "" : " " + unit;
   const Eigen::Vector3d lo = vertices.rows() ? Eigen::Vector3d(vertices.colwise().minCoeff()) : Eigen::Vector3d::Zero();
   const Eigen::Vector3d hi = vertices.rows() ? Eigen::Vector3d(vertices.colwise().maxCoeff()) : Eigen::Vector3d::Zero();
   const double extent = std::max((hi - lo).maxCoeff(), 1e-12);
@@ -171,21 +256,22 @@ void vertex_fields(const std::filesystem::path& file, const std::string& title, 
     std::vector<Eigen::Index> order(static_cast<size_t>(v.size()));
     for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
     std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return v(a) < v(b); });
+    const double y0 = top + row_height * static_cast<double>(k / per_row);
     for (int view = 0; view < 2; ++view) {
-      const double x0 = gap + (2.0 * static_cast<double>(k) + view) * (panel + gap);
+      const double x0 = gap + (2.0 * static_cast<double>(k % per_row) + view) * (panel + gap);
       const int vertical = view == 0 ? 1 : 2;
       svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#999\"/>\n", x0,
-                         top, panel, panel);
-      svg += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", x0, top + panel + 14,
+                         y0, panel, panel);
+      svg += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", x0, y0 + panel + 14,
                          view == 0 ? xml_escape(fields[k].name) + ", from above" : std::string("from the side"));
       if (view == 0)
-        svg += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#555\">peak {:.3g}, sum {:.3g}</text>\n", x0,
-                           top + panel + 28, peak, v.sum());
+        svg += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#555\">peak {:.3g}{}, sum {:.3g}{}</text>\n", x0,
+                           y0 + panel + 28, peak, with_unit, v.sum(), with_unit);
       // Unloaded vertices only outline the surface: one grey path of dots keeps the file small.
       std::string unloaded, loaded;
       for (Eigen::Index i : order) {
         const double px = x0 + 10 + (panel - 20) * (vertices(i, 0) - lo.x()) / extent;
-        const double py = top + panel - 10 - (panel - 20) * (vertices(i, vertical) - lo(vertical)) / extent;
+        const double py = y0 + panel - 10 - (panel - 20) * (vertices(i, vertical) - lo(vertical)) / extent;
         const double t = peak > 0 ? v(i) / peak : 0;
         if (t < 0.01)
           unloaded += fmt::format("M{:.0f} {:.0f}h0", px, py);
@@ -198,6 +284,7 @@ void vertex_fields(const std::filesystem::path& file, const std::string& title, 
       svg += loaded;
     }
   }
+  svg += colour_bar(W - bar + 40, top, panel, 0, 1, "share of the field's peak");
   svg += "</svg>\n";
   io::write_file_atomic(file, svg);
 }

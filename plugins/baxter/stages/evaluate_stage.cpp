@@ -57,7 +57,7 @@ struct EvaluateStage : Stage {
     tables.markdown += by_episode.markdown;
     io::write_csv(ctx.artifacts() / "tables.csv", tables.cells);
     if (!by_episode.markdown.empty()) io::write_csv(ctx.artifacts() / "episodes.csv", by_episode.cells);
-    io::write_file_atomic(ctx.artifacts() / "tables.md", tables.markdown);
+    io::write_file_atomic(ctx.results() / "tables.md", tables.markdown);
     ctx.set(report, Text{tables.markdown});
     ctx.set(table, std::move(tables.cells));
     ctx.set(episodes, std::move(by_episode.cells));

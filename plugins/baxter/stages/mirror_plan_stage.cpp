@@ -36,7 +36,7 @@ void plot_kl(const std::filesystem::path& file, const MirrorResult& r) {
   if (r.chosen != r.least) series.push_back({"least (eq. 8)", units, least, "#000000", 2.0});
   series.push_back({"chosen", units, chosen, "#d62728", 3.0});
   plot::line_chart(file, "KL divergence of each primitive along the parse tree (* inserted by repair)", "hoi unit",
-                   "KL(P(F_k) || P(F_m^sim))", series, ticks);
+                   "KL(P(F_k) || P(F_m^sim)) (nats)", series, ticks);
 }
 
 // The paper's Figs. 3a and 4: each force type of the plan drawn on the mesh (its mean F_k over
@@ -63,7 +63,7 @@ void plot_force_types(const std::filesystem::path& dir, const HoiSequences& pars
     plot::vertex_fields(dir / fmt::format("F{}.svg", type),
                         fmt::format("Force type {} (hoi units {}) and the simulated responses KL compares it with",
                                     type, fmt::join(units, ", ")),
-                        sim.vertices, fields);
+                        sim.vertices, fields, "N");
   }
 }
 
@@ -166,7 +166,7 @@ struct MirrorPlanStage : Stage {
     for (const auto& u : r.units) repaired += u.inserted;
     ctx.log().info("{} hoi units ({} inserted by the state repair) -> {} primitives: {}", r.units.size(), repaired,
                    r.plan.steps.size(), fmt::join(r.plan.actions(), " "));
-    plot_kl(ctx.artifacts() / "kl.svg", r);
+    plot_kl(ctx.results() / "kl.svg", r);  // the paper's Fig. 8b
     plot_force_types(ctx.artifacts() / "force_types", *p, *forces, r);
     ctx.set(kl, Matrix{r.kl});
     ctx.set(kl_table, std::move(t));

@@ -99,7 +99,7 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
     plot::vertex_fields(ctx.artifacts() / (p.primitive + ".svg"),
                         fmt::format("{} ({}): force magnitude per surface vertex (N); total ({:.3g}, {:.3g}, {:.3g}) N",
                                     p.primitive, p.description, p.total_force.x(), p.total_force.y(), p.total_force.z()),
-                        result.vertices, {{p.primitive, p.magnitude}});
+                        result.vertices, {{p.primitive, p.magnitude}}, "N");
   }
   ctx.set(forces, std::move(result));
 }

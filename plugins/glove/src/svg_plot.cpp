@@ -1,6 +1,7 @@
 #include "svg_plot.h"
 
 #include <pipe/io.h>
+#include <pipe/plot.h>
 
 #include <fmt/format.h>
 
@@ -23,11 +24,6 @@ std::string polyline(const Eigen::VectorXd& x, const Eigen::VectorXd& y, double 
   return fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.2\" points=\"{}\"/>\n", colour, points);
 }
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return out;
-}
 
 }  // namespace
 
@@ -43,8 +39,11 @@ void write_svg_plot(const std::filesystem::path& file, const std::vector<PlotPan
     const double l1 = p.left.size() ? std::max(p.left.maxCoeff(), 1e-9) : 1;
     const double r0 = p.right.size() ? std::min(p.right.minCoeff(), 0.0) : 0, r1 = p.right.size() ? std::max(p.right.maxCoeff(), r0 + 1e-9) : 1;
     const double bottom = top + kHeight - kBottom;
-    svg += fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\">{}</text>\n", kLeft, top + 18, escape(p.title));
-    svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888\"/>\n", kLeft, top + kTop,
+    svg += fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\">{}</text>\n", kLeft, top + 18, plot::xml_escape(p.title));
+    // The frame is the time axis and both value axes (classes as pipe/plot.h marks them).
+    svg += fmt::format("<rect class=\"axis\" data-axis=\"x y y2\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" "
+                       "stroke=\"#888\"/>\n",
+                       kLeft, top + kTop,
                        kWidth - kLeft - kRight, kHeight - kTop - kBottom);
     svg += fmt::format("<text x=\"5\" y=\"{}\" fill=\"#1f5fbf\">{:.0f}</text><text x=\"5\" y=\"{}\" fill=\"#1f5fbf\">0</text>\n",
                        top + kTop + 10, l1, bottom);
@@ -52,9 +51,11 @@ void write_svg_plot(const std::filesystem::path& file, const std::vector<PlotPan
                        kWidth - kRight + 5, top + kTop + 10, r1, kWidth - kRight + 5, bottom, r0);
     svg += fmt::format("<text x=\"{}\" y=\"{}\">{:.1f} s</text><text x=\"{}\" y=\"{}\" text-anchor=\"end\">{:.1f} s</text>\n", kLeft,
                        bottom + 14, t0, kWidth - kRight, bottom + 14, t1);
-    svg += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#1f5fbf\">{}</text><text x=\"{}\" y=\"{}\" fill=\"#c0392b\" "
-                       "text-anchor=\"end\">{}</text>\n",
-                       kLeft + 150, top + 18, escape(p.left_label), kWidth - kRight, top + 18, escape(p.right_label));
+    svg += fmt::format("<text class=\"axis-label\" data-axis=\"x\" x=\"{}\" y=\"{}\" text-anchor=\"middle\">time (s)</text>\n",
+                       kWidth / 2, bottom + 14);
+    svg += fmt::format("<text class=\"axis-label\" data-axis=\"y\" x=\"{}\" y=\"{}\" fill=\"#1f5fbf\">{}</text>"
+                       "<text class=\"axis-label\" data-axis=\"y2\" x=\"{}\" y=\"{}\" fill=\"#c0392b\" text-anchor=\"end\">{}</text>\n",
+                       kLeft + 150, top + 18, plot::xml_escape(p.left_label), kWidth - kRight, top + 18, plot::xml_escape(p.right_label));
     svg += polyline(p.time, p.left, t0, t1, 0, l1, top, "#1f5fbf");
     svg += polyline(p.right_time, p.right, t0, t1, r0, r1, top, "#c0392b");
   }

@@ -4,6 +4,7 @@
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/plot.h>
 
 #include <fmt/format.h>
 
@@ -24,45 +25,24 @@ Table loss_table(const LossCurve& curve) {
 }
 
 void write_loss_plot(const std::filesystem::path& svg, const LossCurve& curve, const std::string& title) {
-  constexpr double W = 640, H = 400, left = 70, right = 20, top = 40, bottom = 50;
   const size_t n = curve.train.size();
   if (n == 0) throw Error("no loss curve to plot");
+  // Losses span decades: drawn as log10, with the epoch early stopping kept marked.
+  std::vector<double> epoch(n), train(n), validation(curve.validation.size());
+  const auto log10_or_nan = [](double v) { return v > 0 ? std::log10(v) : std::nan(""); };
+  for (size_t i = 0; i < n; ++i) epoch[i] = static_cast<double>(i + 1), train[i] = log10_or_nan(curve.train[i]);
+  for (size_t i = 0; i < validation.size(); ++i) validation[i] = log10_or_nan(curve.validation[i]);
+  std::vector<plot::Series> series{{"train", epoch, train, "#1f77b4"}, {"validation", epoch, validation, "#d62728"}};
+  const double kept = static_cast<double>(curve.best_epoch + 1);
+  const auto finite_range = [&](const std::vector<double>& v, double& lo, double& hi) {
+    for (double x : v)
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  };
   double lo = INFINITY, hi = -INFINITY;
-  for (const auto* series : {&curve.train, &curve.validation})
-    for (double v : *series)
-      if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
-  if (!(lo < hi)) hi = lo * 10 + 1e-12;
-  const double l0 = std::floor(std::log10(lo)), l1 = std::ceil(std::log10(hi));
-  const auto x = [&](size_t i) { return left + (W - left - right) * (n == 1 ? 0.0 : double(i) / double(n - 1)); };
-  const auto y = [&](double v) {
-    const double l = std::log10(std::max(v, lo));
-    return top + (H - top - bottom) * (1.0 - (l - l0) / std::max(1.0, l1 - l0));
-  };
-  std::string s = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
-      "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      "<text x=\"{}\" y=\"22\" font-size=\"15\">{}</text>\n",
-      W, H, left, title);
-  for (double l = l0; l <= l1; ++l)
-    s += fmt::format(
-        "<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
-        "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">1e{5}</text>\n",
-        left, W - right, y(std::pow(10.0, l)), left - 6, y(std::pow(10.0, l)) + 4, static_cast<int>(l));
-  const auto polyline = [&](const std::vector<double>& v, const char* colour) {
-    std::string points;
-    for (size_t i = 0; i < v.size(); ++i) points += fmt::format("{:.1f},{:.1f} ", x(i), y(v[i]));
-    return fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"{}\"/>\n", colour, points);
-  };
-  s += polyline(curve.train, "#1f77b4") + polyline(curve.validation, "#d62728");
-  const double bx = x(static_cast<size_t>(curve.best_epoch));
-  s += fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#555\" stroke-dasharray=\"4\"/>\n",
-                   bx, top, H - bottom);
-  s += fmt::format(
-      "<text x=\"{0}\" y=\"{1}\" text-anchor=\"middle\">epoch (1..{2}; kept: {3})</text>\n"
-      "<text x=\"{4}\" y=\"{5}\" fill=\"#1f77b4\">train</text><text x=\"{4}\" y=\"{6}\" fill=\"#d62728\">validation</text>\n"
-      "</svg>\n",
-      (left + W - right) / 2, H - 15, n, curve.best_epoch + 1, W - right - 80, top + 15, top + 30);
-  io::write_file_atomic(svg, s);
+  finite_range(train, lo, hi);
+  finite_range(validation, lo, hi);
+  if (std::isfinite(lo)) series.push_back({fmt::format("kept: epoch {}", curve.best_epoch + 1), {kept, kept}, {lo, hi}, "#555555", 1.0});
+  plot::line_chart(svg, title, "epoch", "loss (log10)", series);
 }
 
 Table confusion_table(const std::vector<int>& truth, const std::vector<int>& predicted) {
@@ -80,39 +60,16 @@ Table confusion_table(const std::vector<int>& truth, const std::vector<int>& pre
 void write_confusion_plot(const std::filesystem::path& svg, const std::vector<int>& truth,
                           const std::vector<int>& predicted, const std::string& title) {
   const auto& names = action_vocabulary();
-  const int k = static_cast<int>(names.size());
-  std::vector<std::vector<int>> counts(static_cast<size_t>(k), std::vector<int>(static_cast<size_t>(k), 0));
-  std::vector<int> row_total(static_cast<size_t>(k), 0);
-  for (size_t i = 0; i < truth.size(); ++i) {
-    ++counts[static_cast<size_t>(truth[i])][static_cast<size_t>(predicted[i])];
-    ++row_total[static_cast<size_t>(truth[i])];
+  const Eigen::Index k = static_cast<Eigen::Index>(names.size());
+  Eigen::MatrixXd share = Eigen::MatrixXd::Zero(k, k);
+  for (size_t i = 0; i < truth.size(); ++i) share(truth[i], predicted[i]) += 1;
+  for (Eigen::Index r = 0; r < k; ++r) {
+    const double total = share.row(r).sum();
+    if (total > 0) share.row(r) /= total;
+    else share.row(r).setConstant(std::nan(""));  // no window of this action
   }
-  constexpr int cell = 34, left = 110, top = 130;
-  const int size = left + k * cell + 20;
-  std::string s = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" font-family=\"sans-serif\" "
-      "font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      "<text x=\"10\" y=\"20\" font-size=\"14\">{2} (rows: true, columns: predicted)</text>\n",
-      size, top + k * cell + 20, title);
-  for (int a = 0; a < k; ++a) {
-    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>\n", left - 6, top + a * cell + cell / 2 + 4,
-                     names[static_cast<size_t>(a)]);
-    s += fmt::format("<text transform=\"translate({},{}) rotate(-60)\">{}</text>\n", left + a * cell + cell / 2,
-                     top - 6, names[static_cast<size_t>(a)]);
-  }
-  for (int r = 0; r < k; ++r)
-    for (int c = 0; c < k; ++c) {
-      const int n = counts[static_cast<size_t>(r)][static_cast<size_t>(c)];
-      const double share = row_total[static_cast<size_t>(r)] ? double(n) / row_total[static_cast<size_t>(r)] : 0.0;
-      const int shade = static_cast<int>(255 - 200 * share);
-      s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"rgb({},{},255)\" stroke=\"#ccc\"/>",
-                       left + c * cell, top + r * cell, cell, cell, shade, shade);
-      if (n) s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", left + c * cell + cell / 2,
-                              top + r * cell + cell / 2 + 4, n);
-      s += "\n";
-    }
-  s += "</svg>\n";
-  io::write_file_atomic(svg, s);
+  plot::heatmap(svg, {title, "true action", "predicted action", share, names, names,
+                      "share of the true action's windows", "no window"});
 }
 
 double accuracy(const std::vector<int>& truth, const std::vector<int>& predicted) {

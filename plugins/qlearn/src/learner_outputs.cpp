@@ -2,6 +2,8 @@
 
 #include <pipe/plot.h>
 
+#include <cmath>
+
 namespace pipeline::qlearn {
 
 void write_learner_plots(Context& ctx, const LearnerResult& result, const std::string& training_column,
@@ -13,13 +15,19 @@ void write_learner_plots(Context& ctx, const LearnerResult& result, const std::s
   if (training_column == "return")
     series.push_back({"greedy evaluation (mean)", result.evaluation.numbers("episode"),
                       result.evaluation.numbers("mean_return"), "#1f77b4"});
+  // One episode's return is noisy (exploration): its running mean shows the learning.
+  if (training_column == "return") series.front().running_mean = 25;
   plot::line_chart(ctx.artifacts() / "rewards.svg", "Cumulative reward per episode", result.training.names.front(),
                    training_column == "return" ? "cumulative reward" : training_column, series);
   if (training_column != "return")
     plot::line_chart(ctx.artifacts() / "evaluation.svg", "Greedy policy return", "sweep", "mean return",
                      {{"greedy evaluation", result.evaluation.numbers("episode"),
                        result.evaluation.numbers("mean_return"), "#1f77b4"}});
-  plot::heatmap(ctx.artifacts() / "q_table.svg", {"Q-table", "state", "force type", result.table.q, {}, {}});
+  Eigen::MatrixXd shown = result.table.q;
+  for (Eigen::Index i = 0; i < result.visits.size(); ++i)
+    if (result.visits.data()[i] == 0) shown.data()[i] = std::nan("");
+  plot::heatmap(ctx.artifacts() / "q_table.svg",
+                {"Q-table", "state", "force type", shown, {}, {}, "Q (expected discounted reward)", "never tried"});
 }
 
 }  // namespace pipeline::qlearn

@@ -24,6 +24,9 @@ struct QLearningOptions {
 
 struct LearnerResult {
   QTable table;
+  // How often each (state, force type) was updated; empty for value iteration, which computes
+  // every cell. Cells never updated keep their initial value, which is no estimate.
+  Eigen::MatrixXi visits;
   Table training;    // per episode (Q-learning) or sweep (value iteration)
   Table evaluation;  // episode, greedy mean return
 };

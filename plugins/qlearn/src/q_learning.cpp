@@ -38,6 +38,7 @@ LearnerResult q_learning(const DecisionProblem& problem, const QLearningOptions&
 
   const int actions = problem.actions();
   Eigen::MatrixXd q = Eigen::MatrixXd::Zero(problem.states(), actions);
+  Eigen::MatrixXi visits = Eigen::MatrixXi::Zero(problem.states(), actions);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::uniform_int_distribution<int> any_action(0, actions - 1);
   std::uniform_int_distribution<size_t> any_start(0, problem.start_states.size() - 1);
@@ -55,6 +56,7 @@ LearnerResult q_learning(const DecisionProblem& problem, const QLearningOptions&
       const Step s = step(problem, state, action);
       const double future = s.done ? 0.0 : q.row(s.next).maxCoeff();
       q(state, action) = (1 - o.learning_rate) * q(state, action) + o.learning_rate * (s.reward + o.discount * future);
+      ++visits(state, action);
       cumulative += s.reward;
       if (s.done) {
         ++steps;
@@ -76,6 +78,7 @@ LearnerResult q_learning(const DecisionProblem& problem, const QLearningOptions&
   LearnerResult result;
   result.table.learner = "q_learning";
   result.table.q = q;
+  result.visits = std::move(visits);
   result.table.policy = greedy_policy(problem, q);
   result.table.converged_episode = convergence.converged_episode();
   result.table.greedy_return = greedy_return(problem, q);

@@ -11,7 +11,7 @@ namespace {
 
 // The paper's Fig. 7c: the force types one exemplary demonstration goes through, as steps.
 void plot_force_types(const std::filesystem::path& file, const ForceTypes& types) {
-  plot::Series steps{"force type", {}, {}, "#d62728", 2.0};
+  plot::Series steps{"force type", {}, {}, "#d62728", 2.0, plot::Series::Style::steps};
   for (const ForceSegment& seg : types.segments) {
     if (seg.demo != 0) continue;
     steps.x.insert(steps.x.end(), {seg.t_begin, seg.t_end});

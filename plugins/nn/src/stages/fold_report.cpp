@@ -96,7 +96,7 @@ void FoldReport::run(Context& ctx) const {
     ctx.log().info("{}: mean {:.4g}, sd {:.3g} over {} folds", f, mean, sd, values.size());
   }
   summary["folds"] = runs.size();
-  io::write_csv(ctx.artifacts() / "folds.csv", table);
+  io::write_csv(ctx.results() / "folds.csv", table);
   ctx.set(report, Json(summary));
   ctx.set(per_fold, table);
 }

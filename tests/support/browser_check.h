@@ -1,0 +1,50 @@
+// A page opened in headless Chromium, for the tests of the pages pipe writes (the run report):
+// what an inspector found in it, the console messages, a screenshot. Skipping when Chromium is
+// missing is the caller's (scripts/setup.sh installs it).
+#pragma once
+
+#include "test_env.h"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pipe_test {
+
+bool chromium_installed();
+
+// One headless Chromium with a fresh profile and HOME under `scratch` (it never sees the real
+// home), no name resolution (a page must need no network), killed after 60 s. Started from an
+// argument vector, so no path is ever read by a shell.
+CommandResult chromium(const std::filesystem::path& scratch, const std::vector<std::string>& arguments);
+
+struct PageCheck {
+  // What the inspector found: title, images, broken (alt of images that did not decode),
+  // handlers (on* attributes), scripts, embedded (frames, objects, links, media), and the
+  // legibility checks: empty (images of one colour), tiny (text drawn below 8 px, in the page or
+  // inside an SVG image at the size it is shown), unlabelled (an SVG axis, class "axis", without
+  // its label, class "axis-label" with the same data-axis) and unchecked (images whose pixels
+  // could not be read). Every <details> is opened first, so folded sections are checked too.
+  nlohmann::json verdict;
+  std::vector<std::string> console;  // console messages of the page, from both launches
+  std::string output;                // everything Chromium printed, for failure messages
+};
+
+// Inspects `page` through the inspector, then screenshots the page itself at 1280 x 2000.
+PageCheck check_in_browser(const std::filesystem::path& page, const std::filesystem::path& screenshot,
+                           const std::filesystem::path& scratch);
+
+// A screenshot is a PNG of the window's size with something on it: a blank 1280 x 2000 page
+// compresses to a few kilobytes, a report to well over a hundred.
+void expect_screenshot(const std::filesystem::path& png);
+
+// The page is whole and legible: nothing broken, empty, tiny or unlabelled, no script, handler
+// or console message.
+void expect_legible(const PageCheck& check);
+
+// Where screenshots stay after a test, for a person to look at.
+std::filesystem::path screenshot_dir();
+
+}  // namespace pipe_test
