@@ -17,16 +17,24 @@
 
 namespace pipeline::glove {
 
+// The one facing rule of the glove's sensors, in the simulator that loads them and in the
+// projection that places their forces: a Velostat cell presses on a surface only when the
+// surface's inward normal lies within 60 degrees of the cell's palmar normal (cosine 0.5), where
+// the cell still feels at least half of a load along that normal. Two numbers (the simulator's
+// 72 degrees against the projection's 60) made the simulated demonstrator press with pads whose
+// force the projection then dropped.
+constexpr double kMinFacing = 0.5;
+
 struct ProjectionOptions {
   double contact_distance = 0.015;  // metres: a sensor farther from the surface is not touching it
   double spread_sigma = 0.005;      // metres: Gaussian width of the spread over the surface
   double spread_radius = 0.015;     // metres: vertices farther from the contact get nothing
   double min_force = 0.05;          // newtons: smaller readings are noise and are not projected
   // A sensor touches the surface only when its normal points into it: the cosine between the
-  // sensor's normal and the surface's inward normal must reach this (0.5: within 60 degrees).
+  // sensor's normal and the surface's inward normal must reach this (kMinFacing by default).
   // A sensor on the back of a finger near the lid, or one the surface meets edge-on, presses
   // nothing.
-  double min_facing = 0.5;
+  double min_facing = kMinFacing;
 };
 
 // The closest point on the mesh surface to p, and its distance.

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include "projection.h"
 #include "simulator.h"
 #include "stream_format.h"
 
 #include <test_env.h>
 
 #include <cmath>
+#include <fmt/format.h>
 
 using namespace pipeline::glove;
 
@@ -158,4 +160,93 @@ TEST(GloveSimulator, PushAndTwistHoldsTheRimWithTheFingertipsWhileThePalmPresses
     }
   }
   EXPECT_GE(twists, 2);
+}
+
+namespace {
+
+// What the force projection (eq. 1) makes of a simulated demonstration's grips: per action, the
+// sensed force (firmware law on the voltages) of the palm and of the fingers, and the projected
+// force on the lid, placed by the hand pose read back from the IMUs and the Vicon poses, as
+// glove.hand_pose and glove.project_forces place it.
+struct GripSensing {
+  double palm = 0, fingers = 0, projected = 0;
+  // The side's projected magnitude on the half of the lid where the palm touches it, and on the
+  // other half; and the horizontal force of each half along the direction from the axis to the
+  // palm's contact (negative: pressing away from the palm, towards the axis).
+  double near = 0, far = 0, near_push = 0, far_push = 0;
+};
+
+GripSensing sense(const Fixture& f, const SimulatedDemo& d, const BottleGeometry& g, const std::string& action) {
+  const pipeline::TriangleMesh lid = lid_mesh(g);
+  const Eigen::MatrixX3d normals = vertex_normals(lid);
+  const Eigen::VectorXd reference = d.glove.quaternions.row(0).transpose();  // the flat calibration pose
+  auto pose_at = [&](const pipeline::RigidBodyTrack& b, Eigen::Index k) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translate(Eigen::Vector3d(b.position.row(k).transpose()));
+    t.rotate(Eigen::Quaterniond(b.orientation(k, 0), b.orientation(k, 1), b.orientation(k, 2), b.orientation(k, 3)).normalized());
+    return t;
+  };
+  const auto& wrist = d.mocap.bodies[0];
+  const auto& lid_body = d.mocap.bodies[2];
+  GripSensing out;
+  for (const auto& s : d.glove.segments) {
+    if (s.action != action) continue;
+    const auto begin = static_cast<Eigen::Index>(std::ceil(s.t_begin * 40)), end = static_cast<Eigen::Index>(s.t_end * 40);
+    for (Eigen::Index fr = (begin + end) / 2; fr < end; ++fr) {  // the second half, the grip closed
+      const auto k = static_cast<Eigen::Index>(std::lround(d.glove.time(fr) * 100));
+      if (k >= d.mocap.time.size() || !wrist.valid[static_cast<size_t>(k)] || !lid_body.valid[static_cast<size_t>(k)]) continue;
+      const HandPose pose = forward_kinematics(
+          f.hand, clamp_joints(f.hand, joint_angles(f.hand, relative_orientations(d.glove.quaternions.row(fr).transpose(), reference))));
+      Eigen::VectorXd force(26);
+      for (int c = 0; c < 26; ++c) force(c) = f.cal.sensors[static_cast<size_t>(c)].firmware.force(d.glove.voltages(fr, c));
+      const Eigen::Isometry3d lid_from_wrist = pose_at(lid_body, k).inverse() * pose_at(wrist, k);
+      const FrameProjection p = project_frame(lid, force, pose.sensor_position, pose.sensor_normal, lid_from_wrist, ProjectionOptions{});
+      Eigen::VectorXd palm_only = force;
+      palm_only.head(10).setZero();
+      const FrameProjection palm = project_frame(lid, palm_only, pose.sensor_position, pose.sensor_normal, lid_from_wrist, ProjectionOptions{});
+      Eigen::Vector2d palm_side = Eigen::Vector2d::Zero();
+      for (Eigen::Index v = 0; v < lid.vertices.rows(); ++v) palm_side += palm.magnitude(v) * lid.vertices.row(v).head<2>().transpose();
+      if (palm_side.norm() == 0) continue;
+      palm_side.normalize();
+      out.palm += force.tail(16).sum();
+      out.fingers += force.head(10).sum();
+      out.projected += p.contact_total;
+      for (Eigen::Index v = 0; v < lid.vertices.rows(); ++v) {
+        if (std::abs(normals(v, 2)) > 0.5) continue;  // the top and the bottom
+        const bool near = lid.vertices.row(v).head<2>().dot(palm_side.transpose()) > 0;
+        (near ? out.near : out.far) += p.magnitude(v);
+        (near ? out.near_push : out.far_push) += p.force.row(v).head<2>().dot(palm_side.transpose());
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// Issue 16, item 4: the pull and the grasp before it are a power grasp, the palm on one side of
+// the cap and the fingers curled round to the other, sensed as the real windows sense them: the
+// palm carries most of the force (real grasp_right 93 %, pull 76 %; at least 70 % here), the
+// fingers' force lands on the half of the side opposite the palm (at least half of what they
+// sense) and the two halves press towards each other; the projection keeps what the simulator
+// pressed with (one facing rule: at least 90 % of the sensed force is projected). Before, the grip
+// was the fingertips on one side only, the palm unloaded, and the projection kept half of it.
+TEST(GloveSimulator, GripsAreSensedOnOppositeSidesOfTheLidMostlyOnThePalm) {
+  Fixture f;
+  for (const auto& [bottle, strategy] : std::vector<std::pair<std::string, std::string>>{{"bottle1", "push_twist"}, {"bottle5", "twist"}}) {
+    const BottleGeometry g = bottle_geometry(bottle, pipe_test::openbottle_dir() / "bottles.yaml");
+    const SimulatedDemo d = f.run(bottle, strategy, 5);
+    for (const char* action : {"grasp_right", "pull"}) {
+      const GripSensing s = sense(f, d, g, action);
+      const std::string what = bottle + " " + action + fmt::format(" palm {:.1f} fingers {:.1f} projected {:.1f} near {:.1f} far {:.1f} near_push {:.1f} far_push {:.1f}", s.palm, s.fingers, s.projected, s.near, s.far, s.near_push, s.far_push);
+      const double sensed = s.palm + s.fingers;
+      ASSERT_GT(sensed, 0) << what;
+      EXPECT_GE(s.palm / sensed, 0.7) << what;
+      EXPECT_GE(s.projected, 0.9 * sensed) << what;
+      EXPECT_GE(s.far, 0.5 * s.fingers) << what << ": the fingers' force on the far side";
+      EXPECT_GT(s.far, 0) << what;
+      EXPECT_LT(s.near_push, 0) << what << ": the palm presses towards the axis";
+      EXPECT_GT(s.far_push, 0) << what << ": the fingers press back towards the palm";
+    }
+  }
 }

@@ -1,6 +1,8 @@
 // The glove plugin's stages. Each class documents itself through its spec (pipe describe).
 #pragma once
 
+#include "projection.h"
+
 #include <pipe/sdk.h>
 #include <pipe/vocab/demonstrations.h>
 #include <pipe/vocab/forces.h>
@@ -162,7 +164,7 @@ struct ProjectForces : Stage {
           .range(0, 10)
           .unit("s");
   Param<double> min_facing =
-      param("min_facing", 0.5, "Least cosine between a sensor's normal and the surface's inward normal for the "
+      param("min_facing", kMinFacing, "Least cosine between a sensor's normal and the surface's inward normal for the "
                                "sensor to press on it (0.5: within 60 degrees).")
           .range(-1, 1);
   Output<VertexForces> vertex_forces = output<VertexForces>("vertex_forces", "Per demonstration, frames x vertices, N: magnitudes and force vectors.");
