@@ -360,6 +360,11 @@ SimulatedDemo simulate_demo(const std::string& id, const BottleGeometry& g, cons
   const Placement rim = rim_placement(hand, push_at.z(), g.cap_height / 2, g);
   const double rim_force = 0.5 * grip_force;
   const Eigen::Vector3d lifted(0, 0, 0.02);
+  // The power grasp closes on the cap from its side: the hand comes and goes 2 cm out from it,
+  // so that its palm touches the cap only as the grip closes (from above, the palm's lower cells
+  // would slide onto the side at a fraction of the grip's force).
+  const Eigen::Vector3d backed_off(0.02, 0, 0);
+  const Eigen::Vector3d contact_from = strategy == Strategy::Twist ? backed_off : lifted;
 
   // World placement of the bottle on the table, and the IMUs' mounting on the glove.
   Eigen::Isometry3d bottle_world = Eigen::Isometry3d::Identity();
@@ -474,14 +479,15 @@ SimulatedDemo simulate_demo(const std::string& id, const BottleGeometry& g, cons
   const Eigen::Vector3d contact_at =
       strategy == Strategy::PushTwist ? rim.offset : strategy == Strategy::PinchTwist ? pinch_at : grasp_at;
   run("approach", 1.6 * vary(rng),
-      {open, contact_at + lifted, 0, 0, Effectors::None, strategy == Strategy::Twist ? wrap.hand : palm_down()}, {}, false);
+      {open, contact_at + contact_from, 0, 0, Effectors::None, strategy == Strategy::Twist ? wrap.hand : palm_down()}, {},
+      false);
   segments.back().t_begin = 0.0;
 
   double yaw = 0;
   int strokes = 0;
   while (lid_angle < release && strokes < opt.max_strokes) {
     ++strokes;
-    if (strokes > 1) run("move", 0.7 * vary(rng), {open, contact_at + lifted, yaw, 0, Effectors::None, now.hand}, {}, false);
+    if (strokes > 1) run("move", 0.7 * vary(rng), {open, contact_at + contact_from, yaw, 0, Effectors::None, now.hand}, {}, false);
     switch (strategy) {
       case Strategy::PushTwist:
         // The palm presses; the fingertips close on the rim while it pushes and hold it in the twist.
@@ -501,7 +507,7 @@ SimulatedDemo simulate_demo(const std::string& id, const BottleGeometry& g, cons
         run("grasp_right", 0.6 * vary(rng), {grasp, grasp_at, yaw, 1, Effectors::Wrap, wrap.hand}, grasp_target, false);
         yaw += stroke;
         run("twist", 1.0 * vary(rng), {grasp, grasp_at, yaw, 1, Effectors::Wrap, wrap.hand}, grasp_target, false);
-        run("ungrasp_right", 0.4 * vary(rng), {open, grasp_at + lifted / 2, yaw, 0, Effectors::Wrap, wrap.hand}, grasp_target,
+        run("ungrasp_right", 0.4 * vary(rng), {open, grasp_at + backed_off / 2, yaw, 0, Effectors::Wrap, wrap.hand}, grasp_target,
             false);
         break;
     }
@@ -509,7 +515,7 @@ SimulatedDemo simulate_demo(const std::string& id, const BottleGeometry& g, cons
     yaw -= stroke;
   }
   // Whether or not the lid is loose, the demonstrator grasps and pulls; a locked lid stays.
-  run("move", 0.6 * vary(rng), {open, grasp_at + lifted, yaw, 0, Effectors::None, wrap.hand}, {}, false);
+  run("move", 0.6 * vary(rng), {open, grasp_at + backed_off, yaw, 0, Effectors::None, wrap.hand}, {}, false);
   run("grasp_right", 0.6 * vary(rng), {grasp, grasp_at, yaw, 1, Effectors::Wrap, wrap.hand}, grasp_target, false);
   run("pull", 1.0 * vary(rng), {grasp, grasp_at + Eigen::Vector3d(0, 0, 0.06), yaw, 1, Effectors::Wrap, wrap.hand},
       pull_target, true);
