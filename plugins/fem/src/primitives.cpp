@@ -102,6 +102,10 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
                             mesh.name));
   if (setup.steps < 1) throw Error("steps must be at least 1");
   if (setup.arm_stiffness < 0) throw Error(fmt::format("arm_stiffness must be >= 0 N/m, got {}", setup.arm_stiffness));
+  if (setup.turns_from_press && setup.arm_stiffness > 0)
+    throw Error(fmt::format("turns_from_press needs a rigid arm (arm_stiffness 0, got {} N/m): the press the turns "
+                            "start from would have to balance the arm's spring first",
+                            setup.arm_stiffness));
   for (Eigen::Index f = 0; f < mesh.boundary_faces.rows(); ++f)
     for (int k = 0; k < 3; ++k)
       if (mesh.boundary_faces(f, k) >= mesh.surface_vertex_count && surface_faces.rows() == 0)
@@ -231,16 +235,25 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     // From the grasp through `steps` quasi-static steps to `travel` (m) along the translation,
     // the whole command unless the arm is compliant; x and the contact forces at the end.
     const double command = motion.translation.norm();
+    // A turn from the press first moves down as a6 does, then turns holding it.
+    const Eigen::Vector3d press = setup.turns_from_press && motion.rotation != 0
+                                      ? Eigen::Vector3d(0, 0, -setup.translation_step)
+                                      : Eigen::Vector3d::Zero();
     Eigen::VectorXd x, f;
     auto march = [&](double travel) {
       x = grasped;
       ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
       const Eigen::Vector3d translation = command > 0 ? Eigen::Vector3d(motion.translation * (travel / command))
                                                       : Eigen::Vector3d::Zero();
+      for (int k = 1; k <= setup.steps && press.norm() > 0; ++k) {
+        GripperState next = state;
+        next.origin += (static_cast<double>(k) / setup.steps) * press;
+        total.contact.add(sim.step(x, gripper_poses(next, gripper)));
+      }
       for (int k = 1; k <= setup.steps; ++k) {
         const double s = static_cast<double>(k) / setup.steps;
         GripperState next = state;
-        next.origin += s * translation;
+        next.origin += press + s * translation;
         next.rotation = Eigen::AngleAxisd(s * motion.rotation, Eigen::Vector3d::UnitZ()).toRotationMatrix() * state.rotation;
         next.opening += s * motion.opening_change;
         if (next.opening > gripper.stroke) throw Error(fmt::format("{} opens beyond the gripper's stroke", motion.name));

@@ -51,6 +51,11 @@ struct PrimitiveSetup {
   double compliance_tolerance = 0.01;
   int max_compliance_solves = 30;
   double rotation_step = 0.1;      // rad, a7, a8
+  // a7, a8 start pressed: the gripper first moves down by translation_step (a6) and turns while
+  // it holds that press. The original robot turns the wrist right after `push`, with no `neutral`
+  // between (notes/baxter-actions.md 4), and its wrist's Fz stays at the push's level through the
+  // twist (robot/*.csv; plugins/fem/README.md). Needs a rigid arm (arm_stiffness 0).
+  bool turns_from_press = false;
   double gripper_step = 3e-4;      // m each pad moves, a9, a10
   int steps = 2;                   // quasi-static steps per primitive
   double voxel_size = 2.5e-4;      // m, level-set resolution

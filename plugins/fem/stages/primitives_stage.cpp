@@ -49,6 +49,7 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
   setup.base_band = ctx.param(base_band);
   setup.translation_step = ctx.param(translation_step);
   setup.rotation_step = ctx.param(rotation_step);
+  setup.turns_from_press = ctx.param(turns_from_press);
   setup.gripper_step = ctx.param(gripper_step);
   setup.arm_stiffness = ctx.param(arm_stiffness);
   setup.compliance_tolerance = ctx.param(compliance_tolerance);

@@ -60,6 +60,10 @@ struct SimulatePrimitivesStage : Stage {
           .range(0, 0.1)
           .unit("m");
   Param<double> rotation_step = param("rotation_step", 0.1, "Turn of a7, a8.").range(0, 1.6).unit("rad");
+  Param<bool> turns_from_press = param(
+      "turns_from_press", false,
+      "a7, a8 first press down by translation_step (a6) and turn holding the press, as the original robot twists "
+      "right after its push (its wrist's Fz stays at the push's level); needs arm_stiffness 0.");
   Param<double> gripper_step = param("gripper_step", 3e-4, "Travel of each pad for a9, a10.").range(0, 0.01).unit("m");
   Param<int> steps = param("steps", 2, "Quasi-static steps per primitive.").range(1, 100);
   Param<double> relative_tolerance = param("relative_tolerance", 1e-8, "Newton tolerance relative to the force scale.").range(1e-14, 1e-2);

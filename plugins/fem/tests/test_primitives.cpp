@@ -87,6 +87,45 @@ TEST(FemPrimitives, TenPrimitivesOnACylinder) {
   }
 }
 
+TEST(FemPrimitives, TurnsFromThePressHoldItWhileTheyTurn) {
+  // turns_from_press: a7 and a8 first press down as a6 does and turn holding the press (the
+  // original robot twists right after its push). Their force on the lid is then a6's press (its
+  // downward total within a fifth) with the turn's torque; from the grasp alone they press far
+  // less. The other primitives do not change.
+  Surface lid = cylinder_surface(0.015, 0.02, 16, 4, 3);
+  TetgenOptions options;
+  options.max_volume = 2e-7;  // coarser than above: two full runs of the ten
+  TetMesh mesh = tetrahedralize(lid.vertices, lid.faces, lid.markers, "lid", options).mesh;
+  PrimitiveSetup setup;
+  setup.steps = 1;
+  setup.arm_stiffness = 0;
+  setup.translation_step = 0.002;
+  const PrimitiveForces grasped = simulate_primitives(mesh, lid.faces, setup);
+  setup.turns_from_press = true;
+  const PrimitiveForces pressed = simulate_primitives(mesh, lid.faces, setup);
+  ASSERT_EQ(pressed.primitives.size(), 10u);
+  const PrimitiveForce& press = pressed.primitives[5];
+  ASSERT_EQ(press.primitive, "a6");
+  ASSERT_LT(press.total_force.z(), 0);
+  for (size_t m : {6u, 7u}) {
+    const PrimitiveForce& turn = pressed.primitives[m];
+    EXPECT_NEAR(turn.total_force.z(), press.total_force.z(), 0.2 * std::abs(press.total_force.z())) << turn.primitive;
+    EXPECT_GT(grasped.primitives[m].total_force.z(), 0.5 * press.total_force.z()) << turn.primitive;
+    EXPECT_EQ(std::signbit(turn.total_torque.z()), std::signbit(grasped.primitives[m].total_torque.z())) << turn.primitive;
+  }
+  EXPECT_LT(pressed.primitives[6].total_torque.z(), -1e-4);
+  EXPECT_GT(pressed.primitives[7].total_torque.z(), 1e-4);
+  for (size_t m : {0u, 1u, 2u, 3u, 4u, 5u, 8u, 9u})
+    EXPECT_EQ(pressed.primitives[m].force, grasped.primitives[m].force) << pressed.primitives[m].primitive;
+  setup.arm_stiffness = 450;
+  try {
+    simulate_primitives(mesh, lid.faces, setup);
+    ADD_FAILURE() << "a compliant arm with turns_from_press was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("turns_from_press"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FemPrimitives, SeriesSpringBalancesAContactThatFirstHasToClose) {
   // An object that resists only after a 50 um gap, then with 1e6 N/m, against a 450 N/m arm
   // commanded 10 mm: the balance is k (t - s) = K (s - gap).
