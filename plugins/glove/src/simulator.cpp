@@ -30,7 +30,7 @@ enum class Effectors { None, Palm, Pinch, Wrap, PalmPinch };
 
 // The palm frame's orientation in the lid's top frame (before the yaw) of a hand facing down onto
 // the lid: x along the palm's x, palm normal (+z) down.
-Eigen::Quaterniond palm_down() { return Eigen::Quaterniond(Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitX())); }
+Eigen::Quaterniond palm_down() { return Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX())); }
 
 // Where the hand is, relative to the closed lid's top centre turned by the hand's yaw.
 struct Keyframe {
@@ -161,8 +161,8 @@ Placement rim_placement(const HandModel& hand, double palm_height, double depth,
   constexpr double kPull = 2e-3;    // m of residual per radian away from the relaxed grip
   constexpr double kFacing = 1e-2;  // m of residual for a pad facing sideways
   // m of residual per unit of cosine short of the facing rule plus a margin for the glove's
-  // reading of the pose (IMU mounting, drift and noise); a weight of 0.02 leaves the thumb's pad
-  // outside the rule, 0.05 brings all three pads within it.
+  // reading of the pose (IMU mounting, drift and noise): a weight of 0.02 leaves the thumb's pad
+  // outside the rule; at 0.05 the three pads end 0.03-0.17 in cosine inside it.
   constexpr double kFacingRule = 0.05, kFacingMargin = 0.1;
   auto residuals = [&](const Unknowns& u) {
     const Placement p = placement(u);
@@ -175,8 +175,8 @@ Placement rim_placement(const HandModel& hand, double palm_height, double depth,
       const auto k = static_cast<Eigen::Index>(4 * i);
       r(k) = x.head<2>().norm() - (g.cap_radius + kSkin);
       r(k + 1) = x.z() + depth;
-      // The pad, not the nail, on the cap: its normal points at the axis, and within the facing
-      // rule by a margin for the glove's reading of the pose (IMU mounting, drift and noise).
+      // The pad, not the nail, on the cap: its normal points at the axis, pulled to within the
+      // facing rule by a margin.
       const double facing = -n.head<2>().dot(x.head<2>().normalized());
       r(k + 2) = kFacing * (1 - facing);
       r(k + 3) = kFacingRule * std::min(0.0, facing - (kMinFacing + kFacingMargin));

@@ -6,8 +6,9 @@
 
 #include <test_env.h>
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 using namespace pipeline::glove;
 
@@ -233,12 +234,16 @@ GripSensing sense(const Fixture& f, const SimulatedDemo& d, const BottleGeometry
 // was the fingertips on one side only, the palm unloaded, and the projection kept half of it.
 TEST(GloveSimulator, GripsAreSensedOnOppositeSidesOfTheLidMostlyOnThePalm) {
   Fixture f;
-  for (const auto& [bottle, strategy] : std::vector<std::pair<std::string, std::string>>{{"bottle1", "push_twist"}, {"bottle5", "twist"}}) {
+  const std::vector<std::pair<std::string, std::string>> demos = {{"bottle1", "push_twist"}, {"bottle5", "twist"}};
+  for (const auto& [bottle, strategy] : demos) {
     const BottleGeometry g = bottle_geometry(bottle, pipe_test::openbottle_dir() / "bottles.yaml");
     const SimulatedDemo d = f.run(bottle, strategy, 5);
     for (const char* action : {"grasp_right", "pull"}) {
       const GripSensing s = sense(f, d, g, action);
-      const std::string what = bottle + " " + action + fmt::format(" palm {:.1f} fingers {:.1f} projected {:.1f} near {:.1f} far {:.1f} near_push {:.1f} far_push {:.1f}", s.palm, s.fingers, s.projected, s.near, s.far, s.near_push, s.far_push);
+      const std::string what =
+          fmt::format("{} {}: sensed palm {:.1f} fingers {:.1f}, projected {:.1f}, near half {:.1f} far half {:.1f}, "
+                      "pressing along the palm's side {:.1f} and {:.1f}",
+                      bottle, action, s.palm, s.fingers, s.projected, s.near, s.far, s.near_push, s.far_push);
       const double sensed = s.palm + s.fingers;
       ASSERT_GT(sensed, 0) << what;
       EXPECT_GE(s.palm / sensed, 0.7) << what;
