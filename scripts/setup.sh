@@ -13,6 +13,8 @@ core_packages=(
   libopenblas0-pthread
   # The run report draws the pipeline graph with Graphviz; its test opens the page in headless Chromium.
   libgraphviz-dev chromium
+  # The replay pages (pipe/scene_page.h) inline three.js and its OrbitControls from here.
+  libjs-three
   # The fuzz targets (fuzz/README.md) are built with clang's libFuzzer.
   clang
 )

@@ -15,6 +15,8 @@ pipe_add_test(test_core
     core/harness_test.cpp
     core/report_test.cpp
     core/report_browser_test.cpp
+    core/scene_page_test.cpp
+    core/scene_page_browser_test.cpp
     core/blas_threads_test.cpp
     core/plot_test.cpp
     core/progress_test.cpp
@@ -41,7 +43,7 @@ set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600)
 
 # The paper pipelines end to end through `pipe` (needs the plugins).
 if(PIPE_BUILD_PLUGINS)
-  pipe_add_test(test_pipelines SOURCES pipelines/pipelines_test.cpp LIBRARIES pipe::sdk)
+  pipe_add_test(test_pipelines SOURCES pipelines/pipelines_test.cpp pipelines/viewer_test.cpp LIBRARIES pipe::sdk)
   add_dependencies(test_pipelines pipe_cli)
 endif()
 

@@ -2,17 +2,18 @@
 // the console stays silent (the page's Content-Security-Policy turns any script or outside load
 // into a console message), no script element or event handler reached the DOM, and a screenshot
 // shows the page. Skips only when Chromium is not installed (scripts/setup.sh installs it).
+#include "chromium.h"
 #include "test_env.h"
 
 #include <pipe/io.h>
-#include <pipe/process.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <sstream>
-
 namespace fs = std::filesystem;
+using pipe_test::chromium;
+using pipe_test::chromium_installed;
+using pipe_test::console_lines;
 using pipe_test::run_pipe;
 
 namespace {
@@ -23,39 +24,6 @@ std::string quoted(const std::string& s) {
   return out + "'";
 }
 std::string quoted(const fs::path& p) { return quoted(p.string()); }
-
-bool chromium_installed() { return !pipeline::find_program("chromium").empty(); }
-
-// One headless Chromium with a fresh profile and HOME under `scratch` (it never sees the real
-// home), no name resolution (the page must need no network), killed after 60 s. Started from an
-// argument vector (`env` sets the variables), so no path is ever read by a shell.
-pipe_test::CommandResult chromium(const fs::path& scratch, const std::vector<std::string>& arguments) {
-  static int launches = 0;
-  const fs::path home = scratch / "home", profile = scratch / ("profile-" + std::to_string(launches++));
-  fs::create_directories(home);
-  std::vector<std::string> argv = {"env",
-                                   "HOME=" + home.string(),
-                                   "XDG_CONFIG_HOME=" + (home / ".config").string(),
-                                   "XDG_CACHE_HOME=" + (home / ".cache").string(),
-                                   "XDG_DATA_HOME=" + (home / ".local").string(),
-                                   "chromium",
-                                   "--headless",
-                                   "--no-sandbox",
-                                   "--disable-gpu",
-                                   "--user-data-dir=" + profile.string(),
-                                   "--no-first-run",
-                                   "--no-default-browser-check",
-                                   "--disable-extensions",
-                                   "--disable-sync",
-                                   "--disable-background-networking",
-                                   "--disable-component-update",
-                                   "--host-resolver-rules=MAP * ~NOTFOUND",
-                                   "--enable-logging=stderr",
-                                   "--v=0"};
-  argv.insert(argv.end(), arguments.begin(), arguments.end());
-  const pipeline::ProcessResult r = pipeline::run_process(argv, scratch, std::chrono::seconds(60));
-  return {r.signal ? 128 + r.signal : r.exit_code, r.output};
-}
 
 // A page that loads the report in a frame and, once it has loaded (images included), writes
 // what it found into its own DOM for --dump-dom. It is not part of the report.
@@ -82,14 +50,6 @@ struct PageCheck {
   std::vector<std::string> console;  // console messages of the report, from both launches
   std::string output;                // everything Chromium printed, for failure messages
 };
-
-std::vector<std::string> console_lines(const std::string& output) {
-  std::vector<std::string> lines;
-  std::istringstream in(output);
-  for (std::string line; std::getline(in, line);)
-    if (line.find(":CONSOLE") != std::string::npos) lines.push_back(line);
-  return lines;
-}
 
 // Inspects `page` through the inspector, then screenshots the page itself at 1280 x 2000.
 PageCheck check_in_browser(const fs::path& page, const fs::path& screenshot, const fs::path& scratch) {
@@ -119,13 +79,7 @@ void expect_screenshot(const fs::path& png) {
   ASSERT_TRUE(fs::exists(png)) << png;
   const std::string bytes = pipeline::io::read_file(png);
   ASSERT_GT(bytes.size(), 24u);
-  EXPECT_EQ(bytes.substr(0, 8), "\x89PNG\r\n\x1a\n");
-  auto be32 = [&](size_t at) {
-    return uint32_t(uint8_t(bytes[at])) << 24 | uint32_t(uint8_t(bytes[at + 1])) << 16 | uint32_t(uint8_t(bytes[at + 2])) << 8 |
-           uint32_t(uint8_t(bytes[at + 3]));
-  };
-  EXPECT_EQ(be32(16), 1280u);
-  EXPECT_EQ(be32(20), 2000u);
+  EXPECT_EQ(pipe_test::png_size(bytes), std::make_pair(1280u, 2000u));
   EXPECT_GT(bytes.size(), 30000u) << png << " looks blank";
 }
 
