@@ -17,7 +17,8 @@ add_library(pipe_baxter_lib STATIC
   src/evaluation.cpp
   src/paper_tables.cpp
   src/trajectory_baseline.cpp
-  src/trial_runner.cpp)
+  src/trial_runner.cpp
+  src/trial_scene.cpp)
 target_include_directories(pipe_baxter_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/stages)
 target_link_libraries(pipe_baxter_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp)
 
@@ -28,7 +29,8 @@ set(BAXTER_STAGES
   stages/trajectory_stage.cpp
   stages/trajectory_baseline_stage.cpp
   stages/execute_stage.cpp
-  stages/evaluate_stage.cpp)
+  stages/evaluate_stage.cpp
+  stages/trial_viewer_stage.cpp)
 pipe_add_plugin(baxter SOURCES stages/plugin.cpp ${BAXTER_STAGES} LIBRARIES pipe_baxter_lib)
 
 if(PIPE_BUILD_TESTS)

@@ -15,7 +15,10 @@ add_library(pipe_glove_lib STATIC
   src/svg_plot.cpp
   src/recording_lookup.cpp
   src/stream_windows.cpp
-  src/stages/glove_stages.cpp)
+  src/pose_param.cpp
+  src/demo_scene.cpp
+  src/stages/glove_stages.cpp
+  src/stages/viewer_stage.cpp)
 target_include_directories(pipe_glove_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pipe_glove_lib PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::MATIO assimp::assimp)
 
@@ -29,5 +32,6 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_glove_mesh SOURCES tests/test_mesh.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_simulator SOURCES tests/test_simulator.cpp LIBRARIES pipe_glove_lib)
   pipe_add_test(test_glove_stages SOURCES tests/test_stages.cpp LIBRARIES pipe_glove_lib pipe::testing)
+  pipe_add_test(test_glove_viewer SOURCES tests/test_viewer.cpp LIBRARIES pipe_glove_lib pipe::testing)
   pipe_add_test(test_glove_codecs SOURCES tests/test_codecs.cpp LIBRARIES pipe::vocab pipe::testing)
 endif()

@@ -109,6 +109,10 @@ TEST(ScenePage, BadInputNamesTheField) {
   EXPECT_THAT(write_error(s), HasSubstr("segment 'twist': begins at 3 s, ends at 3 s"));
 
   s = sliding_cube();
+  s.focus = {"lid"};
+  EXPECT_THAT(write_error(s), HasSubstr("scene 'focus': no mesh 'lid'"));
+
+  s = sliding_cube();
   s.time.resize(0);
   EXPECT_THAT(write_error(s), HasSubstr("scene 'time': no frames"));
 }
@@ -150,10 +154,13 @@ TEST(ScenePage, ThePageIsSelfContainedAndSubsampled) {
   const nlohmann::json& cube = data["meshes"][0];
   EXPECT_EQ(cube["poses"].size(), 7u * 101);
   EXPECT_DOUBLE_EQ(cube["poses"][7 * 50].get<double>(), 0.05) << "frame 200 of 400, 5 cm along";
-  // Values on 0..255 of the scene's top (2 N here): the last frame is the top.
-  EXPECT_EQ(cube["values"].size(), 8u * 101);
-  EXPECT_EQ(cube["values"][8 * 100], 255);
-  EXPECT_EQ(cube["values"][8 * 50], 128);
+  // Values in 64 levels of the scene's top (2 N here), one character each: the first frame is
+  // zero (A), frame 200 half (1 N: level 32, g), the last the top (level 63, /).
+  const std::string levels = cube["values"].get<std::string>();
+  ASSERT_EQ(levels.size(), 8u * 101);
+  EXPECT_EQ(levels.substr(0, 8), "AAAAAAAA");
+  EXPECT_EQ(levels.substr(8 * 50, 8), "gggggggg");
+  EXPECT_EQ(levels.substr(8 * 100, 8), "////////");
   EXPECT_DOUBLE_EQ(data["value"]["max"].get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(data["arrows"][0]["vectors"][0].get<double>(), 1.235) << "arrow vectors to 1e-3";
   EXPECT_EQ(data["segments"].size(), 2u);

@@ -57,6 +57,8 @@ struct Scene {
   std::string value_label = "force";  // what the vertex colours show, with its unit
   std::string value_unit = "N";
   double value_max = 0;               // top of the colour scale; 0: the largest value of the scene
+  // Meshes (by name) the camera frames over the whole replay, with room around them; empty: all.
+  std::vector<std::string> focus;
   std::string arrow_unit = "N";
   double arrow_scale = 0.005;         // metres of arrow per arrow unit
   // Frames kept per second at most: a page replays at screen rate, not at the recording's, and

@@ -105,6 +105,9 @@ void check_scene(const Scene& s) {
   for (const Segment& g : s.segments)
     if (!(std::isfinite(g.begin) && std::isfinite(g.end) && g.begin < g.end))
       throw Error(fmt::format("segment '{}': begins at {} s, ends at {} s", g.label, g.begin, g.end));
+  for (const std::string& name : s.focus)
+    if (std::none_of(s.meshes.begin(), s.meshes.end(), [&](const Mesh& m) { return m.name == name; }))
+      throw Error(fmt::format("scene 'focus': no mesh '{}'", name));
   if (!(s.arrow_scale > 0 && std::isfinite(s.arrow_scale))) throw Error(fmt::format("scene 'arrow_scale': {} is not positive", s.arrow_scale));
   if (!(s.value_max >= 0 && std::isfinite(s.value_max))) throw Error(fmt::format("scene 'value_max': {} is negative", s.value_max));
 }
@@ -116,9 +119,13 @@ nlohmann::json rows(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& f
   return out;
 }
 
+// Vertex values as one character a value, 64 levels of the scale (A = 0 ... / = the top, the
+// base64 alphabet): a lid of 800 vertices costs 800 bytes a frame, and 64 steps of the colour
+// ramp are finer than the eye tells apart.
+constexpr char kLevels[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
 // The scene as the page reads it: flat arrays of the kept frames. Positions to 0.1 mm,
-// quaternions to 1e-4, arrow vectors to 1e-3 of their unit, vertex values to 1/255 of the scale
-// (the colour ramp has no finer steps).
+// quaternions to 1e-4, arrow vectors to 1e-3 of their unit, vertex values to 1/63 of the scale.
 nlohmann::json scene_json(const Scene& s) {
   const std::vector<Eigen::Index> frames = kept_frames(s.time, s.max_rate);
   double top = s.value_max;
@@ -133,6 +140,7 @@ nlohmann::json scene_json(const Scene& s) {
   j["time"] = time;
   j["value"] = {{"label", s.value_label}, {"unit", s.value_unit}, {"max", top}};
   j["arrow"] = {{"unit", s.arrow_unit}, {"scale", s.arrow_scale}};
+  j["focus"] = s.focus;
   j["meshes"] = nlohmann::json::array();
   for (const Mesh& m : s.meshes) {
     nlohmann::json jm;
@@ -149,11 +157,12 @@ nlohmann::json scene_json(const Scene& s) {
     jm["faces"] = faces;
     jm["poses"] = m.poses.rows() == 1 ? rows(m.poses, {0}, 4) : rows(m.poses, frames, 4);
     if (m.values.size()) {
-      nlohmann::json q = nlohmann::json::array();
+      std::string levels;
+      levels.reserve(frames.size() * static_cast<size_t>(m.values.cols()));
       for (const Eigen::Index f : frames)
         for (Eigen::Index c = 0; c < m.values.cols(); ++c)
-          q.push_back(top > 0 ? static_cast<int>(std::lround(std::clamp(m.values(f, c) / top, 0.0, 1.0) * 255)) : 0);
-      jm["values"] = q;
+          levels += kLevels[top > 0 ? std::lround(std::clamp(m.values(f, c) / top, 0.0, 1.0) * 63) : 0];
+      jm["values"] = levels;
     }
     j["meshes"].push_back(jm);
   }

@@ -103,12 +103,19 @@ const char* kScript = R"js(
     for (var i = 0; i < a.count; i++) {
       var h = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.01, new THREE.Color(a.colour).getHex());
       h.visible = false;
+      // Forces act where bodies touch: drawn over them, or they would hide inside.
+      h.line.material.depthTest = false;
+      h.cone.material.depthTest = false;
+      h.renderOrder = 1;
       scene.add(h);
       list.push(h);
     }
     return {data: a, list: list};
   });
 
+  // Vertex values come one character each, the base64 alphabet's 64 levels.
+  var level = {}, alphabet = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/';
+  for (var c = 0; c < 64; c++) level[alphabet.charCodeAt(c)] = c;
   var direction = new THREE.Vector3();
   function show(f) {
     meshes.forEach(function (m) {
@@ -117,7 +124,7 @@ const char* kScript = R"js(
       m.mesh.quaternion.set(p[k + 4], p[k + 5], p[k + 6], p[k + 3]);
       if (m.data.values) {
         var colour = m.mesh.geometry.attributes.color, base = f * m.nv;
-        for (var v = 0; v < m.nv; v++) ramp(m.data.values[base + v] / 255, colour.array, 3 * v);
+        for (var v = 0; v < m.nv; v++) ramp(level[m.data.values.charCodeAt(base + v)] / 63, colour.array, 3 * v);
         colour.needsUpdate = true;
       }
     });
@@ -136,9 +143,10 @@ const char* kScript = R"js(
     });
   }
 
-  // Frame the bodies over the whole replay.
+  // Frame the bodies in focus (all, when none is named) over the whole replay.
   var box = new THREE.Box3(), point = new THREE.Vector3();
   meshes.forEach(function (m) {
+    if (S.focus.length && S.focus.indexOf(m.data.name) < 0) return;
     var p = m.data.poses, r = m.mesh.geometry.boundingSphere.radius;
     for (var k = 0; k < p.length; k += 7) {
       point.set(p[k], p[k + 1], p[k + 2]);
@@ -148,6 +156,7 @@ const char* kScript = R"js(
   });
   if (box.isEmpty()) box.set(new THREE.Vector3(-0.1, -0.1, -0.1), new THREE.Vector3(0.1, 0.1, 0.1));
   var centre = box.getCenter(new THREE.Vector3()), radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 0.01);
+  if (S.focus.length) radius *= 1.5;  // room for what acts on them
   camera.position.copy(centre).add(new THREE.Vector3(1.0, -1.3, 0.8).normalize().multiplyScalar(radius / Math.sin(Math.PI / 9) * 0.9));
   camera.near = radius / 100;
   camera.far = radius * 100;

@@ -72,6 +72,7 @@ SimulatedBottle::SimulatedBottle(const RobotPrimitives& robot, const BottleWorld
       trial_(TrialPhysics::draw(world, bottle_, rng)), rng_(rng), q_(start), squeeze_command_(robot.gripper.force),
       opening_(robot.gripper.stroke), gripper_reading_(world.sensor, rng) {
   cap_top_ = world_.cap_position + trial_.cap_error;
+  lid_top_ = cap_top_;
   const Eigen::Isometry3d tool = arm_.tool(q_);
   roll_ = tool_roll(tool);
   last_tool_ = tool.translation();
@@ -325,6 +326,10 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
       time_, std::round(g.reading_open + (g.reading_closed - g.reading_open) * (1 - opening_ / g.stroke)));
   s.label = label;
   log_.push_back(std::move(s));
+  // A lid still on the thread rises as it is pulled; a lid off in the fingers moves with them.
+  if (!lid_off_) lid_top_ = cap_top_ + Eigen::Vector3d(0, 0, lid_lift_);
+  else if (grasped_) lid_top_ = tool.translation() - Eigen::Vector3d(held_xy().x(), held_xy().y(), grasp_z_);
+  states_.push_back({q_, opening_, lid_top_, lid_angle_});
 }
 
 Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool, double speed, double travel, bool moving, double dt,

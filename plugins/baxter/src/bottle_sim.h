@@ -47,6 +47,15 @@ struct TrialPhysics {
   static TrialPhysics draw(const BottleWorld& world, const BottleSpec& bottle, std::mt19937_64* rng);
 };
 
+// What a replay of the trial shows of one control step (one per log() sample): the arm, the
+// fingers and where the lid is.
+struct WorldState {
+  Joints q = Joints::Zero();
+  double opening = 0;                                    // m between the finger pads
+  Eigen::Vector3d lid_top = Eigen::Vector3d::Zero();     // m, base frame: the top centre of the cap
+  double lid_angle = 0;                                  // rad the outer lid has turned about the base z
+};
+
 class SimulatedBottle final : public Executor {
  public:
   // rng == nullptr: nominal physics and a noiseless sensor.
@@ -69,6 +78,7 @@ class SimulatedBottle final : public Executor {
   double squeeze() const { return squeeze_command_ * trial_.squeeze_factor; }  // N
   const BottleSpec& bottle() const { return bottle_; }
   const TrialPhysics& physics() const { return trial_; }
+  const std::vector<WorldState>& states() const { return states_; }  // one per log() sample
 
  private:
   // force: the commanded squeeze, N (0: keep the current one).
@@ -119,6 +129,8 @@ class SimulatedBottle final : public Executor {
   GripperReading gripper_reading_;
   Eigen::Vector3d last_tool_ = Eigen::Vector3d::Zero();
   std::vector<SensorSample> log_;
+  std::vector<WorldState> states_;
+  Eigen::Vector3d lid_top_;  // where the cap's top centre is: on the bottle, or in the fingers once off
   std::vector<std::string> events_;
 };
 

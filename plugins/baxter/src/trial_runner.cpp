@@ -140,7 +140,10 @@ TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
       }
     }
     r.opens_nominally = nominal.task_complete();
-    if (i == 0) out.first_log = sim.log();
+    if (i == 0) {
+      out.first_log = sim.log();
+      if (const auto* world = dynamic_cast<const SimulatedBottle*>(&sim)) out.first_states = world->states();
+    }
     if (s.method == Method::Online && r.opened) {
       // Thesis 6.2: a successful execution is added to the grammar before the next trial.
       out.learnt.push_back(r.actions);

@@ -3,6 +3,7 @@
 // came off, and whether the same actions open the bottle under nominal physics.
 #pragma once
 
+#include "bottle_sim.h"
 #include "compat_planner.h"
 
 #include <pipe/vocab/bottle_world.h>
@@ -39,6 +40,8 @@ struct TrialSetup {
 struct TrialRun {
   TrialRecords records;
   std::vector<SensorSample> first_log;
+  // The first trial's arm, fingers and lid per log sample, when it ran in the simulated world.
+  std::vector<WorldState> first_states;
   std::vector<std::vector<std::string>> learnt;  // sequences fed to the grammar (online)
 };
 

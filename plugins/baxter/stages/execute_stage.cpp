@@ -8,6 +8,22 @@
 
 namespace pipeline::baxter {
 
+namespace {
+
+void add_world_states(Table& table, const std::vector<WorldState>& states) {
+  std::vector<std::vector<double>> columns(12);
+  for (const WorldState& w : states) {
+    for (int j = 0; j < 7; ++j) columns[static_cast<size_t>(j)].push_back(w.q[j]);
+    columns[7].push_back(w.opening);
+    for (int c = 0; c < 3; ++c) columns[static_cast<size_t>(8 + c)].push_back(w.lid_top[c]);
+    columns[11].push_back(w.lid_angle);
+  }
+  const char* names[12] = {"s0", "s1", "e0", "e1", "w0", "w1", "w2", "opening", "lid_x", "lid_y", "lid_z", "lid_angle"};
+  for (size_t c = 0; c < columns.size(); ++c) table.add(names[c], columns[c]);
+}
+
+}  // namespace
+
 struct ExecuteStage : Stage {
   ExecuteStage()
       : Stage("baxter.execute",
@@ -28,7 +44,10 @@ struct ExecuteStage : Stage {
   Input<ExecutionBackend> backend = optional_input<ExecutionBackend>(
       "backend", "Runs the trials (e.g. a real Baxter); absent: the simulated bottle world. The nominal re-run is simulated.");
   Output<TrialRecords> trials = output<TrialRecords>("trials", "One record per trial.");
-  Output<Table> log = output<Table>("log", "The first trial's sensor log in the recordings' layout.");
+  Output<Table> log = output<Table>(
+      "log", "The first trial's sensor log in the recordings' layout; in the simulated world also, per sample, the "
+             "joints (s0..w2, rad), the finger opening (m), the cap's top centre (lid_x, lid_y, lid_z, m, base frame) "
+             "and the lid's turn (lid_angle, rad), for baxter.trial_viewer.");
   Param<std::string> bottle = param("bottle", "compatibility/1", "Bottle id (paper/number).");
   Param<std::string> method = param("method", "plan", "How actions are chosen.")
                                   .choices({"plan", "trajectory", "top_down", "bottom_up", "combined", "online"});
@@ -96,6 +115,7 @@ struct ExecuteStage : Stage {
     const char* names[6] = {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"};
     for (int c = 0; c < 6; ++c) log_table.add(names[c], wrench[static_cast<size_t>(c)]);
     log_table.add("gripper", grip).add("action", labels);
+    if (!run.first_states.empty()) add_world_states(log_table, run.first_states);
     ctx.set(log, std::move(log_table));
     ctx.set(trials, std::move(run.records));
   }

@@ -1,6 +1,9 @@
 // The stages through the engine's test harness: parameters, ports and errors as users see them.
 #include "stages.h"
 
+#include "kinematics.h"
+#include "trial_scene.h"
+
 #include <pipe/io.h>
 #include <pipe/testing.h>
 #include <pipe/vocab/hoi.h>
@@ -29,6 +32,7 @@ std::unique_ptr<Stage> make(const std::string& name) {
   register_trajectory_baseline_stage(r);
   register_execute_stage(r);
   register_evaluate_stage(r);
+  register_trial_viewer_stage(r);
   for (auto& f : r.factories) {
     auto s = f();
     if (s->spec().name == name) return s;
@@ -236,6 +240,74 @@ TEST(BaxterStages, MirrorPlanFirstWithJumpTakesTheFirstDiscontinuousSequence) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("input 'parse': first_with_jump"), std::string::npos) << e.what();
+  }
+}
+
+// baxter.trial_viewer replays the first trial from the log baxter.execute writes: the arm where
+// the logged joints put it, the fingers at the logged opening round the tool point, the lid where
+// the world had it (it comes off and up), the wrist force turned into the base frame, the actions
+// in order as segments.
+TEST(BaxterStages, TrialViewerReplaysTheLoggedTrial) {
+  auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
+  // No failure modes: the human sequence opens the bottle in every trial (test_failure_modes).
+  auto world = run_stage(*make("baxter.world"), {}, {{"failure_modes", false}}).get<BottleWorld>("world");
+  const std::vector<std::string> actions = {"approach", "grasp_right", "twist", "ungrasp_right", "move", "grasp_right", "twist", "pull"};
+  auto exec = run_stage(*make("baxter.execute"), {{"robot", {robot}}, {"world", {world}}},
+                        {{"bottle", "compatibility/5"}, {"trials", 1}, {"actions", actions}}, 3);
+  auto trials = exec.get<TrialRecords>("trials");
+  auto log = exec.get<Table>("log");
+  ASSERT_TRUE(trials->trials[0].opened) << "the no-lock bottle opens with the human sequence";
+  const auto& z = log->numbers("lid_z");
+  const auto& angle = log->numbers("lid_angle");
+  EXPECT_GT(z.back() - z.front(), 0.005) << "the lid came off and up";
+  EXPECT_GT(std::abs(angle.back() - angle.front()), 1.0) << "two twists turned it";
+
+  const TrialRecord& first = trials->trials[0];
+  const scene::Scene s = trial_scene(*robot, world->bottle(first.bottle), *log, first);
+  ASSERT_EQ(s.time.size(), static_cast<Eigen::Index>(log->rows()));
+  std::vector<std::string> labels;
+  for (const auto& g : s.segments) labels.push_back(g.label);
+  EXPECT_EQ(labels, first.actions);
+  const ArmModel arm(robot->arm);
+  const char* joints[7] = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
+  auto find = [&](const std::string& name) -> const scene::Mesh& {
+    for (const auto& m : s.meshes)
+      if (m.name == name) return m;
+    throw Error("no mesh " + name);
+  };
+  const scene::Mesh& lid = find("lid");
+  for (const size_t f : {size_t{0}, log->rows() / 2, log->rows() - 1}) {
+    Joints q;
+    for (int j = 0; j < 7; ++j) q[j] = log->numbers(joints[j])[f];
+    const Eigen::Isometry3d tool = arm.tool(q);
+    const auto e = static_cast<Eigen::Index>(f);
+    // The fingers' midpoint lies on the tool axis, the arrow starts at the tool point.
+    Eigen::Vector3d fingers = Eigen::Vector3d::Zero();
+    for (const auto& m : s.meshes)
+      if (m.name == "finger") fingers += m.poses.row(e).head<3>().transpose() / 2;
+    EXPECT_LT((fingers - tool.translation()).cross(tool.linear().col(2)).norm(), 1e-9) << f;
+    EXPECT_LT((s.arrows[0].origins.row(e).transpose() - tool.translation()).norm(), 1e-12);
+    const Eigen::Vector3d reading(log->numbers("Fx")[f], log->numbers("Fy")[f], log->numbers("Fz")[f]);
+    EXPECT_LT((s.arrows[0].vectors.row(e).transpose() - tool.linear() * reading).norm(), 1e-9);
+    EXPECT_LT((lid.poses.row(e).head<3>().transpose() - Eigen::Vector3d(log->numbers("lid_x")[f], log->numbers("lid_y")[f], z[f])).norm(), 1e-12);
+  }
+
+  pipe_test::TempDir dir;
+  auto viewer = run_stage(*make("baxter.trial_viewer"), {{"robot", {robot}}, {"world", {world}}, {"trials", {trials}}, {"log", {log}}},
+                          nlohmann::json::object(), 0, dir.path());
+  EXPECT_EQ(viewer.get<Path>("page")->path, dir / "trial_viewer.html");
+  EXPECT_NE(io::read_file(dir / "trial_viewer.html").find("the lid came off"), std::string::npos);
+
+  // A log without the world's columns (a real robot's) is refused, naming the column.
+  Table plain;
+  for (const char* c : {"time", "Fx", "Fy", "Fz"}) plain.add(c, log->numbers(c));
+  plain.add("action", log->strings("action"));
+  try {
+    run_stage(*make("baxter.trial_viewer"),
+              {{"robot", {robot}}, {"world", {world}}, {"trials", {trials}}, {"log", {std::make_shared<Table>(plain)}}});
+    ADD_FAILURE() << "a log without joints is refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("input 'log': no column 's0'"), std::string::npos) << e.what();
   }
 }
 

@@ -1,4 +1,5 @@
 #include "stages/glove_stages.h"
+#include "stages/viewer_stage.h"
 
 PIPE_PLUGIN("glove", "0.1.0", [](pipeline::Registry& r) {
   using namespace pipeline::glove;
@@ -13,4 +14,5 @@ PIPE_PLUGIN("glove", "0.1.0", [](pipeline::Registry& r) {
   r.stage<LoadMesh>();
   r.stage<Simulate>();
   r.stage<Plot>();
+  r.stage<Viewer>();
 })
