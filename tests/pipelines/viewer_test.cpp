@@ -19,6 +19,12 @@ TEST(Viewer, ADemonstrationAndARobotTrialReplayFromDisk) {
   for (const char* page : {"artifacts/demo_viewer/viewer.html", "artifacts/trial_viewer/trial_viewer.html"}) {
     EXPECT_NE(report.find(std::string("href=\"") + page + "\""), std::string::npos) << "the report links " << page;
     ASSERT_TRUE(fs::exists(dir / "run" / page)) << page;
+    // Nothing outside the inlined library (whose comments name its authors' sites) names an address.
+    const std::string html = pipeline::io::read_file(dir / "run" / page);
+    const size_t library = html.find("/* three.js r111"), end = html.find("/* pipe: library ends */");
+    ASSERT_TRUE(library != std::string::npos && end != std::string::npos) << page;
+    const std::string own = html.substr(0, library) + html.substr(end);
+    for (const char* address : {"http:", "https:", "file:"}) EXPECT_EQ(own.find(address), std::string::npos) << page << ": " << address;
   }
   // The demonstration's page stays small: the library is most of it.
   EXPECT_LT(fs::file_size(dir / "run" / "artifacts/demo_viewer/viewer.html"), 3u << 20);

@@ -12,7 +12,9 @@ h1 { font-size: 18px; margin: 0 0 4px 0; }
 #track { flex: 1; }
 #scrub { width: 100%; margin: 0; }
 #clock { font-family: monospace; font-size: 13px; min-width: 150px; text-align: right; }
-#timeline { position: relative; height: 24px; margin-top: 2px; background: #eee; }
+/* The range input's thumb centre travels from half a thumb (8 px) in to half a thumb short of its ends:
+   the timeline spans the same, so a segment lies under the times it covers. */
+#timeline { position: relative; height: 24px; margin: 2px 8px 0 8px; background: #eee; }
 #timeline .seg { position: absolute; top: 0; height: 24px; overflow: hidden; white-space: nowrap; font-size: 11px;
                  line-height: 24px; color: #fff; text-shadow: 0 0 2px #000; box-sizing: border-box;
                  border-right: 1px solid #fff; padding-left: 3px; cursor: pointer; }
