@@ -167,6 +167,19 @@ TEST(ScenePage, ThePageIsSelfContainedAndSubsampled) {
   EXPECT_EQ(data["segments"][1]["label"], "slide");
 }
 
+TEST(ScenePage, AHiddenArrowKeepsNoOrigin) {
+  scene::Scene s = sliding_cube(5);
+  s.max_rate = 1000;  // every frame
+  s.arrows[0].vectors.row(1).setZero();
+  pipe_test::TempDir dir;
+  scene::write_page(dir / "page.html", s);
+  const nlohmann::json origins = page_data(io::read_file(dir / "page.html"))["arrows"][0]["origins"];
+  ASSERT_EQ(origins.size(), 3u * 5);
+  EXPECT_DOUBLE_EQ(origins[0].get<double>(), -0.01) << "a drawn arrow keeps its origin";
+  EXPECT_EQ(origins[3], 0);
+  EXPECT_DOUBLE_EQ(origins[6].get<double>(), 0.1 * 2 / 4 - 0.01);
+}
+
 TEST(ScenePage, TextCannotEndTheScriptThatHoldsIt) {
   scene::Scene s = sliding_cube(5);
   s.title = "</script><script>alert(1)</script>";

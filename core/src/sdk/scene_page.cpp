@@ -167,9 +167,15 @@ nlohmann::json scene_json(const Scene& s) {
     j["meshes"].push_back(jm);
   }
   j["arrows"] = nlohmann::json::array();
-  for (const Arrows& a : s.arrows)
+  for (const Arrows& a : s.arrows) {
+    // A hidden arrow (a sensor that reads nothing) needs no origin: 0 is the shortest number.
+    Eigen::MatrixXd origins = a.origins;
+    for (Eigen::Index f = 0; f < origins.rows(); ++f)
+      for (Eigen::Index k = 0; k < origins.cols(); k += 3)
+        if (a.vectors.row(f).segment<3>(k).cwiseAbs().maxCoeff() < 5e-4) origins.row(f).segment<3>(k).setZero();
     j["arrows"].push_back({{"name", a.name}, {"colour", a.colour}, {"count", a.origins.cols() / 3},
-                           {"origins", rows(a.origins, frames, 4)}, {"vectors", rows(a.vectors, frames, 3)}});
+                           {"origins", rows(origins, frames, 4)}, {"vectors", rows(a.vectors, frames, 3)}});
+  }
   j["segments"] = nlohmann::json::array();
   for (size_t i = 0; i < s.segments.size(); ++i) {
     const Segment& g = s.segments[i];
