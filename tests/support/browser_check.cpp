@@ -1,47 +1,14 @@
 #include "browser_check.h"
 
 #include <pipe/io.h>
-#include <pipe/process.h>
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdio>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
 namespace pipe_test {
-
-bool chromium_installed() { return !pipeline::find_program("chromium").empty(); }
-
-CommandResult chromium(const fs::path& scratch, const std::vector<std::string>& arguments) {
-  static int launches = 0;
-  const fs::path home = scratch / "home", profile = scratch / ("profile-" + std::to_string(launches++));
-  fs::create_directories(home);
-  std::vector<std::string> argv = {"env",
-                                   "HOME=" + home.string(),
-                                   "XDG_CONFIG_HOME=" + (home / ".config").string(),
-                                   "XDG_CACHE_HOME=" + (home / ".cache").string(),
-                                   "XDG_DATA_HOME=" + (home / ".local").string(),
-                                   "chromium",
-                                   "--headless",
-                                   "--no-sandbox",
-                                   "--disable-gpu",
-                                   "--user-data-dir=" + profile.string(),
-                                   "--no-first-run",
-                                   "--no-default-browser-check",
-                                   "--disable-extensions",
-                                   "--disable-sync",
-                                   "--disable-background-networking",
-                                   "--disable-component-update",
-                                   "--host-resolver-rules=MAP * ~NOTFOUND",
-                                   "--enable-logging=stderr",
-                                   "--v=0"};
-  argv.insert(argv.end(), arguments.begin(), arguments.end());
-  const pipeline::ProcessResult r = pipeline::run_process(argv, scratch, std::chrono::seconds(60));
-  return {r.signal ? 128 + r.signal : r.exit_code, r.output};
-}
 
 namespace {
 
@@ -113,14 +80,6 @@ document.getElementById('page').addEventListener('load', function () {
 </script></body></html>
 )";
 
-std::vector<std::string> console_lines(const std::string& output) {
-  std::vector<std::string> lines;
-  std::istringstream in(output);
-  for (std::string line; std::getline(in, line);)
-    if (line.find(":CONSOLE") != std::string::npos) lines.push_back(line);
-  return lines;
-}
-
 }  // namespace
 
 PageCheck check_in_browser(const fs::path& page, const fs::path& screenshot, const fs::path& scratch) {
@@ -147,14 +106,7 @@ PageCheck check_in_browser(const fs::path& page, const fs::path& screenshot, con
 void expect_screenshot(const fs::path& png) {
   ASSERT_TRUE(fs::exists(png)) << png;
   const std::string bytes = pipeline::io::read_file(png);
-  ASSERT_GT(bytes.size(), 24u);
-  EXPECT_EQ(bytes.substr(0, 8), "\x89PNG\r\n\x1a\n");
-  auto be32 = [&](size_t at) {
-    return uint32_t(uint8_t(bytes[at])) << 24 | uint32_t(uint8_t(bytes[at + 1])) << 16 | uint32_t(uint8_t(bytes[at + 2])) << 8 |
-           uint32_t(uint8_t(bytes[at + 3]));
-  };
-  EXPECT_EQ(be32(16), 1280u);
-  EXPECT_EQ(be32(20), 2000u);
+  EXPECT_EQ(png_size(bytes), std::make_pair(1280u, 2000u)) << png;
   EXPECT_GT(bytes.size(), 30000u) << png << " looks blank";
 }
 

@@ -1,8 +1,9 @@
-// A page opened in headless Chromium, for the tests of the pages pipe writes (the run report):
-// what an inspector found in it, the console messages, a screenshot. Skipping when Chromium is
-// missing is the caller's (scripts/setup.sh installs it).
+// A page opened in headless Chromium (chromium.h), for the tests of the pages pipe writes (the
+// run report): what an inspector found in it, the console messages, a screenshot. Skipping when
+// Chromium is missing is the caller's (scripts/setup.sh installs it).
 #pragma once
 
+#include "chromium.h"
 #include "test_env.h"
 
 #include <nlohmann/json.hpp>
@@ -12,13 +13,6 @@
 #include <vector>
 
 namespace pipe_test {
-
-bool chromium_installed();
-
-// One headless Chromium with a fresh profile and HOME under `scratch` (it never sees the real
-// home), no name resolution (a page must need no network), killed after 60 s. Started from an
-// argument vector, so no path is ever read by a shell.
-CommandResult chromium(const std::filesystem::path& scratch, const std::vector<std::string>& arguments);
 
 struct PageCheck {
   // What the inspector found: title, images, broken (alt of images that did not decode),
