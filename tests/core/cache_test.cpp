@@ -142,3 +142,17 @@ TEST(Cache, GcKeepsWhatTheLatestRunsUse) {
   EXPECT_EQ(cache.gc(), 2u);  // the first run's y and sum
   EXPECT_EQ(cache.list().size(), 4u);
 }
+
+// A plugin that was not rebuilt still makes other results when the shared SDK or vocabulary
+// library it calls into changes (a plot, a codec): their builds are part of every stage's key.
+TEST(Cache, KeysHoldTheBuildsOfTheSharedSdkAndVocabulary) {
+  auto registry = pipe_test::make_test_registry();
+  Graph g = pipe_test::graph_from_text(*registry, kChain);
+  pipe_test::TempDir dir;
+  ASSERT_EQ(pipe_test::run_quietly(g, *registry, dir.path()).exit_code, 0);
+  const auto entry = Cache(dir / "cache").previous("chain", "x");
+  ASSERT_TRUE(entry);
+  const std::string libraries = entry->at("components").at("libraries").get<std::string>();
+  EXPECT_NE(libraries.find("libpipe-sdk.so build-id "), std::string::npos) << libraries;
+  EXPECT_NE(libraries.find("libpipe-vocab.so build-id "), std::string::npos) << libraries;
+}

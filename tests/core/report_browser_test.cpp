@@ -72,7 +72,8 @@ TEST(ReportInBrowser, TheInspectorNoticesBrokenImagesScriptsAndConsoleErrors) {
 }
 
 // The legibility checks can fail: an image of one colour, text that the page shrinks below 8 px
-// and an axis without its label are each reported, and a chart from pipe/plot.h passes.
+// (unless the image is an overview linked at full size) and an axis without its label are each
+// reported, and a chart from pipe/plot.h passes.
 TEST(ReportInBrowser, TheInspectorNoticesEmptyImagesTinyTextAndUnlabelledAxes) {
   if (!chromium_installed()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it)";
   pipe_test::TempDir dir;
@@ -88,18 +89,24 @@ TEST(ReportInBrowser, TheInspectorNoticesEmptyImagesTinyTextAndUnlabelledAxes) {
       "<img alt=\"axis\" src=\"" + svg("<line class=\"axis\" data-axis=\"x\" x1=\"0\" y1=\"90\" x2=\"400\" y2=\"90\" stroke=\"black\"/>"
                                            "<text class=\"axis-label\" data-axis=\"y\" x=\"10\" y=\"20\">only y</text>") + "\">\n"
       "<img alt=\"chart\" src=\"" + pipeline::data_uri("image/svg+xml", pipeline::io::read_file(dir / "chart.svg")) + "\">\n"
+      "<figure class=\"overview\"><img alt=\"overview\" style=\"width: 100px\" src=\"" + svg("<text x=\"10\" y=\"50\">a wide graph</text>") +
+      "\"><figcaption><a href=\"graph.svg\">graph.svg</a></figcaption></figure>\n"
+      "<figure class=\"overview\"><img alt=\"unlinked\" style=\"width: 100px\" src=\"" + svg("<text x=\"10\" y=\"50\">no link</text>") +
+      "\"></figure>\n"
       "<p style=\"font-size: 6px\">small print</p>\n"
       "<details><summary>folded</summary><p style=\"font-size: 7px\">folded small print</p></details>\n</body></html>\n";
   pipeline::io::write_file_atomic(dir / "legibility.html", page);
   const PageCheck check = check_in_browser(dir / "legibility.html", dir / "legibility.png", dir.path());
   ASSERT_TRUE(check.verdict.is_object()) << check.output;
-  EXPECT_EQ(check.verdict["images"], 4);
+  EXPECT_EQ(check.verdict["images"], 6);
+  EXPECT_EQ(check.verdict["overviews"], nlohmann::json({"overview"})) << "scaled to fit, linked at full size";
   EXPECT_EQ(check.verdict["broken"], nlohmann::json::array()) << check.verdict;
   EXPECT_EQ(check.verdict["unchecked"], nlohmann::json::array()) << check.verdict;
   EXPECT_EQ(check.verdict["empty"], nlohmann::json({"blank"})) << check.verdict;
   EXPECT_EQ(check.verdict["unlabelled"], nlohmann::json({"axis x"})) << check.verdict;
   const std::string tiny = check.verdict["tiny"].dump();
-  EXPECT_EQ(check.verdict["tiny"].size(), 3u) << tiny;
+  EXPECT_EQ(check.verdict["tiny"].size(), 4u) << tiny;
+  EXPECT_NE(tiny.find("unlinked: "), std::string::npos) << "an overview without its full-size link is held to 8 px: " << tiny;
   EXPECT_NE(tiny.find("shrunk: \\\"legible at 12 px, not at 3\\\" 3.0 px"), std::string::npos) << tiny;
   EXPECT_NE(tiny.find("small print\\\" 6.0 px"), std::string::npos) << tiny;
   EXPECT_NE(tiny.find("folded small print\\\" 7.0 px"), std::string::npos) << "folded text is checked too: " << tiny;

@@ -256,6 +256,8 @@ TEST(Report, ResultsComeFirstAndStageDetailsAreFolded) {
   RunReport r = pipe_test::run_quietly(g, *registry, dir.path());
   ASSERT_EQ(r.exit_code, 0);
   const fs::path art = r.run_dir / "artifacts" / "table";
+  io::write_file_atomic(art / "results" / "figure.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"4\" height=\"4\"/>");
+  io::write_file_atomic(r.run_dir / "artifacts" / "other" / "results" / "more.md", "| a |\n|---|\n| 1 |\n");
   io::write_file_atomic(art / "results" / "table1.md", "| | Bottle 1 |\n|---|---|\n| M | 69.2% |\n");
   io::write_file_atomic(art / "details.md", "| step | loss |\n|---|---|\n| 1 | 0.5 |\n");
   io::write_file_atomic(art / "resultsish" / "not_a_result.md", "| a |\n|---|\n| 1 |\n");
@@ -271,6 +273,14 @@ TEST(Report, ResultsComeFirstAndStageDetailsAreFolded) {
   ASSERT_NE(headline, std::string::npos);
   EXPECT_LT(headline, graph) << "the result is shown in Results";
   EXPECT_EQ(page.find("results/table1.md</a>", headline + 1), std::string::npos) << "and only there";
+  // The tables of every stage come before the figures, whatever the stages' order: the second
+  // stage's table before the first stage's figure.
+  const size_t figure = page.find("results/figure.svg</a>"), more = page.find("results/more.md</a>");
+  ASSERT_NE(figure, std::string::npos);
+  ASSERT_NE(more, std::string::npos);
+  EXPECT_LT(headline, more);
+  EXPECT_LT(more, figure);
+  EXPECT_LT(figure, graph);
   EXPECT_GT(page.find(">details.md</a>"), stages) << "other files stay with their stage";
   EXPECT_GT(page.find(">resultsish/not_a_result.md</a>"), stages) << "only the folder named results is";
   EXPECT_TRUE(contains(page, "<details class=\"stage s-ran\" id=\"stage-table\">")) << "folded";

@@ -38,7 +38,7 @@ function oneColour(img) {
 }
 document.getElementById('page').addEventListener('load', function () {
   var doc = this.contentDocument, win = this.contentWindow;
-  var broken = [], handlers = [], tiny = [], unlabelled = [], empty = [], unchecked = [];
+  var broken = [], handlers = [], tiny = [], unlabelled = [], empty = [], unchecked = [], overviews = [];
   for (var d of doc.querySelectorAll('details')) d.open = true;
   for (var img of doc.images) if (!img.complete || img.naturalWidth === 0) broken.push(img.alt);
   for (var el of doc.querySelectorAll('*'))
@@ -62,6 +62,10 @@ document.getElementById('page').addEventListener('load', function () {
     var box = (svg.getAttribute('viewBox') || '').trim().split(/[\s,]+/).map(Number);
     var width = box.length === 4 && box[2] > 0 ? box[2] : parseFloat(svg.getAttribute('width'));
     var scale = img.clientWidth / width;
+    // An overview (a figure wider than the page, scaled to fit) is exempt when its caption links
+    // the image at full size.
+    var figure = img.closest('.overview');
+    if (figure && figure.querySelector('figcaption a[href]')) { overviews.push(img.alt); scale = Infinity; }
     for (var t of svg.getElementsByTagName('text')) {
       var size = fontSize(t) * scale;
       if (t.textContent.trim() && size < 8) tiny.push(img.alt + ': "' + t.textContent.trim().slice(0, 40) + '" ' + size.toFixed(1) + ' px');
@@ -73,7 +77,7 @@ document.getElementById('page').addEventListener('load', function () {
   }
   var verdict = JSON.stringify({title: doc.title, images: doc.images.length, broken: broken, handlers: handlers,
       scripts: doc.querySelectorAll('script').length, embedded: doc.querySelectorAll('iframe,object,embed,link,video,audio').length,
-      empty: empty, tiny: tiny, unlabelled: unlabelled, unchecked: unchecked});
+      empty: empty, tiny: tiny, unlabelled: unlabelled, unchecked: unchecked, overviews: overviews});
   document.getElementById('verdict').textContent =
       'VERDICT ' + verdict.replace(/[<>&]/g, function (c) { return '\\u' + c.charCodeAt(0).toString(16).padStart(4, '0'); });
 });

@@ -20,7 +20,9 @@ struct PageCheck {
   // legibility checks: empty (images of one colour), tiny (text drawn below 8 px, in the page or
   // inside an SVG image at the size it is shown), unlabelled (an SVG axis, class "axis", without
   // its label, class "axis-label" with the same data-axis) and unchecked (images whose pixels
-  // could not be read). Every <details> is opened first, so folded sections are checked too.
+  // could not be read), and overviews (figures wider than the page, scaled to fit, whose caption
+  // links them at full size: their text is not held to 8 px). Every <details> is opened first,
+  // so folded sections are checked too.
   nlohmann::json verdict;
   std::vector<std::string> console;  // console messages of the page, from both launches
   std::string output;                // everything Chromium printed, for failure messages

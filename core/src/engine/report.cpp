@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -72,8 +74,9 @@ nav ol { margin: 4px 0; padding-left: 22px; }
 dl { display: grid; grid-template-columns: max-content 1fr; gap: 2px 16px; margin: 8px 0; }
 dt { color: var(--muted); } dd { margin: 0; }
 figure { margin: 16px 0; }
-figure img { display: block; max-width: none; background: #fff; border: 1px solid var(--line); }
-.frame { max-height: 900px; overflow: auto; }
+figure img { display: block; box-sizing: border-box; max-width: none; background: #fff; border: 1px solid var(--line); }
+.frame { overflow-x: auto; }
+.overview img { max-width: 100%; height: auto; }
 figcaption { color: var(--muted); margin-top: 4px; }
 .scroll { overflow-x: auto; }
 table { border-collapse: collapse; margin: 6px 0; font-size: 13px; background: #fff; }
@@ -123,24 +126,47 @@ const char* image_mime(const std::string& ext) {
 
 // An image as an <img> with a data: URI: an SVG inside <img> cannot run scripts or load
 // anything, so plots from any plugin are inert on the page.
-// Images keep their own size, never scaled down: a wide one (a grammar, a large pipeline graph)
-// scrolls sideways in its frame, so its text stays as legible as its author made it.
+// The width (px) an image is drawn at by itself: an SVG's width attribute (px or pt), a PNG's
+// header; 0 when unknown.
+double natural_width(const std::string& mime, const std::string& bytes) {
+  if (mime == std::string("image/png") && bytes.size() >= 24)
+    return double(uint8_t(bytes[16])) * 16777216.0 + double(uint8_t(bytes[17])) * 65536.0 + double(uint8_t(bytes[18])) * 256.0 +
+           double(uint8_t(bytes[19]));
+  if (mime != std::string("image/svg+xml")) return 0;
+  const size_t root = bytes.find("<svg");
+  const size_t end = bytes.find('>', root);
+  const size_t at = bytes.find(" width=\"", root);
+  if (root == std::string::npos || at == std::string::npos || at > end) return 0;
+  char* rest = nullptr;
+  const double w = std::strtod(bytes.c_str() + at + 8, &rest);
+  return rest && std::string_view(rest, 2) == "pt" ? w * 4 / 3 : w;
+}
+
+// Wider than a page holds, an image is shown scaled to fit as an overview, its caption linking
+// it at full size (a grammar, a large pipeline graph); otherwise at its own size, never scaled,
+// so its text stays as legible as its author made it.
+constexpr double kPageWidth = 1000;
 std::string image(const std::string& mime, const std::string& bytes, const std::string& alt, const std::string& caption) {
-  return fmt::format("<figure><div class=\"scroll frame\"><img src=\"{}\" alt=\"{}\"></div><figcaption>{}</figcaption></figure>\n",
-                     data_uri(mime, bytes), html_escape(alt), caption);
+  const bool overview = natural_width(mime, bytes) > kPageWidth;
+  return fmt::format("<figure{}><div class=\"frame\"><img src=\"{}\" alt=\"{}\"></div><figcaption>{}{}</figcaption></figure>\n",
+                     overview ? " class=\"overview\"" : "", data_uri(mime, bytes), html_escape(alt),
+                     overview ? "scaled to fit; full size: " : "", caption);
 }
 
 // What a stage left in its artifact directory, as HTML: the files under `results/` (the run's
 // headline tables and figures, shown first on the page) and everything else (in the stage's
 // folded section).
 struct StageArtifacts {
-  std::string results, details;
+  std::string result_tables, result_figures, details;
 };
 
-// Files in name order: images, then tables, then a list of the other files (and of those too
-// large to inline), linked relative to the page.
-std::string files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
-                       const std::vector<fs::path>& links);
+// Files in name order, as HTML: images, tables (Markdown and CSV), and a list of the other files
+// (and of those too large to inline), linked relative to the page.
+struct FilesHtml {
+  std::string images, tables, others;
+};
+FilesHtml files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
+                     const std::vector<fs::path>& links);
 
 // Only files that lie in the directory the engine made for the stage are read: a symbolic link
 // (which could name any file on the machine) is listed, never followed.
@@ -167,11 +193,17 @@ StageArtifacts artifacts_html(const fs::path& run_dir, const std::string& stage_
   std::vector<fs::path> result_files, other_files, result_links, other_links;
   for (const fs::path& f : files) (is_result(f) ? result_files : other_files).push_back(f);
   for (const fs::path& f : links) (is_result(f) ? result_links : other_links).push_back(f);
-  return {files_html(dir, stage_id, result_files, result_links), files_html(dir, stage_id, other_files, other_links)};
+  const FilesHtml results = files_html(dir, stage_id, result_files, result_links);
+  const FilesHtml rest = files_html(dir, stage_id, other_files, other_links);
+  std::string details = rest.images + rest.tables;
+  if (!rest.others.empty()) details += "<p>Other files:</p>\n<ul>\n" + rest.others + "</ul>\n";
+  std::string figures = results.images;
+  if (!results.others.empty()) figures += "<ul>\n" + results.others + "</ul>\n";
+  return {results.tables, figures, details};
 }
 
-std::string files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
-                       const std::vector<fs::path>& links) {
+FilesHtml files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
+                     const std::vector<fs::path>& links) {
   std::error_code ec;
   std::string images, tables, others;
   for (const fs::path& link : links) {
@@ -211,9 +243,7 @@ std::string files_html(const fs::path& dir, const std::string& stage_id, const s
     others += fmt::format("<li>{} <span class=\"facts\">({}{}{})</span></li>\n", caption, human_size(size),
                           note.empty() ? "" : ", ", html_escape(note));
   }
-  std::string out = images + tables;
-  if (!others.empty()) out += "<p>Other files:</p>\n<ul>\n" + others + "</ul>\n";
-  return out;
+  return {images, tables, others};
 }
 
 std::string summary_html(const Graph& graph, const RunReport& run, const nlohmann::json& record, const std::string& toc) {
@@ -242,12 +272,12 @@ std::string summary_html(const Graph& graph, const RunReport& run, const nlohman
 
 std::string toc_html(const RunReport& run, bool has_results) {
   std::string out = fmt::format("<nav>\n<h2>Contents</h2>\n<ol>\n{}<li><a href=\"#graph\">Pipeline graph</a></li>\n"
-                                "<li><a href=\"#stages\">Stages</a>\n<ol>\n",
-                                has_results ? "<li><a href=\"#results\">Results</a></li>\n" : "");
+                                "<li><details class=\"toc\"><summary><a href=\"#stages\">Stages</a> ({})</summary>\n<ol>\n",
+                                has_results ? "<li><a href=\"#results\">Results</a></li>\n" : "", run.stages.size());
   for (size_t i = 0; i < run.stages.size(); ++i)
     out += fmt::format("<li><a href=\"#{}\">{}</a> {}</li>\n", anchor(i, run.stages[i].id), html_escape(run.stages[i].id),
                        tag(run.stages[i].status));
-  return out + "</ol>\n</li>\n<li><a href=\"#record\">Run record</a></li>\n</ol>\n</nav>\n";
+  return out + "</ol>\n</details></li>\n<li><a href=\"#record\">Run record</a></li>\n</ol>\n</nav>\n";
 }
 
 // The stages that left an artifact directory (a real one, not a link): one listing for the
@@ -299,15 +329,16 @@ std::string stage_html(const Graph& graph, const RunReport& run, size_t i, const
   return out + artifacts + "</details>\n";
 }
 
-// The files stages wrote under their `results/` folder, in the graph's order, each under the
-// name of the stage that made it.
+// The files stages wrote under their `results/` folder: the tables first (a paper's tables are
+// its headline), then the figures, each in the graph's order under the stage that made it.
 std::string results_html(const RunReport& run, const std::vector<StageArtifacts>& artifacts) {
   std::string out;
-  for (size_t i = 0; i < run.stages.size(); ++i)
-    if (!artifacts[i].results.empty())
-      out += fmt::format("<h3>{} <span class=\"facts\">from stage <a href=\"#{}\">{}</a></span></h3>\n{}",
-                         html_escape(run.stages[i].id), anchor(i, run.stages[i].id), html_escape(run.stages[i].id),
-                         artifacts[i].results);
+  for (auto part : {&StageArtifacts::result_tables, &StageArtifacts::result_figures})
+    for (size_t i = 0; i < run.stages.size(); ++i)
+      if (!(artifacts[i].*part).empty())
+        out += fmt::format("<h3>{} <span class=\"facts\">from stage <a href=\"#{}\">{}</a></span></h3>\n{}",
+                           html_escape(run.stages[i].id), anchor(i, run.stages[i].id), html_escape(run.stages[i].id),
+                           artifacts[i].*part);
   return out.empty() ? "" : "<section id=\"results\">\n<h2>Results</h2>\n" + out + "</section>\n";
 }
 

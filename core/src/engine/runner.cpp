@@ -12,10 +12,14 @@
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/plot.h>
+#include <pipe/vocab/register.h>
 
 #include <fmt/format.h>
 #include <spdlog/logger.h>
 #include <spdlog/sinks/basic_file_sink.h>
+
+#include <dlfcn.h>
 
 #include <chrono>
 #include <condition_variable>
@@ -49,6 +53,19 @@ std::string plugin_build(const std::string& file) {
   if (!std::filesystem::is_regular_file(file)) return PIPE_VERSION;
   const std::string id = elf_build_id(file);
   return id.empty() ? hash_path(file) : "build-id " + id;
+}
+
+// The build of the shared libraries every plugin calls into (the SDK, with its plots and page
+// writers, and the vocabulary's codecs): a plugin that was not rebuilt still makes other
+// results when they change, so they are part of every key.
+std::string shared_libraries_build() {
+  std::string out;
+  for (const void* symbol : {reinterpret_cast<const void*>(&plot::palette), reinterpret_cast<const void*>(&vocab::register_all)}) {
+    Dl_info info{};
+    if (dladdr(symbol, &info) == 0 || !info.dli_fname) continue;
+    out += std::filesystem::path(info.dli_fname).filename().string() + " " + plugin_build(info.dli_fname) + "; ";
+  }
+  return out;
 }
 
 // The local time now, in a strftime format.
@@ -187,6 +204,7 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
   if (options.use_cache)
     for (const Node& node : graph.nodes)
       if (!plugin_builds.count(node.type->file)) plugin_builds[node.type->file] = plugin_build(node.type->file);
+  const std::string libraries = options.use_cache ? shared_libraries_build() : "";
   const unsigned stage_threads = std::max(1u, jobs);
 
   // Runs node i on a worker; everything it touches besides its own report slot is read-only
@@ -227,7 +245,7 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
           codecs[out.name] = fmt::format("{}@{}", out.type, t && t->info.codec ? t->info.codec->version : 0);
         }
         components = {{"stage", spec.name},   {"plugin", node.type->plugin}, {"version", node.type->version},
-                      {"build", plugin_builds.at(node.type->file)},
+                      {"build", plugin_builds.at(node.type->file)}, {"libraries", libraries},
                       {"params", params_for_key(spec, node.params)}, {"inputs", input_hashes}, {"seed", node.seed},
                       {"outputs", codecs}};
         r.key = Cache::key_of(components);

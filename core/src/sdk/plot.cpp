@@ -88,7 +88,12 @@ std::vector<double> running_mean(const std::vector<double>& y, size_t window) {
 
 void line_chart(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
                 const std::string& y_label, const std::vector<Series>& series, const std::vector<std::string>& x_ticks) {
-  constexpr double H = 400, left = 80, top = 40, bottom = 60;
+  // Tick names are drawn at 60 degrees below the axis: the axis label goes below the longest.
+  size_t longest_tick = 0;
+  for (const std::string& t : x_ticks) longest_tick = std::max(longest_tick, t.size());
+  constexpr double top = 40, left = 80;
+  const double bottom = std::max(60.0, 32 + 6.0 * 0.87 * static_cast<double>(longest_tick));
+  const double H = 340 + bottom;
   const double legend = series.size() > 1 ? 170 : 20;
   const double W = std::max(640.0, left + legend + 14.0 * static_cast<double>(x_ticks.size()));
   const double plot_right = W - legend;
@@ -237,7 +242,7 @@ void vertex_fields(const std::filesystem::path& file, const std::string& title, 
       throw Error(fmt::format("vertex field '{}' has negative or non-finite values", f.name));
   }
   // Two fields (four panels) a row, so that the figure fits a page at its own size.
-  constexpr double panel = 220, gap = 20, top = 50, caption = 36, bar = 100;
+  constexpr double panel = 200, gap = 20, top = 50, caption = 36, bar = 100;
   constexpr size_t per_row = 2;
   const size_t rows = std::max<size_t>(1, (fields.size() + per_row - 1) / per_row);
   const double columns = 2.0 * static_cast<double>(std::clamp<size_t>(fields.size(), 1, per_row));
