@@ -6,6 +6,7 @@ add_library(pipe_qlearn_lib STATIC
   src/q_learning.cpp
   src/value_iteration.cpp
   src/hoi_extraction.cpp
+  src/hoi_diagram.cpp
   src/learner_outputs.cpp
   src/stages/build_problem_stage.cpp
   src/stages/q_learning_stage.cpp

@@ -1,5 +1,6 @@
 // The qlearn stages run as the engine runs them, from scripted force segments and lid states.
 #include <pipe/error.h>
+#include <pipe/io.h>
 #include <pipe/testing.h>
 #include <pipe/vocab/decision_problem.h>
 #include <pipe/vocab/hoi.h>
@@ -76,7 +77,19 @@ TEST(QLearnStages, FromSegmentsToHoiSequences) {
 
   HoiUnitsStage hoi;
   for (const auto& table : {q, optimal}) {
-    const auto r = testing::run_stage(hoi, {{"problem", {problem}}, {"q_table", {table}}});
+    const pipe_test::TempDir artifacts;
+    const auto r = testing::run_stage(hoi, {{"problem", {problem}}, {"q_table", {table}}}, nlohmann::json::object(), 0,
+                                      artifacts.path());
+    // The state diagram: each visited state a circle (the goal yellow), each distinct unit an
+    // arrow labelled with its force type and count, on labelled axes.
+    const std::string svg = io::read_file(artifacts / "hoi_units.svg");
+    for (const char* part : {">s0</text>", ">s1</text>", ">s21</text>", ">F2 ×2</text>", ">F3 ×2</text>",
+                             "fill=\"#fde725\" stroke=\"#333\"/><text x=\"", "class=\"axis-label\" data-axis=\"x\"",
+                             "class=\"axis-label\" data-axis=\"y\""})
+      EXPECT_NE(svg.find(part), std::string::npos) << part << "\n" << svg;
+    size_t arrows = 0;
+    for (size_t at = svg.find("marker-end"); at != std::string::npos; at = svg.find("marker-end", at + 1)) ++arrows;
+    EXPECT_EQ(arrows, 2u) << "s0-f2-s1 and s1-f3-s21, each in both successful demonstrations";
     const auto h = r.get<HoiSequences>("hoi");
     ASSERT_EQ(h->sequences.size(), 2u);  // the two successful demonstrations
     // demo0: states 0 (0, 0), 1 (0, 2 rad: a quarter-turn bin), 21 (3 cm up: the goal); the twist

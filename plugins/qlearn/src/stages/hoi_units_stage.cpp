@@ -1,5 +1,6 @@
 #include "hoi_units_stage.h"
 
+#include "hoi_diagram.h"
 #include "hoi_extraction.h"
 
 namespace pipeline::qlearn {
@@ -13,6 +14,8 @@ void HoiUnitsStage::run(Context& ctx) const {
   size_t units = 0;
   for (const auto& s : result.sequences.sequences) units += s.size();
   ctx.log().info("{} hoi sequences, {} units", result.sequences.sequences.size(), units);
+  const DecisionProblem& p = *ctx.get(problem);
+  write_hoi_diagram(ctx.artifacts() / "hoi_units.svg", result.sequences, [&](int s) { return p.is_goal(s); });
   ctx.set(hoi, std::move(result.sequences));
 }
 

@@ -28,7 +28,7 @@ struct PIPE_VOCAB_API HoiSequences : Value {
   std::vector<std::string> demo_ids;
   std::vector<std::vector<HoiUnit>> sequences;  // one per demonstration
   Eigen::MatrixXd force_means;                  // N x vertices: F_k of each force type
-  Eigen::MatrixX2d state_values;                // per state index, its (d, theta) in [0, 1]
+  Eigen::MatrixX2d state_values;                // per state index, its (d, theta): metres and radians from the start
 };
 
 }  // namespace v0
