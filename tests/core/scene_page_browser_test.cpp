@@ -2,7 +2,7 @@
 // at the time its address asks for (#t=...), a screenshot at another time differs, and the
 // console stays silent (the page's policy turns any outside load into a console message).
 // Skips only when Chromium is not installed (scripts/setup.sh installs it).
-#include "chromium.h"
+#include "browser_check.h"
 #include "test_env.h"
 
 #include <pipe/io.h>
@@ -65,14 +65,8 @@ TEST(ScenePageInBrowser, ReplaysTheSceneAtTheTimeItsAddressAsks) {
   std::vector<std::string> shots;
   for (const char* time : {"0", "2.5"}) {
     const fs::path png = dir / (std::string("t") + time + ".png");
-    const auto shot = pipe_test::chromium(dir.path(), {"--window-size=1000,800", "--virtual-time-budget=5000",
-                                                       "--screenshot=" + png.string(), url + "#t=" + time});
-    ASSERT_TRUE(fs::exists(png)) << shot.output;
-    shots.push_back(io::read_file(png));
-    EXPECT_EQ(pipe_test::png_size(shots.back()), std::make_pair(1000u, 800u));
+    shots.push_back(pipe_test::replay_screenshot(dir.path(), page, time, png));
     EXPECT_GT(shots.back().size(), 15000u) << png << " looks blank";
-    const auto console = pipe_test::console_lines(shot.output);
-    EXPECT_TRUE(console.empty()) << ::testing::PrintToString(console);
   }
   EXPECT_TRUE(shots[0] != shots[1]) << "the scene at 0 s and at 2.5 s look the same";
   EXPECT_TRUE(pipe_test::console_lines(dom.output).empty()) << ::testing::PrintToString(pipe_test::console_lines(dom.output));

@@ -5,7 +5,7 @@
 #include <pipe/io.h>
 
 #include <gtest/gtest.h>
-#include <chromium.h>
+#include <browser_check.h>
 #include <test_env.h>
 
 namespace fs = std::filesystem;
@@ -34,18 +34,10 @@ TEST(Viewer, ADemonstrationAndARobotTrialReplayFromDisk) {
   const std::vector<std::tuple<std::string, std::string, std::string>> pages = {
       {"artifacts/demo_viewer/viewer.html", "0.5", "6"}, {"artifacts/trial_viewer/trial_viewer.html", "3", "40"}};
   for (const auto& [page, early, late] : pages) {
-    const std::string url = "file://" + fs::absolute(dir / "run" / page).string();
     std::vector<std::string> shots;
-    for (const std::string& time : {early, late}) {
-      const fs::path png = dir / (fs::path(page).stem().string() + "-" + time + ".png");
-      const auto shot = pipe_test::chromium(dir.path(), {"--window-size=1000,800", "--virtual-time-budget=5000",
-                                                         "--screenshot=" + png.string(), url + "#t=" + time});
-      ASSERT_TRUE(fs::exists(png)) << shot.output;
-      shots.push_back(pipeline::io::read_file(png));
-      EXPECT_EQ(pipe_test::png_size(shots.back()), std::make_pair(1000u, 800u));
-      const auto console = pipe_test::console_lines(shot.output);
-      EXPECT_TRUE(console.empty()) << page << " at " << time << " s: " << ::testing::PrintToString(console);
-    }
+    for (const std::string& time : {early, late})
+      shots.push_back(pipe_test::replay_screenshot(dir.path(), dir / "run" / page, time,
+                                                   dir / (fs::path(page).stem().string() + "-" + time + ".png")));
     EXPECT_TRUE(shots[0] != shots[1]) << page << " looks the same at " << early << " and " << late << " s";
   }
 }

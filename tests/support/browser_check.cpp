@@ -123,6 +123,20 @@ void expect_legible(const PageCheck& check) {
   EXPECT_TRUE(check.console.empty()) << ::testing::PrintToString(check.console);
 }
 
+std::string replay_screenshot(const fs::path& scratch, const fs::path& page, const std::string& time, const fs::path& png) {
+  const auto shot = chromium(scratch, {"--window-size=1000,800", "--virtual-time-budget=5000", "--screenshot=" + png.string(),
+                                       "file://" + fs::absolute(page).string() + "#t=" + time});
+  if (!fs::exists(png)) {
+    ADD_FAILURE() << page << " at " << time << " s: no screenshot\n" << shot.output;
+    return "";
+  }
+  const std::string bytes = pipeline::io::read_file(png);
+  EXPECT_EQ(png_size(bytes), std::make_pair(1000u, 800u)) << png;
+  const auto console = console_lines(shot.output);
+  EXPECT_TRUE(console.empty()) << page << " at " << time << " s: " << ::testing::PrintToString(console);
+  return bytes;
+}
+
 fs::path screenshot_dir() {
   const fs::path dir = fs::current_path() / "test-output";
   fs::create_directories(dir);

@@ -40,6 +40,11 @@ void expect_screenshot(const std::filesystem::path& png);
 // or console message.
 void expect_legible(const PageCheck& check);
 
+// A 1000 x 800 screenshot of a replay page (pipe/scene_page.h) opened at `#t=<time>` into `png`,
+// expecting that size and a silent console; the PNG's bytes (empty when none was written).
+std::string replay_screenshot(const std::filesystem::path& scratch, const std::filesystem::path& page, const std::string& time,
+                              const std::filesystem::path& png);
+
 // Where screenshots stay after a test, for a person to look at.
 std::filesystem::path screenshot_dir();
 

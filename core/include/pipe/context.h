@@ -78,8 +78,9 @@ class PIPE_API Context {
   virtual const std::filesystem::path& artifacts() = 0;
   // Where the stage puts what a reader of the run comes for (a paper's table, its headline
   // figure): the folder `results` of artifacts(), which the report shows first, under Results.
+  static constexpr const char* kResultsFolder = "results";
   std::filesystem::path results() {
-    std::filesystem::path dir = artifacts() / "results";
+    std::filesystem::path dir = artifacts() / kResultsFolder;
     std::filesystem::create_directories(dir);
     return dir;
   }

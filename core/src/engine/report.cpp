@@ -4,6 +4,7 @@
 #include "report_graph.h"
 #include "report_html.h"
 
+#include <pipe/context.h>
 #include <pipe/error.h>
 #include <pipe/io.h>
 
@@ -165,8 +166,10 @@ struct StageArtifacts {
 struct FilesHtml {
   std::string images, tables, others;
 };
-FilesHtml files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
-                     const std::vector<fs::path>& links);
+struct Listing {
+  std::vector<fs::path> files, links;
+};
+FilesHtml files_html(const fs::path& dir, const std::string& stage_id, Listing listing);
 
 // Only files that lie in the directory the engine made for the stage are read: a symbolic link
 // (which could name any file on the machine) is listed, never followed.
@@ -177,33 +180,30 @@ StageArtifacts artifacts_html(const fs::path& run_dir, const std::string& stage_
   } catch (const Error&) {
     return {};
   }
-  std::error_code ec;
-  std::vector<fs::path> files, links;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    std::error_code e;
-    if (it->is_symlink(e)) links.push_back(it->path());
-    else if (it->is_regular_file(e)) files.push_back(it->path());
-  }
-  std::sort(files.begin(), files.end());
-  std::sort(links.begin(), links.end());
   const auto is_result = [&](const fs::path& f) {
     const fs::path rel = f.lexically_relative(dir);
-    return std::distance(rel.begin(), rel.end()) > 1 && *rel.begin() == "results";
+    return std::distance(rel.begin(), rel.end()) > 1 && *rel.begin() == Context::kResultsFolder;
   };
-  std::vector<fs::path> result_files, other_files, result_links, other_links;
-  for (const fs::path& f : files) (is_result(f) ? result_files : other_files).push_back(f);
-  for (const fs::path& f : links) (is_result(f) ? result_links : other_links).push_back(f);
-  const FilesHtml results = files_html(dir, stage_id, result_files, result_links);
-  const FilesHtml rest = files_html(dir, stage_id, other_files, other_links);
-  std::string details = rest.images + rest.tables;
-  if (!rest.others.empty()) details += "<p>Other files:</p>\n<ul>\n" + rest.others + "</ul>\n";
-  std::string figures = results.images;
-  if (!results.others.empty()) figures += "<ul>\n" + results.others + "</ul>\n";
-  return {results.tables, figures, details};
+  Listing results, rest;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    std::error_code e;
+    Listing& into = is_result(it->path()) ? results : rest;
+    if (it->is_symlink(e)) into.links.push_back(it->path());
+    else if (it->is_regular_file(e)) into.files.push_back(it->path());
+  }
+  const FilesHtml shown = files_html(dir, stage_id, results), details = files_html(dir, stage_id, rest);
+  std::string figures = shown.images;
+  if (!shown.others.empty()) figures += "<ul>\n" + shown.others + "</ul>\n";
+  std::string rest_html = details.images + details.tables;
+  if (!details.others.empty()) rest_html += "<p>Other files:</p>\n<ul>\n" + details.others + "</ul>\n";
+  return {shown.tables, figures, rest_html};
 }
 
-FilesHtml files_html(const fs::path& dir, const std::string& stage_id, const std::vector<fs::path>& files,
-                     const std::vector<fs::path>& links) {
+FilesHtml files_html(const fs::path& dir, const std::string& stage_id, Listing listing) {
+  std::sort(listing.files.begin(), listing.files.end());
+  std::sort(listing.links.begin(), listing.links.end());
+  const std::vector<fs::path>&files = listing.files, &links = listing.links;
   std::error_code ec;
   std::string images, tables, others;
   for (const fs::path& link : links) {

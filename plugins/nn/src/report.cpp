@@ -34,13 +34,10 @@ void write_loss_plot(const std::filesystem::path& svg, const LossCurve& curve, c
   for (size_t i = 0; i < validation.size(); ++i) validation[i] = log10_or_nan(curve.validation[i]);
   std::vector<plot::Series> series{{"train", epoch, train, "#1f77b4"}, {"validation", epoch, validation, "#d62728"}};
   const double kept = static_cast<double>(curve.best_epoch + 1);
-  const auto finite_range = [&](const std::vector<double>& v, double& lo, double& hi) {
-    for (double x : v)
-      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
-  };
   double lo = INFINITY, hi = -INFINITY;
-  finite_range(train, lo, hi);
-  finite_range(validation, lo, hi);
+  for (const auto* losses : {&train, &validation})
+    for (double x : *losses)
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
   if (std::isfinite(lo)) series.push_back({fmt::format("kept: epoch {}", curve.best_epoch + 1), {kept, kept}, {lo, hi}, "#555555", 1.0});
   plot::line_chart(svg, title, "epoch", "loss (log10)", series);
 }
