@@ -85,21 +85,23 @@ stages:
   # --- The robot: plan each next action and execute it in the simulated bottle world (section V) --
   robot: {use: baxter.primitives, with: {robot_file: ../data/robots/baxter.yaml}}
   world: {use: baxter.world}
-  td_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/1, trials: 20}}
-  td_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/2, trials: 20}}
-  td_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/3, trials: 20}}
-  td_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/4, trials: 20}}
-  td_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/5, trials: 20}}
-  bu_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/1, trials: 20}}
-  bu_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/2, trials: 20}}
-  bu_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/3, trials: 20}}
-  bu_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/4, trials: 20}}
-  bu_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/5, trials: 20}}
-  both_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/1, trials: 20}}
-  both_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/2, trials: 20}}
-  both_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/3, trials: 20}}
-  both_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/4, trials: 20}}
-  both_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/5, trials: 20}}
+  # The real executions' wrist per bottle and action, drawn behind each trial's (AAAI'19 Fig. 9).
+  recorded: {use: baxter.recorded_wrench, in: {robot: robot.robot}, with: {days: [$data/openbottle/robot, $data/openbottle/robot_feb17]}}
+  td_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/1, trials: 20}}
+  td_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/2, trials: 20}}
+  td_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/3, trials: 20}}
+  td_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/4, trials: 20}}
+  td_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/5, trials: 20}}
+  bu_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/1, trials: 20}}
+  bu_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/2, trials: 20}}
+  bu_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/3, trials: 20}}
+  bu_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/4, trials: 20}}
+  bu_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/5, trials: 20}}
+  both_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/1, trials: 20}}
+  both_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/2, trials: 20}}
+  both_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/3, trials: 20}}
+  both_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/4, trials: 20}}
+  both_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/5, trials: 20}}
   tables:
     use: baxter.evaluate
     in:

@@ -11,6 +11,8 @@ add_library(pipe_baxter_lib STATIC
   src/gripper_reading.cpp
   src/action_runner.cpp
   src/recordings.cpp
+  src/recorded_wrench.cpp
+  src/wrench_figure.cpp
   src/mirror_planner.cpp
   src/compat_planner.cpp
   src/episodes.cpp
@@ -30,7 +32,8 @@ set(BAXTER_STAGES
   stages/trajectory_baseline_stage.cpp
   stages/execute_stage.cpp
   stages/evaluate_stage.cpp
-  stages/trial_viewer_stage.cpp)
+  stages/trial_viewer_stage.cpp
+  stages/recorded_wrench_stage.cpp)
 pipe_add_plugin(baxter SOURCES stages/plugin.cpp ${BAXTER_STAGES} LIBRARIES pipe_baxter_lib)
 
 if(PIPE_BUILD_TESTS)

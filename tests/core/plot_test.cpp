@@ -41,5 +41,21 @@ TEST(Plot, VertexFieldsRefuseFieldsThatDoNotFitTheVertices) {
   EXPECT_FALSE(std::filesystem::exists(file)) << "nothing is written for a refused field";
 }
 
+TEST(Plot, BandsAreDrawnBehindTheCurvesOnePiecePerSegment) {
+  plot::Series curve{"measured", {0, 1, 2, 3, 4}, {0.5, 0.6, 5, 0.4, 0.3}, ""};
+  plot::Series range{"recorded range", {0, 1, NAN, 3, 4}, {0, 0, NAN, 0, 0}, ""};
+  range.style = plot::Series::Style::band;
+  range.upper = {1, 1, NAN, 1, 9};
+  const auto file = std::filesystem::temp_directory_path() / "pipe_plot_band.svg";
+  plot::line_chart(file, "bands", "time (s)", "force (N)", {curve, range});
+  const std::string svg = io::read_file(file);
+  EXPECT_EQ(count(svg, "class=\"band\""), 2u) << "the non-finite point splits the band in two";
+  EXPECT_LT(svg.find("class=\"band\""), svg.find("<polyline")) << "bands lie behind the curves";
+  EXPECT_NE(svg.find(">9</text>"), std::string::npos) << "the y axis reaches the band's upper edge";
+  range.upper.pop_back();
+  EXPECT_THROW(plot::line_chart(file, "bands", "time (s)", "force (N)", {curve, range}), Error);
+  std::filesystem::remove(file);
+}
+
 }  // namespace
 }  // namespace pipeline

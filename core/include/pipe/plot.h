@@ -19,11 +19,15 @@ struct Series {
   std::string colour;  // empty: the next colour of the palette
   double width = 1.5;
   // How the points are joined: a polyline; steps (a value holds until the next point, for
-  // categories such as a force type over time); or markers alone (no order between points).
-  enum class Style { line, steps, markers } style = Style::line;
+  // categories such as a force type over time); markers alone (no order between points); or a
+  // band, the region between `y` (its lower edge) and `upper`, filled faint and drawn behind
+  // every other series (a range a measured curve should lie in). A non-finite point breaks a
+  // band into pieces, so one series can hold a band per segment.
+  enum class Style { line, steps, markers, band } style = Style::line;
   // A noisy series (a reward per episode, say) is drawn faint, with its running mean over this
   // many points on top (centred; 0 or 1: the series alone).
   size_t running_mean = 0;
+  std::vector<double> upper = {};  // a band's upper edge, one value per x
 };
 
 // One chart with axes, five ticks per axis, one series each and a legend. Non-finite points are

@@ -98,12 +98,17 @@ void line_chart(const std::filesystem::path& file, const std::string& title, con
   const double W = std::max(640.0, left + legend + 14.0 * static_cast<double>(x_ticks.size()));
   const double plot_right = W - legend;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-  for (const Series& s : series)
+  for (const Series& s : series) {
+    const bool band = s.style == Series::Style::band;
+    if (band && (s.y.size() != s.x.size() || s.upper.size() != s.x.size()))
+      throw Error(fmt::format("plot '{}': band '{}' has {} x, {} lower and {} upper values; they must be as many", title,
+                              s.name, s.x.size(), s.y.size(), s.upper.size()));
     for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
-      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
+      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!band || std::isfinite(s.upper[i]))) {
         x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
-        y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+        y0 = std::min(y0, s.y[i]), y1 = std::max(y1, band ? s.upper[i] : s.y[i]);
       }
+  }
   if (!std::isfinite(x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   if (!x_ticks.empty()) x0 = std::min(x0, 0.0), x1 = std::max(x1, static_cast<double>(x_ticks.size() - 1));
   if (x1 == x0) x1 = x0 + 1;
@@ -158,13 +163,36 @@ void line_chart(const std::filesystem::path& file, const std::string& title, con
     return fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" points=\"{}\"{}/>\n", colour, width,
                        points, extra);
   };
+  // Bands first, so that the curves they frame are drawn over them.
+  const auto band = [&](const Series& s, const std::string& colour) {
+    std::string svg_band, lower, upper;
+    const auto close = [&] {
+      if (!lower.empty())
+        svg_band += fmt::format("<polygon class=\"band\" fill=\"{}\" fill-opacity=\"0.25\" stroke=\"none\" points=\"{}{}\"/>\n",
+                                colour, lower, upper);
+      lower.clear(), upper.clear();
+    };
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.upper[i])) {
+        close();
+        continue;
+      }
+      lower += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
+      upper.insert(0, fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.upper[i])));
+    }
+    close();
+    return svg_band;
+  };
+  for (size_t k = 0; k < series.size(); ++k)
+    if (series[k].style == Series::Style::band)
+      svg += band(series[k], series[k].colour.empty() ? palette(k) : series[k].colour);
   for (size_t k = 0; k < series.size(); ++k) {
     const Series& s = series[k];
     const std::string& colour = s.colour.empty() ? palette(k) : s.colour;
-    if (s.running_mean > 1) {
+    if (s.style != Series::Style::band && s.running_mean > 1) {
       svg += draw(s.x, s.y, s.style, colour, s.width, " opacity=\"0.3\"");
       svg += draw(s.x, running_mean(s.y, s.running_mean), Series::Style::line, colour, s.width + 0.5, "");
-    } else {
+    } else if (s.style != Series::Style::band) {
       svg += draw(s.x, s.y, s.style, colour, s.width, "");
     }
     if (series.size() > 1)

@@ -140,6 +140,7 @@ TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
       }
     }
     r.opens_nominally = nominal.task_complete();
+    pool_into(out.action_stats, per_action_stats({sim.log()}));
     if (i == 0) {
       out.first_log = sim.log();
       if (const auto* world = dynamic_cast<const SimulatedBottle*>(&sim)) out.first_states = world->states();

@@ -5,6 +5,7 @@
 
 #include "bottle_sim.h"
 #include "compat_planner.h"
+#include "recorded_wrench.h"
 
 #include <pipe/vocab/bottle_world.h>
 #include <pipe/vocab/executor.h>
@@ -40,6 +41,7 @@ struct TrialSetup {
 struct TrialRun {
   TrialRecords records;
   std::vector<SensorSample> first_log;
+  std::map<std::string, ChannelStats> action_stats;  // every trial's samples, pooled per action
   // The first trial's arm, fingers and lid per log sample, when it ran in the simulated world.
   std::vector<WorldState> first_states;
   std::vector<std::vector<std::string>> learnt;  // sequences fed to the grammar (online)

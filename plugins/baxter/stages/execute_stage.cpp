@@ -1,10 +1,17 @@
 #include "stages.h"
 
 #include "trial_runner.h"
+#include "wrench_figure.h"
 
+#include <pipe/io.h>
 #include <pipe/vocab/executor.h>
 #include <pipe/vocab/grammar_update.h>
 #include <pipe/vocab/planning.h>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <set>
 
 namespace pipeline::baxter {
 
@@ -33,7 +40,9 @@ struct ExecuteStage : Stage {
               "from the haptic term), combined (argmin of w_td E_top-down + w_bu E_bottom-up, eq. 2-5) or online "
               "(combined, updating the grammar with every successful sequence, thesis 6.2). Each trial draws its "
               "physical parameters from the world's noise; each is re-run under nominal physics to tell execution "
-              "failures from action failures.") {}
+              "failures from action failures. Draws the first trial's wrist force/torque and gripper reading "
+              "(wrench_<channel>.svg), with the real executions' envelope of the bottle behind each action when "
+              "'recorded' is given, and tabulates all trials' per-action means against it (wrench_envelope.md).") {}
   Input<RobotPrimitives> robot = input<RobotPrimitives>("robot", "Arm and primitive dictionary.");
   Input<BottleWorld> world = input<BottleWorld>("world", "Bottles and physics.");
   Input<RobotPlan> plan = optional_input<RobotPlan>("plan", "For method 'plan'.");
@@ -43,6 +52,8 @@ struct ExecuteStage : Stage {
   Input<GrammarUpdate> grammar_update = optional_input<GrammarUpdate>("grammar_update", "For method 'online'.");
   Input<ExecutionBackend> backend = optional_input<ExecutionBackend>(
       "backend", "Runs the trials (e.g. a real Baxter); absent: the simulated bottle world. The nominal re-run is simulated.");
+  Input<Table> recorded = optional_input<Table>(
+      "recorded", "baxter.recorded_wrench's statistics of the real executions, drawn behind the trials' (bottles that name a recording).");
   Output<TrialRecords> trials = output<TrialRecords>("trials", "One record per trial.");
   Output<Table> log = output<Table>(
       "log", "The first trial's sensor log in the recordings' layout; in the simulated world also, per sample, the "
@@ -59,6 +70,26 @@ struct ExecuteStage : Stage {
   Param<bool> sample_after_approach = param("sample_after_approach", true, "Sample the action after approach from the grammar.");
   Param<std::vector<std::string>> actions =
       param("actions", std::vector<std::string>{}, "For method 'plan' without a 'plan' input: the actions or primitives to run.");
+
+  void write_wrench(Context& ctx, const BottleWorld& w, const TrialSetup& s, const TrialRun& run) const {
+    ActionEnvelopes envelopes;
+    std::string source;
+    const std::string& recording = w.bottle(s.bottle).recording;
+    if (ctx.has(recorded) && !recording.empty()) {
+      const auto actions = recorded_actions_from(*ctx.get(recorded));
+      envelopes = envelopes_of(actions, recording);
+      std::set<std::string> days;
+      for (const auto& a : actions)
+        if (a.recording == recording) days.insert(a.day);
+      source = fmt::format("{} of {}", recording, fmt::join(days, " and "));
+      if (envelopes.empty()) ctx.log().warn("input 'recorded' has no recording of {} ({})", recording, s.bottle);
+    }
+    const std::string what = fmt::format("trial 1 of {} on {}", s.label, s.bottle);
+    write_wrench_figures(ctx.artifacts(), what, run.first_log, envelopes, recording + " recorded, mean ± sd");
+    if (!envelopes.empty())
+      io::write_file_atomic(ctx.artifacts() / "wrench_envelope.md",
+                            envelope_table(run.action_stats, run.records.trials.size(), envelopes, source));
+  }
 
   void run(Context& ctx) const override {
     auto r = ctx.get(robot);
@@ -101,6 +132,7 @@ struct ExecuteStage : Stage {
     size_t opened = 0;
     for (const auto& rec : run.records.trials) opened += rec.opened;
     ctx.log().info("{} on {}: {} of {} trials opened the bottle", s.label, s.bottle, opened, run.records.trials.size());
+    write_wrench(ctx, *w, s, run);
     Table log_table;
     std::vector<double> time, grip;
     std::vector<std::vector<double>> wrench(6);

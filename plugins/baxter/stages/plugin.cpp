@@ -11,4 +11,5 @@ PIPE_PLUGIN("baxter", "0.1.0", [](pipeline::Registry& r) {
   pipeline::baxter::register_execute_stage(r);
   pipeline::baxter::register_evaluate_stage(r);
   pipeline::baxter::register_trial_viewer_stage(r);
+  pipeline::baxter::register_recorded_wrench_stage(r);
 })

@@ -19,5 +19,6 @@ void register_trajectory_baseline_stage(Registry& r);
 void register_execute_stage(Registry& r);
 void register_evaluate_stage(Registry& r);
 void register_trial_viewer_stage(Registry& r);
+void register_recorded_wrench_stage(Registry& r);
 
 }  // namespace pipeline::baxter

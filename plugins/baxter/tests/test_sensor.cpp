@@ -1,7 +1,7 @@
 // The simulated wrist sensor and gripper reading against the real Baxter recordings.
 #include "action_runner.h"
 #include "bottle_sim.h"
-#include "recordings.h"
+#include "recorded_wrench.h"
 #include "world_fixture.h"
 
 #include <pipe/error.h>
@@ -15,11 +15,11 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <tuple>
 
 namespace pipeline::baxter {
 namespace {
 
-const char* kChannels[7] = {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz", "gripper"};
 
 TEST(BaxterSensor, PerActionStatisticsMatchTheRecordings) {
   const RobotPrimitives& robot = test_robot();
@@ -60,11 +60,11 @@ TEST(BaxterSensor, PerActionStatisticsMatchTheRecordings) {
         const double floor = c == 6 ? 8.0 : (c < 3 ? 0.6 : 0.2);
         const double k = informative ? 1.0 : 2.5;
         EXPECT_LE(std::abs(ss.mean[c] - rs.mean[c]), k * rs.stddev[c] + floor)
-            << recording << " " << action << " " << kChannels[c] << ": simulated " << ss.mean[c] << " +- " << ss.stddev[c]
+            << recording << " " << action << " " << kSensorChannels[c] << ": simulated " << ss.mean[c] << " +- " << ss.stddev[c]
             << ", real " << rs.mean[c] << " +- " << rs.stddev[c];
         if (c != 6 && rs.stddev[c] > floor) {  // the gripper's spread comes from its switching times
-          EXPECT_LE(ss.stddev[c], 3 * rs.stddev[c] + floor) << recording << " " << action << " " << kChannels[c];
-          EXPECT_GE(ss.stddev[c], rs.stddev[c] / 3 - floor) << recording << " " << action << " " << kChannels[c];
+          EXPECT_LE(ss.stddev[c], 3 * rs.stddev[c] + floor) << recording << " " << action << " " << kSensorChannels[c];
+          EXPECT_GE(ss.stddev[c], rs.stddev[c] / 3 - floor) << recording << " " << action << " " << kSensorChannels[c];
         }
         ++compared;
       }
@@ -118,20 +118,6 @@ size_t trailing_run(const std::vector<SensorSample>& log) {
   return n;
 }
 
-// The robot/ bottle whose closed reading is nearest: robot_feb17/ does not name its bottle.
-std::string bottle_by_reading(const std::map<std::string, std::vector<double>>& readings, double reading) {
-  std::string best;
-  double distance = 1e9;
-  for (const auto& [recording, values] : readings) {
-    std::vector<double> v = values;
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    const double d = std::abs(v[v.size() / 2] - reading);
-    if (d < distance) distance = d, best = recording;
-  }
-  EXPECT_LT(distance, 4.0) << "no recorded bottle closes the gripper at " << reading;
-  return best;
-}
-
 const std::vector<Execution>& both_days() {
   static const std::vector<Execution> all = [] {
     const RobotPrimitives& robot = test_robot();
@@ -153,7 +139,7 @@ const std::vector<Execution>& both_days() {
         if (day == "robot") {
           readings[recording].push_back(closed_gripper_reading(log, robot.gripper.reading_open));
         } else {
-          recording = bottle_by_reading(readings, closed_gripper_reading(log, robot.gripper.reading_open));
+          recording = recording_by_closed_reading(readings, closed_gripper_reading(log, robot.gripper.reading_open));
         }
         const bool success = name.find("fail") == std::string::npos;
         EXPECT_TRUE(success == (name.find("success") != std::string::npos)) << name << " says neither success nor fail";
@@ -211,6 +197,94 @@ TEST(BaxterSensor, ReadsBothDaysWithoutSkippingAFile) {
     FAIL() << "a file that is not a recording was skipped";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("02sucess.csv.bak"), std::string::npos) << e.what();
+  }
+}
+
+// baxter.recorded_wrench's statistics are the envelope test's: the same executions, bottles and pooling.
+TEST(BaxterSensor, RecordedActionsAreEachBottlesAndDaysExecutionsPooledPerAction) {
+  const auto recorded = read_recorded_actions({pipe_test::openbottle_dir() / "robot", pipe_test::openbottle_dir() / "robot_feb17"},
+                                              test_robot().gripper.reading_open);
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::vector<SensorSample>>> expected;
+  for (const auto& e : both_days()) {
+    const auto sequence = action_sequence(e.real);
+    for (const auto& action : std::set<std::string>(sequence.begin(), sequence.end()))
+      expected[{e.recording, e.day, action}].push_back(e.real);
+  }
+  ASSERT_EQ(recorded.size(), expected.size());
+  std::set<std::string> february;
+  for (const auto& a : recorded) {
+    const auto& logs = expected.at({a.recording, a.day, a.action});
+    EXPECT_EQ(a.executions, logs.size()) << a.recording << " " << a.day << " " << a.action;
+    const ChannelStats want = per_action_stats(logs).at(a.action);
+    EXPECT_EQ(a.stats.samples, want.samples);
+    EXPECT_LT((a.stats.mean - want.mean).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((a.stats.stddev - want.stddev).cwiseAbs().maxCoeff(), 1e-9);
+    if (a.day == "robot_feb17") february.insert(a.recording);
+  }
+  EXPECT_EQ(february, (std::set<std::string>{"bottle64", "bottle69"})) << "February's bottles by their closed readings";
+
+  // The table round trip, and the envelope: the union of the days' mean +- sd.
+  const auto back = recorded_actions_from(recorded_actions_table(recorded));
+  ASSERT_EQ(back.size(), recorded.size());
+  EXPECT_EQ(back[3].action, recorded[3].action);
+  EXPECT_EQ(back[3].stats.stddev, recorded[3].stats.stddev);
+  const auto envelopes = envelopes_of(recorded, "bottle64");
+  double low = 1e9, high = -1e9;
+  for (const auto& a : recorded)
+    if (a.recording == "bottle64" && a.action == "twist") {
+      low = std::min(low, a.stats.mean[5] - a.stats.stddev[5]);
+      high = std::max(high, a.stats.mean[5] + a.stats.stddev[5]);
+    }
+  EXPECT_EQ(envelopes.at("twist")[5].low, low);
+  EXPECT_EQ(envelopes.at("twist")[5].high, high);
+  EXPECT_FALSE(envelopes.count("pinch") && envelopes_of(recorded, "bottle69").count("pinch"));
+
+  Table missing = recorded_actions_table(recorded);
+  missing.names[5] = "Fx_average";
+  try {
+    recorded_actions_from(missing);
+    FAIL() << "a missing column was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Fx_mean"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BaxterSensor, PoolingPerActionStatisticsEqualsComputingThemOnAllSamples) {
+  const auto& all = both_days();
+  std::map<std::string, ChannelStats> pooled;
+  std::vector<std::vector<SensorSample>> logs;
+  for (size_t i = 0; i < 5; ++i) {
+    pool_into(pooled, per_action_stats({all[i].real}));
+    logs.push_back(all[i].real);
+  }
+  const auto direct = per_action_stats(logs);
+  ASSERT_EQ(pooled.size(), direct.size());
+  for (const auto& [action, st] : direct) {
+    EXPECT_EQ(pooled[action].samples, st.samples) << action;
+    EXPECT_LT((pooled[action].mean - st.mean).cwiseAbs().maxCoeff(), 1e-9) << action;
+    EXPECT_LT((pooled[action].stddev - st.stddev).cwiseAbs().maxCoeff(), 1e-9) << action;
+  }
+}
+
+// A file that names no bottle takes the nearest closed reading's, or says that none is near.
+TEST(BaxterSensor, AFileThatNamesNoBottleTakesTheNearestClosedReadingsOrIsRefused) {
+  pipe_test::TempDir dir;
+  const auto write = [&](const std::string& name, int closed) {
+    std::ofstream out(dir / name);
+    for (int i = 0; i < 20; ++i) out << "0," << i * 10000000 << ",1,2,3,4,5,6," << (i < 5 ? 12 : closed) << ",grasp_right\n";
+  };
+  write("bottle01_1_success.csv", 100);
+  write("05success.csv", 102);
+  auto actions = read_recorded_actions({dir.path()}, 12);
+  ASSERT_EQ(actions.size(), 1u);
+  EXPECT_EQ(actions[0].recording, "bottle01");
+  EXPECT_EQ(actions[0].executions, 2u);
+  write("06success.csv", 140);
+  try {
+    read_recorded_actions({dir.path()}, 12);
+    FAIL() << "a file far from every named bottle got one";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("06success.csv"), std::string::npos) << e.what();
   }
 }
 
@@ -354,7 +428,7 @@ TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
       // halves (interquartile ranges) of the two overlapping.
       const bool sd_out = smed < rmin - resolution || smed > rmax + resolution || s75 < r25 - resolution ||
                           s25 > r75 + resolution;
-      const std::string name = fmt::format("{} {} {}", key.first, key.second, kChannels[c]);
+      const std::string name = fmt::format("{} {} {}", key.first, key.second, kSensorChannels[c]);
       std::cout << fmt::format(
           "{:<30}|{} {:>6.2f} {:>5.2f} | trial sd real {:>5.2f} [{:>5.2f} {:>5.2f}] iqr [{:>5.2f} {:>5.2f}] sim {:>5.2f} "
           "iqr [{:>5.2f} {:>5.2f}] {}{}\n",

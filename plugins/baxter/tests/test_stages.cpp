@@ -5,10 +5,12 @@
 #include "trial_scene.h"
 
 #include <pipe/io.h>
+#include <pipe/plot.h>
 #include <pipe/testing.h>
 #include <pipe/vocab/hoi.h>
 #include <pipe/vocab/primitive_forces.h>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "test_env.h"
@@ -33,6 +35,7 @@ std::unique_ptr<Stage> make(const std::string& name) {
   register_execute_stage(r);
   register_evaluate_stage(r);
   register_trial_viewer_stage(r);
+  register_recorded_wrench_stage(r);
   for (auto& f : r.factories) {
     auto s = f();
     if (s->spec().name == name) return s;
@@ -79,6 +82,44 @@ TEST(BaxterStages, ScriptedTrialsEvaluatedIntoTables) {
   auto table1 = run_stage(*make("baxter.evaluate"), {{"trials", {mirrored}}, {"world", {world}}});
   EXPECT_NE(table1.get<Text>("report")->text.find("\n| M | "), std::string::npos);
   EXPECT_EQ(table1.get<Table>("table")->rows(), 1u);
+}
+
+// AAAI'19 Fig. 9: what the wrist read during a trial, with the real executions' envelope behind it.
+TEST(BaxterStages, ExecutionDrawsTheWristAgainstTheRecordedEnvelopeOfItsBottle) {
+  auto robot = run_stage(*make("baxter.primitives"), {}, {{"robot_file", robot_file()}}).get<RobotPrimitives>("robot");
+  auto world = run_stage(*make("baxter.world")).get<BottleWorld>("world");
+  auto recorded = run_stage(*make("baxter.recorded_wrench"), {{"robot", {robot}}},
+                            {{"days", {(pipe_test::openbottle_dir() / "robot").string(), (pipe_test::openbottle_dir() / "robot_feb17").string()}}})
+                      .get<Table>("stats");
+  testing::Inputs in{{"robot", {robot}}, {"world", {world}}, {"recorded", {recorded}}};
+  const std::vector<std::string> push_twist{"approach", "push", "twist", "neutral", "move", "push", "twist", "pull"};
+  pipe_test::TempDir bottle1, mirroring2;
+  run_stage(*make("baxter.execute"), in, {{"bottle", "compatibility/1"}, {"trials", 2}, {"actions", push_twist}}, 3, bottle1.path());
+  for (const char* channel : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz", "gripper"}) {
+    const std::string svg = io::read_file(bottle1 / fmt::format("wrench_{}.svg", channel));
+    EXPECT_NE(svg.find("class=\"band\""), std::string::npos) << channel << ": no envelope behind the trial";
+    EXPECT_NE(svg.find("push (recorded)"), std::string::npos) << channel;
+    EXPECT_NE(svg.find("bands: bottle64 recorded"), std::string::npos) << channel << ": the bands name their source";
+  }
+  // Bottle 1's two push-twist cycles: a band for each of its two pushes.
+  const std::string fz = io::read_file(bottle1 / "wrench_Fz.svg");
+  const size_t push_band = fz.find("class=\"band\" fill=\"" + plot::palette(1));
+  ASSERT_NE(push_band, std::string::npos);
+  EXPECT_NE(fz.find("class=\"band\" fill=\"" + plot::palette(1), push_band + 1), std::string::npos);
+  const std::string table = io::read_file(bottle1 / "wrench_envelope.md");
+  EXPECT_NE(table.find("all 2 trials"), std::string::npos) << table;
+  EXPECT_NE(table.find("bottle64 of robot and robot_feb17"), std::string::npos) << table;
+  EXPECT_NE(table.find("| twist |"), std::string::npos) << table;
+  EXPECT_NE(table.find("cells inside the envelope"), std::string::npos) << table;
+  EXPECT_EQ(table.find("| pinch |"), std::string::npos) << "an action the trials never ran has no row";
+
+  // A bottle no real execution used: the trial alone, and no table.
+  run_stage(*make("baxter.execute"), in, {{"bottle", "mirroring/2"}, {"trials", 1}, {"actions", push_twist}}, 3, mirroring2.path());
+  const std::string alone = io::read_file(mirroring2 / "wrench_Fz.svg");
+  EXPECT_EQ(alone.find("class=\"band\""), std::string::npos);
+  EXPECT_NE(alone.find("no recorded envelope"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(mirroring2 / "wrench_envelope.md"));
+  EXPECT_THROW(run_stage(*make("baxter.recorded_wrench"), {{"robot", {robot}}}), Error) << "'days' is required";
 }
 
 TEST(BaxterStages, FailureModesAreSetInYamlAndSwitchedOffTogether) {
