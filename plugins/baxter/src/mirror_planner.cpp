@@ -92,8 +92,8 @@ PrimitiveEffect primitive_effect(const Primitive& primitive) {
   return e;
 }
 
-bool causes_state_change(const PrimitiveEffect& e, double delta_distance, double delta_angle) {
-  if (delta_distance == 0 && delta_angle == 0) return true;
+bool causes_state_change(const PrimitiveEffect& e, double delta_distance, double delta_angle, bool seated) {
+  if (delta_distance == 0 && delta_angle == 0) return e.turn == 0 && (e.rise == 0 || (e.rise < 0 && seated));
   return e.turn * delta_angle > 0 || e.rise * delta_distance > 0;
 }
 
@@ -166,6 +166,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     const Eigen::VectorXd p =
         force_distribution(parse.force_means.row(k).transpose(), o.epsilon, fmt::format("input 'parse', F_{}", k));
     double delta_distance = 0, delta_angle = 0;
+    bool seated = false;
     const bool weigh_state = o.match_state_change || o.break_ties_by_state_change;
     if (weigh_state) {
       const auto& s = parse.state_values;
@@ -173,6 +174,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
         throw Error(fmt::format("input 'parse': hoi unit {} names a state outside the {} state values", i, s.rows()));
       delta_distance = s(unit.post_state, 0) - s(unit.pre_state, 0);
       delta_angle = s(unit.post_state, 1) - s(unit.pre_state, 1);
+      seated = s(unit.pre_state, 0) <= s.col(0).minCoeff();
     }
     const auto row = static_cast<Eigen::Index>(i);
     for (size_t m = 0; m < q.size(); ++m) r.kl(row, static_cast<Eigen::Index>(m)) = kl_divergence(p, q[m]);
@@ -181,16 +183,16 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     const double tolerance =
         o.break_ties_by_state_change ? kl_tie_tolerance(r.kl.row(row).transpose(), effects, o.tie_tolerance) : 0.0;
     // The candidates: every primitive within the tolerance of the least (the paper's rule), or
-    // every primitive (our filter); of these the least divergent that can cause the change.
+    // every primitive (our filter); of these the least divergent that agrees with the change.
     std::optional<size_t> best_admissible;
     for (size_t m = 0; m < q.size(); ++m) {
       const double d = r.kl(row, static_cast<Eigen::Index>(m));
       const bool candidate = o.match_state_change || d <= least_kl + tolerance;
-      const bool admissible = weigh_state && causes_state_change(effects[m], delta_distance, delta_angle);
+      const bool admissible = weigh_state && causes_state_change(effects[m], delta_distance, delta_angle, seated);
       if (candidate && admissible && (!best_admissible || d < r.kl(row, static_cast<Eigen::Index>(*best_admissible))))
         best_admissible = m;
     }
-    // A unit whose change no candidate can cause keeps the plain argmin of eq. 8.
+    // A unit with which no candidate agrees keeps the plain argmin of eq. 8.
     const size_t chosen = best_admissible.value_or(static_cast<size_t>(least));
     r.least.push_back(static_cast<size_t>(least));
     r.tie_tolerance.push_back(tolerance);
@@ -214,7 +216,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     step.force_type = k;
     step.kl = r.kl(row, static_cast<Eigen::Index>(chosen));
     const bool causes = weigh_state && (delta_distance != 0 || delta_angle != 0) &&
-                        causes_state_change(effects[chosen], delta_distance, delta_angle);
+                        causes_state_change(effects[chosen], delta_distance, delta_angle, seated);
     const int repeats = causes ? steps_for_change(effects[chosen], delta_distance, delta_angle) : 1;
     for (int n = 0; n < repeats; ++n) r.plan.steps.push_back(step);
   }

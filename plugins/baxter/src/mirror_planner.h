@@ -51,10 +51,12 @@ struct PrimitiveEffect {
 };
 PrimitiveEffect primitive_effect(const Primitive& primitive);
 
-// Whether a primitive can cause a unit's state change (Delta d, Delta theta of the state
-// values): a turn of the same sign, or a rise or descent of the sign of Delta d. Every
-// primitive can serve a unit without a state change.
-bool causes_state_change(const PrimitiveEffect& effect, double delta_distance, double delta_angle);
+// Whether a primitive agrees with a unit's state change (Delta d, Delta theta of the state
+// values): for a change, a turn of the same sign, or a rise or descent of the sign of Delta d;
+// for no change, a primitive that changes neither, i.e. no turn and no rise, and no descent
+// unless the lid is `seated` (the unit starts at the lowest distance of the states: a lid on its
+// bottle cannot go lower, so pressing it keeps its state while a turn would turn it).
+bool causes_state_change(const PrimitiveEffect& effect, double delta_distance, double delta_angle, bool seated);
 
 // A primitive is one small step of the robot: a unit's change takes as many steps as it is long
 // in the component the primitive changes, measured in the primitive's own rise (m) or turn (rad),
@@ -85,13 +87,14 @@ struct MirrorOptions {
   double epsilon = 1e-6;
   size_t sequence = 0;  // which sequence of the parse input is the parse tree
   // The paper's rule (eq. 8 decides): the least KL divergence chooses; among the primitives whose
-  // KL lies within the unit's tie tolerance of the least (kl_tie_tolerance), the one that can
-  // cause the unit's state change (causes_state_change) is chosen, e.g. the turn of the sign of
-  // the unit's change of theta when both turns tie. A chosen primitive that causes the change is
+  // KL lies within the unit's tie tolerance of the least (kl_tie_tolerance), the least of those
+  // that agree with the unit's state change (causes_state_change) is chosen: the turn of the sign
+  // of the unit's change of theta when both turns tie, the press rather than a turn when a unit
+  // that keeps the seated lid's state ties them. A chosen primitive that causes a change is
   // repeated as often as its own motion fits it (steps_for_change).
   bool break_ties_by_state_change = true;
   double tie_tolerance = 0;  // nats, a floor under the turns' gap (0: the gap alone)
-  // Our addition, off by default: take the argmin of eq. 8 only over primitives that can cause
+  // Our addition, off by default: take the argmin of eq. 8 only over primitives that agree with
   // the unit's state change, whatever their KL. The glove senses normal pressure only, so P(F_k)
   // of a twist looks like that of a press (the demonstrator presses with the palm while it
   // twists), and eq. 8 alone plans the press for the twisting units (plugins/baxter/README.md).

@@ -155,6 +155,32 @@ TEST(BaxterMirror, KlDecidesAndTheStateChangeBreaksOnlyTies) {
   EXPECT_THROW(plan_mirroring(parse, f, nullptr, &test_robot(), o), Error);
 }
 
+TEST(BaxterMirror, AUnitThatKeepsTheSeatedLidTakesThePressOverATiedTurn) {
+  // Three presses of the top, two of them turning a little as well (the fem plugin's
+  // turns_from_press): the clockwise turn is the least divergent from F_0, the press lies within
+  // the turns' gap of it.
+  const PrimitiveForces f = four_vertex_primitives({{"a7", Eigen::Vector4d(2, 2, 0.2, 0.2)},
+                                                     {"a8", Eigen::Vector4d(2, 2, 0.4, 0.2)},
+                                                     {"a6", Eigen::Vector4d(2, 2, 0.25, 0.25)}});
+  // States in metres and radians: 0 (0, 0) the seated lid, 1 (1 cm, 0) a lid risen off its seat.
+  HoiSequences seated = parse_of({{0, 0, 0}});
+  seated.state_values << 0, 0, 0.01, 0, 0.01, 0.7854, 0.01, 2 * 0.7854;
+  MirrorOptions o;
+  o.grasp_before_contact = false;
+  const MirrorResult r = plan_mirroring(seated, f, nullptr, &test_robot(), o);
+  ASSERT_EQ(r.least[0], 0u) << r.kl;
+  ASSERT_LT(r.kl(0, 2) - r.kl(0, 0), r.tie_tolerance[0]) << r.kl;
+  EXPECT_EQ(r.plan.actions(), (std::vector<std::string>{"a6"}))
+      << "a seated lid that keeps its state: the press, which cannot lower it, not the tied turn, which would turn it";
+  HoiSequences risen = seated;
+  risen.sequences = {{{1, 0, 1}}};
+  EXPECT_EQ(plan_mirroring(risen, f, nullptr, &test_robot(), o).plan.actions(), (std::vector<std::string>{"a7"}))
+      << "off its seat the press would lower the lid: no tied primitive keeps the state, and the least KL stays";
+  EXPECT_EQ(plan_mirroring(seated, f, nullptr, &test_robot(), plain()).plan.actions(),
+            (std::vector<std::string>{"a7"}))
+      << "eq. 8 alone";
+}
+
 TEST(BaxterMirror, TieToleranceIsTheTurnsGap) {
   PrimitiveEffect clockwise, counter_clockwise, rise, close;
   clockwise.turn = -0.785;
