@@ -213,3 +213,50 @@ TEST(GloveWindows, RealGripsAreSensedTwoSidedOnlyInThePinchAndMostlyOnThePalm) {
     }
   }
 }
+
+// Where on the palm the real grips press (issue 16, item 4): the 4x4 palm grid, row 0 nearest the
+// fingers, column 0 radial (calibration.yaml's cells). Rows 0-2 only: the firmware copies two
+// cells of row 2 into row 3 (the wiring quirk), so row 3 is not a reading of its own. A cell
+// counts above 25 g, just over the firmware law's floor c1 (15-17 g, the smallest value a loaded
+// cell reads). A push's palm on the cap's top loads a disc: its three rows and three or more of
+// its four columns. The grips press a strip along the palm's length instead: all three rows, but
+// seldom three columns. Neither is the simulator's power grasp, whose palm, its width along the
+// cap's axis, touches the cap along one row (README, "The grip").
+TEST(GloveWindows, RealGripsPressAStripAlongThePalmNotTheTopsDisc) {
+  constexpr Eigen::Index kPalm = 133 + 10;  // palm cells among the 159 values, row by row
+  constexpr double kLoaded = 25.0;          // g
+  struct Spread {
+    double rows = 0, columns = 0;  // fractions of the windows whose palm is loaded
+  };
+  auto spread = [&](const Eigen::MatrixXd& windows) {
+    Spread s;
+    double loaded = 0;
+    for (Eigen::Index w = 0; w < windows.rows(); ++w) {
+      const Eigen::Matrix<double, 3, 4, Eigen::RowMajor> grid =
+          Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(windows.row(w).segment(kPalm, 12).eval().data());
+      if (grid.sum() <= 0) continue;
+      ++loaded;
+      s.rows += (grid.rowwise().maxCoeff().array() > kLoaded).all();
+      s.columns += (grid.colwise().maxCoeff().array() > kLoaded).count() >= 3;
+    }
+    EXPECT_GT(loaded, 30);
+    s.rows /= loaded;
+    s.columns /= loaded;
+    return s;
+  };
+  const HumanWindows push = read_window_file(human("push_windows.mat"));
+  for (const Eigen::MatrixXd* rows : {&push.pre, &push.post}) {
+    const Spread s = spread(*rows);
+    EXPECT_GE(s.rows, 0.9) << "push";
+    EXPECT_GE(s.columns, 0.9) << "push";
+  }
+  for (const char* action : {"grasp_right", "pull"}) {
+    const HumanWindows w = read_window_file(human(std::string(action) + "_windows.mat"));
+    for (const Eigen::MatrixXd* rows : {&w.pre, &w.post}) {
+      const Spread s = spread(*rows);
+      EXPECT_GE(s.rows, 0.65) << action;
+      EXPECT_LE(s.columns, 0.5) << action;
+      EXPECT_GT(s.rows - s.columns, 0.3) << action;
+    }
+  }
+}
