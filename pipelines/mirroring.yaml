@@ -91,17 +91,19 @@ stages:
   # pipeline has always used (no source). With the fem plugin's default, the Baxter arm's 450 N/m
   # in series, a translation adds a few newtons to a grasp of about 150 N a pad, every force field
   # looks like the grasp, and eq. 8 picks closing the gripper (a10) for every unit: M opens
-  # 0 / 0 / 96.2 % (issue 16; plugins/fem/README.md).
+  # 0 / 0 / 96.2 % (issue 16; plugins/fem/README.md). The turns start from the press and hold it,
+  # as the original robot's twist follows its push with no neutral between and its wrist's Fz stays
+  # at the push's level through the twist (robot/*.csv; plugins/fem/README.md).
   primitive_forces:
     use: fem.simulate_primitives
     in: {mesh: lid_volume.mesh, surface: mesh.lid}
     with: {robot: ../data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2,
-           arm_stiffness: 0, translation_step: 0.002}
+           arm_stiffness: 0, translation_step: 0.002, turns_from_press: true}
   robot: {use: baxter.primitives, with: {robot_file: ../data/robots/baxter.yaml}}
   # Our state-change filter (match_state_change) chooses, not eq. 8: with KL deciding (the
-  # planner's default) every unit but the pull plans the press a6, the twists included (the
-  # demonstrator presses with the palm while it twists, the glove senses pressure only), and
-  # mirroring opens 0 / 0 / 0 % (issue 16, item 4; plugins/baxter/README.md).
+  # planner's default) and the state change breaking its ties, the plan turns for the twists but
+  # also for the no-force type (its least KL), and mirroring opens 100 / 57.7 / 96.2 % against the
+  # filter's 100 / 88.5 / 96.2 % (issue 16, item 4; plugins/baxter/README.md).
   plan:
     use: baxter.mirror_plan
     with: {match_state_change: true}

@@ -325,47 +325,74 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
     EXPECT_TRUE(fs::exists(figure)) << figure;
   }
 
-  // Eq. 8 alone (issue 16, item 4), on the run's KL matrix (Fig. 8b), each force type named by
-  // what the demonstrator did while it acted: the pressing types' least divergent primitive is the
-  // downward move, and opening the gripper is the most divergent (within the unit's tie tolerance)
-  // for every pressing and twisting type. Not asserted, because they do not hold (plugins/baxter/
-  // README.md): the twisting types' least divergent primitive is the press too (the demonstrator
-  // presses with the palm while it twists, and the glove senses pressure only), and the pulling
-  // type's is a sideways move (its sensed force lies on one side of the lid).
+  // Eq. 8 deciding (issue 16, item 4), on the run's KL matrix (Fig. 8b), each force type named by
+  // what the demonstrator did while it acted: the pressing types' downward move and the twisting
+  // types' turn are the least divergent or tie with it (within the unit's tie tolerance), and
+  // opening the gripper is the most divergent (within it) for every pressing and twisting type.
+  // With the filter off (KL choosing, the state change breaking its ties only), the plan presses
+  // for the pressing types, turns for every twisting unit that turned the lid, and mirroring
+  // still opens the locked bottles far more often than the baseline. Not asserted, because it
+  // holds only through the tie-break: the pulling type's upward move (plugins/baxter/README.md).
   {
     const fs::path run = dir / "cold";
+    const auto kl_only = pipe_test::run_pipe("run " + file + cache + " -q --set plan.match_state_change=false --out " +
+                                             (dir / "kl_only").string());
+    ASSERT_EQ(kl_only.exit_code, 0) << kl_only.output;
     const pipeline::Table kl = pipeline::io::read_csv(run / "outputs" / "plan" / "kl_table.csv");
+    const pipeline::Table chosen_by_kl = pipeline::io::read_csv(dir / "kl_only" / "outputs" / "plan" / "kl_table.csv");
+    ASSERT_EQ(chosen_by_kl.rows(), kl.rows());
+    const Eigen::MatrixXd states = pipeline::io::read_npy(run / "outputs" / "hoi" / "hoi" / "state_values.npy");
     const nlohmann::json primitives =
         pipeline::io::read_json(run / "outputs" / "primitive_forces" / "forces" / "primitives.json").at("primitives");
+    std::map<std::string, std::string> description;
+    for (const auto& p : primitives) description[p.at("primitive").get<std::string>()] = p.at("description").get<std::string>();
+    const auto is_turn = [](const std::string& what) { return what.find("rotate") != std::string::npos; };
     const auto action = demonstrated_action_of_types(run);
     const int no_force =
         pipeline::io::read_json(run / "outputs" / "force_types" / "force_types" / "index.json").at("no_force_type").get<int>();
-    int pressing = 0, holding = 0;
+    int pressing = 0, holding = 0, turning = 0;
     for (size_t i = 0; i < kl.rows(); ++i) {
       const int type = static_cast<int>(kl.numbers("force_type")[i]);
-      std::string least, most, open;
-      const double inf = std::numeric_limits<double>::infinity();
-      double least_kl = inf, most_kl = -inf, open_kl = std::numeric_limits<double>::quiet_NaN();
-      for (const auto& p : primitives) {
-        const std::string name = p.at("primitive").get<std::string>(), what = p.at("description").get<std::string>();
+      const double tolerance = kl.numbers("tie_tolerance")[i];
+      const std::string least = kl.strings("least")[i];
+      const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+      double most_kl = -inf, turn_kl = inf, down_kl = nan, open_kl = nan;
+      std::string most;
+      for (const auto& [name, what] : description) {
         const double d = kl.numbers("kl_" + name)[i];
-        if (d < least_kl) least_kl = d, least = what;
         if (d > most_kl) most_kl = d, most = what;
+        if (is_turn(what)) turn_kl = std::min(turn_kl, d);
+        if (what.rfind("move -z", 0) == 0) down_kl = d;
         if (what.rfind("open gripper", 0) == 0) open_kl = d;
       }
+      const double least_kl = kl.numbers("kl_" + least)[i];
       const std::string& did = action.at(type);
+      const std::string unit = "hoi unit " + std::to_string(i) + ", type " + std::to_string(type) + " (" + did + ")";
+      const std::string planned = description.at(chosen_by_kl.strings("chosen")[i]);
       if (did == "push") {
         ++pressing;
-        EXPECT_EQ(least.rfind("move -z", 0), 0u) << "hoi unit " << i << ", pressing type " << type << ": " << least;
+        EXPECT_LE(down_kl, least_kl + tolerance) << unit << ": the least is " << description.at(least);
+        EXPECT_EQ(planned.rfind("move -z", 0), 0u) << unit << ": KL plans " << planned;
+      }
+      if (did == "twist") {
+        EXPECT_LE(turn_kl, least_kl + tolerance) << unit << ": the least is " << description.at(least);
+        const int pre = static_cast<int>(kl.numbers("pre_state")[i]), post = static_cast<int>(kl.numbers("post_state")[i]);
+        if (states(post, 1) != states(pre, 1)) {
+          ++turning;
+          EXPECT_TRUE(is_turn(planned)) << unit << ", turning the lid: KL plans " << planned;
+        }
       }
       if (type != no_force && (did == "push" || did == "twist")) {
         ++holding;
-        EXPECT_GE(open_kl, most_kl - kl.numbers("tie_tolerance")[i])
-            << "hoi unit " << i << ", type " << type << " (" << did << "): the most divergent is " << most;
+        EXPECT_GE(open_kl, most_kl - tolerance) << unit << ": the most divergent is " << most;
       }
     }
     EXPECT_GT(pressing, 0);
+    EXPECT_GT(turning, 0);
     EXPECT_GT(holding, pressing);
+    const auto kl_rate = per_cell(dir / "kl_only" / "outputs" / "table1" / "table.csv", "rate");
+    for (const std::string bottle : {"mirroring/1", "mirroring/2"})
+      EXPECT_GT(kl_rate.at({"mirroring", bottle}), kl_rate.at({"baseline", bottle}) + 0.3) << bottle << ", KL choosing";
   }
 
   // Deterministic outputs (issue 24, item 5): the whole pipeline again without the cache writes

@@ -85,7 +85,7 @@ std::vector<RepairedUnit> repair_state_discontinuities(const std::vector<HoiUnit
 PrimitiveEffect primitive_effect(const Primitive& primitive) {
   PrimitiveEffect e;
   for (const MotionStep& s : primitive.steps) {
-    if (s.kind == MotionStep::Kind::Translate) e.rise += s.translation.z();
+    if (s.kind == MotionStep::Kind::Translate) e.rise += s.translation.z(), e.shift += s.translation.head<2>();
     if (s.kind == MotionStep::Kind::Rotate) e.turn += s.angle;
     if (s.kind == MotionStep::Kind::Gripper) e.gripper = s.close ? 1 : -1;
   }
@@ -104,16 +104,26 @@ int steps_for_change(const PrimitiveEffect& e, double delta_distance, double del
   return std::max(1, static_cast<int>(std::lround(steps)));
 }
 
+namespace {
+
+// Whether two primitives are one pure motion mirrored by a vertical plane through the lid's axis:
+// opposite turns, or opposite sideways moves.
+bool mirrored(const PrimitiveEffect& a, const PrimitiveEffect& b) {
+  auto pure = [](const PrimitiveEffect& e) { return e.rise == 0 && e.gripper == 0 && (e.turn == 0) != e.shift.isZero(); };
+  if (!pure(a) || !pure(b)) return false;
+  if (a.turn != 0) return b.turn == -a.turn;
+  return b.turn == 0 && (a.shift + b.shift).norm() <= 1e-9 * a.shift.norm();
+}
+
+}  // namespace
+
 double kl_tie_tolerance(const Eigen::VectorXd& kl_row, const std::vector<PrimitiveEffect>& effects, double floor) {
-  std::optional<Eigen::Index> clockwise, counter_clockwise;
-  for (size_t m = 0; m < effects.size(); ++m) {
-    const PrimitiveEffect& e = effects[m];
-    if (e.rise != 0 || e.gripper != 0 || e.turn == 0) continue;
-    auto& slot = e.turn < 0 ? clockwise : counter_clockwise;
-    if (!slot) slot = static_cast<Eigen::Index>(m);
-  }
-  if (!clockwise || !counter_clockwise) return floor;
-  return std::max(floor, std::abs(kl_row[*clockwise] - kl_row[*counter_clockwise]));
+  double gap = floor;
+  for (size_t m = 0; m < effects.size(); ++m)
+    for (size_t n = m + 1; n < effects.size(); ++n)
+      if (mirrored(effects[m], effects[n]))
+        gap = std::max(gap, std::abs(kl_row[static_cast<Eigen::Index>(m)] - kl_row[static_cast<Eigen::Index>(n)]));
+  return gap;
 }
 
 MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& sim, const HoiSequences* corpus,

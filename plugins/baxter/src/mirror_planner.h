@@ -44,9 +44,11 @@ std::vector<RepairedUnit> repair_state_discontinuities(const std::vector<HoiUnit
                                                        const Eigen::MatrixX2d& state_values, const std::string& what);
 
 // What a primitive does to the lid, from its motion steps: net rise (m, base z), net turn (rad,
-// + = counter-clockwise seen from above) and the gripper command (+1 close, -1 open, 0 none).
+// + = counter-clockwise seen from above), net sideways move (m, base x and y) and the gripper
+// command (+1 close, -1 open, 0 none).
 struct PrimitiveEffect {
   double rise = 0, turn = 0;
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();
   int gripper = 0;
 };
 PrimitiveEffect primitive_effect(const Primitive& primitive);
@@ -75,12 +77,16 @@ struct MirrorResult {
   std::vector<bool> admissible_found;  // per unit, false when match_state_change found no primitive that causes its change
 };
 
-// The KL (nats) within which two primitives tie for a unit: the larger of `floor` and the gap
-// between the dictionary's two turns (a clockwise and a counter-clockwise rotation and nothing
-// else). On a lid symmetric about its axis those are one motion mirrored, so the gap between
-// their divergences from a demonstration is what eq. 8 tells apart without any physical
-// difference in the primitives: the resolution of KL for that unit. `kl_row` is the unit's KL to
-// each primitive, `effects` their motions (empty: no turns known, the floor alone).
+// The KL (nats) within which two primitives tie for a unit: the larger of `floor` and the largest
+// gap between the divergences of two primitives that are one motion mirrored: the clockwise and
+// the counter-clockwise turn, and two opposite sideways moves (+x and -x, +y and -y), each a pure
+// motion (nothing else). The gripper holds the lid between two pads placed symmetrically about
+// its axis, so on a lid symmetric about that axis a mirror plane through it maps either motion
+// of such a pair onto the other: their gap is what eq. 8 tells apart without any physical
+// difference in the primitives, only from where the demonstration's force lies against the
+// pads, whose placement round the lid is arbitrary. That is the resolution of KL for the unit.
+// (Up and down are not such a pair: the lid stands on its base.) `kl_row` is the unit's KL to
+// each primitive, `effects` their motions (empty: no pairs known, the floor alone).
 double kl_tie_tolerance(const Eigen::VectorXd& kl_row, const std::vector<PrimitiveEffect>& effects, double floor);
 
 struct MirrorOptions {
@@ -96,8 +102,8 @@ struct MirrorOptions {
   double tie_tolerance = 0;  // nats, a floor under the turns' gap (0: the gap alone)
   // Our addition, off by default: take the argmin of eq. 8 only over primitives that agree with
   // the unit's state change, whatever their KL. The glove senses normal pressure only, so P(F_k)
-  // of a twist looks like that of a press (the demonstrator presses with the palm while it
-  // twists), and eq. 8 alone plans the press for the twisting units (plugins/baxter/README.md).
+  // of a twist looks much like that of a press (the demonstrator presses with the palm while it
+  // twists; plugins/baxter/README.md).
   bool match_state_change = false;
   // The simulated responses are those of primitives started from a closed grasp (the fem plugin
   // grasps first): close the gripper before such a primitive when it is open.

@@ -78,10 +78,10 @@ struct MirrorPlanStage : Stage {
               "finite divergence. State-space discontinuities (a unit's post-state differs from the next pre-state) "
               "are bridged first by the force type whose mean state change is nearest in L2 (eq. 11). Emits the KL "
               "matrix of every hoi against every primitive (Fig. 8b). KL decides: the unit's state change only breaks "
-              "ties between primitives whose divergences lie within the tie tolerance of the least (at least the gap "
-              "between the two turns, which on a lid symmetric about its axis are one motion mirrored). Two additions "
-              "of ours, each a parameter: match_state_change (off) takes the argmin over the primitives that can cause "
-              "the unit's state change instead, whatever their KL, and the gripper closes before a primitive whose "
+              "ties between primitives whose divergences lie within the tie tolerance of the least (at least the largest "
+              "gap between two primitives that are one motion mirrored on a lid symmetric about its axis: the two turns, "
+              "+x and -x, +y and -y). Two additions of ours, each a parameter: match_state_change (off) takes the argmin "
+              "over the primitives that agree with the unit's state change instead, whatever their KL, and the gripper closes before a primitive whose "
               "response was simulated from a grasp.") {}
   Input<HoiSequences> parse = input<HoiSequences>("parse", "The sampled parse tree as hoi units, with F_k and state values.");
   Input<PrimitiveForces> primitive_forces = input<PrimitiveForces>("primitive_forces", "Simulated force responses F_m^sim.");
@@ -98,15 +98,16 @@ struct MirrorPlanStage : Stage {
       "Take the first sequence of 'parse', from 'sequence' on, with a state discontinuity (a unit's post-state "
       "differs from the next pre-state), so that the repair of eq. 11 runs; an error when none has one.");
   Param<bool> break_ties_by_state_change = param("break_ties_by_state_change", true,
-      "Among the primitives whose KL lies within the tie tolerance of the least, choose the one whose motion can "
-      "cause the unit's change of d or theta (a turn of its sign, a rise or descent); false: the least KL alone.");
+      "Among the primitives whose KL lies within the tie tolerance of the least, choose the one whose motion agrees "
+      "with the unit's change of d or theta (a turn of its sign, a rise or descent; for no change, none of these, "
+      "a press of the seated lid allowed); false: the least KL alone.");
   Param<double> tie_tolerance = param("tie_tolerance", 0.0,
-      "Floor of the tie tolerance; the tolerance is at least the gap between the KL of the clockwise and the "
-      "counter-clockwise turn (one motion mirrored on a lid symmetric about its axis).").min(0).unit("nats");
+      "Floor of the tie tolerance; the tolerance is at least the largest gap between the KL of two primitives "
+      "that are one motion mirrored on a lid symmetric about its axis (the two turns, +x and -x, +y and -y).")
+      .min(0).unit("nats");
   Param<bool> match_state_change = param("match_state_change", false,
-      "Our addition: choose among the primitives whose motion can cause the unit's change of d or theta, whatever "
-      "their KL (eq. 8 alone plans the press for the twists: the glove senses pressure, and the demonstrator "
-      "presses while it twists).");
+      "Our addition: choose among the primitives whose motion agrees with the unit's change of d or theta, whatever "
+      "their KL (the glove senses pressure only, so a twist's force looks much like a press's).");
   Param<bool> grasp_before_contact = param("grasp_before_contact", true,
       "Close the gripper before a primitive when it is open: the simulated responses start from a grasp.");
 

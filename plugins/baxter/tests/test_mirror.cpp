@@ -181,17 +181,27 @@ TEST(BaxterMirror, AUnitThatKeepsTheSeatedLidTakesThePressOverATiedTurn) {
       << "eq. 8 alone";
 }
 
-TEST(BaxterMirror, TieToleranceIsTheTurnsGap) {
-  PrimitiveEffect clockwise, counter_clockwise, rise, close;
+TEST(BaxterMirror, TieToleranceIsTheLargestGapOfMirroredPrimitives) {
+  PrimitiveEffect clockwise, counter_clockwise, rise, descent, close, plus_x, minus_x, plus_y, minus_y;
   clockwise.turn = -0.785;
   counter_clockwise.turn = 0.785;
   rise.rise = 0.01;
+  descent.rise = -0.01;
   close.gripper = 1;
+  plus_x.shift = {0.01, 0};
+  minus_x.shift = {-0.01, 0};
+  plus_y.shift = {0, 0.01};
+  minus_y.shift = {0, -0.01};
   const Eigen::Vector4d kl(2.0, 3.0, 2.25, 1.0);
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, counter_clockwise, close}, 0), 0.75);
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, counter_clockwise, close}, 1.5), 1.5) << "the floor";
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, rise, close}, 0.1), 0.1) << "no counter-clockwise turn";
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {}, 0), 0.0);
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {plus_x, clockwise, counter_clockwise, minus_x}, 0), 1.0)
+      << "opposite sideways moves are a mirrored pair too, and the wider gap counts";
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {plus_y, clockwise, minus_y, minus_x}, 0), 0.25) << "+y and -y; +y and -x are not";
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, descent, plus_x, close}, 0), 0.0)
+      << "up and down are not mirrored: the lid stands on its base";
 }
 
 TEST(BaxterMirror, GripperClosesBeforeAPrimitiveSimulatedFromAGrasp) {

@@ -35,8 +35,10 @@ std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& s) {
       m.translation(axis) = sign * t;
       out.push_back(m);
     }
-  out.push_back({"a7", fmt::format("rotate clockwise {:g} deg", r * deg), Eigen::Vector3d::Zero(), -r, 0});
-  out.push_back({"a8", fmt::format("rotate counter-clockwise {:g} deg", r * deg), Eigen::Vector3d::Zero(), r, 0});
+  // The press a turn starts from is part of the primitive, so its description says so.
+  const std::string press = s.turns_from_press ? fmt::format("press {:g} mm, then ", t * mm) : "";
+  out.push_back({"a7", fmt::format("{}rotate clockwise {:g} deg", press, r * deg), Eigen::Vector3d::Zero(), -r, 0});
+  out.push_back({"a8", fmt::format("{}rotate counter-clockwise {:g} deg", press, r * deg), Eigen::Vector3d::Zero(), r, 0});
   out.push_back({"a9", fmt::format("open gripper {:g} mm", 2 * g * mm), Eigen::Vector3d::Zero(), 0, 2 * g});
   out.push_back({"a10", fmt::format("close gripper {:g} mm", 2 * g * mm), Eigen::Vector3d::Zero(), 0, -2 * g});
   return out;

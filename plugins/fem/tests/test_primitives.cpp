@@ -112,6 +112,8 @@ TEST(FemPrimitives, TurnsFromThePressHoldItWhileTheyTurn) {
     EXPECT_NEAR(turn.total_force.z(), press.total_force.z(), 0.2 * std::abs(press.total_force.z())) << turn.primitive;
     EXPECT_GT(grasped.primitives[m].total_force.z(), 0.5 * press.total_force.z()) << turn.primitive;
     EXPECT_EQ(std::signbit(turn.total_torque.z()), std::signbit(grasped.primitives[m].total_torque.z())) << turn.primitive;
+    EXPECT_EQ(turn.description.rfind("press 2 mm, then rotate ", 0), 0u) << turn.description;
+    EXPECT_EQ(grasped.primitives[m].description.rfind("rotate ", 0), 0u) << grasped.primitives[m].description;
   }
   EXPECT_LT(pressed.primitives[6].total_torque.z(), -1e-4);
   EXPECT_GT(pressed.primitives[7].total_torque.z(), 1e-4);
