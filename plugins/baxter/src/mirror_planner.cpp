@@ -85,15 +85,15 @@ std::vector<RepairedUnit> repair_state_discontinuities(const std::vector<HoiUnit
 PrimitiveEffect primitive_effect(const Primitive& primitive) {
   PrimitiveEffect e;
   for (const MotionStep& s : primitive.steps) {
-    if (s.kind == MotionStep::Kind::Translate) e.rise += s.translation.z();
+    if (s.kind == MotionStep::Kind::Translate) e.rise += s.translation.z(), e.shift += s.translation.head<2>();
     if (s.kind == MotionStep::Kind::Rotate) e.turn += s.angle;
     if (s.kind == MotionStep::Kind::Gripper) e.gripper = s.close ? 1 : -1;
   }
   return e;
 }
 
-bool causes_state_change(const PrimitiveEffect& e, double delta_distance, double delta_angle) {
-  if (delta_distance == 0 && delta_angle == 0) return true;
+bool causes_state_change(const PrimitiveEffect& e, double delta_distance, double delta_angle, bool seated) {
+  if (delta_distance == 0 && delta_angle == 0) return e.turn == 0 && (e.rise == 0 || (e.rise < 0 && seated));
   return e.turn * delta_angle > 0 || e.rise * delta_distance > 0;
 }
 
@@ -104,16 +104,26 @@ int steps_for_change(const PrimitiveEffect& e, double delta_distance, double del
   return std::max(1, static_cast<int>(std::lround(steps)));
 }
 
+namespace {
+
+// Whether two primitives are one pure motion mirrored by a vertical plane through the lid's axis:
+// opposite turns, or opposite sideways moves.
+bool mirrored(const PrimitiveEffect& a, const PrimitiveEffect& b) {
+  auto pure = [](const PrimitiveEffect& e) { return e.rise == 0 && e.gripper == 0 && (e.turn == 0) != e.shift.isZero(); };
+  if (!pure(a) || !pure(b)) return false;
+  if (a.turn != 0) return b.turn == -a.turn;
+  return b.turn == 0 && (a.shift + b.shift).norm() <= 1e-9 * a.shift.norm();
+}
+
+}  // namespace
+
 double kl_tie_tolerance(const Eigen::VectorXd& kl_row, const std::vector<PrimitiveEffect>& effects, double floor) {
-  std::optional<Eigen::Index> clockwise, counter_clockwise;
-  for (size_t m = 0; m < effects.size(); ++m) {
-    const PrimitiveEffect& e = effects[m];
-    if (e.rise != 0 || e.gripper != 0 || e.turn == 0) continue;
-    auto& slot = e.turn < 0 ? clockwise : counter_clockwise;
-    if (!slot) slot = static_cast<Eigen::Index>(m);
-  }
-  if (!clockwise || !counter_clockwise) return floor;
-  return std::max(floor, std::abs(kl_row[*clockwise] - kl_row[*counter_clockwise]));
+  double gap = floor;
+  for (size_t m = 0; m < effects.size(); ++m)
+    for (size_t n = m + 1; n < effects.size(); ++n)
+      if (mirrored(effects[m], effects[n]))
+        gap = std::max(gap, std::abs(kl_row[static_cast<Eigen::Index>(m)] - kl_row[static_cast<Eigen::Index>(n)]));
+  return gap;
 }
 
 MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& sim, const HoiSequences* corpus,
@@ -166,6 +176,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     const Eigen::VectorXd p =
         force_distribution(parse.force_means.row(k).transpose(), o.epsilon, fmt::format("input 'parse', F_{}", k));
     double delta_distance = 0, delta_angle = 0;
+    bool seated = false;
     const bool weigh_state = o.match_state_change || o.break_ties_by_state_change;
     if (weigh_state) {
       const auto& s = parse.state_values;
@@ -173,6 +184,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
         throw Error(fmt::format("input 'parse': hoi unit {} names a state outside the {} state values", i, s.rows()));
       delta_distance = s(unit.post_state, 0) - s(unit.pre_state, 0);
       delta_angle = s(unit.post_state, 1) - s(unit.pre_state, 1);
+      seated = s(unit.pre_state, 0) <= s.col(0).minCoeff();
     }
     const auto row = static_cast<Eigen::Index>(i);
     for (size_t m = 0; m < q.size(); ++m) r.kl(row, static_cast<Eigen::Index>(m)) = kl_divergence(p, q[m]);
@@ -181,16 +193,16 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     const double tolerance =
         o.break_ties_by_state_change ? kl_tie_tolerance(r.kl.row(row).transpose(), effects, o.tie_tolerance) : 0.0;
     // The candidates: every primitive within the tolerance of the least (the paper's rule), or
-    // every primitive (our filter); of these the least divergent that can cause the change.
+    // every primitive (our filter); of these the least divergent that agrees with the change.
     std::optional<size_t> best_admissible;
     for (size_t m = 0; m < q.size(); ++m) {
       const double d = r.kl(row, static_cast<Eigen::Index>(m));
       const bool candidate = o.match_state_change || d <= least_kl + tolerance;
-      const bool admissible = weigh_state && causes_state_change(effects[m], delta_distance, delta_angle);
+      const bool admissible = weigh_state && causes_state_change(effects[m], delta_distance, delta_angle, seated);
       if (candidate && admissible && (!best_admissible || d < r.kl(row, static_cast<Eigen::Index>(*best_admissible))))
         best_admissible = m;
     }
-    // A unit whose change no candidate can cause keeps the plain argmin of eq. 8.
+    // A unit with which no candidate agrees keeps the plain argmin of eq. 8.
     const size_t chosen = best_admissible.value_or(static_cast<size_t>(least));
     r.least.push_back(static_cast<size_t>(least));
     r.tie_tolerance.push_back(tolerance);
@@ -214,7 +226,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     step.force_type = k;
     step.kl = r.kl(row, static_cast<Eigen::Index>(chosen));
     const bool causes = weigh_state && (delta_distance != 0 || delta_angle != 0) &&
-                        causes_state_change(effects[chosen], delta_distance, delta_angle);
+                        causes_state_change(effects[chosen], delta_distance, delta_angle, seated);
     const int repeats = causes ? steps_for_change(effects[chosen], delta_distance, delta_angle) : 1;
     for (int n = 0; n < repeats; ++n) r.plan.steps.push_back(step);
   }

@@ -155,17 +155,53 @@ TEST(BaxterMirror, KlDecidesAndTheStateChangeBreaksOnlyTies) {
   EXPECT_THROW(plan_mirroring(parse, f, nullptr, &test_robot(), o), Error);
 }
 
-TEST(BaxterMirror, TieToleranceIsTheTurnsGap) {
-  PrimitiveEffect clockwise, counter_clockwise, rise, close;
+TEST(BaxterMirror, AUnitThatKeepsTheSeatedLidTakesThePressOverATiedTurn) {
+  // Three presses of the top, two of them turning a little as well (the fem plugin's
+  // turns_from_press): the clockwise turn is the least divergent from F_0, the press lies within
+  // the turns' gap of it.
+  const PrimitiveForces f = four_vertex_primitives({{"a7", Eigen::Vector4d(2, 2, 0.2, 0.2)},
+                                                     {"a8", Eigen::Vector4d(2, 2, 0.4, 0.2)},
+                                                     {"a6", Eigen::Vector4d(2, 2, 0.25, 0.25)}});
+  // States in metres and radians: 0 (0, 0) the seated lid, 1 (1 cm, 0) a lid risen off its seat.
+  HoiSequences seated = parse_of({{0, 0, 0}});
+  seated.state_values << 0, 0, 0.01, 0, 0.01, 0.7854, 0.01, 2 * 0.7854;
+  MirrorOptions o;
+  o.grasp_before_contact = false;
+  const MirrorResult r = plan_mirroring(seated, f, nullptr, &test_robot(), o);
+  ASSERT_EQ(r.least[0], 0u) << r.kl;
+  ASSERT_LT(r.kl(0, 2) - r.kl(0, 0), r.tie_tolerance[0]) << r.kl;
+  EXPECT_EQ(r.plan.actions(), (std::vector<std::string>{"a6"}))
+      << "a seated lid that keeps its state: the press, which cannot lower it, not the tied turn, which would turn it";
+  HoiSequences risen = seated;
+  risen.sequences = {{{1, 0, 1}}};
+  EXPECT_EQ(plan_mirroring(risen, f, nullptr, &test_robot(), o).plan.actions(), (std::vector<std::string>{"a7"}))
+      << "off its seat the press would lower the lid: no tied primitive keeps the state, and the least KL stays";
+  EXPECT_EQ(plan_mirroring(seated, f, nullptr, &test_robot(), plain()).plan.actions(),
+            (std::vector<std::string>{"a7"}))
+      << "eq. 8 alone";
+}
+
+TEST(BaxterMirror, TieToleranceIsTheLargestGapOfMirroredPrimitives) {
+  PrimitiveEffect clockwise, counter_clockwise, rise, descent, close, plus_x, minus_x, plus_y, minus_y;
   clockwise.turn = -0.785;
   counter_clockwise.turn = 0.785;
   rise.rise = 0.01;
+  descent.rise = -0.01;
   close.gripper = 1;
+  plus_x.shift = {0.01, 0};
+  minus_x.shift = {-0.01, 0};
+  plus_y.shift = {0, 0.01};
+  minus_y.shift = {0, -0.01};
   const Eigen::Vector4d kl(2.0, 3.0, 2.25, 1.0);
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, counter_clockwise, close}, 0), 0.75);
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, counter_clockwise, close}, 1.5), 1.5) << "the floor";
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, clockwise, rise, close}, 0.1), 0.1) << "no counter-clockwise turn";
   EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {}, 0), 0.0);
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {plus_x, clockwise, counter_clockwise, minus_x}, 0), 1.0)
+      << "opposite sideways moves are a mirrored pair too, and the wider gap counts";
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {plus_y, clockwise, minus_y, minus_x}, 0), 0.25) << "+y and -y; +y and -x are not";
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(kl, {rise, descent, plus_x, close}, 0), 0.0)
+      << "up and down are not mirrored: the lid stands on its base";
 }
 
 TEST(BaxterMirror, GripperClosesBeforeAPrimitiveSimulatedFromAGrasp) {
