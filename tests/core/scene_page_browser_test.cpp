@@ -1,6 +1,7 @@
 // A replay page (pipe/scene_page.h) opened from disk in headless Chromium: it renders the scene
-// at the time its address asks for (#t=...), a screenshot at another time differs, and the
-// console stays silent (the page's policy turns any outside load into a console message).
+// at the time its address asks for (#t=...), paused, plays from the start without one, a
+// screenshot at another time differs, and the console stays silent (the page's policy turns any
+// outside load into a console message).
 // Skips only when Chromium is not installed (scripts/setup.sh installs it).
 #include "browser_check.h"
 #include "test_env.h"
@@ -61,6 +62,19 @@ TEST(ScenePageInBrowser, ReplaysTheSceneAtTheTimeItsAddressAsks) {
   EXPECT_NE(dom.output.find("2.50 / 3.00 s  twist"), std::string::npos) << "the clock and the segment under the cursor";
   EXPECT_NE(dom.output.find("class=\"seg\""), std::string::npos) << "segments on the timeline";
   EXPECT_NE(dom.output.find("Arrows: 1 cm = 2.00 N"), std::string::npos) << "the arrow scale (0.005 m per N)";
+  EXPECT_NE(dom.output.find(">Play</button>"), std::string::npos) << "a time in the address pauses the replay";
+
+  // Without a time the page plays from the start: the clock has moved on when the page is read,
+  // and the button offers to pause unless the replay already ran to its end.
+  const auto playing = pipe_test::chromium(dir.path(), {"--virtual-time-budget=2000", "--dump-dom", url});
+  const size_t at = playing.output.find("data-frame=\"");
+  ASSERT_NE(at, std::string::npos) << playing.output.substr(0, 4000);
+  const int frame = std::stoi(playing.output.substr(at + 12));
+  EXPECT_GT(frame, 0) << "the replay did not play";
+  if (frame < 90) {
+    EXPECT_NE(playing.output.find(">Pause</button>"), std::string::npos) << "playing, yet the button offers to play";
+  }
+  EXPECT_TRUE(pipe_test::console_lines(playing.output).empty());
 
   std::vector<std::string> shots;
   for (const char* time : {"0", "2.5"}) {
