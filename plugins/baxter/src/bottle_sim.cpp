@@ -143,19 +143,23 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
   const double squeeze = this->squeeze();
   const double grip_capacity = 2 * trial_.friction * squeeze;  // N, two finger contacts
 
-  // Fingers.
+  // Fingers: they act on a command late, when the gripper's driver sends it (gripper_reading).
   if (close != command_closed_) {
     command_closed_ = close;
-    gripper_reading_.command();
-    if (!close && grasped_) {
+    gripper_reading_.command(time_);
+  }
+  // The step moves the fingers when its middle is past their start (the start to the nearest step).
+  if (command_closed_ != fingers_closing_ && gripper_reading_.acting(time_ - 0.5 * dt)) {
+    fingers_closing_ = command_closed_;
+    if (!fingers_closing_ && grasped_) {
       grasped_ = false;
       event(lid_off_ ? "released the lid" : "released the cap");
     }
-    if (!close) closed_on_nothing_ = false;
+    if (!fingers_closing_) closed_on_nothing_ = false;
   }
   const double travel = robot_.gripper.speed * dt;
   const double opening_before = opening_;
-  if (!close) {
+  if (!fingers_closing_) {
     opening_ = std::min(robot_.gripper.stroke, opening_ + travel);
   } else if (!grasped_) {
     const double next = std::max(0.0, opening_ - travel);

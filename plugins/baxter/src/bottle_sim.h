@@ -105,6 +105,7 @@ class SimulatedBottle final : public Executor {
   Joints q_;
   double time_ = 0;
   bool command_closed_ = false;
+  bool fingers_closing_ = false;  // the command the fingers act on: the latest, once the driver sent it
   double squeeze_command_;  // N, the gripper's commanded force
   double opening_;          // m
   double pad_stop_ = 0;     // m, this closure's deviation of where the pads stop on the cap

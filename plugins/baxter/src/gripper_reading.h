@@ -1,33 +1,46 @@
-// The gripper reading as the recordings log it: the recorder writes, with every wrench sample,
-// the last gripper status it heard (notes/baxter-actions.md section 5). That status comes every
-// `gripper_period` s and shows a command late: by a delay drawn anew with each command.
+// The gripper's timing as the recordings show it. The Robotiq driver (ros-industrial robotiq,
+// SModelTcpNode: read the status, publish it, sleep 0.05 s, send the latest command, sleep 0.05 s)
+// polls the gripper every `gripper_period` s and sends a command only in its loop, and the recorder
+// writes, with every wrench sample, the last status it heard (notes/baxter-actions.md section 5).
+// So a command moves the fingers late, in step with the status clock, and each status reads the
+// fingers as they are: the first status that shows a command comes `gripper_delay_min..max` plus
+// the wait for the next status after it, and the fingers started `kStatusAfterStart` before it.
 #pragma once
 
 #include <pipe/vocab/bottle_world.h>
 
-#include <deque>
 #include <random>
-#include <utility>
 
 namespace pipeline::baxter {
 
+// s the fingers have moved when the first status that shows a command is read: that status reads
+// 1-4 units (median 2.5) from the start in 89 of the 97 closures of both days' recordings (and 1-2
+// in 43 of 57 openings), where a status at an arbitrary phase of the motion would read 0-21; at the
+// recordings' 195 units/s, 2.5 units take 0.013 s. (Not in the vocabulary's SensorModel, so not a
+// world-file field.)
+constexpr double kStatusAfterStart = 0.013;
+
 class GripperReading {
  public:
-  // rng == nullptr: the middle of the delay range, and a status due at the first sample.
+  // rng == nullptr: the middle of the delay range, and a status due at time 0.
   GripperReading(const SensorModel& sensor, std::mt19937_64* rng);
-  // A new gripper command: it shows in the reading after its own delay.
-  void command();
+  // A new gripper command at `time` (s): it replaces any command the fingers have not started on
+  // (the driver sends only the latest).
+  void command(double time);
+  // Whether the fingers act on the latest command at `time`.
+  bool acting(double time) const;
   // The reading logged at `time` (s, increasing from call to call) when the fingers read `actual`.
   double sample(double time, double actual);
 
  private:
   double period_, delay_min_, delay_max_;
   std::mt19937_64* rng_;
-  double delay_;
-  double next_status_ = 0;
+  double phase_ = 0;        // s, the time of one status: they come every period_ from it
+  double start_ = 0;        // s, when the fingers start on the latest command
+  double next_status_ = 0;  // s
   bool started_ = false;
   double reported_ = 0;
-  std::deque<std::pair<double, double>> history_;  // (time, actual reading), as far back as a delay reaches
+  double previous_time_ = 0, previous_actual_ = 0;  // the last sample: a status between samples reads between them
 };
 
 }  // namespace pipeline::baxter

@@ -91,6 +91,8 @@ std::vector<Primitive> atomic_actions(double pinch_force) {
   };
 }
 
+double gripper_command_seconds(const GripperDescription& gripper) { return gripper.stroke / gripper.speed + 0.3; }
+
 Eigen::VectorXd original_init_pose() {
   Eigen::VectorXd q(7);
   q << 0.96, -0.88, -0.91, 2.44, 1.297, -0.94, 0.04;
@@ -134,7 +136,7 @@ RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, 
   r.gripper.force = o.grip_force;
   r.gripper.speed = o.grip_speed;
   r.pause = o.pause;
-  r.primitives = mirroring_primitives(o.translation_step, o.rotation_step, r.gripper.stroke / r.gripper.speed + 0.3);
+  r.primitives = mirroring_primitives(o.translation_step, o.rotation_step, gripper_command_seconds(r.gripper));
   r.actions = atomic_actions(o.pinch_force);
   return r;
 }

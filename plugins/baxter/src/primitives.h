@@ -19,12 +19,18 @@ struct PrimitiveOptions {
   // N, the pinch's fingertip squeeze on a squeeze lock's tabs: the Robotiq 2F-85's maximum
   // (robots/baxter.yaml force_range), since the tabs' spring is not known to the robot.
   double pinch_force = 235;
-  double grip_speed = 0.05;        // m/s; no source: the recordings close at about 0.068 (README)
+  // m/s: the recordings' fingers close at 195 units/s (median of the 97 closures of both days,
+  // interquartile 193-198) and open at 193 (57 openings), at 85 mm / 243 units (README).
+  double grip_speed = 0.068;
   double pause = 2.0;              // s between atomic actions
   Eigen::VectorXd natural_pose;    // empty: the original init pose of the left arm
 };
 
 RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, const PrimitiveOptions& options);
+
+// s a gripper command takes at most: a full stroke at the gripper's speed, after the command's
+// latest start (0.30 s: the default world's gripper_delay_max and status period, gripper_reading).
+double gripper_command_seconds(const GripperDescription& gripper);
 
 std::vector<Primitive> mirroring_primitives(double translation_step, double rotation_step, double gripper_seconds);
 std::vector<Primitive> atomic_actions(double pinch_force);

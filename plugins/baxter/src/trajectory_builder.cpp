@@ -1,6 +1,7 @@
 #include "trajectory_builder.h"
 
 #include "ik.h"
+#include "primitives.h"
 #include "spline.h"
 
 #include <pipe/error.h>
@@ -121,7 +122,7 @@ void TrajectoryBuilder::return_to_natural(const std::string& label) {
   events_.push_back(fmt::format("joint limit of {}: return to the natural pose", robot_.arm.joint_names[kWrist]));
   synchronise();
   const bool was_closed = state_.closed;
-  const double gripper_time = robot_.gripper.stroke / robot_.gripper.speed + 0.3;
+  const double gripper_time = gripper_command_seconds(robot_.gripper);
   if (was_closed) command_gripper(false, gripper_time, label, 0);
   Joints q = state_.q;
   q[kWrist] = robot_.arm.natural_pose[kWrist];

@@ -21,7 +21,9 @@ struct PrimitivesStage : Stage {
   Param<double> grip_force = param("grip_force", 100.0, "Grip force setting of the gripper (grasp, push).").range(20, 235).unit("N");
   Param<double> pinch_force =
       param("pinch_force", 235.0, "Fingertip squeeze of a pinch (the gripper's maximum by default).").range(20, 235).unit("N");
-  Param<double> grip_speed = param("grip_speed", 0.05, "Closing speed setting of the gripper.").range(0.02, 0.15).unit("m/s");
+  // The recordings' closing speed: 195 units/s over the 97 closures of both days (README).
+  Param<double> grip_speed =
+      param("grip_speed", 0.068, "Closing and opening speed of the gripper (the recordings': 195 units/s).").range(0.02, 0.15).unit("m/s");
   Param<double> pause = param("pause", 2.0, "Pause after each atomic action (the original task manager's).").range(0, 10).unit("s");
 
   void run(Context& ctx) const override {

@@ -1,4 +1,5 @@
-// The gripper reading's rate and delay (sensor.gripper_period, gripper_delay_*).
+// The gripper's timing (sensor.gripper_period, gripper_delay_*, kStatusAfterStart): when the fingers
+// start on a command and what the status reads.
 #include "gripper_reading.h"
 
 #include <gtest/gtest.h>
@@ -9,44 +10,71 @@
 namespace pipeline::baxter {
 namespace {
 
-// The times at which the reading changes when the fingers' reading steps from 12 to 98 at
-// `step_at` (a command given then), sampled every 10 ms.
-std::vector<double> change_times(GripperReading& reading, double step_at) {
-  std::vector<double> changes;
+constexpr double kUnitsPerSecond = 195;  // the recordings' closing speed
+
+struct Closure {
+  std::vector<double> change_times, changed_values;
+  double start = -1;  // s, when the fingers started
+};
+
+// A closure from 12 to 98 units commanded at `command_at`, sampled every 10 ms: the fingers move
+// once the reading says they act on the command.
+Closure close_once(GripperReading& reading, double command_at) {
+  Closure c;
   double last = 12;
   for (int k = 1; k <= 300; ++k) {
     const double t = 0.01 * k;
-    if (std::abs(t - step_at) < 1e-9) reading.command();
-    const double actual = t < step_at + 1e-9 ? 12.0 : std::round(12.0 + std::min(86.0, (t - step_at) * 200));
+    if (std::abs(t - command_at) < 1e-9) reading.command(t);
+    if (c.start < 0 && t > command_at - 1e-9 && reading.acting(t)) c.start = t;
+    const double actual = c.start < 0 ? 12.0 : std::round(12.0 + std::min(86.0, (t - c.start) * kUnitsPerSecond));
     const double r = reading.sample(t, actual);
-    if (r != last) changes.push_back(t);
+    if (r != last) c.change_times.push_back(t), c.changed_values.push_back(r);
     last = r;
   }
-  return changes;
+  return c;
 }
 
-TEST(GripperReading, ChangesOnlyAtItsRateAndAfterTheCommandsDelay) {
+TEST(GripperReading, FingersStartJustBeforeAStatusAfterTheCommandsDelay) {
   SensorModel s;
   s.gripper_period = 0.11;
   s.gripper_delay_min = s.gripper_delay_max = 0.15;
-  GripperReading nominal(s, nullptr);  // a status at the first sample (0.01 s), every 0.11 s after
-  const auto changes = change_times(nominal, 1.0);
-  ASSERT_GE(changes.size(), 4u);
-  // The first status to see the fingers move is the first after 1.0 + 0.15 s: 0.01 + 11 x 0.11.
-  EXPECT_NEAR(changes.front(), 0.01 + 11 * 0.11, 1e-6);
-  for (size_t i = 1; i < changes.size(); ++i) EXPECT_NEAR(changes[i] - changes[i - 1], 0.11, 0.0101) << i;
+  GripperReading nominal(s, nullptr);  // statuses at 0, 0.11, 0.22, ... s
+  const Closure c = close_once(nominal, 1.0);
+  ASSERT_GE(c.change_times.size(), 4u);
+  // The first status at or after 1.0 + 0.15 s is 11 x 0.11 = 1.21 s; the fingers started 13 ms before.
+  EXPECT_NEAR(c.change_times.front(), 1.21, 1e-6);
+  EXPECT_NEAR(c.start, 1.20, 1e-6);  // the first 10 ms sample at or after 1.21 - 0.013 s
+  for (size_t i = 1; i < c.change_times.size(); ++i) EXPECT_NEAR(c.change_times[i] - c.change_times[i - 1], 0.11, 0.0101) << i;
+  // Each status reads the fingers at its own time, 0.11 s of motion (21 units) apart.
+  for (size_t i = 1; i + 1 < c.changed_values.size(); ++i) EXPECT_NEAR(c.changed_values[i] - c.changed_values[i - 1], 21.45, 1.01) << i;
 }
 
-TEST(GripperReading, WithoutRateOrDelayReadsTheFingers) {
+TEST(GripperReading, WithoutRateOrDelayReadsTheFingersAtOnce) {
   SensorModel s;
   GripperReading direct(s, nullptr);
-  const auto changes = change_times(direct, 1.0);
-  ASSERT_FALSE(changes.empty());
-  EXPECT_NEAR(changes.front(), 1.01, 1e-6);  // 1.00 still reads 12 (the step's first sample)
-  EXPECT_EQ(changes.size(), 43u);           // every sample while the reading climbs 86 units
+  const Closure c = close_once(direct, 1.0);
+  EXPECT_NEAR(c.start, 1.0, 1e-9);
+  ASSERT_FALSE(c.change_times.empty());
+  EXPECT_NEAR(c.change_times.front(), 1.01, 1e-6);
+  EXPECT_EQ(c.change_times.size(), 44u);  // every sample while the reading climbs 86 units at 1.95 a sample
 }
 
-TEST(GripperReading, DelayAndPhaseVaryWithinTheirRanges) {
+TEST(GripperReading, ALaterCommandReplacesOneTheFingersHaveNotStartedOn) {
+  SensorModel s;
+  s.gripper_period = 0.11;
+  s.gripper_delay_min = s.gripper_delay_max = 0.15;
+  GripperReading reading(s, nullptr);
+  reading.command(1.0);
+  EXPECT_FALSE(reading.acting(1.1));
+  reading.command(1.1);  // before the first was sent: the driver sends only the latest
+  EXPECT_FALSE(reading.acting(1.2));
+  EXPECT_TRUE(reading.acting(1.32 - 0.013));  // the status at 12 x 0.11 s after 1.1 + 0.15
+}
+
+// As in the recordings (97 closures of both days): the first status that shows a closure comes
+// 0.08-0.30 s after the command and reads 1-4 units from the start, where a status at an arbitrary
+// phase of the motion would read 0-21.
+TEST(GripperReading, FirstStatusComesAsInTheRecordingsAndReadsTheFingersJustStarted) {
   SensorModel s;
   s.gripper_period = 0.11;
   s.gripper_delay_min = 0.08;
@@ -55,14 +83,16 @@ TEST(GripperReading, DelayAndPhaseVaryWithinTheirRanges) {
   double lo = 1e9, hi = -1e9;
   for (int trial = 0; trial < 200; ++trial) {
     GripperReading reading(s, &rng);
-    const auto changes = change_times(reading, 1.0);
-    ASSERT_FALSE(changes.empty());
-    lo = std::min(lo, changes.front() - 1.0);
-    hi = std::max(hi, changes.front() - 1.0);
+    const Closure c = close_once(reading, 1.0);
+    ASSERT_FALSE(c.change_times.empty());
+    lo = std::min(lo, c.change_times.front() - 1.0);
+    hi = std::max(hi, c.change_times.front() - 1.0);
+    EXPECT_GE(c.changed_values.front() - 12, 1) << trial;
+    EXPECT_LE(c.changed_values.front() - 12, 4) << trial;
   }
-  // First change: delay (0.08-0.19 s) + the wait for the next status (< 0.11 s), sampled at 10 ms.
+  // Delay (0.08-0.19 s) + the wait for the next status (< 0.11 s), logged at the next 10 ms sample.
   EXPECT_GE(lo, 0.08 - 1e-6);
-  EXPECT_LE(hi, 0.01 + 0.19 + 0.11 + 0.01 + 1e-6);  // + the step before the fingers move, + one sample
+  EXPECT_LE(hi, 0.19 + 0.11 + 0.01 + 1e-6);
   EXPECT_LT(lo, 0.11);  // both ends of the range occur
   EXPECT_GT(hi, 0.26);
 }
