@@ -83,8 +83,10 @@ std::vector<Primitive> atomic_actions(double pinch_force) {
       {"unpinch", "open the gripper", {gripper(false, 2)}},
       {"push", "close the gripper, press the cap 1 cm down", {gripper(true, 2), translate(0, 0, -0.010)}},
       {"neutral", "release the press, open the gripper", {translate(0, 0, 0.010, 1), gripper(false, 2)}},
-      {"twist", "turn the wrist roll w2 to -3.0 rad", {wrist_to(-3.0, 6)}},
-      {"move", "turn the wrist roll w2 back to 0 rad", {wrist_to(0.0, 6)}},
+      // rotateWrist sleeps 1 s after sending the motion, then the action manager 6 s (notes
+      // sections 2 and 4): with the 2 s pause the recorded twists and moves last 9.1 s (medians).
+      {"twist", "turn the wrist roll w2 to -3.0 rad", {wrist_to(-3.0, 1 + 6)}},
+      {"move", "turn the wrist roll w2 back to 0 rad", {wrist_to(0.0, 1 + 6)}},
       {"pull", "lift the cap 9 cm", {translate(0, 0, 0.090)}},
       {"grasp_left", "no robot behaviour (the original returns false)", {}},
       {"ungrasp_left", "no robot behaviour (the original returns false)", {}},

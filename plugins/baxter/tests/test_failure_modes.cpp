@@ -167,11 +167,11 @@ TEST(BaxterFailureModes, EarlyReturnLetsTheNextCommandComeDuringTheMotion) {
   EXPECT_FALSE(returns.task_complete());
   EXPECT_FALSE(has_event(returns.events(), "fingers closed on the cap")) << joined(returns.events());
   // At Baxter's own limits every motion ends within the sleeps after it: the outcome is the
-  // same, and each action lasts its sleeps (the twist 6 s + the 2 s pause) instead of motion + sleeps.
+  // same, and each action lasts its sleeps (the twist 1 + 6 s + the 2 s pause) instead of motion + sleeps.
   const SimulatedBottle baxter_waits = trial(test_robot(), false), baxter_returns = trial(test_robot(), true);
   EXPECT_TRUE(baxter_returns.task_complete()) << joined(baxter_returns.events());
   const double twist = segment_durations(baxter_returns.log(), "twist")[0];
-  EXPECT_NEAR(twist, 8.0, 0.02);
+  EXPECT_NEAR(twist, 9.0, 0.02);
   EXPECT_GT(segment_durations(baxter_waits.log(), "twist")[0], twist + 0.5);
 }
 
