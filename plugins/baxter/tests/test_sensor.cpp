@@ -297,10 +297,10 @@ double median(std::vector<double> v) {
 
 // The fingers' timing against the recordings (both days, 97 closures): the reading first moves
 // 0.20 s after the command (median), then reads 1-4 units from open (the fingers started just
-// before that status), and reaches the cap 0.53 s later (195 units/s, plus the wait for the status
+// before that status), and reaches the cap 0.54 s later (195 units/s, plus the wait for the status
 // after the fingers stop). The simulation of the same sequences must agree within 0.03 s, 0.05 s
-// and 1 unit: a grip_speed of 0.05 m/s (0.65 s) or a status at an arbitrary phase of the motion
-// (about 10 units) fails it.
+// and 1 unit: the former grip_speed of 0.05 m/s fails it (0.77 s, measured), and so would a status
+// at an arbitrary phase of the motion (0-21 units, median about 10).
 TEST(BaxterSensor, GripperClosesWithTheRecordingsTiming) {
   const double open = test_robot().gripper.reading_open;
   std::vector<double> real_change, real_step, real_closing, sim_change, sim_step, sim_closing;
