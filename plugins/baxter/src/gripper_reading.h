@@ -14,9 +14,9 @@
 namespace pipeline::baxter {
 
 // s the fingers have moved when the first status that shows a command is read: that status reads
-// 1-4 units (median 2.5) from the start in 89 of the 97 closures of both days' recordings (and 1-2
+// 1-4 units from the start in 89 of the 97 closures of both days' recordings, 2 or 3 in 80 (and 1-2
 // in 43 of 57 openings), where a status at an arbitrary phase of the motion would read 0-21; at the
-// recordings' 195 units/s, 2.5 units take 0.013 s. (Not in the vocabulary's SensorModel, so not a
+// recordings' 195 units/s, 2.5 units (between the two) take 0.013 s. (Not in the vocabulary's SensorModel, so not a
 // world-file field.)
 constexpr double kStatusAfterStart = 0.013;
 
