@@ -83,13 +83,17 @@ std::vector<Primitive> atomic_actions(double pinch_force) {
       {"unpinch", "open the gripper", {gripper(false, 2)}},
       {"push", "close the gripper, press the cap 1 cm down", {gripper(true, 2), translate(0, 0, -0.010)}},
       {"neutral", "release the press, open the gripper", {translate(0, 0, 0.010, 1), gripper(false, 2)}},
-      {"twist", "turn the wrist roll w2 to -3.0 rad", {wrist_to(-3.0, 6)}},
-      {"move", "turn the wrist roll w2 back to 0 rad", {wrist_to(0.0, 6)}},
+      // rotateWrist sleeps 1 s after sending the motion, then the action manager 6 s (notes
+      // sections 2 and 4): with the 2 s pause the recorded twists and moves last 9.1 s (medians).
+      {"twist", "turn the wrist roll w2 to -3.0 rad", {wrist_to(-3.0, 1 + 6)}},
+      {"move", "turn the wrist roll w2 back to 0 rad", {wrist_to(0.0, 1 + 6)}},
       {"pull", "lift the cap 9 cm", {translate(0, 0, 0.090)}},
       {"grasp_left", "no robot behaviour (the original returns false)", {}},
       {"ungrasp_left", "no robot behaviour (the original returns false)", {}},
   };
 }
+
+double gripper_command_seconds(const GripperDescription& gripper) { return gripper.stroke / gripper.speed + 0.3; }
 
 Eigen::VectorXd original_init_pose() {
   Eigen::VectorXd q(7);
@@ -134,7 +138,7 @@ RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, 
   r.gripper.force = o.grip_force;
   r.gripper.speed = o.grip_speed;
   r.pause = o.pause;
-  r.primitives = mirroring_primitives(o.translation_step, o.rotation_step, r.gripper.stroke / r.gripper.speed + 0.3);
+  r.primitives = mirroring_primitives(o.translation_step, o.rotation_step, gripper_command_seconds(r.gripper));
   r.actions = atomic_actions(o.pinch_force);
   return r;
 }
