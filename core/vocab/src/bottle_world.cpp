@@ -78,7 +78,8 @@ void write_world(const Value& value, const fs::path& path) {
               {"white_noise", arr<6>(s.white_noise)}, {"bias", arr<6>(s.bias)}, {"bias_travel", s.bias_travel},
               {"motion_noise", arr<6>(s.motion_noise)}, {"motion_noise_time", s.motion_noise_time},
               {"gripper_spread", s.gripper_spread}, {"gripper_period", s.gripper_period},
-              {"gripper_delay_min", s.gripper_delay_min}, {"gripper_delay_max", s.gripper_delay_max}}},
+              {"gripper_delay_min", s.gripper_delay_min}, {"gripper_delay_max", s.gripper_delay_max},
+              {"gripper_status_lead", s.gripper_status_lead}}},
             {"failure",
              {{"handover", w.failure.handover}, {"handover_failure", w.failure.handover_failure},
               {"handover_attempts", w.failure.handover_attempts},
@@ -143,6 +144,7 @@ ValuePtr read_world(const fs::path& path, int) {
     w->sensor.gripper_period = s.at("gripper_period").get<double>();
     w->sensor.gripper_delay_min = s.at("gripper_delay_min").get<double>();
     w->sensor.gripper_delay_max = s.at("gripper_delay_max").get<double>();
+    w->sensor.gripper_status_lead = s.value("gripper_status_lead", 0.0);  // files written before it: none
     if (j.contains("failure")) {  // files written before the failure modes keep their defaults
       const json& f = j.at("failure");
       FailureModes& m = w->failure;

@@ -11,7 +11,7 @@ constexpr double kTimeTolerance = 1e-9;  // s: sample times are sums of steps
 
 GripperReading::GripperReading(const SensorModel& sensor, std::mt19937_64* rng)
     : period_(sensor.gripper_period), delay_min_(sensor.gripper_delay_min), delay_max_(sensor.gripper_delay_max),
-      rng_(rng) {
+      lead_(sensor.gripper_status_lead), rng_(rng) {
   // The status stream runs on its own clock: its phase against the trial's start is arbitrary.
   if (rng_ && period_ > 0) phase_ = std::uniform_real_distribution<double>(0, period_)(*rng_);
 }
@@ -26,7 +26,7 @@ void GripperReading::command(double time) {
   }
   // The first status at or after the delay shows the fingers just started.
   const double status = phase_ + std::ceil((due - phase_) / period_ - kTimeTolerance) * period_;
-  start_ = std::max(time, status - kStatusAfterStart);
+  start_ = std::max(time, status - lead_);
 }
 
 bool GripperReading::acting(double time) const { return time + kTimeTolerance >= start_; }

@@ -4,7 +4,7 @@
 // writes, with every wrench sample, the last status it heard (notes/baxter-actions.md section 5).
 // So a command moves the fingers late, in step with the status clock, and each status reads the
 // fingers as they are: the first status that shows a command comes `gripper_delay_min..max` plus
-// the wait for the next status after it, and the fingers started `kStatusAfterStart` before it.
+// the wait for the next status after it, and the fingers started `gripper_status_lead` before it.
 #pragma once
 
 #include <pipe/vocab/bottle_world.h>
@@ -12,13 +12,6 @@
 #include <random>
 
 namespace pipeline::baxter {
-
-// s the fingers have moved when the first status that shows a command is read: that status reads
-// 1-4 units from the start in 89 of the 97 closures of both days' recordings, 2 or 3 in 80 (and 1-2
-// in 43 of 57 openings), where a status at an arbitrary phase of the motion would read 0-21; at the
-// recordings' 195 units/s, 2.5 units (between the two) take 0.013 s. (Not in the vocabulary's SensorModel, so not a
-// world-file field.)
-constexpr double kStatusAfterStart = 0.013;
 
 class GripperReading {
  public:
@@ -33,7 +26,7 @@ class GripperReading {
   double sample(double time, double actual);
 
  private:
-  double period_, delay_min_, delay_max_;
+  double period_, delay_min_, delay_max_, lead_;
   std::mt19937_64* rng_;
   double phase_ = 0;        // s, the time of one status: they come every period_ from it
   double start_ = 0;        // s, when the fingers start on the latest command

@@ -130,14 +130,17 @@ BottleWorld default_world() {
   // units (bottle64, bottle69; 1.8 on bottle68, whose tabs make the cap out of round), at
   // 85 mm / 243 units = 0.35 mm a unit.
   s.gripper_spread = 0.55 * 0.085 / 243;
-  // The reading changes every 0.11 s while the fingers close (the mode of the 324 intervals between
-  // changes in 66 closures of both days: 0.10-0.12 s in 286), and its first change comes 0.08-0.30 s
-  // after grasp_right or pinch starts (62 of the 66; the other 4 started part-closed): a delay
-  // uniform over [0.08, 0.19] s plus the status's phase (up to 0.11 s). The recordings cannot tell
-  // whether the fingers or their report are late; the model delays the report.
+  // The reading changes every 0.11 s while the fingers close (266 of the 455 intervals between
+  // changes in the 97 closures of both days; 407 within 0.10-0.12 s), and its first change comes
+  // 0.08-0.30 s after the command (91 of the 97): a delay uniform over [0.08, 0.19] s plus the wait
+  // for the next status (up to 0.11 s). That first status reads 1-4 units from the start in 89 of
+  // the 97 closures (2 or 3 in 80), where a status at an arbitrary phase of the motion would read
+  // 0-21: the fingers start in step with the status clock (the Robotiq driver sends a command only
+  // in its polling loop, src/gripper_reading.h), 2.5 units, 0.013 s at 195 units/s, before it.
   s.gripper_period = 0.11;
   s.gripper_delay_min = 0.08;
   s.gripper_delay_max = 0.19;
+  s.gripper_status_lead = 0.013;
   return w;
 }
 
@@ -181,6 +184,9 @@ void validate_world(const BottleWorld& w) {
   if (!(w.sensor.motion_noise_time > 0))
     throw Error(fmt::format("sensor.motion_noise_time must be positive, is {}", w.sensor.motion_noise_time));
   if (!(w.sensor.gripper_period >= 0)) throw Error(fmt::format("sensor.gripper_period must not be negative, is {}", w.sensor.gripper_period));
+  if (!(w.sensor.gripper_status_lead >= 0 && w.sensor.gripper_status_lead <= w.sensor.gripper_period))
+    throw Error(fmt::format("sensor.gripper_status_lead must lie in [0, gripper_period = {}], is {}", w.sensor.gripper_period,
+                            w.sensor.gripper_status_lead));
   if (!(w.sensor.gripper_delay_min >= 0 && w.sensor.gripper_delay_max >= w.sensor.gripper_delay_min))
     throw Error(fmt::format("sensor.gripper_delay_min {} and _max {} must satisfy 0 <= min <= max", w.sensor.gripper_delay_min,
                             w.sensor.gripper_delay_max));

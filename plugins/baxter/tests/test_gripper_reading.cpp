@@ -1,8 +1,13 @@
-// The gripper's timing (sensor.gripper_period, gripper_delay_*, kStatusAfterStart): when the fingers
+// The gripper's timing (sensor.gripper_period, gripper_delay_*, gripper_status_lead): when the fingers
 // start on a command and what the status reads.
 #include "gripper_reading.h"
+#include "world_config.h"
+
+#include <pipe/error.h>
 
 #include <gtest/gtest.h>
+
+#include "test_env.h"
 
 #include <cmath>
 #include <vector>
@@ -38,6 +43,7 @@ TEST(GripperReading, FingersStartJustBeforeAStatusAfterTheCommandsDelay) {
   SensorModel s;
   s.gripper_period = 0.11;
   s.gripper_delay_min = s.gripper_delay_max = 0.15;
+  s.gripper_status_lead = 0.013;
   GripperReading nominal(s, nullptr);  // statuses at 0, 0.11, 0.22, ... s
   const Closure c = close_once(nominal, 1.0);
   ASSERT_GE(c.change_times.size(), 4u);
@@ -63,6 +69,7 @@ TEST(GripperReading, ALaterCommandReplacesOneTheFingersHaveNotStartedOn) {
   SensorModel s;
   s.gripper_period = 0.11;
   s.gripper_delay_min = s.gripper_delay_max = 0.15;
+  s.gripper_status_lead = 0.013;
   GripperReading reading(s, nullptr);
   reading.command(1.0);
   EXPECT_FALSE(reading.acting(1.1));
@@ -79,6 +86,7 @@ TEST(GripperReading, FirstStatusComesAsInTheRecordingsAndReadsTheFingersJustStar
   s.gripper_period = 0.11;
   s.gripper_delay_min = 0.08;
   s.gripper_delay_max = 0.19;
+  s.gripper_status_lead = 0.013;
   std::mt19937_64 rng(3);
   double lo = 1e9, hi = -1e9;
   for (int trial = 0; trial < 200; ++trial) {
@@ -95,6 +103,30 @@ TEST(GripperReading, FirstStatusComesAsInTheRecordingsAndReadsTheFingersJustStar
   EXPECT_LE(hi, 0.19 + 0.11 + 0.01 + 1e-6);
   EXPECT_LT(lo, 0.11);  // both ends of the range occur
   EXPECT_GT(hi, 0.26);
+}
+
+// The lead is the world's, so a world file can change it, and one outside a status period is refused.
+TEST(GripperReading, TheStatusLeadIsAWorldFieldAndStaysWithinAStatusPeriod) {
+  BottleWorld w = default_world();
+  EXPECT_DOUBLE_EQ(w.sensor.gripper_status_lead, 0.013);
+  w.sensor.gripper_status_lead = 0.05;
+  const pipe_test::TempDir dir;
+  write_bottle_world(w, dir / "world.json");
+  const auto back = read_bottle_world(dir / "world.json");
+  EXPECT_DOUBLE_EQ(back->sensor.gripper_status_lead, 0.05);
+  SensorModel s = back->sensor;
+  s.gripper_delay_min = s.gripper_delay_max = 0.15;
+  GripperReading early(s, nullptr);
+  early.command(1.0);  // the status at 1.21 s
+  EXPECT_FALSE(early.acting(1.21 - 0.051));
+  EXPECT_TRUE(early.acting(1.21 - 0.049));
+  w.sensor.gripper_status_lead = 0.2;
+  try {
+    validate_world(w);
+    FAIL() << "a lead longer than the status period was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("gripper_status_lead"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -101,6 +101,7 @@ struct SensorModel {
   double gripper_period = 0;        // s between two gripper readings (0: every step)
   double gripper_delay_min = 0;     // s, a gripper command shows in the reading after a delay
   double gripper_delay_max = 0;     //    drawn uniformly in [min, max] per command
+  double gripper_status_lead = 0;   // s the fingers have moved when the first status showing a command is read
 };
 
 struct PIPE_VOCAB_API BottleWorld : Value {
