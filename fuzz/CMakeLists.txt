@@ -66,3 +66,18 @@ target_link_libraries(pipe_fuzz_grammar_readers PUBLIC pipe::sdk pipe::vocab)
 pipe_add_fuzz_target(jaog_grammar LIBRARIES pipe_fuzz_grammar_readers)
 pipe_add_fuzz_target(jaog_corpus LIBRARIES pipe_fuzz_grammar_readers)
 pipe_add_fuzz_target(pcfg LIBRARIES pipe_fuzz_grammar_readers)
+
+# The bag readers need Debian's ROS 1 (the ros plugin's packages and generated message headers);
+# those libraries are linked as Debian built them, uninstrumented. Without ROS the target is left
+# out, as the plugin is.
+include(${_plugins}/ros/ros_packages.cmake)
+if(PIPE_ROS_FOUND)
+  set(_ros ${_plugins}/ros/src)
+  pipe_add_fuzz_target(rosbag
+    SOURCES ${_ros}/bag_io.cpp ${_ros}/bag_check.cpp ${_ros}/resample.cpp ${_ros}/glove_bag.cpp ${_ros}/vicon_bag.cpp ${_ros}/robot_bag.cpp
+    INCLUDES ${_ros} LIBRARIES ${PIPE_ROS_LIBRARIES})
+  target_include_directories(fuzz_rosbag SYSTEM PRIVATE ${PIPE_ROS_INCLUDE_DIRS})
+  add_dependencies(fuzz_rosbag pipe_ros_messages)
+else()
+  message(STATUS "fuzz: rosbag target skipped (ROS 1 packages of plugins/ros/packages.txt missing)")
+endif()

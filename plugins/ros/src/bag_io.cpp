@@ -1,5 +1,7 @@
 #include "bag_io.h"
 
+#include "bag_check.h"
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -25,11 +27,12 @@ std::mutex& bag_mutex() {
 }  // namespace
 
 BagFile::BagFile(const std::filesystem::path& file, rosbag::bagmode::BagMode mode) {
+  if (mode == rosbag::bagmode::Read) check_bag_structure(file);
   std::lock_guard<std::mutex> lock(bag_mutex());
   bag_ = std::make_unique<rosbag::Bag>();
   try {
     bag_->open(file.string(), mode);
-  } catch (const rosbag::BagException& e) {
+  } catch (const std::exception& e) {  // rosbag's BagException, and pluginlib's for a bag header naming an encryptor
     bag_.reset();
     throw Error(fmt::format("cannot {} bag '{}': {}", mode == rosbag::bagmode::Read ? "open" : "write", file.string(), e.what()));
   }

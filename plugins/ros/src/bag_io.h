@@ -7,6 +7,7 @@
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <ros/exception.h>
 #include <ros/message_traits.h>
 #include <ros/time.h>
 
@@ -60,10 +61,17 @@ class BagReader {
   void each(const std::string& topic, F&& f) {
     expect<M>(topic);
     rosbag::View view(bag_.get(), rosbag::TopicQuery(topic));
+    size_t index = 0;
     for (const rosbag::MessageInstance& m : view) {
-      auto message = m.instantiate<M>();
+      boost::shared_ptr<M> message;
+      try {
+        message = m.instantiate<M>();
+      } catch (const ros::Exception& e) {  // the message's bytes end before its fields do
+        throw Error(fmt::format("{}: topic '{}': message {}: {}", file_.string(), topic, index, e.what()));
+      }
       if (!message) throw Error(fmt::format("{}: topic '{}': cannot read a {}", file_.string(), topic, m.getDataType()));
       f(*message, m.getTime());
+      ++index;
     }
   }
 
