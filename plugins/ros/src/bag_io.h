@@ -3,6 +3,8 @@
 // and ROS stamps.
 #pragma once
 
+#include "bounded_stream.h"
+
 #include <pipe/error.h>
 
 #include <rosbag/bag.h>
@@ -61,16 +63,24 @@ class BagReader {
   void each(const std::string& topic, F&& f) {
     expect<M>(topic);
     rosbag::View view(bag_.get(), rosbag::TopicQuery(topic));
+    const std::string md5 = ros::message_traits::md5sum<M>();
+    std::vector<uint8_t> bytes;
     size_t index = 0;
     for (const rosbag::MessageInstance& m : view) {
-      boost::shared_ptr<M> message;
+      if (m.getMD5Sum() != md5)
+        throw Error(fmt::format("{}: topic '{}': cannot read a {}", file_.string(), topic, m.getDataType()));
+      // Not m.instantiate<M>(): its stream trusts the array lengths in the bytes (bounded_stream.h).
+      M message;
       try {
-        message = m.instantiate<M>();
+        bytes.resize(m.size());
+        ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
+        m.write(out);
+        BoundedIStream in(bytes.data(), static_cast<uint32_t>(bytes.size()));
+        ros::serialization::deserialize(in, message);
       } catch (const ros::Exception& e) {  // the message's bytes end before its fields do
         throw Error(fmt::format("{}: topic '{}': message {}: {}", file_.string(), topic, index, e.what()));
       }
-      if (!message) throw Error(fmt::format("{}: topic '{}': cannot read a {}", file_.string(), topic, m.getDataType()));
-      f(*message, m.getTime());
+      f(message, m.getTime());
       ++index;
     }
   }

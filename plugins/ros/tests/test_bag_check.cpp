@@ -2,10 +2,13 @@
 // lengths and positions in the file, so each of these would have it allocate what a header claims
 // or read outside its buffers. The fuzz target's findings (fuzz/seeds/rosbag/finding-*) replay here.
 #include "bag_check.h"
+#include "bounded_stream.h"
 #include "error_of.h"
 #include "glove_bag.h"
 #include "robot_bag.h"
 #include "vicon_bag.h"
+
+#include <sensor_msgs/JointState.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -119,6 +122,29 @@ TEST(RosBagCheck, PositionsThatAreNoRecordAreRefused) {
   EXPECT_THAT(error_of([&] { check_bag_structure(bag); }), HasSubstr("only bag format 2.0 is read"));
 }
 
+TEST(RosBagCheck, ArrayLengthsBeyondTheMessageAreRefusedBeforeSizingTheArray) {
+  sensor_msgs::JointState joints;
+  joints.name = {"left_s0", "left_gripper"};
+  joints.position = {0.5, 12};
+  std::vector<uint8_t> bytes(ros::serialization::serializationLength(joints));
+  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::serialize(out, joints);
+
+  sensor_msgs::JointState back;
+  BoundedIStream in(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::deserialize(in, back);
+  EXPECT_EQ(back.name, joints.name);
+  EXPECT_EQ(back.position, joints.position);
+
+  // `position` claims 2^28 doubles (2 GB, the fuzzer's second finding): its length follows the two names.
+  const size_t names_end = bytes.size() - 3 * 4 - 2 * 8;
+  ASSERT_EQ(u32_at(std::string(bytes.begin(), bytes.end()), names_end), 2u);
+  const uint32_t claim = 1u << 28;
+  std::memcpy(bytes.data() + names_end, &claim, 4);
+  BoundedIStream damaged(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  EXPECT_THROW(ros::serialization::deserialize(damaged, back), ros::serialization::StreamOverrunException);
+}
+
 TEST(RosBagCheck, FuzzFindingsAreErrorsOfEveryReader) {
   const auto seeds = pipe_test::source_dir() / "fuzz" / "seeds" / "rosbag";
   size_t findings = 0;
@@ -134,7 +160,7 @@ TEST(RosBagCheck, FuzzFindingsAreErrorsOfEveryReader) {
           error_of([&] { read_joint_states(bag, RobotTopics{}, {"s0", "s1", "e0", "e1", "w0", "w1", "w2"}, GripperDescription{}, 0); })})
       EXPECT_THAT(e, HasSubstr(bag.string())) << entry.path();
   }
-  EXPECT_GE(findings, 1u);
+  EXPECT_GE(findings, 2u);
 }
 
 }  // namespace

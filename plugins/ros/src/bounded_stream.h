@@ -1,0 +1,36 @@
+// Deserialising a message from a bag without trusting its array lengths. ROS's own IStream sizes
+// a vector by the length the bytes claim before reading any element, so a damaged message
+// claiming 2^28 doubles allocates 2 GB before the stream overruns (found by
+// fuzz/targets/rosbag.cpp). This stream refuses a length beyond the bytes left, since every
+// element of the messages we read takes at least one byte; everything else is IStream's.
+#pragma once
+
+#include <ros/serialization.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace pipeline::rosbridge {
+
+class BoundedIStream : public ros::serialization::IStream {
+ public:
+  using IStream::IStream;
+
+  // Generated serialisers call stream.next(field) for each field, so nested messages and their
+  // vectors come back here.
+  template <class T>
+  void next(T& t) {
+    ros::serialization::deserialize(*this, t);
+  }
+
+  template <class T, class A>
+  void next(std::vector<T, A>& v) {
+    uint32_t length = 0;
+    next(length);
+    if (length > getLength()) throw ros::serialization::StreamOverrunException("an array claims more elements than the message has bytes");
+    v.resize(length);
+    for (auto& element : v) next(element);
+  }
+};
+
+}  // namespace pipeline::rosbridge
