@@ -56,11 +56,21 @@ class BagBytes {
 
   // n bytes at pos, which the caller has checked lie inside the file.
   std::string read(uint64_t pos, uint64_t n) {
+    if (pos >= window_pos_ && pos - window_pos_ <= window_.size() && n <= window_.size() - (pos - window_pos_))
+      return window_.substr(pos - window_pos_, n);
     std::string bytes(n, '\0');
     in_.seekg(static_cast<std::streamoff>(pos));
     in_.read(bytes.data(), static_cast<std::streamsize>(n));
     if (!in_) fail(pos, "cannot be read");
     return bytes;
+  }
+
+  // Keeps these bytes (a chunk's) in memory while its records are walked: one read, not three a
+  // record.
+  void hold(uint64_t pos, uint64_t n) {
+    window_.clear();
+    window_ = read(pos, n);
+    window_pos_ = pos;
   }
 
   // The record at pos, which must end by `end` (the file's, or its chunk's).
@@ -115,6 +125,8 @@ class BagBytes {
   std::filesystem::path file_;
   std::ifstream in_;
   uint64_t size_ = 0;
+  std::string window_;
+  uint64_t window_pos_ = 0;
 };
 
 // The offsets (from the chunk's data) of an uncompressed chunk's message records; for a compressed
@@ -133,6 +145,7 @@ ChunkLayout check_chunk(BagBytes& bag, const Record& chunk, std::set<uint64_t>& 
   if (compression->second == "none") {
     if (layout.size != chunk.data_len)
       bag.fail(chunk.pos, fmt::format("uncompressed chunk of {} bytes claims {}", chunk.data_len, layout.size));
+    bag.hold(chunk.data_pos, chunk.data_len);
     for (uint64_t pos = chunk.data_pos; pos < chunk.end();) {
       const Record r = bag.record(pos, chunk.end(), "its chunk");
       if (r.op == kConnection) {
