@@ -87,14 +87,20 @@ std::vector<std::string> action_sequence(const std::vector<SensorSample>& sample
   return seq;
 }
 
-std::vector<double> segment_durations(const std::vector<SensorSample>& samples, const std::string& label) {
-  std::vector<double> durations;
+std::vector<std::pair<size_t, size_t>> label_runs(const std::vector<SensorSample>& samples, const std::string& label) {
+  std::vector<std::pair<size_t, size_t>> runs;
   for (size_t i = 0; i < samples.size(); ++i) {
     if (samples[i].label != label || (i > 0 && samples[i - 1].label == label)) continue;
     size_t j = i;
     while (j + 1 < samples.size() && samples[j + 1].label == label) ++j;
-    durations.push_back(samples[j].time - samples[i].time);
+    runs.emplace_back(i, j);
   }
+  return runs;
+}
+
+std::vector<double> segment_durations(const std::vector<SensorSample>& samples, const std::string& label) {
+  std::vector<double> durations;
+  for (const auto& [first, last] : label_runs(samples, label)) durations.push_back(samples[last].time - samples[first].time);
   return durations;
 }
 

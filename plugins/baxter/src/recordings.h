@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pipeline::baxter {
@@ -35,6 +36,9 @@ std::vector<std::string> action_sequence(const std::vector<SensorSample>& sample
 
 // The duration of every run of consecutive samples labelled `label` (last minus first sample time).
 std::vector<double> segment_durations(const std::vector<SensorSample>& samples, const std::string& label);
+
+// Every run of consecutive samples labelled `label`, as the indices of its first and last sample.
+std::vector<std::pair<size_t, size_t>> label_runs(const std::vector<SensorSample>& samples, const std::string& label);
 
 // The right hand's hand-over as the approach durations show it (notes section 4: a failed grasp
 // is retried after `attempt_time` s of sleeps). The median approach is taken as one grasp (most

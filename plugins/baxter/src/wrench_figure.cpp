@@ -35,8 +35,8 @@ void add_decimated(plot::Series& curve, const std::vector<SensorSample>& log, si
 // The actions in order of first appearance, so that an action keeps its colour on every chart.
 std::vector<std::string> actions_in(const std::vector<SensorSample>& log) {
   std::vector<std::string> actions;
-  for (const auto& s : log)
-    if (!s.label.empty() && std::find(actions.begin(), actions.end(), s.label) == actions.end()) actions.push_back(s.label);
+  for (const auto& a : action_sequence(log))
+    if (std::find(actions.begin(), actions.end(), a) == actions.end()) actions.push_back(a);
   return actions;
 }
 
@@ -54,10 +54,7 @@ void write_wrench_figures(const std::filesystem::path& dir, const std::string& w
       plot::Series band{actions[a] + " (recorded)", {}, {}, plot::palette(a)};
       band.style = plot::Series::Style::band;
       // A band per segment of the action: its first and last sample, then a break.
-      for (size_t i = 0; i < log.size(); ++i) {
-        if (log[i].label != actions[a] || (i > 0 && log[i - 1].label == actions[a])) continue;
-        size_t j = i;
-        while (j + 1 < log.size() && log[j + 1].label == actions[a]) ++j;
+      for (const auto& [i, j] : label_runs(log, actions[a])) {
         band.x.insert(band.x.end(), {log[i].time, log[j].time, std::nan("")});
         band.y.insert(band.y.end(), {e.low, e.low, std::nan("")});
         band.upper.insert(band.upper.end(), {e.high, e.high, std::nan("")});
