@@ -92,7 +92,7 @@ PrimitiveEffect primitive_effect(const Primitive& primitive) {
   return e;
 }
 
-bool causes_state_change(const PrimitiveEffect& e, double delta_distance, double delta_angle, bool seated) {
+bool agrees_with_state_change(const PrimitiveEffect& e, double delta_distance, double delta_angle, bool seated) {
   if (delta_distance == 0 && delta_angle == 0) return e.turn == 0 && (e.rise == 0 || (e.rise < 0 && seated));
   return e.turn * delta_angle > 0 || e.rise * delta_distance > 0;
 }
@@ -198,7 +198,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     for (size_t m = 0; m < q.size(); ++m) {
       const double d = r.kl(row, static_cast<Eigen::Index>(m));
       const bool candidate = o.match_state_change || d <= least_kl + tolerance;
-      const bool admissible = weigh_state && causes_state_change(effects[m], delta_distance, delta_angle, seated);
+      const bool admissible = weigh_state && agrees_with_state_change(effects[m], delta_distance, delta_angle, seated);
       if (candidate && admissible && (!best_admissible || d < r.kl(row, static_cast<Eigen::Index>(*best_admissible))))
         best_admissible = m;
     }
@@ -226,7 +226,7 @@ MirrorResult plan_mirroring(const HoiSequences& parse, const PrimitiveForces& si
     step.force_type = k;
     step.kl = r.kl(row, static_cast<Eigen::Index>(chosen));
     const bool causes = weigh_state && (delta_distance != 0 || delta_angle != 0) &&
-                        causes_state_change(effects[chosen], delta_distance, delta_angle, seated);
+                        agrees_with_state_change(effects[chosen], delta_distance, delta_angle, seated);
     const int repeats = causes ? steps_for_change(effects[chosen], delta_distance, delta_angle) : 1;
     for (int n = 0; n < repeats; ++n) r.plan.steps.push_back(step);
   }

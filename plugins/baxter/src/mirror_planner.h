@@ -58,7 +58,7 @@ PrimitiveEffect primitive_effect(const Primitive& primitive);
 // for no change, a primitive that changes neither, i.e. no turn and no rise, and no descent
 // unless the lid is `seated` (the unit starts at the lowest distance of the states: a lid on its
 // bottle cannot go lower, so pressing it keeps its state while a turn would turn it).
-bool causes_state_change(const PrimitiveEffect& effect, double delta_distance, double delta_angle, bool seated);
+bool agrees_with_state_change(const PrimitiveEffect& effect, double delta_distance, double delta_angle, bool seated);
 
 // A primitive is one small step of the robot: a unit's change takes as many steps as it is long
 // in the component the primitive changes, measured in the primitive's own rise (m) or turn (rad),
@@ -94,7 +94,7 @@ struct MirrorOptions {
   size_t sequence = 0;  // which sequence of the parse input is the parse tree
   // The paper's rule (eq. 8 decides): the least KL divergence chooses; among the primitives whose
   // KL lies within the unit's tie tolerance of the least (kl_tie_tolerance), the least of those
-  // that agree with the unit's state change (causes_state_change) is chosen: the turn of the sign
+  // that agree with the unit's state change (agrees_with_state_change) is chosen: the turn of the sign
   // of the unit's change of theta when both turns tie, the press rather than a turn when a unit
   // that keeps the seated lid's state ties them. A chosen primitive that causes a change is
   // repeated as often as its own motion fits it (steps_for_change).
