@@ -99,14 +99,13 @@ stages:
     in: {mesh: lid_volume.mesh, surface: mesh.lid}
     with: {robot: ../data/robots/baxter.yaml, young_modulus: 2.0e+7, poisson_ratio: 0.4, friction: 0.5, steps: 2,
            arm_stiffness: 0, translation_step: 0.002, turns_from_press: true}
-  robot: {use: baxter.primitives, with: {robot_file: ../data/robots/baxter.yaml}}
-  # Our state-change filter (match_state_change) chooses, not eq. 8: with KL deciding (the
-  # planner's default) and the state change breaking its ties, the plan turns for the twists but
-  # also for the no-force type (its least KL), and mirroring opens 100 / 57.7 / 96.2 % against the
-  # filter's 100 / 88.5 / 96.2 % (issue 16, item 4; plugins/baxter/README.md).
+  # The robot turns as the simulation does: each a7/a8 presses the held lid 1 cm (the original's
+  # push), turns, and lifts the press, so a re-grasp at the wrist's joint limit is pressed again.
+  robot: {use: baxter.primitives, with: {robot_file: ../data/robots/baxter.yaml, turns_from_press: true}}
+  # Eq. 8 decides (the planner's default): the least KL divergence, the unit's state change
+  # breaking only ties within the largest KL gap of two mirrored primitives (plugins/baxter/README.md).
   plan:
     use: baxter.mirror_plan
-    with: {match_state_change: true}
     in:
       parse: parse_tree.parse
       primitive_forces: primitive_forces.forces

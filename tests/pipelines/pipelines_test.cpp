@@ -329,18 +329,14 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
   // what the demonstrator did while it acted: the pressing types' downward move and the twisting
   // types' turn are the least divergent or tie with it (within the unit's tie tolerance), and
   // opening the gripper is the most divergent (within it) for every pressing and twisting type.
-  // With the filter off (KL choosing, the state change breaking its ties only), the plan presses
-  // for the pressing types, turns for every twisting unit that turned the lid, and mirroring
-  // still opens the locked bottles far more often than the baseline. Not asserted, because it
-  // holds only through the tie-break: the pulling type's upward move (plugins/baxter/README.md).
+  // The shipped plan is KL's (the state change breaking its ties only): every unit's primitive
+  // lies within its tie tolerance of the least, the plan presses for the pressing types and turns
+  // for every twisting unit that turned the lid and rises for the pulling unit that lifts it off
+  // (within the tie tolerance: its least is a sideways move, plugins/baxter/README.md), and with
+  // it mirroring opens the locked bottles far more often than the baseline (Table 1, above).
   {
     const fs::path run = dir / "cold";
-    const auto kl_only = pipe_test::run_pipe("run " + file + cache + " -q --set plan.match_state_change=false --out " +
-                                             (dir / "kl_only").string());
-    ASSERT_EQ(kl_only.exit_code, 0) << kl_only.output;
     const pipeline::Table kl = pipeline::io::read_csv(run / "outputs" / "plan" / "kl_table.csv");
-    const pipeline::Table chosen_by_kl = pipeline::io::read_csv(dir / "kl_only" / "outputs" / "plan" / "kl_table.csv");
-    ASSERT_EQ(chosen_by_kl.rows(), kl.rows());
     const Eigen::MatrixXd states = pipeline::io::read_npy(run / "outputs" / "hoi" / "hoi" / "state_values.npy");
     const nlohmann::json primitives =
         pipeline::io::read_json(run / "outputs" / "primitive_forces" / "forces" / "primitives.json").at("primitives");
@@ -350,7 +346,7 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
     const auto action = demonstrated_action_of_types(run);
     const int no_force =
         pipeline::io::read_json(run / "outputs" / "force_types" / "force_types" / "index.json").at("no_force_type").get<int>();
-    int pressing = 0, holding = 0, turning = 0;
+    int pressing = 0, holding = 0, turning = 0, lifting = 0;
     for (size_t i = 0; i < kl.rows(); ++i) {
       const int type = static_cast<int>(kl.numbers("force_type")[i]);
       const double tolerance = kl.numbers("tie_tolerance")[i];
@@ -368,7 +364,9 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
       const double least_kl = kl.numbers("kl_" + least)[i];
       const std::string& did = action.at(type);
       const std::string unit = "hoi unit " + std::to_string(i) + ", type " + std::to_string(type) + " (" + did + ")";
-      const std::string planned = description.at(chosen_by_kl.strings("chosen")[i]);
+      const std::string& chosen = kl.strings("chosen")[i];
+      EXPECT_LE(kl.numbers("kl_" + chosen)[i], least_kl + tolerance) << unit << ": eq. 8 does not choose " << chosen;
+      const std::string planned = description.at(chosen);
       if (did == "push") {
         ++pressing;
         EXPECT_LE(down_kl, least_kl + tolerance) << unit << ": the least is " << description.at(least);
@@ -382,6 +380,11 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
           EXPECT_TRUE(is_turn(planned)) << unit << ", turning the lid: KL plans " << planned;
         }
       }
+      if (did == "pull" && states(static_cast<int>(kl.numbers("post_state")[i]), 0) >
+                               states(static_cast<int>(kl.numbers("pre_state")[i]), 0)) {
+        ++lifting;
+        EXPECT_EQ(planned.rfind("move +z", 0), 0u) << unit << ", lifting the lid: KL plans " << planned;
+      }
       if (type != no_force && (did == "push" || did == "twist")) {
         ++holding;
         EXPECT_GE(open_kl, most_kl - tolerance) << unit << ": the most divergent is " << most;
@@ -389,10 +392,8 @@ TEST(Pipelines, MirroringRunsEndToEndThenComesFromTheCache) {
     }
     EXPECT_GT(pressing, 0);
     EXPECT_GT(turning, 0);
+    EXPECT_GT(lifting, 0);
     EXPECT_GT(holding, pressing);
-    const auto kl_rate = per_cell(dir / "kl_only" / "outputs" / "table1" / "table.csv", "rate");
-    for (const std::string bottle : {"mirroring/1", "mirroring/2"})
-      EXPECT_GT(kl_rate.at({"mirroring", bottle}), kl_rate.at({"baseline", bottle}) + 0.3) << bottle << ", KL choosing";
   }
 
   // Deterministic outputs (issue 24, item 5): the whole pipeline again without the cache writes

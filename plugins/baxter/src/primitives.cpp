@@ -54,7 +54,13 @@ MotionStep approach_cap() {
 
 }  // namespace
 
-std::vector<Primitive> mirroring_primitives(double d, double a, double gripper_seconds) {
+std::vector<Primitive> mirroring_primitives(double d, double a, double gripper_seconds, bool turns_from_press) {
+  auto turn = [&](double angle) {
+    if (!turns_from_press) return std::vector<MotionStep>{rotate(angle)};
+    return std::vector<MotionStep>{translate(0, 0, -d), rotate(angle), translate(0, 0, d)};
+  };
+  const std::string press = turns_from_press ? fmt::format("press {:g} cm, ", d * 100) : "";
+  const std::string lift = turns_from_press ? ", lift the press" : "";
   return {
       {"a1", "move forward (+x of the robot base)", {translate(d, 0, 0)}},
       {"a2", "move backward (-x)", {translate(-d, 0, 0)}},
@@ -62,8 +68,8 @@ std::vector<Primitive> mirroring_primitives(double d, double a, double gripper_s
       {"a4", "move right (-y)", {translate(0, -d, 0)}},
       {"a5", "move up (+z)", {translate(0, 0, d)}},
       {"a6", "move down (-z)", {translate(0, 0, -d)}},
-      {"a7", "rotate clockwise seen from above (tightens a right-hand thread)", {rotate(-a)}},
-      {"a8", "rotate counter-clockwise seen from above (loosens a right-hand thread)", {rotate(a)}},
+      {"a7", press + "rotate clockwise seen from above (tightens a right-hand thread)" + lift, turn(-a)},
+      {"a8", press + "rotate counter-clockwise seen from above (loosens a right-hand thread)" + lift, turn(a)},
       {"a9", "open the gripper", {gripper(false, gripper_seconds)}},
       {"a10", "close the gripper", {gripper(true, gripper_seconds)}},
   };
@@ -138,7 +144,8 @@ RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, 
   r.gripper.force = o.grip_force;
   r.gripper.speed = o.grip_speed;
   r.pause = o.pause;
-  r.primitives = mirroring_primitives(o.translation_step, o.rotation_step, gripper_command_seconds(r.gripper));
+  r.primitives =
+      mirroring_primitives(o.translation_step, o.rotation_step, gripper_command_seconds(r.gripper), o.turns_from_press);
   r.actions = atomic_actions(o.pinch_force);
   return r;
 }

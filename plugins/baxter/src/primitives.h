@@ -14,6 +14,8 @@ namespace pipeline::baxter {
 struct PrimitiveOptions {
   double translation_step = 0.01;  // m per move primitive
   double rotation_step = 0.7854;   // rad per rotate primitive
+  // A turn presses by one translation step, turns, and lifts the press again (mirroring_primitives).
+  bool turns_from_press = false;
   double tool_offset = 0.142;      // m, flange -> fingertip centre of the Robotiq gripper
   double grip_force = 100;         // N, the grasp's squeeze
   // N, the pinch's fingertip squeeze on a squeeze lock's tabs: the Robotiq 2F-85's maximum
@@ -32,7 +34,14 @@ RobotPrimitives make_baxter_primitives(const std::filesystem::path& robot_yaml, 
 // latest start (0.30 s: the default world's gripper_delay_max and status period, gripper_reading).
 double gripper_command_seconds(const GripperDescription& gripper);
 
-std::vector<Primitive> mirroring_primitives(double translation_step, double rotation_step, double gripper_seconds);
+// With `turns_from_press`, a7 and a8 press the held lid down by one translation step, turn, and
+// lift the press again: the original robot's twist follows its push (1 cm, notes section 4) with
+// no neutral between, so it turns a pressed lid, and the fem plugin's turns_from_press simulates
+// the same. Lifting after the turn keeps every turn the same press whatever came before it: the
+// wrist's joint-limit return re-grasps the cap where the tool stands, and a turn that only held
+// an earlier press would turn that new grasp unpressed.
+std::vector<Primitive> mirroring_primitives(double translation_step, double rotation_step, double gripper_seconds,
+                                            bool turns_from_press = false);
 std::vector<Primitive> atomic_actions(double pinch_force);
 
 // The left-arm init pose of the original arm server (s0 .. w2, rad).

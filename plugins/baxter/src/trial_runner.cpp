@@ -34,15 +34,6 @@ bool all_atomic(const RobotPrimitives& robot, const RobotPlan& plan) {
   return true;
 }
 
-// The primitive plan as one trajectory: approach, then the primitives joined by the spline.
-JointTrajectory plan_trajectory(const RobotPrimitives& robot, const Executor& executor, const RobotPlan& plan) {
-  TrajectoryBuilder b(robot, executor.grasp_pose(), {executor.joints(), executor.gripper_closed()});
-  b.add("approach", "approach");
-  for (size_t i = 0; i < plan.steps.size(); ++i) b.add(plan.steps[i].action, fmt::format("input 'plan', step {}", i));
-  b.wait(robot.pause, "end");
-  return b.build();
-}
-
 // Executes what the record says on a world; returns whether the lid came off.
 struct Execution {
   std::vector<std::string> actions;
@@ -93,6 +84,14 @@ Execution execute(const TrialSetup& s, Executor& sim, const TopDownTerm* top_dow
 }
 
 }  // namespace
+
+JointTrajectory plan_trajectory(const RobotPrimitives& robot, const Executor& executor, const RobotPlan& plan) {
+  TrajectoryBuilder b(robot, executor.grasp_pose(), {executor.joints(), executor.gripper_closed()});
+  b.add("approach", "approach");
+  for (size_t i = 0; i < plan.steps.size(); ++i) b.add(plan.steps[i].action, fmt::format("input 'plan', step {}", i));
+  b.wait(robot.pause, "end");
+  return b.build();
+}
 
 TrialRun run_trials(const TrialSetup& s, int trials, std::mt19937_64& rng) {
   if (trials < 1) throw Error("trials must be at least 1");

@@ -49,4 +49,8 @@ struct TrialRun {
 
 TrialRun run_trials(const TrialSetup& setup, int trials, std::mt19937_64& rng);
 
+// A primitive plan as one trajectory from where `executor` stands: the approach, then the plan's
+// primitives joined by the spline.
+JointTrajectory plan_trajectory(const RobotPrimitives& robot, const Executor& executor, const RobotPlan& plan);
+
 }  // namespace pipeline::baxter

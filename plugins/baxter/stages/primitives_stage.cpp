@@ -17,6 +17,10 @@ struct PrimitivesStage : Stage {
       param("robot_file", std::filesystem::path(), "Robot description (DH table, limits), e.g. data/robots/baxter.yaml.").required().existing();
   Param<double> translation_step = param("translation_step", 0.01, "Distance of a move primitive.").range(0.001, 0.1).unit("m");
   Param<double> rotation_step = param("rotation_step", 0.7854, "Angle of a rotate primitive.").range(0.01, 3.0).unit("rad");
+  Param<bool> turns_from_press = param(
+      "turns_from_press", false,
+      "a7/a8 press the held lid down by one translation step, turn, and lift the press again, as the original robot "
+      "turned a pushed lid (set it as fem.simulate_primitives' turns_from_press is set).");
   Param<double> tool_offset = param("tool_offset", 0.142, "Flange to fingertip centre of the gripper.").range(0, 0.3).unit("m");
   Param<double> grip_force = param("grip_force", 100.0, "Grip force setting of the gripper (grasp, push).").range(20, 235).unit("N");
   Param<double> pinch_force =
@@ -30,6 +34,7 @@ struct PrimitivesStage : Stage {
     PrimitiveOptions o;
     o.translation_step = ctx.param(translation_step);
     o.rotation_step = ctx.param(rotation_step);
+    o.turns_from_press = ctx.param(turns_from_press);
     o.tool_offset = ctx.param(tool_offset);
     o.grip_force = ctx.param(grip_force);
     o.pinch_force = ctx.param(pinch_force);

@@ -263,6 +263,33 @@ TEST(BaxterMirror, PrimitivePlanOpensThePushBottleAndNeedsThePush) {
   for (const auto& t : run.records.trials) EXPECT_TRUE(t.opened);
 }
 
+// A plan that turns before it presses, as KL's plan does for the no-force type: the turns that
+// only hold an earlier press spend the wrist roll's range on bottle 2 (its thread releases after
+// 2.6 rad) without turning the thread, the pressed ones reach the roll's limit before the
+// release, and the limit's return re-grasps the cap where the tool stands, which ends the press.
+// Turns from the press press again after it, and the lid comes off.
+TEST(BaxterMirror, TurnsFromThePressKeepPressingAfterTheWristsLimit) {
+  PrimitiveOptions o;
+  o.turns_from_press = true;
+  const RobotPrimitives pressing = make_baxter_primitives(pipe_test::shared_dir() / "data" / "robots" / "baxter.yaml", o);
+  const PrimitiveEffect a7 = primitive_effect(*pressing.find("a7")), a8 = primitive_effect(*pressing.find("a8"));
+  EXPECT_EQ(a8.rise, 0) << "the press is lifted again";
+  EXPECT_DOUBLE_EQ(a8.turn, o.rotation_step);
+  EXPECT_DOUBLE_EQ(kl_tie_tolerance(Eigen::Vector2d(1.0, 1.5), {a7, a8}, 0), 0.5) << "still one turn mirrored";
+
+  RobotPlan plan;
+  for (const char* a : {"a10", "a8", "a8", "a6", "a8", "a8", "a8", "a8", "a8", "a8", "a5", "a5"})
+    plan.steps.push_back({a, "test"});
+  for (const RobotPrimitives* robot : {&test_robot(), &pressing}) {
+    SimulatedBottle nominal(*robot, test_world(), "mirroring/2", Joints(robot->arm.natural_pose), nullptr);
+    nominal.run(plan_trajectory(*robot, nominal, plan));
+    std::string events;
+    for (const auto& e : nominal.events()) events += e + "; ";
+    EXPECT_NE(events.find("released the cap; "), std::string::npos) << "the roll's limit re-grasps: " << events;
+    EXPECT_EQ(nominal.task_complete(), robot == &pressing) << events;
+  }
+}
+
 TEST(BaxterMirror, TrajectoryBaselineMirrorsTheWristButNotTheForce) {
   // A demonstrator's wrist: down onto the lid, a slight 3 mm press (the lid gives under a
   // human push), a turn of 2.5 rad in small steps with regrips, lift.
