@@ -8,8 +8,23 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-fuzz
 targets=$(ls fuzz/targets | sed 's/\.cpp$//')
+# The packages a target needs beyond the core's (fuzz/CMakeLists.txt leaves it out without them):
+# rosbag compiles the ros plugin's bag readers against Debian's ROS 1.
+missing_for() {
+  [ "$1" = rosbag ] || return 0
+  local line p
+  while read -r line; do
+    line="${line%%#*}"
+    for p in $line; do
+      [ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)" = "install ok installed" ] || echo "$p"
+    done
+  done < plugins/ros/packages.txt
+}
 if [ "${1:-}" = "--list" ]; then
-  echo "$targets"
+  for t in $targets; do
+    missing=$(missing_for "$t" | tr '\n' ' ')
+    if [ -n "$missing" ]; then echo "$t   (not buildable here, missing: $missing)"; else echo "$t"; fi
+  done
   exit 0
 fi
 if [ $# -ne 2 ] || ! echo "$targets" | grep -qx "$1" || ! [[ $2 =~ ^[0-9]+$ ]]; then
@@ -17,6 +32,11 @@ if [ $# -ne 2 ] || ! echo "$targets" | grep -qx "$1" || ! [[ $2 =~ ^[0-9]+$ ]]; 
   exit 2
 fi
 target=$1 seconds=$2
+missing=$(missing_for "$target" | tr '\n' ' ')
+if [ -n "$missing" ]; then
+  echo "fuzz.sh: $target needs packages this machine lacks: $missing(scripts/setup.sh installs them)" >&2
+  exit 2
+fi
 if [ ! -f $build/CMakeCache.txt ]; then
   cmake -S . -B $build -DPIPE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++
 fi
