@@ -7,6 +7,7 @@ pipe_add_test(test_core
     core/validation_test.cpp
     core/plugin_loading_test.cpp
     core/registry_cache_test.cpp
+    core/cached_specs_test.cpp
     core/scheduling_test.cpp
     core/cache_test.cpp
     core/values_test.cpp
@@ -33,7 +34,7 @@ target_compile_definitions(test_core PRIVATE
   PIPE_TEST_CMAKE="${CMAKE_COMMAND}")
 add_dependencies(test_core pipe_cli pipe_plugin_example test_plugin_bad_abi test_plugin_no_symbol test_plugin_bad_build_id
                  test_plugin_dup_a test_plugin_dup_b test_plugin_artifacts test_plugin_null_build_id test_plugin_null_name
-                 test_plugin_empty_version test_plugin_null_register)
+                 test_plugin_empty_version test_plugin_null_register test_plugin_example_changed)
 
 # Installs pipe into a temporary prefix, builds docs/example-plugin against it with
 # find_package(pipe), and runs it through PIPE_PLUGIN_PATH.

@@ -46,7 +46,7 @@ void add_graph_command(CLI::App& app, Session& session, int& exit_code) {
   graph->add_option("--format", *format, "dot or mermaid")->check(CLI::IsMember({"dot", "mermaid"}))->capture_default_str();
   graph->add_option("--set", *overrides, "Override a parameter: stage.param=value");
   graph->callback([&session, &exit_code, file, format, overrides] {
-    auto g = load_graph(session, *file, *overrides);
+    auto g = load_graph(session, *file, *overrides, GraphPurpose::Check);
     if (!g) {
       exit_code = kExitConfig;
       return;

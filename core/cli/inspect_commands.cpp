@@ -112,7 +112,8 @@ void add_inspect_commands(CLI::App& app, Session& session, int& exit_code) {
   describe->add_option("stage", *stage, "Stage type, e.g. glove.simulate")->required();
   describe->add_flag("--json", *json, "Print as JSON");
   describe->callback([&session, &exit_code, stage, json] {
-    const StageType* t = session.registry().stage(*stage);
+    // The spec the registry cache keeps is all describe prints: no plugin is loaded for it.
+    const StageType* t = session.registry().stage_spec(*stage);
     if (!t) {
       std::fprintf(stderr, "pipe: unknown stage type '%s'%s; `pipe plugins` lists them\n", stage->c_str(),
                    did_you_mean(*stage, session.registry().stage_names()).c_str());

@@ -5,14 +5,15 @@
 namespace pipeline {
 inline namespace v0 {
 
-std::optional<Graph> load_graph(Session& session, const std::string& file, const std::vector<std::string>& overrides) {
+std::optional<Graph> load_graph(Session& session, const std::string& file, const std::vector<std::string>& overrides,
+                                GraphPurpose purpose) {
   Diagnostics diagnostics;
   PipelineDecl decl = load_pipeline(file, diagnostics);
   apply_overrides(decl, overrides, diagnostics);
   HostRegistry& registry = session.registry();
   // Build even after file errors, so that one pass reports every problem.
   try {
-    Graph graph = build_graph(decl, registry);
+    Graph graph = build_graph(decl, registry, purpose);
     if (diagnostics.empty()) return graph;
   } catch (const ConfigError& e) {
     diagnostics.append(e.diagnostics());

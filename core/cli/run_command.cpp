@@ -52,7 +52,7 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
   run->add_option("--out", args->out, "Run directory (default: runs/<pipeline>/<timestamp>)");
   run->add_option("--cache-dir", args->cache_dir, "Cache directory")->capture_default_str();
   run->callback([&session, &exit_code, args] {
-    auto graph = load_graph(session, args->file, args->overrides);
+    auto graph = load_graph(session, args->file, args->overrides, GraphPurpose::Run);
     if (!graph) {
       exit_code = kExitConfig;
       return;
@@ -105,7 +105,7 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
   validate->add_option("file", vargs->file, "The graph file (YAML)")->required()->check(CLI::ExistingFile);
   validate->add_option("--set", vargs->overrides, "Override a parameter: stage.param=value (repeatable)")->type_name("S.P=V");
   validate->callback([&session, &exit_code, vargs] {
-    auto graph = load_graph(session, vargs->file, vargs->overrides);
+    auto graph = load_graph(session, vargs->file, vargs->overrides, GraphPurpose::Check);
     if (!graph) {
       exit_code = kExitConfig;
       return;

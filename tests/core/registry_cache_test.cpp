@@ -125,7 +125,7 @@ TEST(RegistryCache, AChangedPluginFileIsRescannedATouchedOneOnlyRehashed) {
   EXPECT_EQ(pipe_with_cache(cache.path(), "--plugin-path '" + plugins.path().string() + "' describe artifacts.plot").exit_code, 2);
 }
 
-TEST(RegistryCache, ExecAndRunDlopenOnlyThePluginOfTheirStages) {
+TEST(RegistryCache, ExecAndRunDlopenOnlyThePluginOfTheirStagesDescribeNone) {
   pipe_test::TempDir cache, dir;
   ASSERT_EQ(pipe_with_cache(cache.path(), "plugins").exit_code, 0);  // fills the cache
   auto draw = pipe_with_cache(cache.path(), "-vv exec example.random_matrix -p rows=3 -p cols=2 -o matrix=m.npy", dir.path());
@@ -136,20 +136,17 @@ TEST(RegistryCache, ExecAndRunDlopenOnlyThePluginOfTheirStages) {
   EXPECT_EQ(draw.output.find("scanned"), std::string::npos) << draw.output;  // every entry came from the cache
 
   const std::string hello = (pipe_test::source_dir() / "pipelines" / "hello.yaml").string();
-  for (const char* verb : {"validate", "run"}) {
-    auto r = pipe_with_cache(cache.path(), std::string("-vv ") + verb + " " + hello + " -q", dir.path());
-    EXPECT_EQ(r.exit_code, 0) << r.output;
-    files = dlopened(r.output);
-    ASSERT_EQ(files.size(), 1u) << verb << ":\n" << r.output;
-    EXPECT_EQ(filename(files[0]), "pipe-example.so");
-  }
-  // Asking for a stage of another plugin loads that one only, not the nn plugin and libtorch.
+  auto r = pipe_with_cache(cache.path(), "-vv run " + hello + " -q", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  files = dlopened(r.output);
+  ASSERT_EQ(files.size(), 1u) << r.output;
+  EXPECT_EQ(filename(files[0]), "pipe-example.so");
+  // Validating, or describing a stage of another plugin, loads none (cached_specs_test.cpp): not
+  // the cluster plugin, nor the nn plugin and libtorch.
   if (!fs::exists(fs::path(kBuiltPlugins) / "pipe-cluster.so")) GTEST_SKIP() << "built without the plugins (PIPE_BUILD_PLUGINS=OFF)";
   auto describe = pipe_with_cache(cache.path(), "-vv describe cluster.kmeans");
   EXPECT_EQ(describe.exit_code, 0) << describe.output;
-  files = dlopened(describe.output);
-  ASSERT_EQ(files.size(), 1u) << describe.output;
-  EXPECT_EQ(filename(files[0]), "pipe-cluster.so");
+  EXPECT_EQ(dlopened(describe.output).size(), 0u) << describe.output;
 }
 
 // Lazy loading prints what loading every file in order prints, and the first file still wins.

@@ -21,3 +21,8 @@ test_plugin(test_plugin_dup_b duplicate.cpp)
 # `--plugin-path` loads it without the broken plugins above.
 test_plugin(test_plugin_artifacts report_artifacts.cpp)
 set_target_properties(test_plugin_artifacts PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+
+# A second version of the example plugin (another contract for example.scale), for the registry
+# cache's test that a replaced plugin's cached specs are not used; in a folder of its own.
+test_plugin(test_plugin_example_changed example_changed.cpp)
+set_target_properties(test_plugin_example_changed PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/changed)

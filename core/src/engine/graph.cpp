@@ -91,7 +91,7 @@ std::vector<size_t> topological_order(const std::vector<Node>& nodes, const std:
 
 }  // namespace
 
-Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry) {
+Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry, GraphPurpose purpose) {
   Diagnostics d;
   Graph g;
   g.name = pipeline.name;
@@ -103,6 +103,7 @@ Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry) {
   std::vector<std::string> ids;
   for (const auto& s : pipeline.stages) ids.push_back(s.id);
 
+  auto type_of = [&](const std::string& use) { return purpose == GraphPurpose::Run ? registry.stage(use) : registry.stage_spec(use); };
   std::vector<Node> nodes(pipeline.stages.size());
   std::vector<Mark> marks;
   for (size_t i = 0; i < pipeline.stages.size(); ++i) {
@@ -112,7 +113,7 @@ Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry) {
     node.mark = s.mark;
     node.seed = stage_seed(g.seed, s.id);
     marks.push_back(s.mark);
-    node.type = registry.stage(s.use);
+    node.type = type_of(s.use);
     if (!node.type) {
       if (!s.use.empty())
         d.error(s.use_mark, fmt::format("unknown stage type '{}'{}", s.use, did_you_mean(s.use, registry.stage_names())));
@@ -140,7 +141,7 @@ Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry) {
           continue;
         }
         const StageDecl& ps = pipeline.stages[producer->second];
-        const StageType* ptype = registry.stage(ps.use);
+        const StageType* ptype = type_of(ps.use);
         if (!ptype) continue;  // already reported
         const PortSpec* out = ptype->spec.output(ref.port);
         if (!out) {
@@ -162,11 +163,11 @@ Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry) {
       const PortSpec& in = spec.inputs[p];
       if (in.required && node.inputs[p].empty() && !s.in.count(in.name))
         d.error(s.mark, fmt::format("stage '{}' ({}) is missing required input '{}' ({}, {})", s.id, spec.name, in.name, in.type, in.doc));
-      if (in.type != Value::kTypeName && !registry.value_type(in.type))
+      if (in.type != Value::kTypeName && !registry.value_type_facts(in.type).known)
         d.error(s.use_mark, fmt::format("input '{}' of '{}' takes type '{}', which no plugin registers", in.name, spec.name, in.type));
     }
     for (const auto& out : spec.outputs)
-      if (!registry.value_type(out.type))
+      if (!registry.value_type_facts(out.type).known)
         d.error(s.use_mark, fmt::format("output '{}' of '{}' has type '{}', which no plugin registers", out.name, spec.name, out.type));
     // A stage with limits runs in a process of its own and hands its outputs back through files.
     node.limits = s.limits;
@@ -175,7 +176,7 @@ Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry) {
         d.error(s.limits_mark, fmt::format("stage '{}' cannot take limits: it runs in a process of its own under them and its "
                                            "outputs come back through their codecs, but {}",
                                            s.id, problem));
-    node.stage = node.type->factory();
+    if (purpose == GraphPurpose::Run) node.stage = node.type->factory();
   }
   if (d.empty()) {
     std::vector<size_t> order = topological_order(nodes, marks, d);

@@ -27,7 +27,7 @@ struct Node {
   std::string id;
   Mark mark;
   const StageType* type = nullptr;
-  std::unique_ptr<Stage> stage;
+  std::unique_ptr<Stage> stage;            // null in a graph built to be checked
   nlohmann::json params;                   // every parameter, defaults filled in
   std::vector<std::vector<Edge>> inputs;   // per input port of the spec, its producers
   uint64_t seed = 0;                       // derived from the graph seed and the id
@@ -45,8 +45,13 @@ struct Graph {
   nlohmann::json resolved() const;
 };
 
+// What a graph is built for: to run it, with a stage instance in every node, or to check it
+// (`validate`, `graph`), where the nodes' types come from HostRegistry::stage_spec, no stage is
+// made and no plugin is loaded. Both report the same problems.
+enum class GraphPurpose { Run, Check };
+
 // Throws ConfigError with every problem found.
-Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry);
+Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry, GraphPurpose purpose = GraphPurpose::Run);
 
 // The seed a stage gets from the graph seed and its id.
 uint64_t stage_seed(uint64_t graph_seed, const std::string& stage_id);

@@ -123,6 +123,21 @@ const ValueType* HostRegistry::value_type(const std::string& name) const {
   return found;
 }
 
+const StageType* HostRegistry::stage_spec(const std::string& name) const {
+  if (const StageType* found = find_stage(name); found || !provider_) return found;
+  if (const StageType* declared = provider_->declared_stage(name)) return declared;
+  return stage(name);  // no spec kept: loaded, as without a registry cache
+}
+
+HostRegistry::TypeFacts HostRegistry::value_type_facts(const std::string& name) const {
+  if (const ValueType* found = find_value_type(name)) return {true, found->info.codec.has_value()};
+  if (!provider_) return {};
+  const std::optional<bool> own_codec = provider_->declared_value_type(name);
+  if (!own_codec) return {};
+  // An interface type takes the manifest codec once any plugin implements it (adopt_implementations).
+  return {true, *own_codec || provider_->has_implementations(name)};
+}
+
 void HostRegistry::set_provider(PluginProvider* provider) {
   std::unique_lock lock(mutex_);
   provider_ = provider;

@@ -10,6 +10,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <shared_mutex>
 #include <string>
 #include <vector>
@@ -52,6 +53,13 @@ class PluginProvider {
   virtual bool has_implementations(const std::string& interface_type) const = 0;
   // The stages of every plugin, loaded or not, for "did you mean".
   virtual std::vector<std::string> stage_names() const = 0;
+  // The stage as a plugin not loaded yet declared it (registry_cache.h): its spec, plugin,
+  // version and file, and no factory; nullptr when no such plugin registers it or its spec was
+  // not kept. Loads nothing; the pointer stays valid while the provider lives.
+  virtual const StageType* declared_stage(const std::string& name) = 0;
+  // Whether a plugin not loaded yet registers the value type, and then whether the type has a
+  // codec of its own. Loads nothing.
+  virtual std::optional<bool> declared_value_type(const std::string& name) const = 0;
 };
 
 class HostRegistry : public Registry {
@@ -83,6 +91,19 @@ class HostRegistry : public Registry {
   const std::map<std::string, ValueType>& value_types() const { return value_types_; }
   // Loaded and, with a provider, not yet loaded stages.
   std::vector<std::string> stage_names() const;
+
+  // For checking a graph, not running it: the stage's spec and origin, as stage() gives them but
+  // from the provider's record when its plugin is not loaded, so that nothing is dlopened. Its
+  // factory may be empty: only stage() gives a stage that can be made.
+  const StageType* stage_spec(const std::string& name) const;
+  // Whether the value type is registered, by the core or by any plugin loaded or not, and
+  // whether its values have a codec (as value_type(name)->info.codec says once it is loaded).
+  // Loads nothing.
+  struct TypeFacts {
+    bool known = false;
+    bool codec = false;
+  };
+  TypeFacts value_type_facts(const std::string& name) const;
 
   // The implementation of `interface_type` registered under `name`, or of the value's class.
   const Implementation* find_implementation(const std::string& interface_type, const std::string& name) const;

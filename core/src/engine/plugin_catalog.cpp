@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <map>
 
 namespace pipeline {
 inline namespace v0 {
@@ -132,6 +131,25 @@ std::vector<std::string> PluginCatalog::stage_names() const {
   for (size_t i = 0; i < entries_.size(); ++i)
     if (active_[i]) names.insert(names.end(), entries_[i].stages.begin(), entries_[i].stages.end());
   return names;
+}
+
+const StageType* PluginCatalog::declared_stage(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  const int owner = owner_of(&RegistryEntry::stages, name);
+  if (owner < 0 || loaded_[static_cast<size_t>(owner)]) return nullptr;  // a loaded plugin's stages are in the registry
+  if (auto it = declared_.find(name); it != declared_.end()) return &it->second;
+  const RegistryEntry& e = entries_[static_cast<size_t>(owner)];
+  if (e.stage_specs.empty()) return nullptr;
+  const size_t index = static_cast<size_t>(std::find(e.stages.begin(), e.stages.end(), name) - e.stages.begin());
+  return &declared_.emplace(name, StageType{e.stage_specs.at(index), {}, e.name, e.version, e.file}).first->second;
+}
+
+std::optional<bool> PluginCatalog::declared_value_type(const std::string& name) const {
+  std::lock_guard lock(mutex_);
+  const int owner = owner_of(&RegistryEntry::value_types, name);
+  if (owner < 0 || loaded_[static_cast<size_t>(owner)]) return std::nullopt;
+  const auto& without = entries_[static_cast<size_t>(owner)].value_types_without_codec;
+  return std::find(without.begin(), without.end(), name) == without.end();
 }
 
 void PluginCatalog::load_all() {

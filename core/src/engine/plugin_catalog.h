@@ -16,6 +16,8 @@
 // An interface type that some plugin implements takes the manifest codec from the start
 // (HostRegistry::set_provider), so what is cached and what `pipe exec` reads are as with every
 // plugin loaded; reading such a value loads the plugin its manifest names.
+// Checking a graph needs no plugin at all: the entries keep the stages' specs, which
+// declared_stage gives without loading (HostRegistry::stage_spec).
 #pragma once
 
 #include "host_registry.h"
@@ -24,6 +26,8 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -50,6 +54,8 @@ class PluginCatalog : public PluginProvider {
   void provide_implementations_of(const std::string& interface_type) override;
   bool has_implementations(const std::string& interface_type) const override;
   std::vector<std::string> stage_names() const override;
+  const StageType* declared_stage(const std::string& name) override;
+  std::optional<bool> declared_value_type(const std::string& name) const override;
 
   // Loads every plugin file in order, as load_plugins does (`pipe plugins`).
   void load_all();
@@ -74,6 +80,7 @@ class PluginCatalog : public PluginProvider {
   PluginSet set_;
   std::set<std::string> reported_;
   std::vector<std::string> reported_lines_;
+  std::map<std::string, StageType> declared_;  // declared_stage's answers; a map keeps them in place
   // Recursive: a plugin's registration may look a name up, which asks this catalog again.
   mutable std::recursive_mutex mutex_;
 };

@@ -3,6 +3,7 @@
 #include "hash.h"
 #include "host_registry.h"
 #include "plugin_loader.h"
+#include "spec_json.h"
 
 #include <pipe/io.h>
 #include <pipe/plugin.h>
@@ -20,7 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kFormat = 1;
+// 2: stage specs and value types without a codec are kept.
+constexpr int kFormat = 2;
 
 // An entry records what this host's loader made of the file: another ABI or SDK refuses
 // differently, so the host is part of the entry's name and is checked inside it.
@@ -42,6 +44,8 @@ bool identity_of(const fs::path& file, FileIdentity& out) {
 
 nlohmann::json to_json(const RegistryEntry& e) {
   const FileIdentity& id = e.identity;
+  nlohmann::json specs = nlohmann::json::array();
+  for (const StageSpec& spec : e.stage_specs) specs.push_back(*spec_to_json(spec));  // scan_plugin kept only those it can write
   return {{"format", kFormat},
           {"host", host_id()},
           {"file", e.file},
@@ -52,6 +56,8 @@ nlohmann::json to_json(const RegistryEntry& e) {
           {"version", e.version},
           {"stages", e.stages},
           {"value_types", e.value_types},
+          {"value_types_without_codec", e.value_types_without_codec},
+          {"stage_specs", std::move(specs)},
           {"implementations", e.implementations},
           {"errors", e.errors}};
 }
@@ -74,6 +80,13 @@ RegistryEntry from_json(const nlohmann::json& j) {
   e.version = j.at("version").get<std::string>();
   e.stages = j.at("stages").get<std::vector<std::string>>();
   e.value_types = j.at("value_types").get<std::vector<std::string>>();
+  e.value_types_without_codec = j.at("value_types_without_codec").get<std::vector<std::string>>();
+  for (const auto& spec : j.at("stage_specs")) e.stage_specs.push_back(spec_from_json(spec));
+  if (!e.stage_specs.empty()) {
+    if (e.stage_specs.size() != e.stages.size()) throw std::runtime_error("stage specs that are not one per stage");
+    for (size_t i = 0; i < e.stages.size(); ++i)
+      if (e.stage_specs[i].name != e.stages[i]) throw std::runtime_error("a stage spec under another stage's name");
+  }
   e.implementations = j.at("implementations").get<std::vector<std::pair<std::string, std::string>>>();
   e.errors = j.at("errors").get<std::vector<std::string>>();
   if (!e.accepted && e.errors.empty()) throw std::runtime_error("a refused entry without its reason");
@@ -108,8 +121,19 @@ RegistryEntry scan_plugin(const fs::path& file) {
   e.version = set.loaded.at(0).version;
   e.stages = set.loaded.at(0).stages;
   for (const auto& [name, type] : scratch.value_types()) {
-    if (type.origin == e.file) e.value_types.push_back(name);
+    if (type.origin == e.file) {
+      e.value_types.push_back(name);
+      if (!type.info.codec) e.value_types_without_codec.push_back(name);
+    }
     for (const std::string& implementation : scratch.implementation_names(name)) e.implementations.emplace_back(name, implementation);
+  }
+  for (const std::string& stage : e.stages) {
+    const StageType* type = scratch.stage(stage);
+    if (!type || !spec_to_json(type->spec)) {
+      e.stage_specs.clear();  // this plugin's stages are then checked with the plugin loaded
+      break;
+    }
+    e.stage_specs.push_back(type->spec);
   }
   return e;
 }

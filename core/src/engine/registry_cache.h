@@ -12,7 +12,11 @@
 // nanoseconds) equals the file's, or, when the identity changed (a copy, a touch), the file's
 // content hash (XXH3-128) equals the recorded one. Hashing every plugin at every start would cost
 // more than loading the small ones (they are 2 to 65 MB), so the hash is read only on a change.
-// Stage specs and docs are not kept: `pipe describe` loads the one plugin, `pipe plugins` all.
+// The stages' specs (ports, parameters, docs) are kept too, so that `validate`, `graph` and
+// `describe` check and print a graph without dlopening any plugin: only a stage that runs needs
+// its plugin. This relies on a stage's spec being what its constructor declares, the same in
+// every process (stage.h asks it of stages). A spec JSON cannot hold exactly (a NaN bound) is
+// not kept; its plugin is then loaded for it, as without a cache.
 //
 // A miss (no entry, another file, an unreadable or corrupt entry) loads the plugin in this process
 // into a scratch registry and records what it registered; a plugin that crashes while loading
@@ -20,6 +24,8 @@
 // renamed, so concurrent writers leave one whole entry; a cache directory that cannot be written
 // only costs the next start a rescan.
 #pragma once
+
+#include <pipe/spec.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -45,6 +51,9 @@ struct RegistryEntry {
   std::string name, version;
   std::vector<std::string> stages;       // accepted stage names
   std::vector<std::string> value_types;  // value type names it registered
+  std::vector<std::string> value_types_without_codec;  // of those, the ones without a codec of their own
+  // The specs of `stages`, in that order, when each could be kept; otherwise empty.
+  std::vector<StageSpec> stage_specs;
   std::vector<std::pair<std::string, std::string>> implementations;  // (interface type, name)
   std::vector<std::string> errors;  // what loading it alone printed, one line each
 };

@@ -56,7 +56,7 @@ std::string bytes_text(uint64_t bytes) {
 
 std::string limits_problem(const StageSpec& spec, const HostRegistry& registry) {
   for (const auto& out : spec.outputs)
-    if (const ValueType* t = registry.value_type(out.type); t && !t->info.codec)
+    if (const HostRegistry::TypeFacts t = registry.value_type_facts(out.type); t.known && !t.codec)
       return fmt::format("output '{}' is a {}, which has no codec", out.name, out.type);
   return "";
 }
