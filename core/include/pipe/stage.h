@@ -13,9 +13,7 @@
 //
 // The engine makes one instance per graph node; run() is called once per pipeline run and must
 // take everything it needs from the context (inputs, parameters, the seeded RNG), so that
-// results do not depend on scheduling. The spec a constructor declares must be the same in every
-// process (no defaults from the environment or the clock): `pipe validate` checks graphs against
-// the specs a registry cache recorded when the plugin was scanned.
+// results do not depend on scheduling.
 #pragma once
 
 #include <pipe/spec.h>
