@@ -15,8 +15,8 @@
 // The stages' specs (ports, parameters, docs) are kept too, so that `validate`, `graph` and
 // `describe` check and print a graph without dlopening any plugin: only a stage that runs needs
 // its plugin. This relies on a stage's spec being what its constructor declares, the same in
-// every process (docs/writing-a-plugin.md asks it of plugins). A spec JSON cannot hold exactly (a NaN bound) is
-// not kept; its plugin is then loaded for it, as without a cache.
+// every process (docs/writing-a-plugin.md asks it of plugins). A spec that JSON cannot hold
+// exactly (a NaN bound) is not kept; its plugin is then loaded for it, as without a cache.
 //
 // A miss (no entry, another file, an unreadable or corrupt entry) loads the plugin in this process
 // into a scratch registry and records what it registered; a plugin that crashes while loading
