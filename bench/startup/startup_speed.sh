@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Whole-process start-up of `pipe` (issue 20, item 1): `exec example.scale` on a 4x3 matrix,
-# `describe cluster.kmeans`, `validate pipelines/mirroring.yaml` and `run pipelines/hello.yaml`
-# (uncached). Each command runs RUNS times per binary, interleaved (A B A B ...) so that a change
+# `describe cluster.kmeans`, `validate pipelines/mirroring.yaml`, `validate
+# pipelines/compatibility.yaml` (its stages include the nn plugin's, which links libtorch) and
+# `run pipelines/hello.yaml` (uncached). Each command runs RUNS times per binary, interleaved (A B A B ...) so that a change
 # of load hits both alike; prints the medians of wall time and of CPU time (user + sys).
 #
 #   bench/startup/startup_speed.sh AFTER_PIPE [BEFORE_PIPE]   (RUNS=7 by default)
@@ -18,6 +19,8 @@ repo=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export XDG_CACHE_HOME=$work/xdg
+# The graphs' $data paths resolve as from the checkout (../shared/data beside it), not from $work.
+export PIPE_DATA=${PIPE_DATA:-$(realpath -m "$repo/../shared/data")}
 cd "$work"
 
 "$after" exec example.random_matrix -p rows=4 -p cols=3 --seed 1 -o matrix=m.npy -q 2>/dev/null
@@ -26,6 +29,7 @@ commands=(
   "exec example.scale -i x=m.npy -p factor=2 -o y=y.npy -q"
   "describe cluster.kmeans"
   "validate $repo/pipelines/mirroring.yaml"
+  "validate $repo/pipelines/compatibility.yaml"
   "run $repo/pipelines/hello.yaml --no-cache -q --out run"
 )
 

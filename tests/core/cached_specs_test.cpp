@@ -75,12 +75,15 @@ TEST(CachedSpecs, ASpecReadBackIsThePluginsOwn) {
   EntrySource source{};
   const RegistryEntry cached = registry_entry(file, cache.path(), &source);
   ASSERT_EQ(source, EntrySource::Cached);
-  ASSERT_EQ(cached.stage_specs.size(), cached.stages.size());
+  EXPECT_TRUE(cached.specs_kept);
+  EXPECT_TRUE(cached.stage_specs.empty());  // not read until a command needs them
+  const std::vector<StageSpec> specs = read_stage_specs(cached);
+  ASSERT_EQ(specs.size(), cached.stages.size());
 
   HostRegistry loaded;
   PluginSet set;
   ASSERT_TRUE(load_plugin_file(loaded, file, set));
-  for (const StageSpec& spec : cached.stage_specs) {
+  for (const StageSpec& spec : specs) {
     const StageType* live = loaded.stage(spec.name);
     ASSERT_NE(live, nullptr) << spec.name;
     EXPECT_EQ(spec_to_json(spec), spec_to_json(live->spec)) << spec.name;
@@ -196,4 +199,43 @@ TEST(CachedSpecs, AReplacedPluginIsRescannedAloneAndItsNewContractChecked) {
   EXPECT_EQ(line_with(changed.output, "parameter 'factor' (float): 5 is above the maximum 1").rfind("g.yaml:3:", 0), 0u)
       << changed.output;
   EXPECT_EQ(changed.output.find("no parameter 'round'"), std::string::npos) << changed.output;
+}
+
+// The specs sit in a file of their own beside the entry: one that is missing, corrupt or of
+// other bytes of the plugin is not used; the plugin is loaded for its specs instead, with the
+// same result.
+TEST(CachedSpecs, ASpecsFileThatIsMissingCorruptOrForeignIsNotUsed) {
+  pipe_test::TempDir cache, plugins, dir;
+  fs::copy_file(kBuiltPlugins / "pipe-example.so", plugins / "pipe-mine.so");
+  io::write_file_atomic(dir / "g.yaml", "pipeline: g\nstages:\n  scale: {use: example.scale, with: {factor: 5, round: true}}\n");
+  const std::string validate = "--plugin-path '" + plugins.path().string() + "' -vv validate g.yaml";
+  auto good = pipe_with_cache(cache.path(), validate, dir.path());
+  EXPECT_EQ(good.exit_code, 2) << good.output;
+  const fs::path registry = cache / "pipe" / "registry";
+  // The entry of the copy: the one file whose specs name it.
+  fs::path specs_file;
+  for (const auto& e : fs::directory_iterator(registry))
+    if (e.path().string().find(".specs.json") != std::string::npos &&
+        io::read_file(e.path()).find(fs::canonical(plugins / "pipe-mine.so").string()) != std::string::npos)
+      specs_file = e.path();
+  ASSERT_FALSE(specs_file.empty());
+  const std::string kept = io::read_file(specs_file);
+  nlohmann::json foreign = nlohmann::json::parse(kept);
+  foreign["content_hash"] = std::string(32, '0');
+  auto errors_only = [](const std::string& output) {
+    std::string out;
+    std::istringstream lines(output);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("g.yaml", 0) == 0) out += line + "\n";
+    return out;
+  };
+  for (const std::string& bad : {std::string(), std::string("{\"format\""), foreign.dump(), std::string("-")}) {
+    if (bad == "-") fs::remove(specs_file);
+    else io::write_file_atomic(specs_file, bad);
+    auto r = pipe_with_cache(cache.path(), validate, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(errors_only(r.output), errors_only(good.output)) << bad;
+    EXPECT_EQ(count_lines_with(r.output, "pipe: debug: dlopen "), 1u) << bad << ":\n" << r.output;
+  }
+  EXPECT_EQ(count_lines_with(good.output, "pipe: debug: dlopen "), 0u) << good.output;
 }

@@ -20,9 +20,11 @@ namespace {
 const fs::path kTestPlugins = PIPE_TEST_PLUGIN_DIR;
 const fs::path kBuiltPlugins = PIPE_BUILT_PLUGIN_DIR;
 
+// The entries, not the stage specs files beside them (cached_specs_test.cpp).
 std::vector<fs::path> cache_files(const fs::path& dir) {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().string().find(".specs.json") == std::string::npos) files.push_back(e.path());
   return files;
 }
 
@@ -68,7 +70,7 @@ TEST(RegistryCache, ACorruptOrTruncatedEntryIsRebuiltNotTrusted) {
   const RegistryEntry scanned = registry_entry(file, cache.path());
   const fs::path entry = cache_files(cache.path()).at(0);
   const std::string good = io::read_file(entry);
-  for (const std::string& bad : {std::string("{not json"), good.substr(0, good.size() / 2), std::string("{\"format\": 1}"),
+  for (const std::string& bad : {std::string("{not json"), good.substr(0, good.size() / 2), std::string("{\"format\": 2}"),
                                  std::string("[]"), std::string()}) {
     io::write_file_atomic(entry, bad);
     EntrySource source{};

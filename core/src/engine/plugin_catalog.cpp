@@ -138,7 +138,8 @@ const StageType* PluginCatalog::declared_stage(const std::string& name) {
   const int owner = owner_of(&RegistryEntry::stages, name);
   if (owner < 0 || loaded_[static_cast<size_t>(owner)]) return nullptr;  // a loaded plugin's stages are in the registry
   if (auto it = declared_.find(name); it != declared_.end()) return &it->second;
-  const RegistryEntry& e = entries_[static_cast<size_t>(owner)];
+  RegistryEntry& e = entries_[static_cast<size_t>(owner)];
+  if (e.stage_specs.empty()) e.stage_specs = read_stage_specs(e);  // read when a command first needs them
   if (e.stage_specs.empty()) return nullptr;
   const size_t index = static_cast<size_t>(std::find(e.stages.begin(), e.stages.end(), name) - e.stages.begin());
   return &declared_.emplace(name, StageType{e.stage_specs.at(index), {}, e.name, e.version, e.file}).first->second;

@@ -44,8 +44,6 @@ bool identity_of(const fs::path& file, FileIdentity& out) {
 
 nlohmann::json to_json(const RegistryEntry& e) {
   const FileIdentity& id = e.identity;
-  nlohmann::json specs = nlohmann::json::array();
-  for (const StageSpec& spec : e.stage_specs) specs.push_back(*spec_to_json(spec));  // scan_plugin kept only those it can write
   return {{"format", kFormat},
           {"host", host_id()},
           {"file", e.file},
@@ -57,7 +55,7 @@ nlohmann::json to_json(const RegistryEntry& e) {
           {"stages", e.stages},
           {"value_types", e.value_types},
           {"value_types_without_codec", e.value_types_without_codec},
-          {"stage_specs", std::move(specs)},
+          {"specs_kept", e.specs_kept},
           {"implementations", e.implementations},
           {"errors", e.errors}};
 }
@@ -81,12 +79,7 @@ RegistryEntry from_json(const nlohmann::json& j) {
   e.stages = j.at("stages").get<std::vector<std::string>>();
   e.value_types = j.at("value_types").get<std::vector<std::string>>();
   e.value_types_without_codec = j.at("value_types_without_codec").get<std::vector<std::string>>();
-  for (const auto& spec : j.at("stage_specs")) e.stage_specs.push_back(spec_from_json(spec));
-  if (!e.stage_specs.empty()) {
-    if (e.stage_specs.size() != e.stages.size()) throw std::runtime_error("stage specs that are not one per stage");
-    for (size_t i = 0; i < e.stages.size(); ++i)
-      if (e.stage_specs[i].name != e.stages[i]) throw std::runtime_error("a stage spec under another stage's name");
-  }
+  e.specs_kept = j.at("specs_kept").get<bool>();
   e.implementations = j.at("implementations").get<std::vector<std::pair<std::string, std::string>>>();
   e.errors = j.at("errors").get<std::vector<std::string>>();
   if (!e.accepted && e.errors.empty()) throw std::runtime_error("a refused entry without its reason");
@@ -95,6 +88,16 @@ RegistryEntry from_json(const nlohmann::json& j) {
 
 fs::path entry_path(const fs::path& cache_dir, const fs::path& file) {
   return cache_dir / (hash_hex(file.string() + '\n' + host_id()) + ".json");
+}
+
+fs::path specs_path(const fs::path& entry) { return fs::path(entry).replace_extension(".specs.json"); }
+
+// Whose specs they are is part of the file: an entry rewritten after a scan of other bytes must
+// not meet the specs of the old ones.
+nlohmann::json specs_json(const RegistryEntry& e) {
+  nlohmann::json specs = nlohmann::json::array();
+  for (const StageSpec& spec : e.stage_specs) specs.push_back(*spec_to_json(spec));  // scan_plugin kept only those it can write
+  return {{"format", kFormat}, {"host", host_id()}, {"file", e.file}, {"content_hash", e.content_hash}, {"stage_specs", std::move(specs)}};
 }
 
 }  // namespace
@@ -135,7 +138,27 @@ RegistryEntry scan_plugin(const fs::path& file) {
     }
     e.stage_specs.push_back(type->spec);
   }
+  e.specs_kept = e.stage_specs.size() == e.stages.size();
   return e;
+}
+
+std::vector<StageSpec> read_stage_specs(const RegistryEntry& entry) {
+  if (!entry.specs_kept) return {};
+  if (!entry.stage_specs.empty() || entry.specs_file.empty()) return entry.stage_specs;
+  try {
+    const nlohmann::json j = io::read_json(entry.specs_file);
+    if (j.at("format").get<int>() != kFormat || j.at("host").get<std::string>() != host_id() ||
+        j.at("file").get<std::string>() != entry.file || j.at("content_hash").get<std::string>() != entry.content_hash)
+      return {};
+    std::vector<StageSpec> specs;
+    for (const auto& spec : j.at("stage_specs")) specs.push_back(spec_from_json(spec));
+    if (specs.size() != entry.stages.size()) return {};
+    for (size_t i = 0; i < specs.size(); ++i)
+      if (specs[i].name != entry.stages[i]) return {};
+    return specs;
+  } catch (const std::exception&) {
+    return {};  // missing or corrupt: the plugin is loaded instead, and its next scan rewrites the file
+  }
 }
 
 RegistryEntry registry_entry(const fs::path& file, const fs::path& cache_dir, EntrySource* source) {
@@ -156,6 +179,7 @@ RegistryEntry registry_entry(const fs::path& file, const fs::path& cache_dir, En
     } catch (const std::exception&) {
       cached.reset();  // corrupt or foreign: rebuilt below
     }
+  if (cached) cached->specs_file = specs_path(path).string();
   if (cached && cached->identity == identity) {
     report(EntrySource::Cached);
     return *cached;
@@ -177,7 +201,10 @@ RegistryEntry registry_entry(const fs::path& file, const fs::path& cache_dir, En
   }
   entry.identity = identity;
   entry.content_hash = content_hash;
+  entry.specs_file = specs_path(path).string();
   try {
+    // The specs first: an entry is never written ahead of the specs it says were kept.
+    if (entry.specs_kept && !entry.stage_specs.empty()) io::write_file_atomic(entry.specs_file, specs_json(entry).dump(1));
     io::write_file_atomic(path, to_json(entry).dump(1));
   } catch (const std::exception&) {
     // A read-only cache only costs the next start this scan again.

@@ -14,7 +14,9 @@
 // more than loading the small ones (they are 2 to 65 MB), so the hash is read only on a change.
 // The stages' specs (ports, parameters, docs) are kept too, so that `validate`, `graph` and
 // `describe` check and print a graph without dlopening any plugin: only a stage that runs needs
-// its plugin. This relies on a stage's spec being what its constructor declares, the same in
+// its plugin. They are most of an entry's bytes, so they sit in a file of their own beside it
+// (<name>.specs.json, written before the entry), read only by a command that checks a graph, and
+// trusted only when it records the entry's file and content hash. This relies on a stage's spec being what its constructor declares, the same in
 // every process (docs/writing-a-plugin.md asks it of plugins). A spec that JSON cannot hold
 // exactly (a NaN bound) is not kept; its plugin is then loaded for it, as without a cache.
 //
@@ -52,8 +54,11 @@ struct RegistryEntry {
   std::vector<std::string> stages;       // accepted stage names
   std::vector<std::string> value_types;  // value type names it registered
   std::vector<std::string> value_types_without_codec;  // of those, the ones without a codec of their own
-  // The specs of `stages`, in that order, when each could be kept; otherwise empty.
-  std::vector<StageSpec> stage_specs;
+  // Whether the specs of `stages` were recorded (each one JSON can hold); they are in
+  // `stage_specs` after a scan, else read from `specs_file` by read_stage_specs.
+  bool specs_kept = false;
+  std::vector<StageSpec> stage_specs;  // in the order of `stages`
+  std::string specs_file;              // empty without a cache directory
   std::vector<std::pair<std::string, std::string>> implementations;  // (interface type, name)
   std::vector<std::string> errors;  // what loading it alone printed, one line each
 };
@@ -71,6 +76,11 @@ RegistryEntry registry_entry(const std::filesystem::path& file, const std::files
 
 // Loads the plugin into a scratch registry and records what it registered.
 RegistryEntry scan_plugin(const std::filesystem::path& file);
+
+// The specs of the entry's stages, in the order of `stages`: those it holds, else those of its
+// specs file when that records the same plugin file and content hash. Empty when they were not
+// kept or the file is missing, corrupt or of another file (the caller then loads the plugin).
+std::vector<StageSpec> read_stage_specs(const RegistryEntry& entry);
 
 }  // namespace v0
 }  // namespace pipeline
