@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// 2: stage specs and value types without a codec are kept.
+// 2: value types without a codec, and whether the stage specs were kept (in the specs file).
 constexpr int kFormat = 2;
 
 // An entry records what this host's loader made of the file: another ABI or SDK refuses
