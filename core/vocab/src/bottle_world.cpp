@@ -74,7 +74,8 @@ void write_world(const Value& value, const fs::path& path) {
             {"sensor",
              {{"offset", arr<6>(s.offset)}, {"payload_lever", arr<3>(s.payload_lever)},
               {"payload_error", s.payload_error}, {"motion_gain", arr<6>(s.motion_gain)}, {"base_bias", arr<3>(s.base_bias)},
-              {"height_gain", arr<6>(s.height_gain)},
+              {"height_gain", arr<6>(s.height_gain)}, {"axial_coupling", arr<2>(s.axial_coupling)},
+              {"torque_coupling", arr<3>(s.torque_coupling)}, {"contact_lever", s.contact_lever},
               {"white_noise", arr<6>(s.white_noise)}, {"bias", arr<6>(s.bias)}, {"bias_travel", s.bias_travel},
               {"motion_noise", arr<6>(s.motion_noise)}, {"motion_noise_time", s.motion_noise_time},
               {"gripper_spread", s.gripper_spread}, {"gripper_period", s.gripper_period},
@@ -135,6 +136,10 @@ ValuePtr read_world(const fs::path& path, int) {
     w->sensor.motion_gain = arr<6>(s, "motion_gain");
     w->sensor.base_bias = arr<3>(s, "base_bias");
     w->sensor.height_gain = arr<6>(s, "height_gain");
+    // Files written before the contact's coupling read the contact as it is.
+    if (s.contains("axial_coupling")) w->sensor.axial_coupling = arr<2>(s, "axial_coupling");
+    if (s.contains("torque_coupling")) w->sensor.torque_coupling = arr<3>(s, "torque_coupling");
+    w->sensor.contact_lever = s.value("contact_lever", 0.0);
     w->sensor.white_noise = arr<6>(s, "white_noise");
     w->sensor.bias = arr<6>(s, "bias");
     w->sensor.bias_travel = s.at("bias_travel").get<double>();

@@ -205,6 +205,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
     // Axial: depth below where the fingers took hold (positive = pressing down).
     const double depth = grasp_z_ - p.z();
     double axial = 0;
+    double squeezed = 0;  // N of `axial` that the fingers' squeeze on the chamfer makes, not the arm
     if (lid_off_) {
       axial = 0;
       held_torque_ = 0;  // a free lid turns with the fingers: the wind-up unwinds
@@ -214,7 +215,8 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
                              : 0.0;
       axial = k_arm * (depth - lid);
       // Fingers closing on the cap's chamfer press it down (and the tool up).
-      axial += bottle_.taper * squeeze;
+      squeezed = bottle_.taper * squeeze;
+      axial += squeezed;
     } else if (released_) {
       lid_lift_ = -depth;
       axial = -bottle_.retention_force;
@@ -239,6 +241,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
       }
     }
     axial_force_ = axial;
+    arm_axial_ = axial - squeezed;
     // Lateral: the compliant arm pulls on the held cap.
     // Lateral: the compliant arm pulls on the held cap. A wrist roll about a tool axis off the
     // cap's axis carries the held point round it (by 2 sin(roll / 2) times the offset), so a twist
@@ -313,6 +316,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
     released_wrench_.setZero();
     released_wrench_[2] = contact[2];
     released_wrench_[5] = contact[5];
+    read_contact(contact, (tool.linear().transpose() * Eigen::Vector3d(0, 0, arm_axial_)).z());
   } else {
     // The arm's series-elastic deflection stays, held by joint stiction, after the fingers let
     // go, until the arm moves again (the recordings keep Fz and Tz through ungrasp and neutral
@@ -320,6 +324,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
     if (speed > 1e-3 || std::abs(droll) > kMinRoll) released_wrench_.setZero();
     held_torque_ = 0;
     contact = released_wrench_;
+    read_contact(contact, 0);
   }
 
   SensorSample s;
@@ -334,6 +339,24 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
   if (!lid_off_) lid_top_ = cap_top_ + Eigen::Vector3d(0, 0, lid_lift_);
   else if (grasped_) lid_top_ = tool.translation() - Eigen::Vector3d(held_xy().x(), held_xy().y(), grasp_z_);
   states_.push_back({q_, opening_, lid_top_, lid_angle_});
+}
+
+void SimulatedBottle::read_contact(Eigen::Matrix<double, 6, 1>& contact, double arm_axial) const {
+  // What the wrist reads with the wrench the arm holds beyond its axial force and torque
+  // (world_config: each measured within the recordings' contact actions): a lateral force with the
+  // axial force the arm presses or lifts the cap with, and a force with the wrist's wound-up
+  // torque, which stays while joint stiction holds the wind-up after the fingers open (bottle69's
+  // Fy returns with Tz at the move, not at the release). They go into the reading only: the
+  // lateral force is a few N against a grip of over 100 N.
+  // A lateral force at the fingers, `contact_lever` down the tool axis from where the wrench is
+  // referred, reads with its moment: r x F for r = (0, 0, lever). The force that comes with the
+  // wind-up does not (within the twists Tx and Ty follow Fx and Fy by 0.06 m, not 0.2): it is
+  // the estimate's, not a force at the fingers.
+  Eigen::Vector2d lateral = contact.head<2>() + sensor_.axial_coupling * arm_axial;
+  contact[3] -= sensor_.contact_lever * lateral.y();
+  contact[4] += sensor_.contact_lever * lateral.x();
+  contact.head<2>() = lateral;
+  contact.head<3>() += sensor_.torque_coupling * contact[5];
 }
 
 Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool, double speed, double travel, bool moving, double dt,

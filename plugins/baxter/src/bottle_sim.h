@@ -90,6 +90,9 @@ class SimulatedBottle final : public Executor {
   // joints or the fingers moved.
   Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, double travel, bool moving, double dt,
                                     const Eigen::Matrix<double, 6, 1>& contact);
+  // Adds to the wrench the arm holds (tool frame) what the wrist reads with it (sensor model);
+  // arm_axial: the tool-frame z of the axial force the arm itself exerts on the cap (N).
+  void read_contact(Eigen::Matrix<double, 6, 1>& contact, double arm_axial) const;
   Eigen::Vector3d grasp_position_;  // perceived grasp point, where the sensor model is linearised
 
   const RobotPrimitives& robot_;
@@ -124,6 +127,7 @@ class SimulatedBottle final : public Executor {
   bool lid_off_ = false, released_ = false, slipping_ = false;
   double held_torque_ = 0;  // torque wound up in the wrist while it holds a resisting lid
   double axial_force_ = 0;
+  double arm_axial_ = 0;  // N of axial_force_ that the arm's deflection makes (less the chamfer's)
   Eigen::Matrix<double, 6, 1> released_wrench_ = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> bias_ = Eigen::Matrix<double, 6, 1>::Zero();  // the sensor's stiction-held bias
   Eigen::Matrix<double, 6, 1> motion_noise_ = Eigen::Matrix<double, 6, 1>::Zero();

@@ -101,13 +101,33 @@ BottleWorld default_world() {
   s.payload_error = 0.3;
   s.payload_lever = Eigen::Vector3d(0, 0, 0.05);
   const double gravity_z = s.payload_error * 9.81;  // tool z down: the error reads +m g on Fz
-  // Before and after a twist (w2 = 0 and -3 rad) Fy reads 2.4 and -0.5 N: a force error of
-  // about 1.45 N fixed in the base frame.
-  s.base_bias = Eigen::Vector3d(0.2, -1.45, 0);  // tool down, yaw 0: reads (0.2, +1.45) N
-  s.offset << -7.1 - 0.2, 2.4 - 1.45, 9.2 - gravity_z, -0.01, -1.5, 0.26;
+  // Before and after a twist (w2 = 0 and -3 rad) Fx reads 0.4 N apart: a force error of 0.2 N
+  // fixed in the base frame. (Fy's 2.4 and -0.5 N, once read as such an error of 1.45 N, come
+  // and go with the wrist's wind-up, torque_coupling below: within the twists Fy follows Tz, and
+  // it returns with Tz at the move, 0.2 s after its command, not as the wrist rolls back.)
+  s.base_bias = Eigen::Vector3d(0.2, 0, 0);  // tool down, yaw 0: reads (0.2, 0) N
+  s.offset << -7.1 - 0.2, 2.4, 9.2 - gravity_z, -0.01, -1.5, 0.26;
   // The 9 cm pull raises Fx by ~3 N and Ty by ~1 N m (pull segments against 'move').
   s.height_gain << 33, 0, 0, 0, 11, 0;
   s.motion_gain << -20, 8, -10, -1.5, -4, 0.6;
+  // The held cap reads more than its axial force and its torque (slopes of each channel within an
+  // action, medians over robot/'s executions; robot_feb17/ in brackets):
+  // - a push's lateral force goes with its axial force: within bottle64's 20 pushes (from the
+  //   fingers' closing on), Fx by +1.09 N per N of Fz (0.34-1.77, all positive) and Fy by -0.83
+  //   (-1.34 to -0.34, all negative) [11 pushes: +0.51, -0.53];
+  s.axial_coupling << 1.09, -0.83;
+  // - Fy goes with the wrist's wound-up torque: within the 67 twists of all three bottles by -2.48 N
+  //   per N m of Tz (-3.11 to -1.79 between the quartiles, every one negative) [17 twists: -5.46],
+  //   and it stays while the wind-up does: after bottle69's twists Fy returns with Tz at the move,
+  //   0.2 s after its command, not when the fingers open. Fx's slope has no sign (32 of 67
+  //   negative). Fz falls too (-0.57, 60 of 67 negative) but not with a wind-up the fingers no
+  //   longer hold (bottle68's unpinch reads Fz at rest with Tz at 1.7 N m): a contact force, as the
+  //   lid rising on its thread against the arm would make; not modelled;
+  s.torque_coupling << 0, -2.48, 0;
+  // - lateral forces read with the moment of a force 0.197 m down the tool axis: within the 20
+  //   pushes Ty follows Fx and Tx follows -Fy by that lever (the least-squares lever of both, 0.16-
+  //   0.24) [0.207]; the approach's disturbance shows it too (0.207 [0.244]), the twists less (0.057).
+  s.contact_lever = 0.197;
   // The noise of the still arm, measured on both days' still segments (134: the gripper commands
   // from 1 s in, the move from 4 s in, once the wrist has turned). Within a segment it is white:
   // half the variance of sample-to-sample differences hardly grows from a lag of 10 ms to 1 s
@@ -181,6 +201,10 @@ void validate_world(const BottleWorld& w) {
   if (!(w.sensor.bias_travel > 0)) throw Error(fmt::format("sensor.bias_travel must be positive, is {}", w.sensor.bias_travel));
   if (!(w.sensor.white_noise.minCoeff() >= 0) || !(w.sensor.bias.minCoeff() >= 0) || !(w.sensor.motion_noise.minCoeff() >= 0))
     throw Error("sensor.white_noise, sensor.bias and sensor.motion_noise must not be negative");
+  if (!w.sensor.axial_coupling.allFinite() || !w.sensor.torque_coupling.allFinite())
+    throw Error("sensor.axial_coupling and sensor.torque_coupling must be finite");
+  if (!(std::abs(w.sensor.contact_lever) < 1))
+    throw Error(fmt::format("sensor.contact_lever must lie within 1 m of the wrist, is {}", w.sensor.contact_lever));
   if (!(w.sensor.motion_noise_time > 0))
     throw Error(fmt::format("sensor.motion_noise_time must be positive, is {}", w.sensor.motion_noise_time));
   if (!(w.sensor.gripper_period >= 0)) throw Error(fmt::format("sensor.gripper_period must not be negative, is {}", w.sensor.gripper_period));

@@ -433,31 +433,41 @@ const std::set<std::string> kKnownOutside{
     "bottle64 approach Fx sd", "bottle64 approach Fz sd", "bottle64 approach Ty sd", "bottle68 approach Fx sd",
     "bottle68 approach Fz sd", "bottle69 approach Fx sd", "bottle69 approach Fz sd", "bottle69 approach Tx sd",
     "bottle69 approach Ty sd", "bottle69 approach Tz sd",
+    // The approach's Fy since the base-fixed Fy error is gone (world_config: the difference before
+    // and after a twist it was read from is the wind-up's, torque_coupling): its mean is higher than
+    // the recordings' and bottle68's and bottle69's spread less, so the approach's wrist turn may
+    // sweep a smaller base-fixed error that nothing here measures.
+    "bottle64 approach Fy mean", "bottle68 approach Fy sd", "bottle69 approach Fy mean", "bottle69 approach Fy sd",
     // The move (wrist roll back with the fingers open): the moving arm's disturbance, measured on the
     // approach, spreads a wrist-only roll more than the recordings do (Fx..Ty); the real Tz releases
     // the held wind-up over about 1 s, dips below rest and recovers over 4 s, the model's at once.
-    "bottle64 move Fx sd", "bottle64 move Fy sd", "bottle64 move Fz sd", "bottle64 move Tz sd", "bottle68 move Fx sd",
-    "bottle68 move Fy sd", "bottle68 move Fz sd", "bottle68 move Ty sd", "bottle68 move Tz sd", "bottle69 move Fy sd",
-    "bottle69 move Fz sd", "bottle69 move Ty sd", "bottle69 move Tz sd",
+    "bottle64 move Fx sd", "bottle64 move Fz sd", "bottle64 move Tz sd", "bottle68 move Fz sd", "bottle68 move Ty sd",
+    "bottle68 move Tz sd", "bottle69 move Fy sd", "bottle69 move Fz sd", "bottle69 move Ty sd", "bottle69 move Tz sd",
     // Tz in a twist: the recordings wind up only 2.9-3.9 s into the twist (README: the roll's end,
-    // not a late start), after 0.2-0.4 N m over rest; the simulated twist winds up as the lid turns.
-    "bottle68 twist Tz sd", "bottle69 twist Tz sd",
+    // not a late start), after 0.2-0.4 N m over rest; the simulated twist winds up as the lid turns,
+    // and so does the Fy that comes with the wind-up (torque_coupling): a step at the twist's start
+    // spreads less within it than the real one near its middle.
+    "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle64 twist Fy sd", "bottle68 twist Fy sd", "bottle69 twist Fy sd",
     // Spreads of the wrench the closing fingers raise too much: the taper's squeeze on the push cap
     // (bottle64 grasp_right and push Fz), the fingers' disturbance on bottle68's and bottle69's grasps.
     "bottle64 grasp_right Fz sd", "bottle64 push Fz sd", "bottle68 grasp_right Fy sd", "bottle68 grasp_right Tz sd",
     "bottle69 grasp_right Fz sd",
-    // Contact transients the model lacks, so its spreads are too small: the real push, pull and twist
-    // load the wrist sideways and about x and y more than straight pushes, pulls and turns do, and
-    // opening the fingers after a twist releases a sideways load that then creeps for about 3 s
-    // (bottle69 ungrasp_right Fx: a step of up to 8 N, then 2 N more; bottle68's unpinch likewise).
-    "bottle64 grasp_right Tx sd", "bottle64 neutral Fx sd", "bottle64 neutral Tx sd", "bottle64 neutral Ty sd",
-    "bottle64 pull Fy sd", "bottle64 pull Fz sd", "bottle64 pull Tx sd", "bottle64 pull Tz sd", "bottle64 push Fx sd",
-    "bottle64 push Fy sd", "bottle64 push Tx sd", "bottle64 push Ty sd", "bottle64 push Tz sd", "bottle64 twist Tx sd",
-    "bottle68 pull Fy sd", "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle68 pull Tz sd", "bottle68 twist Fz sd",
-    "bottle68 unpinch Fz sd", "bottle68 unpinch Tx sd", "bottle69 pull Fy sd", "bottle69 pull Fz sd",
-    "bottle69 pull Tx sd", "bottle69 twist Fy sd", "bottle69 twist Fz sd", "bottle69 twist Tx sd",
-    "bottle69 ungrasp_right Fx sd", "bottle69 ungrasp_right Fz sd", "bottle69 ungrasp_right Tx sd",
-    "bottle69 ungrasp_right Ty sd", "bottle69 ungrasp_right Tz sd",
+    // The twists' sideways load read with the push's lever (contact_lever, 0.197 m), where within the
+    // real twists Tx and Ty follow Fx and Fy by 0.06 m: bottle69's Tx; and bottle64's twists press
+    // the push lid harder than the real ones (Fz 4.0 N against 6.1 and 5.1), which the push's
+    // lateral coupling (axial_coupling) carries into Fx and, by the lever, into Tx and Ty.
+    "bottle64 twist Fx mean", "bottle64 twist Tx mean", "bottle64 twist Ty mean", "bottle64 twist Ty sd",
+    "bottle69 twist Tx mean",
+    // Contact transients the model lacks, so its spreads are too small: the real pull and twist load
+    // the wrist in Fz and Tz more than the model's straight pulls and turns (the twist's Fz falls
+    // with the wind-up, -0.57 N per N m, which the model leaves out: world_config), and opening the
+    // fingers after a twist releases a sideways load that then creeps for about 3 s (bottle69
+    // ungrasp_right Fx: a step of up to 8 N, then 2 N more; bottle68's unpinch likewise).
+    "bottle64 grasp_right Tx sd", "bottle64 pull Fy sd", "bottle64 pull Fz sd", "bottle64 pull Tx sd",
+    "bottle64 pull Tz sd", "bottle64 push Tz sd", "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle68 pull Tz sd",
+    "bottle68 twist Fz sd", "bottle68 unpinch Fz sd", "bottle69 pull Fz sd", "bottle69 pull Tx sd",
+    "bottle69 twist Fz sd", "bottle69 twist Tx sd", "bottle69 ungrasp_right Fx sd", "bottle69 ungrasp_right Fz sd",
+    "bottle69 ungrasp_right Tx sd", "bottle69 ungrasp_right Ty sd", "bottle69 ungrasp_right Tz sd",
     // The closing fingers' own contact transient, which the model lacks: aligned on the fingers' stop,
     // the real grasps of bottle64 raise Fx by 1.1 N, Fy by 1.0 N and Tx by 0.25 N m over the 0.2 s
     // before it (one finger reaching the cap first), and the fingers' disturbance lasts the recorded
@@ -469,14 +479,15 @@ const std::set<std::string> kKnownOutside{
     // lacks); bottle68 rests higher in Tz than the offset, which is all bottles' moves': 0.39 +- 0.12
     // N m in its pinch against the model's 0.17, 0.29 +- 0.07 in its grasp against 0.22, 0.43 +- 0.19
     // on its approach against 0.21, 1.71 +- 0.14 in its unpinch against 1.37; its twist's Fz (7.37
-    // +- 0.89 N against 8.47) sits at the envelope's edge. bottle68's pull Fy (-0.8 N against 1.4 +-
-    // 1.5) is out in 7 of the seeds 41-48 (4 of 8 with the former gripper): not understood.
-    // bottle69's pull Fx and Fz: the noise drawn for robot/bottle69_3 (a squeeze at 0.69 of the
-    // command, a thread torque of 2.0 N m) makes its fingers slip in the first twist, and its
-    // simulated pull lifts a closed lid (the only execution failure of the seed).
+    // +- 0.89 N) sits at the envelope's edge. bottle69's ungrasp_right Fy: the wind-up's Fy stays
+    // whole after the fingers open (-1.8 N), where the real one returns part of the way and creeps
+    // on (-0.5 and 1.0 N on the two days). bottle69's pull Fx, Fz and Tx: the noise drawn for
+    // robot/bottle69_3 (a squeeze at 0.69 of the command, a thread torque of 2.0 N m) makes its
+    // fingers slip in the first twist, and its simulated pull lifts a closed lid (the only execution
+    // failure of the seed).
     "bottle64 grasp_right Fx mean", "bottle64 grasp_right Tx mean", "bottle68 approach Tz mean",
-    "bottle68 grasp_right Tz mean", "bottle68 pinch Tz mean", "bottle68 pull Fy mean", "bottle68 twist Fz mean",
-    "bottle68 unpinch Tz mean", "bottle69 pull Fx mean", "bottle69 pull Fz mean"};
+    "bottle68 grasp_right Tz mean", "bottle68 pinch Tz mean", "bottle68 twist Fz mean", "bottle68 unpinch Tz mean",
+    "bottle69 ungrasp_right Fy mean", "bottle69 pull Fz mean", "bottle69 pull Tx mean"};
 
 // The q-quantile of v, linear between order statistics.
 double quantile(std::vector<double> v, double q) {
@@ -534,6 +545,151 @@ TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
   EXPECT_EQ(judged, 7 * 20);  // 21 (bottle, action) cells, bottle64's pinch not judged
   for (const auto& cell : outside) EXPECT_TRUE(kKnownOutside.count(cell)) << cell << " left the envelope of the recordings";
   for (const auto& cell : kKnownOutside) EXPECT_TRUE(outside.count(cell)) << cell << " is back in the envelope: strike it off the list";
+}
+
+// The least-squares slope of channel y on channel x over samples [from, to) of a log.
+double slope(const std::vector<SensorSample>& log, size_t from, size_t to, int y, int x) {
+  double mx = 0, my = 0;
+  const auto n = static_cast<double>(to - from);
+  for (size_t i = from; i < to; ++i) mx += log[i].wrench[x] / n, my += log[i].wrench[y] / n;
+  double sxy = 0, sxx = 0;
+  for (size_t i = from; i < to; ++i) {
+    sxy += (log[i].wrench[x] - mx) * (log[i].wrench[y] - my);
+    sxx += (log[i].wrench[x] - mx) * (log[i].wrench[x] - mx);
+  }
+  return sxy / sxx;
+}
+
+// The lever of lateral forces: the least-squares L of Ty = L Fx and Tx = -L Fy together.
+double lever(const std::vector<SensorSample>& log, size_t from, size_t to) {
+  Eigen::Matrix<double, 6, 1> m = Eigen::Matrix<double, 6, 1>::Zero();
+  for (size_t i = from; i < to; ++i) m += log[i].wrench / static_cast<double>(to - from);
+  double num = 0, den = 0;
+  for (size_t i = from; i < to; ++i) {
+    const Eigen::Matrix<double, 6, 1> d = log[i].wrench - m;
+    num += d[4] * d[0] - d[3] * d[1];
+    den += d[0] * d[0] + d[1] * d[1];
+  }
+  return num / den;
+}
+
+// Per execution of both days: the slopes within each push (from the fingers' closed reading on,
+// when they hold the cap) and each twist that world_config's contact coupling was measured by.
+struct ContactSlopes {
+  std::vector<double> push_fx, push_fy, push_lever, twist_fy, twist_fz;
+};
+
+ContactSlopes contact_slopes(const std::vector<SensorSample>& log) {
+  ContactSlopes out;
+  for (const std::string action : {"push", "twist"}) {
+    for (auto [from, last] : label_runs(log, action)) {
+      const size_t to = last + 1;
+      if (action == "push") {
+        double closed = 0;
+        for (size_t i = from; i < to; ++i) closed = std::max(closed, log[i].gripper);
+        while (from < to && log[from].gripper != closed) ++from;
+      }
+      if (to - from < 100) continue;  // a run cut short by the recording's end
+      if (action == "push") {
+        out.push_fx.push_back(slope(log, from, to, 0, 2));
+        out.push_fy.push_back(slope(log, from, to, 1, 2));
+        out.push_lever.push_back(lever(log, from, to));
+      } else {
+        out.twist_fy.push_back(slope(log, from, to, 1, 5));
+        out.twist_fz.push_back(slope(log, from, to, 2, 5));
+      }
+    }
+  }
+  return out;
+}
+
+// The held cap reads as the recordings do (world_config's axial_coupling and contact_lever): over
+// both days' recorded sequences, the median of each slope within the simulated pushes lies within
+// the interquartile range of robot/'s, the day the values were measured on (both days' are
+// printed: February's push slopes are about half robot/'s, and the simulated Fx slope exceeds
+// the coupling by about 0.1 as the joint-friction term moves Fx and Fz together); a model that
+// reads the contact's axial force alone gives slopes near 0 and fails all three. The twists' slopes are printed, not judged: the simulated
+// twist winds up as the lid turns, so its Tz hardly varies within it and noise dilutes the slope
+// of the Fy that comes with the wind-up (torque_coupling, -2.48 N per N m, gives about -1.4).
+TEST(BaxterSensor, HeldCapReadsWithTheRecordingsCouplings) {
+  ContactSlopes real, simulated, measured_on;  // measured_on: robot/'s real executions
+  const auto append = [](ContactSlopes& to, const ContactSlopes& from) {
+    for (auto [a, b] : {std::pair{&to.push_fx, &from.push_fx}, {&to.push_fy, &from.push_fy},
+                        {&to.push_lever, &from.push_lever}, {&to.twist_fy, &from.twist_fy}, {&to.twist_fz, &from.twist_fz}})
+      a->insert(a->end(), b->begin(), b->end());
+  };
+  for (const auto& e : both_days()) {
+    append(real, contact_slopes(e.real));
+    if (e.day == "robot") append(measured_on, contact_slopes(e.real));
+    append(simulated, contact_slopes(e.simulated));
+  }
+  for (const auto& [name, r, r1, s, judged] :
+       {std::tuple{"push Fx per N of Fz", &real.push_fx, &measured_on.push_fx, &simulated.push_fx, true},
+        {"push Fy per N of Fz", &real.push_fy, &measured_on.push_fy, &simulated.push_fy, true},
+        {"push lever (m)", &real.push_lever, &measured_on.push_lever, &simulated.push_lever, true},
+        {"twist Fy per N m of Tz", &real.twist_fy, &measured_on.twist_fy, &simulated.twist_fy, false},
+        {"twist Fz per N m of Tz", &real.twist_fz, &measured_on.twist_fz, &simulated.twist_fz, false}}) {
+    ASSERT_GE(s->size(), r->size() * 3 / 4) << name;
+    const double lo = quantile(*r1, 0.25), hi = quantile(*r1, 0.75), m = quantile(*s, 0.5);
+    std::cout << fmt::format(
+        "{:<24} both days {:>6.3f} [{:>6.3f} {:>6.3f}] ({}), robot/ {:>6.3f} [{:>6.3f} {:>6.3f}] ({}), simulated {:>6.3f} ({}){}\n",
+        name, quantile(*r, 0.5), quantile(*r, 0.25), quantile(*r, 0.75), r->size(), quantile(*r1, 0.5), lo, hi, r1->size(), m,
+        s->size(), judged ? "" : ", not judged");
+    if (!judged) continue;
+    EXPECT_GE(m, lo) << name;
+    EXPECT_LE(m, hi) << name;
+  }
+}
+
+// The coupling changes what the wrist reads, not what happens: a recorded sequence run with and
+// without it at the same seed turns, lifts and releases the lid alike, with the same events.
+TEST(BaxterSensor, TheContactCouplingChangesTheReadingNotTheMechanics) {
+  const RobotPrimitives& robot = test_robot();
+  const auto log = read_recording(pipe_test::openbottle_dir() / "robot" / "bottle64_1_success_7_10_17.csv");
+  BottleWorld coupled = test_world(), plain = test_world();
+  plain.sensor.axial_coupling.setZero();
+  plain.sensor.torque_coupling.setZero();
+  plain.sensor.contact_lever = 0;
+  std::mt19937_64 rng_a(5), rng_b(5);
+  SimulatedBottle a(robot, coupled, "compatibility/1", Joints(robot.arm.natural_pose), &rng_a);
+  SimulatedBottle b(robot, plain, "compatibility/1", Joints(robot.arm.natural_pose), &rng_b);
+  for (const auto& action : action_sequence(log)) {
+    run_action(robot, a, action, "recorded sequence");
+    run_action(robot, b, action, "recorded sequence");
+  }
+  ASSERT_EQ(a.states().size(), b.states().size());
+  for (size_t i = 0; i < a.states().size(); ++i) {
+    ASSERT_EQ(a.states()[i].lid_angle, b.states()[i].lid_angle) << "sample " << i;
+    ASSERT_EQ(a.states()[i].lid_top, b.states()[i].lid_top) << "sample " << i;
+    ASSERT_EQ(a.states()[i].opening, b.states()[i].opening) << "sample " << i;
+  }
+  EXPECT_EQ(a.events(), b.events());
+  EXPECT_TRUE(a.task_complete());
+  double differs = 0;
+  for (size_t i = 0; i < a.log().size(); ++i) differs = std::max(differs, (a.log()[i].wrench - b.log()[i].wrench).norm());
+  EXPECT_GT(differs, 1.0) << "the coupling changed no reading";
+}
+
+// The coupling is the world's: a world file carries it, and validate_world refuses a lever that no
+// gripper on a wrist has.
+TEST(BaxterSensor, TheContactCouplingIsAWorldField) {
+  BottleWorld w = default_world();
+  w.sensor.axial_coupling << 0.5, -0.25;
+  w.sensor.torque_coupling << 0.1, -1.0, 0.2;
+  w.sensor.contact_lever = 0.15;
+  const pipe_test::TempDir dir;
+  write_bottle_world(w, dir / "world.json");
+  const auto back = read_bottle_world(dir / "world.json");
+  EXPECT_EQ(back->sensor.axial_coupling, w.sensor.axial_coupling);
+  EXPECT_EQ(back->sensor.torque_coupling, w.sensor.torque_coupling);
+  EXPECT_DOUBLE_EQ(back->sensor.contact_lever, 0.15);
+  w.sensor.contact_lever = 2;
+  try {
+    validate_world(w);
+    FAIL() << "a lever of 2 m was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("contact_lever"), std::string::npos) << e.what();
+  }
 }
 
 TEST(BaxterSensor, ReadsRecordingsAndNamesBadLines) {
