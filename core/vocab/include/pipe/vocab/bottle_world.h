@@ -90,11 +90,12 @@ struct SensorModel {
   Eigen::Matrix<double, 6, 1> motion_gain = Eigen::Matrix<double, 6, 1>::Zero();  // per unit tool speed
   Eigen::Vector3d base_bias = Eigen::Vector3d::Zero();  // N, a force error fixed in the base frame
   Eigen::Matrix<double, 6, 1> height_gain = Eigen::Matrix<double, 6, 1>::Zero();  // per m of tool height above the cap
-  // The held cap's wrench as the wrist reads it: lateral force that comes with the contact's axial
-  // force and with the torque the fingers carry about the tool axis, and the lever along the tool
-  // axis below the wrench's reference point at which lateral contact forces act (their Tx, Ty).
-  Eigen::Vector2d axial_coupling = Eigen::Vector2d::Zero();   // N (tool x, y) per N of axial contact force
-  Eigen::Vector3d torque_coupling = Eigen::Vector3d::Zero();  // N (tool x, y, z) per N m of held torque
+  // The held cap's wrench as the wrist reads it: lateral force that comes with the axial force the
+  // arm presses or lifts the cap with, force that comes with the wrist's wound-up torque about the
+  // tool axis, and the lever along the tool axis below the wrench's reference point at which
+  // lateral contact forces act (their Tx, Ty).
+  Eigen::Vector2d axial_coupling = Eigen::Vector2d::Zero();   // N (tool x, y) per N of the arm's axial force
+  Eigen::Vector3d torque_coupling = Eigen::Vector3d::Zero();  // N (tool x, y, z) per N m of wound-up Tz
   double contact_lever = 0;                                   // m
   Eigen::Matrix<double, 6, 1> white_noise = Eigen::Matrix<double, 6, 1>::Zero();  // std of each sample's own noise
   Eigen::Matrix<double, 6, 1> bias = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std of the stiction-held bias
