@@ -242,7 +242,6 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
     }
     axial_force_ = axial;
     arm_axial_ = axial - squeezed;
-    // Lateral: the compliant arm pulls on the held cap.
     // Lateral: the compliant arm pulls on the held cap. A wrist roll about a tool axis off the
     // cap's axis carries the held point round it (by 2 sin(roll / 2) times the offset), so a twist
     // loads the cap sideways as much as the approach missed its axis.
