@@ -7,6 +7,7 @@
 #include <pipe/io.h>
 #include <pipe/types.h>
 #include <pipe/vocab/tet_mesh.h>
+#include <pipe/vocab/trials.h>
 #include <pipe/yaml.h>
 
 #include <gtest/gtest.h>
@@ -179,6 +180,41 @@ TEST(Values, IntegerArraysOfCodecsRefuseNanAndOutOfRangeEntries) {
       ADD_FAILURE() << "no error for " << bad;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("tets.npy: row 0 column 3 is not an integer"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// fuzz_value_codecs found a TrialRecords seed written as 1.01e20: nlohmann parses a number too
+// long for 64 bits as floating point, and get<uint64_t>() cast it, undefined behaviour (UBSan).
+// Every integer field of the vocabulary's JSON now must hold an integer within its type's range.
+TEST(Values, IntegerFieldsOfCodecsRefuseNumbersOutsideTheirType) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  TrialRecords records;
+  TrialRecord r;
+  r.bottle = "mirroring/1";
+  r.method = "mirroring";
+  r.seed = 17790331858660979032ull;  // above int64's range: an unsigned JSON integer
+  records.trials = {r};
+  const std::filesystem::path file = dir / "trials.json";
+  write_value(records, *registry.value_type("TrialRecords"), file);
+  const auto read = std::dynamic_pointer_cast<const TrialRecords>(read_value(file, "TrialRecords", registry));
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->trials.at(0).seed, r.seed);
+  const nlohmann::json good = io::read_json(file);
+  for (const auto& [field, bad] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"seed", 1.01237e20}, {"seed", -1}, {"seed", 2.5}, {"index", 1e20}, {"index", 4294967296ll}}) {
+    nlohmann::json j = good;
+    j.at("trials").at(0)[field] = bad;
+    io::write_json(file, j);
+    try {
+      read_value(file, "TrialRecords", registry);
+      ADD_FAILURE() << "no error for " << field << " = " << bad.dump();
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": ", 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find("holds " + bad.dump() + ", not an integer within the range of its type"),
+                std::string::npos)
+          << e.what();
     }
   }
 }

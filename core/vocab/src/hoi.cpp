@@ -1,3 +1,5 @@
+#include "json_integers.h"
+
 #include <pipe/vocab/hoi.h>
 
 #include <pipe/error.h>
@@ -55,7 +57,7 @@ ValuePtr read_hoi(const fs::path& dir, int) {
     for (size_t i = 0; i < sequences.size(); ++i) {
       std::vector<HoiUnit> units;
       for (const auto& u : sequences[i]) {
-        HoiUnit unit{u.at(0).get<int>(), u.at(1).get<int>(), u.at(2).get<int>()};
+        HoiUnit unit{vocab::json_integer<int>(u.at(0)), vocab::json_integer<int>(u.at(1)), vocab::json_integer<int>(u.at(2))};
         if (unit.force_type < 0 || unit.force_type >= h->force_means.rows() || unit.pre_state < 0 ||
             unit.pre_state >= h->state_values.rows() || unit.post_state < 0 || unit.post_state >= h->state_values.rows())
           throw Error(fmt::format("{}: sequence {} unit {} is out of range", index_file.string(), i, units.size()));

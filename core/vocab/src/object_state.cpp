@@ -1,3 +1,5 @@
+#include "json_integers.h"
+
 #include <pipe/error.h>
 #include <pipe/io.h>
 #include <pipe/vocab/object_state.h>
@@ -18,7 +20,7 @@ Eigen::VectorXd doubles(const nlohmann::json& j) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 Eigen::VectorXi ints(const nlohmann::json& j) {
-  const auto v = j.get<std::vector<int>>();
+  const auto v = vocab::json_integers<int>(j);
   return Eigen::Map<const Eigen::VectorXi>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 

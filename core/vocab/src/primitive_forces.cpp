@@ -1,3 +1,5 @@
+#include "json_integers.h"
+
 #include <pipe/vocab/primitive_forces.h>
 
 #include <pipe/error.h>
@@ -67,7 +69,7 @@ ValuePtr read_primitive_forces(const std::filesystem::path& dir, int /*version*/
       p.magnitude = p.force.rowwise().norm();
       p.total_force = read_vector3(entry.at("total_force"), "total_force", index_file);
       p.total_torque = read_vector3(entry.at("total_torque"), "total_torque", index_file);
-      p.iterations = entry.at("iterations").get<int>();
+      p.iterations = vocab::json_integer<int>(entry.at("iterations"));
       p.relative_residual = entry.value("relative_residual", 0.0);
       forces->primitives.push_back(std::move(p));
     }

@@ -1,3 +1,5 @@
+#include "json_integers.h"
+
 #include <pipe/error.h>
 #include <pipe/io.h>
 #include <pipe/vocab/robot.h>
@@ -190,8 +192,8 @@ ValuePtr read_plan(const fs::path& path, int) {
       PlanStep s;
       s.action = js.at("action").get<std::string>();
       s.origin = js.at("origin").get<std::string>();
-      s.hoi = js.at("hoi").get<int>();
-      s.force_type = js.at("force_type").get<int>();
+      s.hoi = vocab::json_integer<int>(js.at("hoi"));
+      s.force_type = vocab::json_integer<int>(js.at("force_type"));
       if (!js.at("kl").is_null()) s.kl = js.at("kl").get<double>();
       p->steps.push_back(s);
     }
