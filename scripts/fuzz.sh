@@ -10,15 +10,11 @@ build=build-fuzz
 targets=$(ls fuzz/targets | sed 's/\.cpp$//')
 # The packages a target needs beyond the core's (fuzz/CMakeLists.txt leaves it out without them):
 # rosbag compiles the ros plugin's bag readers against Debian's ROS 1.
+source scripts/packages.sh
 missing_for() {
   [ "$1" = rosbag ] || return 0
-  local line p
-  while read -r line; do
-    line="${line%%#*}"
-    for p in $line; do
-      [ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)" = "install ok installed" ] || echo "$p"
-    done
-  done < plugins/ros/packages.txt
+  mapfile -t wanted < <(packages_in plugins/ros/packages.txt)
+  missing_packages "${wanted[@]}"
 }
 if [ "${1:-}" = "--list" ]; then
   for t in $targets; do

@@ -19,21 +19,13 @@ core_packages=(
   clang
 )
 
-wanted=()
-for p in "${core_packages[@]}"; do wanted+=("$p"); done
+source scripts/packages.sh
+wanted=("${core_packages[@]}")
 for list in plugins/*/packages.txt; do
   [ -f "$list" ] || continue
-  while read -r line; do
-    line="${line%%#*}"
-    for p in $line; do wanted+=("$p"); done
-  done < "$list"
+  mapfile -t -O "${#wanted[@]}" wanted < <(packages_in "$list")
 done
-
-missing=()
-for p in "${wanted[@]}"; do
-  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
-  [ "$status" = "install ok installed" ] || missing+=("$p")
-done
+mapfile -t missing < <(missing_packages "${wanted[@]}")
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#wanted[@]} packages present"
