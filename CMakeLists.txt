@@ -28,8 +28,10 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib;$ORIGIN/../..")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(PIPE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow (a float cast to an integer type beyond its range) is in clang's
+  # "undefined" group, which the fuzz build uses, but not in GCC's.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 if(PIPE_FUZZ)

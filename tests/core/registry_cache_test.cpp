@@ -70,8 +70,14 @@ TEST(RegistryCache, ACorruptOrTruncatedEntryIsRebuiltNotTrusted) {
   const RegistryEntry scanned = registry_entry(file, cache.path());
   const fs::path entry = cache_files(cache.path()).at(0);
   const std::string good = io::read_file(entry);
+  // Numbers where integers belong (a float cast to an integer type beyond its range is undefined
+  // behaviour, which the sanitizer build reports): the format, and the file's recorded size.
+  nlohmann::json as_json = nlohmann::json::parse(good);
+  nlohmann::json float_format = as_json, float_size = as_json;
+  float_format["format"] = 1e20;
+  float_size["identity"]["size"] = 1e30;
   for (const std::string& bad : {std::string("{not json"), good.substr(0, good.size() / 2), std::string("{\"format\": 2}"),
-                                 std::string("[]"), std::string()}) {
+                                 std::string("[]"), std::string(), float_format.dump(), float_size.dump()}) {
     io::write_file_atomic(entry, bad);
     EntrySource source{};
     const RegistryEntry rebuilt = registry_entry(file, cache.path(), &source);

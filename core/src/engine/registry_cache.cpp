@@ -6,6 +6,7 @@
 #include "spec_json.h"
 
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 #include <pipe/plugin.h>
 
 #include <fmt/format.h>
@@ -63,15 +64,15 @@ nlohmann::json to_json(const RegistryEntry& e) {
 // Throws (nlohmann's type errors) for any missing or mistyped field: the caller then rescans.
 RegistryEntry from_json(const nlohmann::json& j) {
   RegistryEntry e;
-  if (j.at("format").get<int>() != kFormat || j.at("host").get<std::string>() != host_id())
+  if (io::json_integer<int>(j.at("format")) != kFormat || j.at("host").get<std::string>() != host_id())
     throw std::runtime_error("entry of another format or host");
   e.file = j.at("file").get<std::string>();
   const auto& id = j.at("identity");
-  e.identity.device = id.at("device").get<uint64_t>();
-  e.identity.inode = id.at("inode").get<uint64_t>();
-  e.identity.size = id.at("size").get<uint64_t>();
-  e.identity.mtime_ns = id.at("mtime_ns").get<int64_t>();
-  e.identity.ctime_ns = id.at("ctime_ns").get<int64_t>();
+  e.identity.device = io::json_integer<uint64_t>(id.at("device"));
+  e.identity.inode = io::json_integer<uint64_t>(id.at("inode"));
+  e.identity.size = io::json_integer<uint64_t>(id.at("size"));
+  e.identity.mtime_ns = io::json_integer<int64_t>(id.at("mtime_ns"));
+  e.identity.ctime_ns = io::json_integer<int64_t>(id.at("ctime_ns"));
   e.content_hash = j.at("content_hash").get<std::string>();
   e.accepted = j.at("accepted").get<bool>();
   e.name = j.at("name").get<std::string>();
@@ -147,7 +148,7 @@ std::vector<StageSpec> read_stage_specs(const RegistryEntry& entry) {
   if (!entry.stage_specs.empty() || entry.specs_file.empty()) return entry.stage_specs;
   try {
     const nlohmann::json j = io::read_json(entry.specs_file);
-    if (j.at("format").get<int>() != kFormat || j.at("host").get<std::string>() != host_id() ||
+    if (io::json_integer<int>(j.at("format")) != kFormat || j.at("host").get<std::string>() != host_id() ||
         j.at("file").get<std::string>() != entry.file || j.at("content_hash").get<std::string>() != entry.content_hash)
       return {};
     std::vector<StageSpec> specs;

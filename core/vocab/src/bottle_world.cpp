@@ -1,7 +1,6 @@
-#include "json_integers.h"
-
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 #include <pipe/vocab/bottle_world.h>
 
 #include <fmt/format.h>
@@ -99,7 +98,7 @@ ValuePtr read_world(const fs::path& path, int) {
     for (const auto& bj : j.at("bottles")) {
       BottleSpec b;
       b.paper = bj.at("paper").get<std::string>();
-      b.number = vocab::json_integer<int>(bj.at("number"));
+      b.number = io::json_integer<int>(bj.at("number"));
       b.description = bj.at("description").get<std::string>();
       b.recording = bj.at("recording").get<std::string>();
       b.lock = lock_type_from_name(bj.at("lock").get<std::string>());

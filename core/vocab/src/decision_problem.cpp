@@ -1,10 +1,10 @@
 #include <pipe/vocab/decision_problem.h>
 
 #include "integer_arrays.h"
-#include "json_integers.h"
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 
 #include <fmt/format.h>
 
@@ -56,17 +56,17 @@ ValuePtr read_problem(const fs::path& dir, int) {
   p->state_values = io::read_npy(dir / "state_values.npy");
   p->force_means = io::read_npy(dir / "force_means.npy");
   try {
-    p->distance_bins = vocab::json_integer<int>(index.at("distance_bins"));
-    p->angle_bins = vocab::json_integer<int>(index.at("angle_bins"));
-    p->goal_states = vocab::json_integers<int>(index.at("goal_states"));
-    p->start_states = vocab::json_integers<int>(index.at("start_states"));
+    p->distance_bins = io::json_integer<int>(index.at("distance_bins"));
+    p->angle_bins = io::json_integer<int>(index.at("angle_bins"));
+    p->goal_states = io::json_integers<int>(index.at("goal_states"));
+    p->start_states = io::json_integers<int>(index.at("start_states"));
     p->goal_reward = index.at("goal_reward").get<double>();
     p->failure_reward = index.at("failure_reward").get<double>();
     p->step_reward = index.at("step_reward").get<double>();
-    p->max_steps = vocab::json_integer<int>(index.at("max_steps"));
+    p->max_steps = io::json_integer<int>(index.at("max_steps"));
     for (const auto& d : index.at("demos"))
-      p->demos.push_back({d.at("demo_id").get<std::string>(), vocab::json_integers<int>(d.at("states")),
-                          vocab::json_integers<int>(d.at("force_types")), d.at("reaches_goal").get<bool>()});
+      p->demos.push_back({d.at("demo_id").get<std::string>(), io::json_integers<int>(d.at("states")),
+                          io::json_integers<int>(d.at("force_types")), d.at("reaches_goal").get<bool>()});
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", index_file.string(), e.what()));
   }
@@ -103,8 +103,8 @@ ValuePtr read_q_table(const fs::path& dir, int) {
   q->q = io::read_npy(dir / "q.npy");
   try {
     q->learner = index.at("learner").get<std::string>();
-    q->policy = vocab::json_integers<int>(index.at("policy"));
-    q->converged_episode = vocab::json_integer<int>(index.at("converged_episode"));
+    q->policy = io::json_integers<int>(index.at("policy"));
+    q->converged_episode = io::json_integer<int>(index.at("converged_episode"));
     q->greedy_return = index.at("greedy_return").get<double>();
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", index_file.string(), e.what()));

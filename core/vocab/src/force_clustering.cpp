@@ -1,10 +1,10 @@
 #include <pipe/vocab/force_clustering.h>
 
 #include "integer_arrays.h"
-#include "json_integers.h"
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 
 #include <fmt/format.h>
 
@@ -39,7 +39,7 @@ ValuePtr read_force_clustering(const fs::path& dir, int) {
     c->method = index.at("method").get<std::string>();
     c->demo_ids = index.at("demo_ids").get<std::vector<std::string>>();
     c->inertia = index.at("inertia").get<double>();
-    c->iterations = vocab::json_integer<int>(index.at("iterations"));
+    c->iterations = io::json_integer<int>(index.at("iterations"));
     c->converged = index.at("converged").get<bool>();
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", (dir / "index.json").string(), e.what()));

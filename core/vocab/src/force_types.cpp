@@ -1,10 +1,10 @@
 #include <pipe/vocab/force_types.h>
 
 #include "integer_arrays.h"
-#include "json_integers.h"
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 
 #include <fmt/format.h>
 
@@ -49,12 +49,12 @@ ValuePtr read_force_types(const fs::path& dir, int) {
   try {
     t->method = index.at("method").get<std::string>();
     t->demo_ids = index.at("demo_ids").get<std::vector<std::string>>();
-    t->no_force_type = vocab::json_integer<int>(index.at("no_force_type"));
-    t->type_frames = vocab::json_integers<int>(index.at("type_frames"));
+    t->no_force_type = io::json_integer<int>(index.at("no_force_type"));
+    t->type_frames = io::json_integers<int>(index.at("type_frames"));
     t->inertia = index.at("inertia").get<double>();
     for (const auto& s : index.at("segments"))
-      t->segments.push_back({vocab::json_integer<int>(s.at("demo")), vocab::json_integer<int>(s.at("first_frame")), vocab::json_integer<int>(s.at("last_frame")),
-                             vocab::json_integer<int>(s.at("type")), s.at("t_begin").get<double>(), s.at("t_end").get<double>()});
+      t->segments.push_back({io::json_integer<int>(s.at("demo")), io::json_integer<int>(s.at("first_frame")), io::json_integer<int>(s.at("last_frame")),
+                             io::json_integer<int>(s.at("type")), s.at("t_begin").get<double>(), s.at("t_end").get<double>()});
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", index_file.string(), e.what()));
   }

@@ -1,7 +1,6 @@
-#include "json_integers.h"
-
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 #include <pipe/vocab/grammar.h>
 
 #include <fmt/format.h>
@@ -109,7 +108,7 @@ json hoi_to_json(const HoiUnit& u) { return json::array({u.pre_state, u.force_ty
 
 HoiUnit hoi_from_json(const json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) throw Error(fmt::format("{}: 'hoi' must be [pre_state, force_type, post_state]", where));
-  return HoiUnit{vocab::json_integer<int>(j[0]), vocab::json_integer<int>(j[1]), vocab::json_integer<int>(j[2])};
+  return HoiUnit{io::json_integer<int>(j[0]), io::json_integer<int>(j[1]), io::json_integer<int>(j[2])};
 }
 
 const char* kind_name(GrammarNodeKind k) {
@@ -136,7 +135,7 @@ std::shared_ptr<const AndOrGrammar> read_grammar(const std::filesystem::path& pa
   const json j = io::read_json(path);
   auto g = std::make_shared<AndOrGrammar>();
   try {
-    g->start = vocab::json_integer<int>(j.at("start"));
+    g->start = io::json_integer<int>(j.at("start"));
     const json& nodes = j.at("nodes");
     for (size_t i = 0; i < nodes.size(); ++i) {
       const json& e = nodes[i];
@@ -148,7 +147,7 @@ std::shared_ptr<const AndOrGrammar> read_grammar(const std::filesystem::path& pa
       else if (kind == "or") n.kind = GrammarNodeKind::Or;
       else throw Error(fmt::format("{}: kind '{}' is not terminal, and or or", where, kind));
       n.name = e.value("name", std::string());
-      if (e.contains("children")) n.children = vocab::json_integers<int>(e.at("children"));
+      if (e.contains("children")) n.children = io::json_integers<int>(e.at("children"));
       if (e.contains("counts")) n.counts = e.at("counts").get<std::vector<double>>();
       if (e.contains("hoi")) n.hoi = hoi_from_json(e.at("hoi"), where);
       g->nodes.push_back(std::move(n));
@@ -215,11 +214,11 @@ ValuePtr read_trees(const std::filesystem::path& path, int) {
       tree.log_probability = tj.at("log_probability").get<double>();
       for (const json& nj : tj.at("nodes")) {
         ParseTree::Node n;
-        n.symbol = vocab::json_integer<int>(nj.at("symbol"));
-        n.branch = vocab::json_integer<int>(nj.at("branch"));
-        n.begin = vocab::json_integer<int>(nj.at("span").at(0));
-        n.end = vocab::json_integer<int>(nj.at("span").at(1));
-        n.children = vocab::json_integers<int>(nj.at("children"));
+        n.symbol = io::json_integer<int>(nj.at("symbol"));
+        n.branch = io::json_integer<int>(nj.at("branch"));
+        n.begin = io::json_integer<int>(nj.at("span").at(0));
+        n.end = io::json_integer<int>(nj.at("span").at(1));
+        n.children = io::json_integers<int>(nj.at("children"));
         tree.nodes.push_back(std::move(n));
       }
       for (const ParseTree::Node& n : tree.nodes)

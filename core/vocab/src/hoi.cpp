@@ -1,9 +1,8 @@
-#include "json_integers.h"
-
 #include <pipe/vocab/hoi.h>
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 
 #include <fmt/format.h>
 
@@ -57,7 +56,7 @@ ValuePtr read_hoi(const fs::path& dir, int) {
     for (size_t i = 0; i < sequences.size(); ++i) {
       std::vector<HoiUnit> units;
       for (const auto& u : sequences[i]) {
-        HoiUnit unit{vocab::json_integer<int>(u.at(0)), vocab::json_integer<int>(u.at(1)), vocab::json_integer<int>(u.at(2))};
+        HoiUnit unit{io::json_integer<int>(u.at(0)), io::json_integer<int>(u.at(1)), io::json_integer<int>(u.at(2))};
         if (unit.force_type < 0 || unit.force_type >= h->force_means.rows() || unit.pre_state < 0 ||
             unit.pre_state >= h->state_values.rows() || unit.post_state < 0 || unit.post_state >= h->state_values.rows())
           throw Error(fmt::format("{}: sequence {} unit {} is out of range", index_file.string(), i, units.size()));

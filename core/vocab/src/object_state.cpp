@@ -1,7 +1,6 @@
-#include "json_integers.h"
-
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 #include <pipe/vocab/object_state.h>
 
 #include <fmt/format.h>
@@ -20,7 +19,7 @@ Eigen::VectorXd doubles(const nlohmann::json& j) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 Eigen::VectorXi ints(const nlohmann::json& j) {
-  const auto v = vocab::json_integers<int>(j);
+  const auto v = io::json_integers<int>(j);
   return Eigen::Map<const Eigen::VectorXi>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 

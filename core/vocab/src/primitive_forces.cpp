@@ -1,9 +1,8 @@
-#include "json_integers.h"
-
 #include <pipe/vocab/primitive_forces.h>
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 
 #include <fmt/format.h>
 
@@ -69,7 +68,7 @@ ValuePtr read_primitive_forces(const std::filesystem::path& dir, int /*version*/
       p.magnitude = p.force.rowwise().norm();
       p.total_force = read_vector3(entry.at("total_force"), "total_force", index_file);
       p.total_torque = read_vector3(entry.at("total_torque"), "total_torque", index_file);
-      p.iterations = vocab::json_integer<int>(entry.at("iterations"));
+      p.iterations = io::json_integer<int>(entry.at("iterations"));
       p.relative_residual = entry.value("relative_residual", 0.0);
       forces->primitives.push_back(std::move(p));
     }

@@ -1,7 +1,6 @@
-#include "json_integers.h"
-
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 #include <pipe/vocab/robot.h>
 
 #include <fmt/format.h>
@@ -192,8 +191,8 @@ ValuePtr read_plan(const fs::path& path, int) {
       PlanStep s;
       s.action = js.at("action").get<std::string>();
       s.origin = js.at("origin").get<std::string>();
-      s.hoi = vocab::json_integer<int>(js.at("hoi"));
-      s.force_type = vocab::json_integer<int>(js.at("force_type"));
+      s.hoi = io::json_integer<int>(js.at("hoi"));
+      s.force_type = io::json_integer<int>(js.at("force_type"));
       if (!js.at("kl").is_null()) s.kl = js.at("kl").get<double>();
       p->steps.push_back(s);
     }

@@ -1,10 +1,10 @@
 #include <pipe/vocab/tet_mesh.h>
 
 #include "integer_arrays.h"
-#include "json_integers.h"
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 
 #include <fmt/format.h>
 
@@ -52,7 +52,7 @@ ValuePtr read_tet_mesh(const std::filesystem::path& dir, int /*version*/) {
   nlohmann::json index = io::read_json(dir / "mesh.json");
   try {
     mesh->name = index.at("name").get<std::string>();
-    mesh->surface_vertex_count = vocab::json_integer<int>(index.at("surface_vertex_count"));
+    mesh->surface_vertex_count = io::json_integer<int>(index.at("surface_vertex_count"));
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", (dir / "mesh.json").string(), e.what()));
   }

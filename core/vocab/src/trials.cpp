@@ -1,7 +1,6 @@
-#include "json_integers.h"
-
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/json_integers.h>
 #include <pipe/vocab/trials.h>
 
 #include <fmt/format.h>
@@ -35,8 +34,8 @@ ValuePtr read_trials(const fs::path& path, int) {
       TrialRecord r;
       r.bottle = rj.at("bottle").get<std::string>();
       r.method = rj.at("method").get<std::string>();
-      r.index = vocab::json_integer<int>(rj.at("index"));
-      r.seed = vocab::json_integer<uint64_t>(rj.at("seed"));
+      r.index = io::json_integer<int>(rj.at("index"));
+      r.seed = io::json_integer<uint64_t>(rj.at("seed"));
       r.actions = rj.at("actions").get<std::vector<std::string>>();
       r.opened = rj.at("opened").get<bool>();
       r.opens_nominally = rj.at("opens_nominally").get<bool>();

@@ -1,19 +1,20 @@
-// Integer fields of the vocabulary's JSON files. nlohmann's get<int>() casts a floating-point
-// number it finds there (1e20, or an integer too long for 64 bits, which it parses as one) to the
-// integer type, which is undefined behaviour beyond the type's range (fuzz_value_codecs found it
-// in a TrialRecords seed, fuzz/README.md). A field must hold an integer within T's range; anything
-// else is a type error, which read_value reports naming the file.
+// Integer fields of JSON files (codecs' indexes, the registry cache). nlohmann's get<int>() casts
+// a floating-point number it finds there (1e20, or an integer too long for 64 bits, which it
+// parses as one) to the integer type, which is undefined behaviour beyond the type's range
+// (fuzz_value_codecs found it, fuzz/README.md). Read integer fields with these instead: a field
+// must hold an integer within T's range, anything else throws nlohmann's type_error, which the
+// codecs' callers report naming the file.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <limits>
-#include <string>
 #include <vector>
 
 namespace pipeline {
 inline namespace v0 {
-namespace vocab {
+namespace io {
 
 template <class T>
 T json_integer(const nlohmann::json& j) {
@@ -42,6 +43,6 @@ std::vector<T> json_integers(const nlohmann::json& j) {
   return out;
 }
 
-}  // namespace vocab
+}  // namespace io
 }  // namespace v0
 }  // namespace pipeline
