@@ -12,7 +12,9 @@
 #include <fmt/format.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 namespace pipeline {
 inline namespace v0 {
@@ -23,6 +25,7 @@ struct ExecArgs {
   std::vector<std::string> params, inputs, outputs;
   uint64_t seed = 0;
   std::string artifacts = "artifacts";
+  unsigned threads = 0;  // 0: the machine's cores
 };
 
 bool split(const std::string& text, std::string& key, std::string& value) {
@@ -44,6 +47,8 @@ void add_exec_command(CLI::App& app, Session& session, int& exit_code) {
   exec->add_option("-o,--output", a->outputs, "Output port=FILE (repeatable)")->type_name("PORT=FILE");
   exec->add_option("--seed", a->seed, "Seed of the stage's RNG")->capture_default_str();
   exec->add_option("--artifacts", a->artifacts, "Directory for the stage's plots and reports")->capture_default_str();
+  exec->add_option("-j,--threads", a->threads, "Threads the stage may use (ctx.threads(); default: the number of cores)")
+      ->check(CLI::PositiveNumber);
   exec->callback([&session, &exit_code, a] {
     HostRegistry& registry = session.registry();
     const StageType* type = registry.stage(a->stage);
@@ -111,7 +116,7 @@ void add_exec_command(CLI::App& app, Session& session, int& exit_code) {
       inv.params = &params;
       inv.inputs = std::move(inputs);
       inv.seed = a->seed;
-      inv.threads = std::max(1u, std::thread::hardware_concurrency());
+      inv.threads = a->threads ? a->threads : std::max(1u, std::thread::hardware_concurrency());
       auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
       console->set_pattern("[%n] %^%l%$: %v");
       inv.sinks.push_back(console);

@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <sstream>
+#include <thread>
 
 using pipe_test::run_pipe;
 namespace fs = std::filesystem;
@@ -67,6 +68,25 @@ TEST(Cli, ExecRoundTripThroughFiles) {
   EXPECT_NE(missing.output.find("required input 'x' (Matrix) is missing"), std::string::npos) << missing.output;
   auto bad = run_pipe("exec example.scale -i x=y.npy.meta.json -o y=z.npy", dir.path());
   EXPECT_EQ(bad.exit_code, 1);
+}
+
+// The stage gets -j/--threads as ctx.threads(), the machine's cores without it; 0 is refused.
+TEST(Cli, ExecThreadsOptionSetsTheStagesThreadCount) {
+  pipe_test::TempDir dir;
+  const std::string plugins = "--plugin-path '" + (fs::path(PIPE_TEST_PLUGIN_DIR) / "threads").string() + "' ";
+  auto threads_given = [&](const std::string& option) {
+    auto r = run_pipe(plugins + "exec threads.count " + option + " -o threads=t.npy", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r.exit_code == 0 ? pipeline::io::read_npy(dir / "t.npy")(0, 0) : -1.0;
+  };
+  EXPECT_EQ(threads_given("--threads 3"), 3);
+  EXPECT_EQ(threads_given("-j 7"), 7);
+  EXPECT_EQ(threads_given(""), std::max(1u, std::thread::hardware_concurrency()));
+  auto zero = run_pipe(plugins + "exec threads.count --threads 0 -o threads=t.npy", dir.path());
+  EXPECT_NE(zero.exit_code, 0) << zero.output;
+  EXPECT_NE(zero.output.find("--threads"), std::string::npos) << zero.output;
+  auto help = run_pipe("exec --help");
+  EXPECT_NE(help.output.find("-j,--threads"), std::string::npos) << help.output;
 }
 
 TEST(Cli, DescribePluginsAndGraph) {

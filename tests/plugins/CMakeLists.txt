@@ -26,3 +26,7 @@ set_target_properties(test_plugin_artifacts PROPERTIES LIBRARY_OUTPUT_DIRECTORY 
 # cache's test that a replaced plugin's cached specs are not used; in a folder of its own.
 test_plugin(test_plugin_example_changed example_changed.cpp)
 set_target_properties(test_plugin_example_changed PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/changed)
+
+# A stage reporting ctx.threads(), for `pipe exec --threads`; in a folder of its own.
+test_plugin(test_plugin_threads threads.cpp)
+set_target_properties(test_plugin_threads PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/threads)

@@ -2,15 +2,17 @@
 // Work is cut into blocks whose boundaries depend only on the problem size, never on the thread
 // count; combine per-block results in block order and a run gives bit-identical results with 1
 // or 16 threads.
+//
+// The blocks run on the calling thread and on a process-wide pool of worker threads that is
+// started once and kept (an iterative fit calls this thousands of times; starting threads each
+// time cost more than small blocks). Idle workers sleep on a condition variable, never spin. A
+// body that calls parallel_blocks again runs that inner loop on its own thread, in block order.
 #pragma once
 
+#include <pipe/value.h>
+
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
-#include <exception>
-#include <mutex>
-#include <thread>
-#include <vector>
 
 namespace pipeline {
 
@@ -22,6 +24,14 @@ struct BlockRange {
 inline std::size_t block_count(std::ptrdiff_t items, std::ptrdiff_t block_size) {
   return items <= 0 ? 0 : static_cast<std::size_t>((items + block_size - 1) / block_size);
 }
+
+inline namespace v0 {
+namespace detail {
+// Calls call(context, b) for b in [0, blocks) on the calling thread and up to workers - 1 pool
+// threads; rethrows the first exception a call threw once every participating thread stopped.
+PIPE_API void run_blocks(std::size_t blocks, unsigned workers, void (*call)(void*, std::size_t), void* context);
+}  // namespace detail
+}  // namespace v0
 
 // Calls body(BlockRange) for every block of [0, items), on up to `threads` threads. The first
 // exception thrown by a body is rethrown on the calling thread after all workers stopped.
@@ -37,25 +47,10 @@ void parallel_blocks(std::ptrdiff_t items, std::ptrdiff_t block_size, unsigned t
     for (std::size_t b = 0; b < blocks; ++b) body(range(b));
     return;
   }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    for (std::size_t b; (b = next.fetch_add(1)) < blocks;) {
-      try {
-        body(range(b));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = blocks;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (auto& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  auto call = [&](std::size_t b) { body(range(b)); };
+  using Call = decltype(call);
+  detail::run_blocks(
+      blocks, workers, [](void* context, std::size_t b) { (*static_cast<Call*>(context))(b); }, &call);
 }
 
 }  // namespace pipeline
