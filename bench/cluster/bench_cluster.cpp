@@ -70,7 +70,7 @@ int fit_file(int argc, char** argv) {
     else { std::fprintf(stderr, "unknown flag %s\n", flag.c_str()); return 2; }
   }
   options.method = pc::parse_kmeans_method(method);
-  const pc::RowMatrix points = pipeline::io::read_npy(file);
+  const pc::RowMatrix points = pipeline::io::read_npy_rows(file);
   const auto start = std::chrono::steady_clock::now();
   const pc::KMeansResult result = pc::kmeans(points, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -86,8 +86,8 @@ int main(int argc, char** argv) {
   if (argc >= 3 && std::strcmp(argv[1], "--write-data") == 0) {
     const std::filesystem::path dir = argv[2];
     std::filesystem::create_directories(dir);
-    pipeline::io::write_npy(dir / "forces.npy", force_frames());
-    pipeline::io::write_npy(dir / "lowdim.npy", low_dimensional());
+    pipeline::io::write_npy_rows(dir / "forces.npy", force_frames());
+    pipeline::io::write_npy_rows(dir / "lowdim.npy", low_dimensional());
     return 0;
   }
   if (argc >= 3 && std::strcmp(argv[1], "--fit") == 0) return fit_file(argc, argv);

@@ -125,7 +125,8 @@ def main():
                 command = [args.pipe, "exec", "cluster.kmeans", "-i", f"forces={data}", "-o", f"clustering={out}",
                            "-p", f"clusters={args.clusters}", "-p", f"restarts={args.restarts}",
                            "-p", f"tolerance={args.tolerance}", "-p", f"max_iterations={args.max_iterations}",
-                           "--seed", str(seed), "--artifacts", str(tmp / f"{name}-artifacts-{rep}")]
+                           "--seed", str(seed), "--threads", str(threads),
+                           "--artifacts", str(tmp / f"{name}-artifacts-{rep}")]
                 wall, cpu = timed(command, os.environ.copy())
                 walls["pipe"].append(wall)
                 cpus["pipe"].append(cpu)

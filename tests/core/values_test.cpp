@@ -5,6 +5,7 @@
 
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/row_matrix.h>
 #include <pipe/types.h>
 #include <pipe/vocab/tet_mesh.h>
 #include <pipe/vocab/trials.h>
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 using namespace pipeline;
 
@@ -63,7 +65,45 @@ TEST(Values, NpyReaderConvertsEveryDtypeInBothOrdersAlignedOrNot) {
       EXPECT_EQ(io::read_npy(dir / "c.npy"), expected) << descr << " C order, pad " << pad;
       io::write_file_atomic(dir / "f.npy", npy_file(descr, true, payloads.second, pad));
       EXPECT_EQ(io::read_npy(dir / "f.npy"), expected) << descr << " Fortran order, pad " << pad;
+      EXPECT_EQ(io::read_npy_rows(dir / "c.npy"), RowMatrix(expected)) << descr << " C order into rows, pad " << pad;
+      EXPECT_EQ(io::read_npy_rows(dir / "f.npy"), RowMatrix(expected)) << descr << " Fortran order into rows, pad " << pad;
     }
+}
+
+// Frames x vertices are kept row-major: written as C order without a transposed copy and read
+// back with the same bits, the same bytes as a column-major matrix of the same values gives.
+TEST(Values, RowMajorNpyRoundTripKeepsOrderAndBits) {
+  pipe_test::TempDir dir;
+  RowMatrix m(3, 4);
+  m << 1, 2, 3, 4, 5, 6, 7, std::nextafter(8.0, 9.0), -0.0, 1e-310, 1e300, -3;
+  io::write_npy_rows(dir / "rows.npy", m);
+  io::write_npy(dir / "cols.npy", Eigen::MatrixXd(m));
+  EXPECT_EQ(io::read_file(dir / "rows.npy"), io::read_file(dir / "cols.npy"));
+  const RowMatrix back = io::read_npy_rows(dir / "rows.npy");
+  ASSERT_EQ(back.rows(), 3);
+  ASSERT_EQ(back.cols(), 4);
+  EXPECT_EQ(std::memcmp(back.data(), m.data(), sizeof(double) * 12), 0);
+  EXPECT_EQ(io::read_npy(dir / "rows.npy"), Eigen::MatrixXd(m));
+  const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(5, 0, 1);
+  io::write_npy_vector(dir / "v.npy", v);
+  EXPECT_EQ(io::read_npy_rows(dir / "v.npy"), RowMatrix(v)) << "a 1-D array reads as one column";
+}
+
+TEST(Values, NpyReaderNamesAMissingFileADirectoryAndAnEmptyFile) {
+  pipe_test::TempDir dir;
+  auto message = [](auto&& read) {
+    try {
+      read();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message([&] { io::read_npy(dir / "none.npy"); }), (dir / "none.npy").string() + ": no such file");
+  EXPECT_EQ(message([&] { io::read_npy_rows(dir.path()); }), dir.path().string() + ": is a directory, not a file");
+  io::write_file_atomic(dir / "empty.npy", "");
+  EXPECT_NE(message([&] { io::read_npy_rows(dir / "empty.npy"); }).find("empty.npy: not a readable .npy file: missing"),
+            std::string::npos);
 }
 
 // Configuration files read through the SDK say what is wrong and where.

@@ -1,8 +1,14 @@
 // NumPy .npy reader and writer (format version 1.0 and 2.0 headers).
 #include <pipe/error.h>
 #include <pipe/io.h>
+#include <pipe/row_matrix.h>
 
 #include <fmt/format.h>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -11,6 +17,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <string_view>
 
 namespace pipeline {
 inline namespace v0 {
@@ -33,11 +40,45 @@ std::string npy_bytes(const double* data, size_t rows, size_t cols, bool one_dim
   return out;
 }
 
-// Converts straight from the file's bytes into the matrix, the only copy the reader makes. Eigen's
-// assignment from a row-major map does the C-order transposition block-wise; a misaligned buffer
-// (possible in a hand-made file) takes the element-wise path instead.
-template <class T>
-void fill(const char* bytes, bool fortran, Eigen::MatrixXd& out) {
+// The file's bytes: memory-mapped when it is a regular file, so converting them into the matrix
+// is the only copy reading makes; read whole otherwise (a pipe, an empty file). Value files are
+// written aside and renamed into place, never truncated under a reader's map.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      void* map = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (map != MAP_FAILED) {
+        map_ = map;
+        view_ = std::string_view(static_cast<const char*>(map), static_cast<size_t>(st.st_size));
+      }
+    }
+    if (fd >= 0) ::close(fd);
+    if (!map_) {
+      read_ = read_file(path);  // names the file when it is missing, a directory or unreadable
+      view_ = read_;
+    }
+  }
+  ~FileBytes() {
+    if (map_) ::munmap(map_, view_.size());
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  std::string_view bytes() const { return view_; }
+
+ private:
+  void* map_ = nullptr;
+  std::string read_;
+  std::string_view view_;
+};
+
+// Converts straight from the file's bytes into the matrix. Eigen's assignment from a map of the
+// file's order copies linearly when the orders agree and transposes block-wise when they do not;
+// a misaligned buffer (possible in a hand-made file) takes the element-wise path instead.
+template <class T, class M>
+void fill(const char* bytes, bool fortran, M& out) {
   const Eigen::Index rows = out.rows(), cols = out.cols();
   if (reinterpret_cast<uintptr_t>(bytes) % alignof(T) == 0) {
     const T* data = reinterpret_cast<const T*>(bytes);
@@ -63,12 +104,20 @@ void write_npy(const std::filesystem::path& path, const Eigen::MatrixXd& m) {
   write_file_atomic(path, npy_bytes(row_major.data(), static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols()), false));
 }
 
+void write_npy_rows(const std::filesystem::path& path, const RowMatrix& m) {
+  write_file_atomic(path, npy_bytes(m.data(), static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols()), false));
+}
+
 void write_npy_vector(const std::filesystem::path& path, const Eigen::VectorXd& v) {
   write_file_atomic(path, npy_bytes(v.data(), static_cast<size_t>(v.size()), 1, true));
 }
 
-Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
+namespace {
+
+template <class M>
+M read_npy_as(const std::filesystem::path& path) {
+  const FileBytes file(path);
+  const std::string_view bytes = file.bytes();
   auto fail = [&](const std::string& why) { return Error(fmt::format("{}: not a readable .npy file: {}", path.string(), why)); };
   if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) throw fail("missing the \\x93NUMPY magic");
   const int major = static_cast<unsigned char>(bytes[6]);
@@ -85,7 +134,7 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
     throw fail(fmt::format("format version {} is not supported (1, 2 and 3 are)", major));
   }
   if (bytes.size() < offset + header_len) throw fail("truncated header");
-  const std::string header = bytes.substr(offset, header_len);
+  const std::string header(bytes.substr(offset, header_len));
   // Compiled once: compiling them was most of the time reading a small array took (every cache
   // hit reads its payloads).
   static const std::regex descr("'descr'\\s*:\\s*'([<>|=]?)([a-z])(\\d+)'"), fortran_order("'fortran_order'\\s*:\\s*True"),
@@ -124,7 +173,7 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
   const size_t count = rows * cols;
   if (available < count * static_cast<size_t>(width))
     throw fail(fmt::format("truncated data: {} bytes for {} elements of {} bytes", available, count, width));
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  M out(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   if (kind == "f" && width == 8) fill<double>(data, fortran, out);
   else if (kind == "f" && width == 4) fill<float>(data, fortran, out);
   else if (kind == "i" && width == 8) fill<int64_t>(data, fortran, out);
@@ -133,6 +182,11 @@ Eigen::MatrixXd read_npy(const std::filesystem::path& path) {
   else throw fail(fmt::format("dtype {}{} is not supported (f8, f4, i8, i4, u1, b1 are)", kind, width));
   return out;
 }
+
+}  // namespace
+
+Eigen::MatrixXd read_npy(const std::filesystem::path& path) { return read_npy_as<Eigen::MatrixXd>(path); }
+RowMatrix read_npy_rows(const std::filesystem::path& path) { return read_npy_as<RowMatrix>(path); }
 
 }  // namespace io
 }  // namespace v0

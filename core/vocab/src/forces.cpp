@@ -11,7 +11,7 @@ VertexForces::~VertexForces() = default;
 
 Eigen::MatrixXd VertexForces::points(size_t demo, Eigen::Index frame) const {
   if (demo >= demos.size()) throw Error(fmt::format("VertexForces: no demonstration {}", demo));
-  const Eigen::MatrixXd& m = demos[demo].magnitude;
+  const RowMatrix& m = demos[demo].magnitude;
   if (frame < 0 || frame >= m.rows())
     throw Error(fmt::format("VertexForces: demonstration '{}' has no frame {}", demos[demo].demo_id, frame));
   Eigen::MatrixXd p(vertices.rows(), 4);
@@ -64,9 +64,9 @@ void write_forces(const Value& v, const std::filesystem::path& dir) {
   for (size_t i = 0; i < f.demos.size(); ++i) {
     const std::string p = fmt::format("{:04d}", i);
     io::write_npy_vector(dir / (p + "_time.npy"), f.demos[i].time);
-    io::write_npy(dir / (p + "_magnitude.npy"), f.demos[i].magnitude);
+    io::write_npy_rows(dir / (p + "_magnitude.npy"), f.demos[i].magnitude);
     io::write_npy_vector(dir / (p + "_contact_total.npy"), f.demos[i].contact_total);
-    if (f.demos[i].force.size() > 0) io::write_npy(dir / (p + "_force.npy"), f.demos[i].force);
+    if (f.demos[i].force.size() > 0) io::write_npy_rows(dir / (p + "_force.npy"), f.demos[i].force);
     list.push_back({{"demo_id", f.demos[i].demo_id}, {"prefix", p}});
   }
   io::write_json(dir / "index.json", {{"type", "VertexForces"}, {"mesh_name", f.mesh_name}, {"demos", list}});
@@ -89,12 +89,12 @@ ValuePtr read_forces(const std::filesystem::path& dir, int) {
     VertexForceSeries s;
     s.demo_id = e.at("demo_id").get<std::string>();
     s.time = io::read_npy(dir / (p + "_time.npy")).col(0);
-    s.magnitude = io::read_npy(dir / (p + "_magnitude.npy"));
+    s.magnitude = io::read_npy_rows(dir / (p + "_magnitude.npy"));
     s.contact_total = io::read_npy(dir / (p + "_contact_total.npy")).col(0);
     if (s.magnitude.rows() != s.time.size() || s.magnitude.cols() != out->vertices.rows())
       throw Error(fmt::format("{}: demonstration '{}' is not frames x vertices", dir.string(), s.demo_id));
     if (std::filesystem::exists(dir / (p + "_force.npy"))) {
-      s.force = io::read_npy(dir / (p + "_force.npy"));
+      s.force = io::read_npy_rows(dir / (p + "_force.npy"));
       if (s.force.rows() != s.time.size() || s.force.cols() != 3 * out->vertices.rows())
         throw Error(fmt::format("{}: demonstration '{}' is not frames x (3 x vertices)",
                                 (dir / (p + "_force.npy")).string(), s.demo_id));

@@ -75,6 +75,9 @@ Categorization categorize_forces(const VertexForces& forces, const ForceClusteri
         throw Error(fmt::format("clustering: demonstration '{}' frame {} has label {} outside 0..{}", demo.demo_id, f,
                                 labels[f], types - 1));
     t.demo_ids.push_back(demo.demo_id);
+    // The segment means are taken over a column-major copy so that their additions, hence their
+    // bits, keep the order of the column-major storage earlier versions used.
+    const Eigen::MatrixXd by_vertex = demo.magnitude;
     for (const Run& run : absorb_short_runs(runs_of(labels), options.min_segment_frames)) {
       ForceSegment segment;
       segment.demo = static_cast<int>(d);
@@ -84,7 +87,7 @@ Categorization categorize_forces(const VertexForces& forces, const ForceClusteri
       segment.t_begin = demo.time[run.first];
       segment.t_end = demo.time[run.last];
       t.segments.push_back(segment);
-      segment_means.push_back(demo.magnitude.middleRows(run.first, run.length()).colwise().mean());
+      segment_means.push_back(by_vertex.middleRows(run.first, run.length()).colwise().mean());
     }
     // F_k follows eq. 3 literally: the frames the clustering gave type k, merged runs or not.
     for (Eigen::Index f = 0; f < labels.size(); ++f) {

@@ -17,13 +17,15 @@
 
 #include <Eigen/Core>
 
+#include <pipe/row_matrix.h>
+
 #include <cstdint>
 #include <functional>
 #include <string>
 
 namespace pipeline::cluster {
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using pipeline::RowMatrix;  // frames as rows, the vocabulary's order for frames x vertices
 
 enum class KMeansMethod { Automatic, Lloyd, Hamerly, KdTree };
 

@@ -278,7 +278,9 @@ void ProjectForces::run(Context& ctx) const {
     if (untracked)
       ctx.log().warn("recording '{}': {} of {} frames without wrist or {} pose get no force", d.id, untracked, n,
                      ctx.param(object));
-    mean_magnitude += series.magnitude.colwise().sum().transpose();
+    // Summed over a column-major copy: the additions, hence the mean's bits, stay in the order the
+    // column-major storage of earlier versions gave them (outputs unchanged by the storage order).
+    mean_magnitude += Eigen::MatrixXd(series.magnitude).colwise().sum().transpose();
     total_frames += n;
     out.demos.push_back(std::move(series));
   }
@@ -366,7 +368,7 @@ void Plot::run(Context& ctx) const {
     PlotPanel p;
     p.title = v.demo_id;
     p.time = v.time;
-    p.left = v.magnitude.rowwise().sum();
+    p.left = Eigen::MatrixXd(v.magnitude).rowwise().sum();  // as above: the sums' bits of earlier versions
     p.left_label = "projected force (N)";
     p.right_time = st->time;
     p.right = s->normalised ? st->angle : Eigen::VectorXd(st->angle * (180.0 / 3.14159265358979323846));

@@ -3,6 +3,7 @@
 // projection knows the sensors' directions, the force vector.
 #pragma once
 
+#include <pipe/row_matrix.h>
 #include <pipe/value.h>
 #include <pipe/vocab/register.h>
 
@@ -17,12 +18,12 @@ inline namespace v0 {
 struct VertexForceSeries {
   std::string demo_id;
   Eigen::VectorXd time;          // seconds, one per frame
-  Eigen::MatrixXd magnitude;     // frames x vertices, newtons
+  RowMatrix magnitude;           // frames x vertices, newtons
   Eigen::VectorXd contact_total; // per frame, newtons: the sensed force of the contacts that were
                                  // projected; each row of magnitude sums to it
   // frames x (3 * vertices), newtons, object frame: per vertex (x, y, z) the force on the object;
   // empty when only magnitudes are known (older caches, other producers).
-  Eigen::MatrixXd force;
+  RowMatrix force;
 };
 
 struct PIPE_VOCAB_API VertexForces : Value {
