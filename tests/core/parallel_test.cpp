@@ -9,9 +9,14 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 using pipeline::BlockRange;
 using pipeline::parallel_blocks;
@@ -127,4 +132,29 @@ TEST(Parallel, WorkersStayBetweenCallsAndSleepWhenIdle) {
   const double before = process_cpu_seconds();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_LT(process_cpu_seconds() - before, 0.05);
+}
+
+// An isolated stage runs in a child forked from a process whose pool is busy or idle: the child
+// has none of its threads and gets a pool of its own, giving the same bits on several threads.
+TEST(Parallel, AForkedChildGetsAPoolOfItsOwn) {
+  const std::vector<double> x = awkward_numbers(50000);
+  const double expected = blocked_sum(x, 1);
+  blocked_sum(x, 4);  // the parent's pool exists
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::alarm(20);  // a deadlock ends the child with SIGALRM instead of hanging the test
+    std::mutex m;
+    std::set<std::thread::id> ids;
+    parallel_blocks(40, 1, 4, [&](BlockRange) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::lock_guard<std::mutex> lock(m);
+      ids.insert(std::this_thread::get_id());
+    });
+    ::_exit(blocked_sum(x, 4) != expected ? 1 : ids.size() < 2 ? 2 : 0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child was killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: other bits, 2: the child ran every block on one thread";
 }

@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 namespace pipeline {
 inline namespace v0 {
 namespace detail {
@@ -46,14 +48,8 @@ thread_local bool running_blocks = false;
 
 class Pool {
  public:
-  ~Pool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    for (std::thread& t : threads_) t.join();
-  }
+  explicit Pool(pid_t owner) : owner_(owner) {}
+  pid_t owner() const { return owner_; }
 
   void run(std::size_t blocks, unsigned workers, void (*call)(void*, std::size_t), void* context) {
     Job job;
@@ -64,8 +60,9 @@ class Pool {
     std::list<Job*>::iterator listed;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      // Grows to the largest helper count asked for; threads are kept until the process ends.
-      while (threads_.size() < job.helpers_wanted) threads_.emplace_back([this] { serve(); });
+      // Grows to the largest helper count asked for. The threads are detached and live as long as
+      // the process: idle, they hold nothing that exit would need.
+      for (; started_ < job.helpers_wanted; ++started_) std::thread([this] { serve(); }).detach();
       listed = jobs_.insert(jobs_.end(), &job);
     }
     wake_.notify_all();
@@ -86,8 +83,7 @@ class Pool {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
       Job* job = nullptr;
-      wake_.wait(lock, [&] { return stopping_ || (job = open_job()) != nullptr; });
-      if (stopping_) return;
+      wake_.wait(lock, [&] { return (job = open_job()) != nullptr; });
       --job->helpers_wanted;
       ++job->helpers_inside;
       lock.unlock();
@@ -104,16 +100,26 @@ class Pool {
     return nullptr;
   }
 
+  const pid_t owner_;
   std::mutex mutex_;
   std::condition_variable wake_, left_;
   std::list<Job*> jobs_;
-  std::vector<std::thread> threads_;
-  bool stopping_ = false;
+  unsigned started_ = 0;
 };
 
+std::atomic<Pool*> current_pool{nullptr};
+
+// The pool of this process. A child forked from a process with a pool (an isolated stage) did not
+// inherit its threads, and its lock may have been held at the fork: the child makes its own. Pools
+// are never freed; a forked copy's threads do not exist to be stopped.
 Pool& pool() {
-  static Pool instance;
-  return instance;
+  const pid_t self = ::getpid();
+  Pool* p = current_pool.load(std::memory_order_acquire);
+  if (p && p->owner() == self) return *p;
+  auto* fresh = new Pool(self);
+  if (current_pool.compare_exchange_strong(p, fresh, std::memory_order_acq_rel)) return *fresh;
+  delete fresh;  // another thread of this process installed one first; `p` is that one
+  return *p;
 }
 
 }  // namespace
