@@ -5,6 +5,7 @@ pipe_add_test(test_core
   SOURCES
     core/test_stages.cpp
     core/validation_test.cpp
+    core/matrix_test.cpp
     core/plugin_loading_test.cpp
     core/registry_cache_test.cpp
     core/cached_specs_test.cpp

@@ -1,8 +1,9 @@
-// `pipe graph FILE --format dot|mermaid`: the pipeline as a picture.
+// `pipe graph FILE --format dot|mermaid|json`: the pipeline as a picture, or node by node.
 #include "load_graph.h"
 #include "session.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 
@@ -13,6 +14,12 @@ namespace {
 std::string to_dot(const Graph& g) {
   std::string out = fmt::format("digraph \"{}\" {{\n  rankdir=LR;\n  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n", g.name);
   for (const auto& n : g.nodes) out += fmt::format("  \"{}\" [label=\"{}\\n{}\"];\n", n.id, n.id, n.type->spec.name);
+  // A matrix stage's elements drawn in one box labelled with its axes.
+  for (const auto& m : g.matrices) {
+    out += fmt::format("  subgraph \"cluster_{}\" {{\n    label=\"{}\";\n    style=dashed;\n", m.stage, m.str());
+    for (const auto& id : m.ids) out += fmt::format("    \"{}\";\n", id);
+    out += "  }\n";
+  }
   for (const auto& n : g.nodes)
     for (size_t p = 0; p < n.inputs.size(); ++p)
       for (const Edge& e : n.inputs[p]) {
@@ -26,6 +33,11 @@ std::string to_dot(const Graph& g) {
 std::string to_mermaid(const Graph& g) {
   std::string out = "flowchart LR\n";
   for (const auto& n : g.nodes) out += fmt::format("  {}[\"{}<br/>{}\"]\n", n.id, n.id, n.type->spec.name);
+  for (const auto& m : g.matrices) {
+    out += fmt::format("  subgraph {}[\"{}\"]\n", m.stage, m.str());
+    for (const auto& id : m.ids) out += fmt::format("    {}\n", id);
+    out += "  end\n";
+  }
   for (const auto& n : g.nodes)
     for (size_t p = 0; p < n.inputs.size(); ++p)
       for (const Edge& e : n.inputs[p]) {
@@ -35,15 +47,23 @@ std::string to_mermaid(const Graph& g) {
   return out;
 }
 
+// What each node is: the configuration run.json records, with each stage's seed beside it, so
+// that two graph files can be compared node by node without running either.
+std::string to_json(const Graph& g) {
+  nlohmann::json out = g.resolved();
+  for (const auto& n : g.nodes) out["stages"][n.id]["seed"] = n.seed;
+  return out.dump(2) + "\n";
+}
+
 }  // namespace
 
 void add_graph_command(CLI::App& app, Session& session, int& exit_code) {
   auto file = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("dot");
   auto overrides = std::make_shared<std::vector<std::string>>();
-  CLI::App* graph = app.add_subcommand("graph", "Print the pipeline graph as Graphviz DOT or Mermaid");
+  CLI::App* graph = app.add_subcommand("graph", "Print the pipeline graph as Graphviz DOT, Mermaid or JSON");
   graph->add_option("file", *file, "The graph file (YAML)")->required()->check(CLI::ExistingFile);
-  graph->add_option("--format", *format, "dot or mermaid")->check(CLI::IsMember({"dot", "mermaid"}))->capture_default_str();
+  graph->add_option("--format", *format, "dot, mermaid or json (every node's configuration and seed)")->check(CLI::IsMember({"dot", "mermaid", "json"}))->capture_default_str();
   graph->add_option("--set", *overrides, "Override a parameter: stage.param=value");
   graph->callback([&session, &exit_code, file, format, overrides] {
     auto g = load_graph(session, *file, *overrides, GraphPurpose::Check);
@@ -51,7 +71,7 @@ void add_graph_command(CLI::App& app, Session& session, int& exit_code) {
       exit_code = kExitConfig;
       return;
     }
-    std::fputs((*format == "dot" ? to_dot(*g) : to_mermaid(*g)).c_str(), stdout);
+    std::fputs((*format == "dot" ? to_dot(*g) : *format == "mermaid" ? to_mermaid(*g) : to_json(*g)).c_str(), stdout);
   });
 }
 

@@ -90,6 +90,15 @@ struct Count : Stage {
   }
 };
 
+struct Shift : Stage {
+  Shift() : Stage("test.shift", "Adds `by` to its input; two parameters for matrix tests.") {}
+  Input<Matrix> in = input<Matrix>("in", "A matrix.");
+  Output<Matrix> out = output<Matrix>("out", "in + by.");
+  Param<double> by = param("by", 0.0, "Added to every entry.");
+  Param<int> tag = param("tag", 0, "Changes the cache key only.");
+  void run(Context& ctx) const override { ctx.set(out, Matrix((ctx.get(in)->data.array() + ctx.param(by)).matrix())); }
+};
+
 struct Handle : Value {
   PIPE_VALUE_TYPE("TestHandle");
   int id = 0;
@@ -198,6 +207,7 @@ std::unique_ptr<HostRegistry> make_test_registry() {
   r->stage<ReadFile>();
   r->stage<Allocate>();
   r->stage<Abort>();
+  r->stage<Shift>();
   r->value_type<Handle>("A test handle.");
   return r;
 }

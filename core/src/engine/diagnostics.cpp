@@ -14,6 +14,12 @@ std::string Mark::str() const {
 
 std::string Diagnostic::str() const { return fmt::format("{}: error: {}", mark.str(), message); }
 
+void Diagnostics::error(Mark mark, std::string message) {
+  for (const auto& d : items_)
+    if (d.message == message && d.mark.file == mark.file && d.mark.line == mark.line && d.mark.column == mark.column) return;
+  items_.push_back({std::move(mark), std::move(message)});
+}
+
 std::string Diagnostics::str() const {
   std::string out;
   for (const auto& d : items_) out += d.str() + "\n";

@@ -23,7 +23,8 @@ struct Diagnostic {
 
 class Diagnostics {
  public:
-  void error(Mark mark, std::string message) { items_.push_back({std::move(mark), std::move(message)}); }
+  // The same error at the same place is kept once: a matrix stage's elements share their marks.
+  void error(Mark mark, std::string message);
   bool empty() const { return items_.empty(); }
   size_t size() const { return items_.size(); }
   const std::vector<Diagnostic>& items() const { return items_; }

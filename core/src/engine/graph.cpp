@@ -38,7 +38,14 @@ nlohmann::json Graph::resolved() const {
     if (n.limits.seconds) stages[n.id]["limits"]["time"] = n.limits.time_text;
     if (n.limits.bytes) stages[n.id]["limits"]["memory"] = n.limits.memory_text;
   }
-  return {{"pipeline", name}, {"seed", seed}, {"files", files}, {"stages", stages}};
+  nlohmann::json out = {{"pipeline", name}, {"seed", seed}, {"files", files}, {"stages", stages}};
+  // Which stages a matrix stage became; absent without one, so such a record reads as before.
+  for (const auto& m : matrices) {
+    nlohmann::json axes = nlohmann::json::object();
+    for (size_t a = 0; a < m.axes.size(); ++a) axes[m.axes[a]] = m.labels[a];
+    out["matrices"][m.stage] = {{"summary", m.str()}, {"axes", axes}, {"ids", m.ids}};
+  }
+  return out;
 }
 
 namespace {
@@ -91,19 +98,28 @@ std::vector<size_t> topological_order(const std::vector<Node>& nodes, const std:
 
 }  // namespace
 
-Graph build_graph(const PipelineDecl& pipeline, const HostRegistry& registry, GraphPurpose purpose) {
+Graph build_graph(const PipelineDecl& declared, const HostRegistry& registry, GraphPurpose purpose) {
   Diagnostics d;
   Graph g;
-  g.name = pipeline.name;
-  g.seed = pipeline.seed;
-  g.files = pipeline.files;
-
-  std::map<std::string, size_t> index;
-  for (const auto& s : pipeline.stages) index.emplace(s.id, index.size());
-  std::vector<std::string> ids;
-  for (const auto& s : pipeline.stages) ids.push_back(s.id);
+  g.name = declared.name;
+  g.seed = declared.seed;
+  g.files = declared.files;
 
   auto type_of = [&](const std::string& use) { return purpose == GraphPurpose::Run ? registry.stage(use) : registry.stage_spec(use); };
+  ExpandedPipeline expanded = expand_matrices(
+      declared,
+      [&](const std::string& use) -> const StageSpec* {
+        const StageType* t = type_of(use);
+        return t ? &t->spec : nullptr;
+      },
+      d);
+  const PipelineDecl& pipeline = expanded.pipeline;
+  g.matrices = std::move(expanded.groups);
+
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < pipeline.stages.size(); ++i) index.emplace(pipeline.stages[i].id, i);
+  std::vector<std::string> ids;
+  for (const auto& s : pipeline.stages) ids.push_back(s.id);
   std::vector<Node> nodes(pipeline.stages.size());
   std::vector<Mark> marks;
   for (size_t i = 0; i < pipeline.stages.size(); ++i) {

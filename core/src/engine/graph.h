@@ -5,6 +5,7 @@
 
 #include "diagnostics.h"
 #include "host_registry.h"
+#include "matrix.h"
 #include "pipeline_file.h"
 
 #include <pipe/stage.h>
@@ -39,6 +40,7 @@ struct Graph {
   uint64_t seed = 0;
   std::vector<std::string> files;
   std::vector<Node> nodes;  // topological order; ties keep declaration order
+  std::vector<MatrixGroup> matrices;  // the matrix stages the nodes were expanded from
 
   const Node* find(const std::string& id) const;
   // The fully resolved configuration, as written into run.json.

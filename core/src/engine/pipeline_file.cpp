@@ -42,27 +42,6 @@ std::vector<std::pair<YAML::Node, YAML::Node>> entries(const YAML::Node& map, co
   return out;
 }
 
-void parse_input_refs(const YAML::Node& value, const std::string& file, std::vector<InputRef>& refs, Diagnostics& d) {
-  auto one = [&](const YAML::Node& node) {
-    const Mark m = mark_of(node, file);
-    if (!node.IsScalar()) {
-      d.error(m, "an input is written 'stage.port'");
-      return;
-    }
-    const std::string text = node.Scalar();
-    const auto dot = text.find('.');
-    if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
-      d.error(m, fmt::format("input '{}' is not of the form 'stage.port'", text));
-      return;
-    }
-    refs.push_back({text.substr(0, dot), text.substr(dot + 1), m});
-  };
-  if (value.IsSequence())
-    for (const auto& item : value) one(item);
-  else
-    one(value);
-}
-
 // `limits: {time: 10m, memory: 8G}`, either key optional.
 void parse_limits(const YAML::Node& value, const std::string& file, StageDecl& s, Diagnostics& d) {
   s.limits_mark = mark_of(value, file);
@@ -92,6 +71,59 @@ void parse_limits(const YAML::Node& value, const std::string& file, StageDecl& s
   }
 }
 
+// `matrix: {axis: {label: value, ...} | [value, ...], ...}`: which parameter or input an axis
+// names is the stage type's business, checked when the graph is built (matrix.cpp).
+void parse_matrix(const YAML::Node& value, const std::string& file, const std::filesystem::path& base_dir, StageDecl& s,
+                  Diagnostics& d) {
+  s.matrix_mark = mark_of(value, file);
+  if (value.IsNull()) {
+    s.dropped_matrix = true;
+    return;
+  }
+  if (!value.IsMap() || value.size() == 0) {
+    d.error(s.matrix_mark, "'matrix' takes a map of axis: values, such as {bottle: {\"1\": compatibility/1, \"2\": compatibility/2}}");
+    return;
+  }
+  for (const auto& [k, v] : entries(value, file, "matrix axis", d)) {
+    MatrixAxis axis{k.Scalar(), mark_of(k, file), {}};
+    const Mark vm = mark_of(v, file);
+    std::map<std::string, Mark> labels;
+    auto add = [&](const std::string& label, const YAML::Node& item, const Mark& label_mark) {
+      if (auto it = labels.find(label); it != labels.end())
+        d.error(label_mark, fmt::format("matrix axis '{}' has the label '{}' twice (first at {})", axis.name, label, it->second.str()));
+      else labels.emplace(label, label_mark), axis.values.push_back({label, item, mark_of(item, file), base_dir});
+    };
+    if (v.IsMap()) {
+      for (const auto& [lk, lv] : entries(v, file, "label", d)) {
+        const Mark lm = mark_of(lk, file);
+        if (const std::string problem = identifier_part_problem(lk.Scalar()); !problem.empty())
+          d.error(lm, fmt::format("label '{}' of matrix axis '{}' {} (it becomes part of the elements' stage ids)", lk.Scalar(),
+                                  axis.name, problem));
+        else if (lv.IsNull())
+          d.error(lm, fmt::format("label '{}' of matrix axis '{}' has no value", lk.Scalar(), axis.name));
+        else
+          add(lk.Scalar(), lv, lm);
+      }
+    } else if (v.IsSequence()) {
+      for (const auto& item : v) {
+        const Mark im = mark_of(item, file);
+        const std::string problem = item.IsScalar() ? identifier_part_problem(item.Scalar()) : "is a list or map";
+        if (!problem.empty())
+          d.error(im, fmt::format("value '{}' of matrix axis '{}' cannot be its own label: it {}; write the axis as a map of "
+                                  "label: value, such as {{\"1\": compatibility/1}}",
+                                  item.IsScalar() ? item.Scalar() : "...", axis.name, problem));
+        else
+          add(item.Scalar(), item, im);
+      }
+    } else {
+      d.error(vm, fmt::format("matrix axis '{}' takes a list of values or a map of label: value", axis.name));
+      continue;
+    }
+    if (v.size() == 0) d.error(vm, fmt::format("matrix axis '{}' is empty: the stage would stand for no stage at all", axis.name));
+    s.matrix.push_back(std::move(axis));
+  }
+}
+
 StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::Node& body, const std::string& file,
                       const std::filesystem::path& base_dir, Diagnostics& d) {
   StageDecl s;
@@ -101,7 +133,7 @@ StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::No
     d.error(id_mark, fmt::format("stage '{}' must be a map with 'use:' and optional 'with:' and 'in:'", id));
     return s;
   }
-  static const std::vector<std::string> keys = {"use", "with", "in", "limits", "doc"};
+  static const std::vector<std::string> keys = {"use", "with", "in", "limits", "matrix", "ids", "doc"};
   for (const auto& [k, v] : entries(body, file, "key", d)) {
     const std::string key = k.Scalar();
     const Mark km = mark_of(k, file);
@@ -136,8 +168,14 @@ StageDecl parse_stage(const std::string& id, const Mark& id_mark, const YAML::No
       }
     } else if (key == "limits") {
       parse_limits(v, file, s, d);
+    } else if (key == "matrix") {
+      parse_matrix(v, file, base_dir, s, d);
+    } else if (key == "ids") {
+      if (!v.IsScalar() || v.Scalar().empty()) d.error(mark_of(v, file), "'ids' takes the elements' id pattern, such as \"run{bottle}\"");
+      else s.ids = v.Scalar(), s.ids_mark = mark_of(v, file);
     } else if (key != "doc") {
-      d.error(km, fmt::format("unknown key '{}' in stage '{}'{}; a stage has use, with, in, limits, doc", key, id, did_you_mean(key, keys)));
+      d.error(km, fmt::format("unknown key '{}' in stage '{}'{}; a stage has use, with, in, limits, matrix, ids, doc", key, id,
+                              did_you_mean(key, keys)));
     }
   }
   if (s.use.empty() && !body["use"]) s.use_mark = id_mark;
@@ -156,6 +194,9 @@ void merge_stage(StageDecl& base, StageDecl&& over) {
   for (auto& [k, v] : over.with) base.with[k] = std::move(v);
   for (auto& [k, v] : over.in) base.in[k] = std::move(v);
   for (auto& [k, v] : over.in_marks) base.in_marks[k] = v;
+  if (over.dropped_matrix) base.matrix.clear(), base.ids.clear();
+  if (!over.matrix.empty()) base.matrix = std::move(over.matrix), base.matrix_mark = over.matrix_mark;
+  if (!over.ids.empty()) base.ids = over.ids, base.ids_mark = over.ids_mark;
   if (over.limits_mark.line) base.limits_mark = over.limits_mark;
   if (over.limits.seconds) base.limits.seconds = over.limits.seconds, base.limits.time_text = over.limits.time_text;
   if (over.limits.bytes) base.limits.bytes = over.limits.bytes, base.limits.memory_text = over.limits.memory_text;
@@ -264,6 +305,8 @@ PipelineDecl parse_document(const YAML::Node& root, const std::string& file, con
           if (decl.use.empty()) d.error(sm, fmt::format("stage '{}' has no 'use:' naming its stage type", id));
           for (const auto& [k, m] : decl.dropped_inputs)
             d.error(m, fmt::format("input '{}' of stage '{}' is dropped (~) but no parent graph connects it", k, id));
+          if (decl.dropped_matrix)
+            d.error(decl.matrix_mark, fmt::format("the matrix of stage '{}' is dropped (~) but no parent graph gives it one", id));
           for (const auto& [k, m] : decl.dropped_params)
             d.error(m, fmt::format("parameter '{}' of stage '{}' is dropped (~) but no parent graph sets it", k, id));
           p.stages.push_back(std::move(decl));
@@ -279,6 +322,27 @@ PipelineDecl parse_document(const YAML::Node& root, const std::string& file, con
 }
 
 }  // namespace
+
+void parse_input_refs(const YAML::Node& value, const std::string& file, std::vector<InputRef>& refs, Diagnostics& d) {
+  auto one = [&](const YAML::Node& node) {
+    const Mark m = mark_of(node, file);
+    if (!node.IsScalar()) {
+      d.error(m, "an input is written 'stage.port'");
+      return;
+    }
+    const std::string text = node.Scalar();
+    const auto dot = text.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
+      d.error(m, fmt::format("input '{}' is not of the form 'stage.port'", text));
+      return;
+    }
+    refs.push_back({text.substr(0, dot), text.substr(dot + 1), m});
+  };
+  if (value.IsSequence())
+    for (const auto& item : value) one(item);
+  else
+    one(value);
+}
 
 StageDecl* PipelineDecl::find(const std::string& id) {
   auto it = std::find_if(stages.begin(), stages.end(), [&](const StageDecl& s) { return s.id == id; });

@@ -8,9 +8,11 @@
 //     demos:  {use: glove.simulate, with: {count: 10}}
 //     forces: {use: glove.project_forces, in: {demos: demos.demonstrations}}
 //     mesh:   {use: fem.mesh, limits: {time: 10m, memory: 8G}}   # optional budget (limits.h)
+//     run:    {use: baxter.execute, matrix: {bottle: {"1": b/1, "2": b/2}}}  # run_1, run_2 (matrix.h)
 //
 // Overriding a stage merges `with`, `in` and `limits` key by key; a new `use` replaces the stage type and
-// drops the parent's `with` (its parameters belonged to the old type); `name: ~` removes a stage.
+// drops the parent's `with` (its parameters belonged to the old type), a new `matrix:` replaces
+// the parent's axes (`matrix: ~` drops them); `name: ~` removes a stage, with all its elements.
 #pragma once
 
 #include "diagnostics.h"
@@ -32,6 +34,22 @@ struct InputRef {
   Mark mark;
 };
 
+// One value of a matrix axis: the label it adds to the element's id, and the parameter value
+// (or input reference) as written.
+struct MatrixValue {
+  std::string label;
+  YAML::Node value;
+  Mark mark;
+  std::filesystem::path base_dir;  // of the file that wrote it: relative path values resolve here
+};
+
+// `axis: {label: value, ...}` or `axis: [value, ...]` under a stage's `matrix:`.
+struct MatrixAxis {
+  std::string name;  // a parameter or an input of the stage type
+  Mark mark;
+  std::vector<MatrixValue> values;
+};
+
 struct StageDecl {
   std::string id;
   Mark mark;
@@ -44,6 +62,12 @@ struct StageDecl {
   std::map<std::string, Mark> dropped_inputs, dropped_params;
   StageLimits limits;
   Mark limits_mark;  // where `limits:` was written; line 0 if it was not
+  // Axes in the order written: the stage stands for one node per combination (matrix.h).
+  std::vector<MatrixAxis> matrix;
+  Mark matrix_mark;
+  bool dropped_matrix = false;  // `matrix: ~` in an extending file
+  std::string ids;              // `ids:`, the elements' id pattern such as "run{bottle}"; "" for the default
+  Mark ids_mark;
 };
 
 struct PipelineDecl {
@@ -59,6 +83,8 @@ PipelineDecl load_pipeline(const std::filesystem::path& file, Diagnostics& diagn
 // The same from text; `origin` names it in messages, `base_dir` resolves relative paths.
 PipelineDecl parse_pipeline(const std::string& text, const std::string& origin, const std::filesystem::path& base_dir,
                             Diagnostics& diagnostics);
+// Appends the references `value` writes ('stage.port' or a list of them) to `refs`.
+void parse_input_refs(const YAML::Node& value, const std::string& file, std::vector<InputRef>& refs, Diagnostics& diagnostics);
 // Applies "stage.param=value" overrides (--set).
 void apply_overrides(PipelineDecl& pipeline, const std::vector<std::string>& assignments, Diagnostics& diagnostics);
 

@@ -357,6 +357,13 @@ std::string record_html(const nlohmann::json& record) {
   out += fmt::format("<dt>exit status</dt><dd>{}</dd>\n", text(record.value("exit_status", nlohmann::json())));
   for (const auto& file : config.value("files", nlohmann::json::array()))
     out += fmt::format("<dt>graph file</dt><dd><code>{}</code></dd>\n", text(file));
+  const nlohmann::json matrices = config.value("matrices", nlohmann::json::object());
+  for (const auto& [stage, m] : matrices.items()) {
+    const auto ids = m.value("ids", nlohmann::json::array());
+    out += fmt::format("<dt>matrix</dt><dd><code>{}</code>: {} stages, <code>{}</code>{}</dd>\n", text(m.value("summary", stage)),
+                       ids.size(), ids.empty() ? "" : text(ids.front()),
+                       ids.size() > 1 ? fmt::format(" .. <code>{}</code>", text(ids.back())) : "");
+  }
   out += "</dl>\n<h3>Stages</h3>\n<div class=\"scroll\"><table>\n<thead><tr><th>stage</th><th>type</th><th>status</th>"
          "<th class=\"r\">time (s)</th><th>cache hit</th><th>cache key</th></tr></thead>\n<tbody>\n";
   for (const auto& s : record.value("stages", nlohmann::json::array()))
