@@ -6,18 +6,6 @@
 pipeline: compatibility-more-trials
 extends: compatibility.yaml
 stages:
-  td_1: {with: {trials: 100}}
-  td_2: {with: {trials: 100}}
-  td_3: {with: {trials: 100}}
-  td_4: {with: {trials: 100}}
-  td_5: {with: {trials: 100}}
-  bu_1: {with: {trials: 100}}
-  bu_2: {with: {trials: 100}}
-  bu_3: {with: {trials: 100}}
-  bu_4: {with: {trials: 100}}
-  bu_5: {with: {trials: 100}}
-  both_1: {with: {trials: 100}}
-  both_2: {with: {trials: 100}}
-  both_3: {with: {trials: 100}}
-  both_4: {with: {trials: 100}}
-  both_5: {with: {trials: 100}}
+  td: {with: {trials: 100}}
+  bu: {with: {trials: 100}}
+  both: {with: {trials: 100}}

@@ -20,27 +20,13 @@ stages:
   planner_folds: ~
   embodiment: ~
   embodiment_feb17: ~
-  embodiment_fold1: ~
-  embodiment_fold2: ~
-  embodiment_fold3: ~
-  embodiment_fold4: ~
+  embodiment_fold: ~
   embodiment_folds: ~
-  embodiment_feb17_fold1: ~
-  embodiment_feb17_fold2: ~
-  embodiment_feb17_fold3: ~
-  embodiment_feb17_fold4: ~
+  embodiment_feb17_fold: ~
   embodiment_feb17_folds: ~
   feb17_applied: ~
   bottom_up: ~
-  bu_1: ~
-  bu_2: ~
-  bu_3: ~
-  bu_4: ~
-  bu_5: ~
-  both_1: ~
-  both_2: ~
-  both_3: ~
-  both_4: ~
-  both_5: ~
+  bu: ~
+  both: ~
   tables:
-    in: {trials: [td_1.trials, td_2.trials, td_3.trials, td_4.trials, td_5.trials]}
+    in: {trials: td.trials}

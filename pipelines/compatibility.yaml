@@ -43,6 +43,8 @@ stages:
     with: {split_seed: 0}
   # The planner's held-out accuracy over all five folds of demonstrations (fold 0 is the one above,
   # whose networks the robot uses), beside logistic regression and the current-action baseline.
+  # Written out pair by pair rather than as two matrices, which would list every autoencoder
+  # before the planners: the run record and report keep the order they have always had.
   autoencoder_fold1: {use: nn.train_autoencoder, in: {windows: windows.windows}, with: {embedding: 8, hidden: [64, 32], split_seed: 0, test_fold: 1}}
   planner_fold1: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold1.autoencoder}, with: {split_seed: 0, test_fold: 1}}
   autoencoder_fold2: {use: nn.train_autoencoder, in: {windows: windows.windows}, with: {embedding: 8, hidden: [64, 32], split_seed: 0, test_fold: 2}}
@@ -65,16 +67,20 @@ stages:
     with: {hidden: [256], split_seed: 0}
   # Both directions on all five folds of executions (fold 0 is the stage above; one fold holds
   # 6 executions of robot/ or 2-3 of February, so a single fold's figures move by a few samples).
-  embodiment_fold1: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 1}}
-  embodiment_fold2: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 2}}
-  embodiment_fold3: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 3}}
-  embodiment_fold4: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}, with: {hidden: [256], split_seed: 0, test_fold: 4}}
-  embodiment_folds: {use: nn.fold_report, in: {folds: [embodiment.metrics, embodiment_fold1.metrics, embodiment_fold2.metrics, embodiment_fold3.metrics, embodiment_fold4.metrics]}}
-  embodiment_feb17_fold1: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 1}}
-  embodiment_feb17_fold2: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 2}}
-  embodiment_feb17_fold3: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 3}}
-  embodiment_feb17_fold4: {use: nn.train_embodiment, in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}, with: {hidden: [256], split_seed: 0, test_fold: 4}}
-  embodiment_feb17_folds: {use: nn.fold_report, in: {folds: [embodiment_feb17.metrics, embodiment_feb17_fold1.metrics, embodiment_feb17_fold2.metrics, embodiment_feb17_fold3.metrics, embodiment_feb17_fold4.metrics]}}
+  embodiment_fold:
+    use: nn.train_embodiment
+    in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_samples.samples, other_day: robot_feb17.samples}
+    with: {hidden: [256], split_seed: 0}
+    matrix: {test_fold: [1, 2, 3, 4]}
+    ids: "embodiment_fold{test_fold}"
+  embodiment_folds: {use: nn.fold_report, in: {folds: [embodiment.metrics, embodiment_fold.metrics]}}
+  embodiment_feb17_fold:
+    use: nn.train_embodiment
+    in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot_feb17.samples, other_day: robot_samples.samples}
+    with: {hidden: [256], split_seed: 0}
+    matrix: {test_fold: [1, 2, 3, 4]}
+    ids: "embodiment_feb17_fold{test_fold}"
+  embodiment_feb17_folds: {use: nn.fold_report, in: {folds: [embodiment_feb17.metrics, embodiment_feb17_fold.metrics]}}
   # The February executions through the networks the robot uses (trained on robot/ only): mapped
   # embeddings, next-action distributions and their accuracy, calibrated by robot/'s resting wrench.
   feb17_applied:
@@ -87,24 +93,26 @@ stages:
   world: {use: baxter.world}
   # The real executions' wrist per bottle and action, drawn behind each trial's (AAAI'19 Fig. 9).
   recorded: {use: baxter.recorded_wrench, in: {robot: robot.robot}, with: {days: [$data/openbottle/robot, $data/openbottle/robot_feb17]}}
-  td_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/1, trials: 20}}
-  td_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/2, trials: 20}}
-  td_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/3, trials: 20}}
-  td_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/4, trials: 20}}
-  td_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}, with: {method: top_down, bottle: compatibility/5, trials: 20}}
-  bu_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/1, trials: 20}}
-  bu_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/2, trials: 20}}
-  bu_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/3, trials: 20}}
-  bu_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/4, trials: 20}}
-  bu_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}, with: {method: bottom_up, bottle: compatibility/5, trials: 20}}
-  both_1: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/1, trials: 20}}
-  both_2: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/2, trials: 20}}
-  both_3: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/3, trials: 20}}
-  both_4: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/4, trials: 20}}
-  both_5: {use: baxter.execute, in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}, with: {method: combined, bottle: compatibility/5, trials: 20}}
+  # One execution stage a method and bottle: td_1 .. td_5, bu_1 .. bu_5, both_1 .. both_5 (an
+  # element's id seeds its trials). The methods differ in the terms they read.
+  td:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term}
+    with: {method: top_down, trials: 20}
+    matrix: &bottles {bottle: {"1": compatibility/1, "2": compatibility/2, "3": compatibility/3, "4": compatibility/4, "5": compatibility/5}}
+  bu:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, recorded: recorded.stats, bottom_up: bottom_up.term}
+    with: {method: bottom_up, trials: 20}
+    matrix: *bottles
+  both:
+    use: baxter.execute
+    in: {robot: robot.robot, world: world.world, recorded: recorded.stats, top_down: top_down.term, bottom_up: bottom_up.term}
+    with: {method: combined, trials: 20}
+    matrix: *bottles
   tables:
     use: baxter.evaluate
     in:
-      trials: [td_1.trials, td_2.trials, td_3.trials, td_4.trials, td_5.trials, bu_1.trials, bu_2.trials, bu_3.trials, bu_4.trials, bu_5.trials, both_1.trials, both_2.trials, both_3.trials, both_4.trials, both_5.trials]
+      trials: [td.trials, bu.trials, both.trials]  # 15 lists, bottles 1-5 of each method
       world: world.world
     with: {demonstrations: $data/openbottle/grammar}

@@ -8,8 +8,6 @@ stages:
   lid_volume: ~
   primitive_forces: ~
   plan: ~
-  mirror_bottle1: ~
-  mirror_bottle2: ~
-  mirror_bottle3: ~
+  mirror_bottle: ~
   table1:
-    in: {trials: [baseline_bottle1.trials, baseline_bottle2.trials, baseline_bottle3.trials]}
+    in: {trials: baseline_bottle.trials}

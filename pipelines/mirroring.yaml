@@ -115,46 +115,28 @@ stages:
 
   # --- Section 4.4: execution on the paper's three bottles, against the baseline -------------------
   world: {use: baxter.world}
-  mirror_bottle1:
+  # mirror_bottle1 .. 3, baseline_path1 .. 3 and baseline_bottle1 .. 3 (an element's id seeds its
+  # trials); each baseline_bottleN executes baseline_pathN's trajectory, paired by the bottle axis.
+  mirror_bottle:
     use: baxter.execute
     in: {robot: robot.robot, world: world.world, plan: plan.plan}
-    with: {bottle: mirroring/1, trials: 26}
-  mirror_bottle2:
-    use: baxter.execute
-    in: {robot: robot.robot, world: world.world, plan: plan.plan}
-    with: {bottle: mirroring/2, trials: 26}
-  mirror_bottle3:
-    use: baxter.execute
-    in: {robot: robot.robot, world: world.world, plan: plan.plan}
-    with: {bottle: mirroring/3, trials: 26}
+    with: {trials: 26}
+    matrix: &bottles {bottle: {"1": mirroring/1, "2": mirroring/2, "3": mirroring/3}}
+    ids: "mirror_bottle{bottle}"
   wrist: {use: mocap.wrist_trajectory, in: {demonstrations: align.demonstrations, hands: poses.poses}}
-  baseline_path1:
+  baseline_path:
     use: baxter.trajectory_baseline
     in: {robot: robot.robot, world: world.world, wrist: wrist.trajectory}
-    with: {bottle: mirroring/1}
-  baseline_path2:
-    use: baxter.trajectory_baseline
-    in: {robot: robot.robot, world: world.world, wrist: wrist.trajectory}
-    with: {bottle: mirroring/2}
-  baseline_path3:
-    use: baxter.trajectory_baseline
-    in: {robot: robot.robot, world: world.world, wrist: wrist.trajectory}
-    with: {bottle: mirroring/3}
-  baseline_bottle1:
+    matrix: *bottles
+    ids: "baseline_path{bottle}"
+  baseline_bottle:
     use: baxter.execute
-    in: {robot: robot.robot, world: world.world, trajectory: baseline_path1.trajectory}
-    with: {bottle: mirroring/1, method: trajectory, trials: 26}
-  baseline_bottle2:
-    use: baxter.execute
-    in: {robot: robot.robot, world: world.world, trajectory: baseline_path2.trajectory}
-    with: {bottle: mirroring/2, method: trajectory, trials: 26}
-  baseline_bottle3:
-    use: baxter.execute
-    in: {robot: robot.robot, world: world.world, trajectory: baseline_path3.trajectory}
-    with: {bottle: mirroring/3, method: trajectory, trials: 26}
+    in: {robot: robot.robot, world: world.world, trajectory: baseline_path.trajectory}
+    with: {method: trajectory, trials: 26}
+    matrix: *bottles
+    ids: "baseline_bottle{bottle}"
   table1:
     use: baxter.evaluate
     in:
-      trials: [baseline_bottle1.trials, baseline_bottle2.trials, baseline_bottle3.trials,
-               mirror_bottle1.trials, mirror_bottle2.trials, mirror_bottle3.trials]
+      trials: [baseline_bottle.trials, mirror_bottle.trials]
       world: world.world

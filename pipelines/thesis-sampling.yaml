@@ -6,8 +6,4 @@
 pipeline: thesis-sampling
 extends: compatibility-topdown.yaml
 stages:
-  td_1: {with: {label: sampling}}
-  td_2: {with: {label: sampling}}
-  td_3: {with: {label: sampling}}
-  td_4: {with: {label: sampling}}
-  td_5: {with: {label: sampling}}
+  td: {with: {label: sampling}}
