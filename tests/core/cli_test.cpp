@@ -1,5 +1,6 @@
 // The `pipe` command end to end.
 #include "test_env.h"
+#include "engine/graph.h"
 
 #include <pipe/io.h>
 
@@ -85,6 +86,41 @@ TEST(Cli, DescribePluginsAndGraph) {
   EXPECT_NE(mm.output.find("double -->|y| halve"), std::string::npos) << mm.output;
   EXPECT_EQ(run_pipe("--version").exit_code, 0);
   EXPECT_EQ(run_pipe("run --help").exit_code, 0);
+}
+
+// A matrix stage is listed by `validate`, boxed by `graph`, printed node by node (with seeds) by
+// `graph --format json`, and recorded in run.json and the report; its elements run as stages.
+TEST(Cli, MatrixStagesAreShownCompactlyAndRunAsStages) {
+  pipe_test::TempDir dir;
+  pipeline::io::write_file_atomic(dir / "sweep.yaml", R"(pipeline: sweep
+seed: 7
+stages:
+  draw: {use: example.random_matrix, with: {cols: 3}, matrix: {rows: [1, 2, 3, 4, 5]}}
+  scale: {use: example.scale, in: {x: draw_2.matrix}, matrix: {factor: {half: 0.5, twice: 2}}}
+)");
+  auto v = run_pipe("validate sweep.yaml", dir.path());
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("sweep.yaml: valid, 7 stages"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("draw[rows: 1..5]: 5 stages, draw_1 .. draw_5"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("scale[factor: half, twice]: 2 stages, scale_half, scale_twice"), std::string::npos) << v.output;
+  auto g = run_pipe("graph sweep.yaml", dir.path());
+  EXPECT_NE(g.output.find("subgraph \"cluster_draw\" {\n    label=\"draw[rows: 1..5]\";"), std::string::npos) << g.output;
+  auto m = run_pipe("graph sweep.yaml --format mermaid", dir.path());
+  EXPECT_NE(m.output.find("subgraph scale[\"scale[factor: half, twice]\"]\n    scale_half\n    scale_twice\n  end"), std::string::npos)
+      << m.output;
+  auto j = run_pipe("graph sweep.yaml --format json", dir.path());
+  ASSERT_EQ(j.exit_code, 0) << j.output;
+  const auto nodes = nlohmann::json::parse(j.output);
+  EXPECT_EQ(nodes["stages"]["draw_3"]["with"]["rows"], 3);
+  EXPECT_EQ(nodes["stages"]["draw_3"]["seed"], pipeline::stage_seed(7, "draw_3"));
+  EXPECT_EQ(nodes["stages"]["scale_twice"]["in"]["x"], "draw_2.matrix");
+  auto r = run_pipe("run sweep.yaml --out run -q", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "run/outputs/draw_5/matrix.npy"));
+  const auto record = pipeline::io::read_json(dir / "run" / "run.json");
+  EXPECT_EQ(record["config"]["matrices"]["scale"]["ids"], nlohmann::json({"scale_half", "scale_twice"}));
+  EXPECT_NE(pipeline::io::read_file(dir / "run" / "report.html").find("<dt>matrix</dt><dd><code>draw[rows: 1..5]</code>: 5 stages"),
+            std::string::npos);
 }
 
 // `pipe plugins` gives each stage a one-line summary: the doc's first sentence, not cut at the

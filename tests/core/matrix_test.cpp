@@ -223,6 +223,16 @@ stages:
   EXPECT_EQ(inputs_of(plain, "all", 0), (std::vector<std::string>{"src.out"}));
   const Graph deleted = build("deleted.yaml");
   EXPECT_EQ(ids_of(deleted), (std::vector<std::string>{"one", "all"}));
+
+  // An element is changed through its matrix stage, and the message says so.
+  io::write_file_atomic(dir / "element.yaml", "extends: base.yaml\nstages:\n  src_1: {with: {offset: 2}}\n  src_2: ~\n");
+  Diagnostics d;
+  load_pipeline(dir / "element.yaml", d);
+  EXPECT_NE(d.str().find("element.yaml:3:3: error: stage 'src_1' is an element of matrix stage 'src' of a parent graph: change or "
+                         "remove 'src' (every element), or its matrix"),
+            std::string::npos)
+      << d.str();
+  EXPECT_NE(d.str().find("element.yaml:4:3: error: stage 'src_2' is an element of matrix stage 'src'"), std::string::npos) << d.str();
 }
 
 TEST(Matrix, SetOverridesEveryElement) {
@@ -230,4 +240,14 @@ TEST(Matrix, SetOverridesEveryElement) {
   const Graph g = graph_from_text(*registry, "pipeline: t\nstages:\n  src: {use: test.source, matrix: {n: [1, 2]}}\n", {"src.offset=3"});
   EXPECT_EQ(g.find("src_1")->params["offset"], 3.0);
   EXPECT_EQ(g.find("src_2")->params["offset"], 3.0);
+  const auto errors = pipe_test::make_test_registry();
+  try {
+    graph_from_text(*errors, "pipeline: t\nstages:\n  src: {use: test.source, matrix: {n: [1, 2]}}\n", {"src_1.offset=3"});
+    FAIL() << "an element is not --set by its id";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(e.diagnostics().str().find("--set src_1.offset=3: error: stage 'src_1' is an element of matrix stage 'src': --set "
+                                         "src.offset=... sets every element"),
+              std::string::npos)
+        << e.diagnostics().str();
+  }
 }

@@ -80,6 +80,29 @@ std::optional<IdPattern> parse_pattern(const StageDecl& s, Diagnostics& d) {
   return p;
 }
 
+// Every combination of value indices, the first axis outermost (an odometer whose last digit
+// turns fastest); none when an axis is empty.
+std::vector<std::vector<size_t>> combinations(const std::vector<MatrixAxis>& axes) {
+  std::vector<std::vector<size_t>> out;
+  if (std::any_of(axes.begin(), axes.end(), [](const MatrixAxis& a) { return a.values.empty(); })) return out;
+  std::vector<size_t> c(axes.size(), 0);
+  for (bool more = true; more;) {
+    out.push_back(c);
+    more = false;
+    for (size_t a = axes.size(); a-- > 0 && !more;) {
+      if (++c[a] < axes[a].values.size()) more = true;
+      else c[a] = 0;
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> labels_of(const std::vector<MatrixAxis>& axes, const std::vector<size_t>& combination) {
+  std::vector<std::string> labels;
+  for (size_t a = 0; a < axes.size(); ++a) labels.push_back(axes[a].values[combination[a]].label);
+  return labels;
+}
+
 // Where an element came from: its matrix stage (an index into groups) and its combination.
 struct Element {
   size_t group = 0;
@@ -92,6 +115,15 @@ std::string MatrixGroup::str() const {
   std::vector<std::string> parts;
   for (size_t a = 0; a < axes.size(); ++a) parts.push_back(fmt::format("{}: {}", axes[a], labels_text(labels[a])));
   return fmt::format("{}[{}]", stage, fmt::join(parts, "; "));
+}
+
+std::vector<std::string> element_ids(const StageDecl& s) {
+  Diagnostics ignored;  // reported when the graph is built
+  const std::optional<IdPattern> pattern = s.matrix.empty() ? std::nullopt : parse_pattern(s, ignored);
+  std::vector<std::string> ids;
+  if (pattern)
+    for (const auto& combination : combinations(s.matrix)) ids.push_back(pattern->fill(labels_of(s.matrix, combination)));
+  return ids;
 }
 
 std::string MatrixGroup::ids_text() const {
@@ -160,14 +192,9 @@ ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup&
     }
     const size_t group_index = out.groups.size();
     group_of[s.id] = group_index;
-    // Every combination, the first axis outermost (an odometer whose last digit turns fastest).
-    const bool any_empty = std::any_of(s.matrix.begin(), s.matrix.end(), [](const MatrixAxis& a) { return a.values.empty(); });
-    std::vector<size_t> combination(s.matrix.size(), 0);
-    for (bool more = pattern && !any_empty; more;) {
-      std::vector<std::string> labels;
-      for (size_t a = 0; a < s.matrix.size(); ++a) labels.push_back(s.matrix[a].values[combination[a]].label);
+    for (const std::vector<size_t>& combination : pattern ? combinations(s.matrix) : std::vector<std::vector<size_t>>{}) {
       StageDecl e = s;
-      e.id = pattern->fill(labels);
+      e.id = pattern->fill(labels_of(s.matrix, combination));
       e.matrix.clear();
       e.ids.clear();
       if (const std::string problem = identifier_problem(e.id); !problem.empty())
@@ -182,14 +209,6 @@ ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup&
       group.ids.push_back(e.id);
       stages.push_back(std::move(e));
       element_of.push_back(Element{group_index, combination});
-      more = false;
-      for (size_t a = s.matrix.size(); a-- > 0;) {
-        if (++combination[a] < s.matrix[a].values.size()) {
-          more = true;
-          break;
-        }
-        combination[a] = 0;
-      }
     }
     out.groups.push_back(std::move(group));
   }

@@ -44,6 +44,9 @@ struct ExpandedPipeline {
 // The stage type's spec, or null when the type is unknown (reported elsewhere).
 using SpecLookup = std::function<const StageSpec*(const std::string& use)>;
 
+// The ids a matrix stage's elements get (none for a plain stage, or a pattern in error).
+std::vector<std::string> element_ids(const StageDecl& stage);
+
 // Replaces every matrix stage by its elements, in its place, and points references to it at
 // them. Errors (an axis the type lacks, a pattern missing an axis, an id that is not an
 // identifier or is taken, a one-value input naming a matrix it cannot pair with) go to `d`.

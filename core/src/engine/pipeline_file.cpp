@@ -1,6 +1,7 @@
 #include "pipeline_file.h"
 
 #include "identifier.h"
+#include "matrix.h"
 
 #include <pipe/io.h>
 #include <pipe/yaml_bounds.h>
@@ -205,6 +206,17 @@ void merge_stage(StageDecl& base, StageDecl&& over) {
 PipelineDecl parse_document(const YAML::Node& root, const std::string& file, const std::filesystem::path& base_dir,
                             std::vector<std::string> chain, Diagnostics& d);
 
+// The matrix stage whose element `id` is, or "": an element is changed through its matrix stage.
+// Only stages named in `among` count (a parent's; all when empty).
+std::string matrix_of_element(const PipelineDecl& p, const std::string& id, const std::set<std::string>& among = {}) {
+  for (const auto& s : p.stages) {
+    if (!among.empty() && !among.count(s.id)) continue;
+    const std::vector<std::string> ids = element_ids(s);
+    if (std::find(ids.begin(), ids.end(), id) != ids.end()) return s.id;
+  }
+  return "";
+}
+
 // Parses and bounds-checks one document; `chain` already ends with `file`.
 PipelineDecl parse_text(const std::string& text, const std::string& file, const std::filesystem::path& base_dir,
                         std::vector<std::string> chain, Diagnostics& d) {
@@ -266,6 +278,8 @@ PipelineDecl parse_document(const YAML::Node& root, const std::string& file, con
     else p = load_file(base_dir / ext.Scalar(), chain, d, mark_of(ext, file));
   }
   p.files.insert(p.files.begin(), file);
+  std::set<std::string> inherited;  // the parent's stages, which this file changes by name
+  for (const auto& s : p.stages) inherited.insert(s.id);
   static const std::vector<std::string> keys = {"pipeline", "seed", "extends", "stages", "description"};
   bool has_stages = false;
   for (const auto& [k, v] : entries(root, file, "key", d)) {
@@ -294,6 +308,13 @@ PipelineDecl parse_document(const YAML::Node& root, const std::string& file, con
           continue;
         }
         auto existing = std::find_if(p.stages.begin(), p.stages.end(), [&](const StageDecl& s) { return s.id == id; });
+        const std::string matrix = existing == p.stages.end() && !inherited.empty() ? matrix_of_element(p, id, inherited) : "";
+        if (!matrix.empty()) {
+          d.error(sm, fmt::format("stage '{}' is an element of matrix stage '{}' of a parent graph: change or remove '{}' (every "
+                                  "element), or its matrix",
+                                  id, matrix, matrix));
+          continue;
+        }
         if (sv.IsNull()) {
           if (existing != p.stages.end()) p.stages.erase(existing);
           else d.error(sm, fmt::format("stage '{}' is removed (~) but no parent graph defines it", id));
@@ -380,7 +401,11 @@ void apply_overrides(PipelineDecl& pipeline, const std::vector<std::string>& ass
     if (!s) {
       std::vector<std::string> ids;
       for (const auto& st : pipeline.stages) ids.push_back(st.id);
-      d.error(m, fmt::format("no stage '{}' in pipeline '{}'{}", stage, pipeline.name, did_you_mean(stage, ids)));
+      if (const std::string matrix = matrix_of_element(pipeline, stage); !matrix.empty())
+        d.error(m, fmt::format("stage '{}' is an element of matrix stage '{}': --set {}.{}=... sets every element", stage, matrix,
+                               matrix, param));
+      else
+        d.error(m, fmt::format("no stage '{}' in pipeline '{}'{}", stage, pipeline.name, did_you_mean(stage, ids)));
       continue;
     }
     s->with[param] = ParamInput{parse_cli_value(a.substr(eq + 1)), m, std::filesystem::current_path()};
