@@ -63,7 +63,9 @@ void add_graph_command(CLI::App& app, Session& session, int& exit_code) {
   auto overrides = std::make_shared<std::vector<std::string>>();
   CLI::App* graph = app.add_subcommand("graph", "Print the pipeline graph as Graphviz DOT, Mermaid or JSON");
   graph->add_option("file", *file, "The graph file (YAML)")->required()->check(CLI::ExistingFile);
-  graph->add_option("--format", *format, "dot, mermaid or json (every node's configuration and seed)")->check(CLI::IsMember({"dot", "mermaid", "json"}))->capture_default_str();
+  graph->add_option("--format", *format, "dot, mermaid or json (every node's configuration and seed)")
+      ->check(CLI::IsMember({"dot", "mermaid", "json"}))
+      ->capture_default_str();
   graph->add_option("--set", *overrides, "Override a parameter: stage.param=value");
   graph->callback([&session, &exit_code, file, format, overrides] {
     auto g = load_graph(session, *file, *overrides, GraphPurpose::Check);

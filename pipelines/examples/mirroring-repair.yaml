@@ -20,10 +20,6 @@ stages:
   sample: {with: {count: 40}}
   plan: {with: {first_with_jump: true}}
   wrist: ~
-  baseline_path1: ~
-  baseline_path2: ~
-  baseline_path3: ~
-  baseline_bottle1: ~
-  baseline_bottle2: ~
-  baseline_bottle3: ~
+  baseline_path: ~
+  baseline_bottle: ~
   table1: ~

@@ -235,19 +235,43 @@ stages:
   EXPECT_NE(d.str().find("element.yaml:4:3: error: stage 'src_2' is an element of matrix stage 'src'"), std::string::npos) << d.str();
 }
 
-TEST(Matrix, SetOverridesEveryElement) {
+TEST(Matrix, SetOverridesEveryElementOrOne) {
   auto registry = pipe_test::make_test_registry();
   const Graph g = graph_from_text(*registry, "pipeline: t\nstages:\n  src: {use: test.source, matrix: {n: [1, 2]}}\n", {"src.offset=3"});
   EXPECT_EQ(g.find("src_1")->params["offset"], 3.0);
   EXPECT_EQ(g.find("src_2")->params["offset"], 3.0);
-  const auto errors = pipe_test::make_test_registry();
-  try {
-    graph_from_text(*errors, "pipeline: t\nstages:\n  src: {use: test.source, matrix: {n: [1, 2]}}\n", {"src_1.offset=3"});
-    FAIL() << "an element is not --set by its id";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(e.diagnostics().str().find("--set src_1.offset=3: error: stage 'src_1' is an element of matrix stage 'src': --set "
-                                         "src.offset=... sets every element"),
-              std::string::npos)
-        << e.diagnostics().str();
-  }
+  // One element by its id, even over the matrix's own axis.
+  const Graph one = graph_from_text(*registry, "pipeline: t\nstages:\n  src: {use: test.source, matrix: {n: [1, 2]}}\n",
+                                    {"src_1.offset=3", "src_2.n=5"});
+  EXPECT_EQ(one.find("src_1")->params["offset"], 3.0);
+  EXPECT_EQ(one.find("src_2")->params["offset"], 0.0);
+  EXPECT_EQ(one.find("src_2")->params["n"], 5);
+}
+
+TEST(Matrix, SeedAxisSeedsEachElementAsAGraphWithThatSeed) {
+  auto registry = pipe_test::make_test_registry();
+  const Graph g = graph_from_text(*registry, R"(pipeline: t
+seed: 100
+stages:
+  s: {use: test.source, matrix: {seed: [1, 2]}}
+  plain: {use: test.source}
+)");
+  EXPECT_EQ(ids_of(g), (std::vector<std::string>{"s_1", "s_2", "plain"}));
+  EXPECT_EQ(g.find("s_2")->seed, stage_seed(2, "s_2"));
+  EXPECT_EQ(g.find("plain")->seed, stage_seed(100, "plain")) << "the other stages keep the graph's seed";
+  EXPECT_EQ(g.resolved()["stages"]["s_2"]["graph_seed"], 2);
+  EXPECT_FALSE(g.resolved()["stages"]["plain"].contains("graph_seed"));
+  // s_1 draws what a stage s_1 draws in a graph whose seed is 1.
+  const Graph one = graph_from_text(*registry, "pipeline: t\nseed: 1\nstages:\n  s_1: {use: test.source}\n");
+  pipe_test::TempDir dir;
+  RunOptions no_cache;
+  no_cache.use_cache = false;
+  const RunReport swept = pipe_test::run_quietly(g, *registry, dir.path(), no_cache);
+  const RunReport alone = pipe_test::run_quietly(one, *registry, dir.path(), no_cache);
+  EXPECT_EQ(io::read_file(swept.run_dir / "outputs/s_1/out.npy"), io::read_file(alone.run_dir / "outputs/s_1/out.npy"));
+  EXPECT_NE(io::read_file(swept.run_dir / "outputs/s_1/out.npy"), io::read_file(swept.run_dir / "outputs/s_2/out.npy"));
+
+  const auto errors = errors_of("pipeline: t\nstages:\n  e: {use: test.source, matrix: {seed: [x, -1]}}\n");
+  EXPECT_TRUE(has_error(errors, "test.yaml:3:41: error: matrix axis 'seed' of stage 'e' takes non-negative integers, not 'x'"));
+  EXPECT_TRUE(has_error(errors, "test.yaml:3:44: error: matrix axis 'seed' of stage 'e' takes non-negative integers, not '-1'"));
 }

@@ -37,6 +37,7 @@ nlohmann::json Graph::resolved() const {
     stages[n.id] = {{"use", spec.name}, {"plugin", n.type->plugin}, {"version", n.type->version}, {"with", n.params}, {"in", in}};
     if (n.limits.seconds) stages[n.id]["limits"]["time"] = n.limits.time_text;
     if (n.limits.bytes) stages[n.id]["limits"]["memory"] = n.limits.memory_text;
+    if (n.graph_seed) stages[n.id]["graph_seed"] = *n.graph_seed;
   }
   nlohmann::json out = {{"pipeline", name}, {"seed", seed}, {"files", files}, {"stages", stages}};
   // Which stages a matrix stage became; absent without one, so such a record reads as before.
@@ -127,7 +128,8 @@ Graph build_graph(const PipelineDecl& declared, const HostRegistry& registry, Gr
     Node& node = nodes[i];
     node.id = s.id;
     node.mark = s.mark;
-    node.seed = stage_seed(g.seed, s.id);
+    node.seed = stage_seed(s.seed.value_or(g.seed), s.id);
+    if (s.seed) node.graph_seed = s.seed;
     marks.push_back(s.mark);
     node.type = type_of(s.use);
     if (!node.type) {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct Node {
   nlohmann::json params;                   // every parameter, defaults filled in
   std::vector<std::vector<Edge>> inputs;   // per input port of the spec, its producers
   uint64_t seed = 0;                       // derived from the graph seed and the id
+  std::optional<uint64_t> graph_seed;      // the seed in place of the graph's, from a matrix over seed:
   StageLimits limits;                      // none unless the graph file gives them
 };
 

@@ -150,12 +150,24 @@ ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup&
     const StageSpec* spec = spec_of(s.use);
     // Which axes set a parameter and which an input; an axis the type lacks still fans out, so
     // that references to the stage resolve and only the axis is reported.
-    enum class Kind { Param, Input, Unknown };
+    enum class Kind { Param, Input, Seed, Unknown };
     std::vector<Kind> kinds;
     std::vector<std::vector<std::vector<InputRef>>> refs(s.matrix.size());  // per axis, per value
     for (size_t a = 0; a < s.matrix.size(); ++a) {
       const MatrixAxis& axis = s.matrix[a];
-      if (!spec) {
+      if (axis.name == "seed") {
+        kinds.push_back(Kind::Seed);
+        if (spec && spec->param("seed"))
+          d.error(axis.mark, fmt::format("matrix axis 'seed' of stage '{}' sets the stage's seed, but stage type '{}' also has a "
+                                         "parameter 'seed'; sweep the parameter under another stage",
+                                         s.id, spec->name));
+        for (const MatrixValue& v : axis.values) {
+          uint64_t seed = 0;
+          if (!v.value.IsScalar() || !YAML::convert<uint64_t>::decode(v.value, seed))
+            d.error(v.mark, fmt::format("matrix axis 'seed' of stage '{}' takes non-negative integers, not '{}'", s.id,
+                                        v.value.IsScalar() ? v.value.Scalar() : "a list or map"));
+        }
+      } else if (!spec) {
         kinds.push_back(Kind::Unknown);
       } else if (spec->param(axis.name)) {
         kinds.push_back(Kind::Param);
@@ -197,6 +209,7 @@ ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup&
       e.id = pattern->fill(labels_of(s.matrix, combination));
       e.matrix.clear();
       e.ids.clear();
+      e.element_with.clear();
       if (const std::string problem = identifier_problem(e.id); !problem.empty())
         d.error(s.ids.empty() ? s.mark : s.ids_mark,
                 fmt::format("the id '{}' of an element of matrix stage '{}' {} (it names the stage's output and artifact directories)",
@@ -205,7 +218,12 @@ ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup&
         const MatrixValue& v = s.matrix[a].values[combination[a]];
         if (kinds[a] == Kind::Param) e.with[s.matrix[a].name] = ParamInput{v.value, v.mark, v.base_dir};
         if (kinds[a] == Kind::Input) e.in[s.matrix[a].name] = refs[a][combination[a]], e.in_marks[s.matrix[a].name] = v.mark;
+        uint64_t seed = 0;
+        if (kinds[a] == Kind::Seed && YAML::convert<uint64_t>::decode(v.value, seed)) e.seed = seed;
       }
+      // `--set` of this element alone, over the matrix's own value.
+      if (auto own = s.element_with.find(e.id); own != s.element_with.end())
+        for (const auto& [name, value] : own->second) e.with[name] = value;
       group.ids.push_back(e.id);
       stages.push_back(std::move(e));
       element_of.push_back(Element{group_index, combination});

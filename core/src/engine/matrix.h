@@ -10,7 +10,8 @@
 // what `ids: "td{bottle}"` makes of them; the seed comes from the id as for any stage, so an
 // element draws the same wherever and in whichever order it runs. A reference to a matrix stage
 // in a list input takes every element in matrix order; in a one-value input of another matrix
-// stage, it takes the element whose labels match on the producer's axes.
+// stage, it takes the element whose labels match on the producer's axes. An axis `seed:` of
+// non-negative integers seeds each element as a graph with that seed would (a seed sweep).
 #pragma once
 
 #include "diagnostics.h"

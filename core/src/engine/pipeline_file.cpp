@@ -402,8 +402,7 @@ void apply_overrides(PipelineDecl& pipeline, const std::vector<std::string>& ass
       std::vector<std::string> ids;
       for (const auto& st : pipeline.stages) ids.push_back(st.id);
       if (const std::string matrix = matrix_of_element(pipeline, stage); !matrix.empty())
-        d.error(m, fmt::format("stage '{}' is an element of matrix stage '{}': --set {}.{}=... sets every element", stage, matrix,
-                               matrix, param));
+        pipeline.find(matrix)->element_with[stage][param] = ParamInput{parse_cli_value(a.substr(eq + 1)), m, std::filesystem::current_path()};
       else
         d.error(m, fmt::format("no stage '{}' in pipeline '{}'{}", stage, pipeline.name, did_you_mean(stage, ids)));
       continue;

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,10 @@ struct StageDecl {
   bool dropped_matrix = false;  // `matrix: ~` in an extending file
   std::string ids;              // `ids:`, the elements' id pattern such as "run{bottle}"; "" for the default
   Mark ids_mark;
+  // `--set element.param=value` for one element of this matrix stage, by element id.
+  std::map<std::string, std::map<std::string, ParamInput>> element_with;
+  // Set by a matrix over `seed:`: the element is seeded as in a graph with this seed.
+  std::optional<uint64_t> seed;
 };
 
 struct PipelineDecl {

@@ -95,8 +95,7 @@ TEST(BagPipelines, CompatibilityRunsOnTheGloveDriversBags) {
                         "\nstages:\n";
   for (const std::string fold : {"", "_fold1", "_fold2", "_fold3", "_fold4"})
     variant += "  autoencoder" + fold + ": {with: {max_epochs: 30}}\n  planner" + fold + ": {with: {max_epochs: 30}}\n";
-  for (const std::string method : {"td_", "bu_", "both_"})
-    for (int b = 1; b <= 5; ++b) variant += "  " + method + std::to_string(b) + ": {with: {trials: 2}}\n";
+  for (const std::string method : {"td", "bu", "both"}) variant += "  " + method + ": {with: {trials: 2}}\n";  // bottles 1-5 each
   io::write_file_atomic(tmp / "variant.yaml", variant);
 
   const auto r = pipe_test::run_pipe("run " + (tmp / "variant.yaml").string() + " --cache-dir " + (tmp / "cache").string() +
