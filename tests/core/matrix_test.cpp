@@ -240,11 +240,12 @@ TEST(Matrix, SetOverridesEveryElementOrOne) {
   const Graph g = graph_from_text(*registry, "pipeline: t\nstages:\n  src: {use: test.source, matrix: {n: [1, 2]}}\n", {"src.offset=3"});
   EXPECT_EQ(g.find("src_1")->params["offset"], 3.0);
   EXPECT_EQ(g.find("src_2")->params["offset"], 3.0);
-  // One element by its id, even over the matrix's own axis.
-  const Graph one = graph_from_text(*registry, "pipeline: t\nstages:\n  src: {use: test.source, matrix: {n: [1, 2]}}\n",
-                                    {"src_1.offset=3", "src_2.n=5"});
+  // One element by its id, even over the matrix's own axis; the others keep the stage's value.
+  const Graph one =
+      graph_from_text(*registry, "pipeline: t\nstages:\n  src: {use: test.source, with: {offset: 1}, matrix: {n: [1, 2]}}\n",
+                      {"src_1.offset=3", "src_2.n=5"});
   EXPECT_EQ(one.find("src_1")->params["offset"], 3.0);
-  EXPECT_EQ(one.find("src_2")->params["offset"], 0.0);
+  EXPECT_EQ(one.find("src_2")->params["offset"], 1.0);
   EXPECT_EQ(one.find("src_2")->params["n"], 5);
 }
 

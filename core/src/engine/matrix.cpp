@@ -216,14 +216,16 @@ ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup&
                             e.id, s.id, problem));
       for (size_t a = 0; a < s.matrix.size(); ++a) {
         const MatrixValue& v = s.matrix[a].values[combination[a]];
-        if (kinds[a] == Kind::Param) e.with[s.matrix[a].name] = ParamInput{v.value, v.mark, v.base_dir};
+        if (kinds[a] == Kind::Param)
+          e.with.erase(s.matrix[a].name), e.with.emplace(s.matrix[a].name, ParamInput{v.value, v.mark, v.base_dir});
         if (kinds[a] == Kind::Input) e.in[s.matrix[a].name] = refs[a][combination[a]], e.in_marks[s.matrix[a].name] = v.mark;
         uint64_t seed = 0;
         if (kinds[a] == Kind::Seed && YAML::convert<uint64_t>::decode(v.value, seed)) e.seed = seed;
       }
-      // `--set` of this element alone, over the matrix's own value.
+      // `--set` of this element alone, over the matrix's own value. Replaced, not assigned: the
+      // copied YAML::Node is shared with the other elements, and assigning one writes through it.
       if (auto own = s.element_with.find(e.id); own != s.element_with.end())
-        for (const auto& [name, value] : own->second) e.with[name] = value;
+        for (const auto& [name, value] : own->second) e.with.erase(name), e.with.emplace(name, value);
       group.ids.push_back(e.id);
       stages.push_back(std::move(e));
       element_of.push_back(Element{group_index, combination});

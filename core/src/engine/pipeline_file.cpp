@@ -402,7 +402,8 @@ void apply_overrides(PipelineDecl& pipeline, const std::vector<std::string>& ass
       std::vector<std::string> ids;
       for (const auto& st : pipeline.stages) ids.push_back(st.id);
       if (const std::string matrix = matrix_of_element(pipeline, stage); !matrix.empty())
-        pipeline.find(matrix)->element_with[stage][param] = ParamInput{parse_cli_value(a.substr(eq + 1)), m, std::filesystem::current_path()};
+        pipeline.find(matrix)->element_with[stage].insert_or_assign(
+            param, ParamInput{parse_cli_value(a.substr(eq + 1)), m, std::filesystem::current_path()});
       else
         d.error(m, fmt::format("no stage '{}' in pipeline '{}'{}", stage, pipeline.name, did_you_mean(stage, ids)));
       continue;
