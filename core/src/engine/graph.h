@@ -5,6 +5,7 @@
 
 #include "diagnostics.h"
 #include "host_registry.h"
+#include "matrix.h"
 #include "pipeline_file.h"
 
 #include <pipe/stage.h>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,7 @@ struct Node {
   nlohmann::json params;                   // every parameter, defaults filled in
   std::vector<std::vector<Edge>> inputs;   // per input port of the spec, its producers
   uint64_t seed = 0;                       // derived from the graph seed and the id
+  std::optional<uint64_t> graph_seed;      // the seed in place of the graph's, from a matrix over seed:
   StageLimits limits;                      // none unless the graph file gives them
 };
 
@@ -39,6 +42,7 @@ struct Graph {
   uint64_t seed = 0;
   std::vector<std::string> files;
   std::vector<Node> nodes;  // topological order; ties keep declaration order
+  std::vector<MatrixGroup> matrices;  // the matrix stages the nodes were expanded from
 
   const Node* find(const std::string& id) const;
   // The fully resolved configuration, as written into run.json.
