@@ -9,29 +9,11 @@
 #include <gtest/gtest.h>
 
 using namespace pipeline;
+using pipe_test::errors_of;
 using pipe_test::graph_from_text;
+using pipe_test::has_error;
 
 namespace {
-
-std::vector<std::string> errors_of(const std::string& yaml) {
-  auto registry = pipe_test::make_test_registry();
-  try {
-    graph_from_text(*registry, yaml);
-  } catch (const ConfigError& e) {
-    std::vector<std::string> out;
-    for (const auto& d : e.diagnostics().items()) out.push_back(d.str());
-    return out;
-  }
-  return {};
-}
-
-::testing::AssertionResult has_error(const std::vector<std::string>& errors, const std::string& text) {
-  for (const auto& e : errors)
-    if (e.find(text) != std::string::npos) return ::testing::AssertionSuccess();
-  std::string all;
-  for (const auto& e : errors) all += "\n  " + e;
-  return ::testing::AssertionFailure() << "no error contains '" << text << "'; errors:" << all;
-}
 
 std::vector<std::string> ids_of(const Graph& g) {
   std::vector<std::string> ids;

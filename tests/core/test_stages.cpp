@@ -225,6 +225,26 @@ Graph graph_from_text(const HostRegistry& registry, const std::string& yaml, con
   throw ConfigError(d);
 }
 
+std::vector<std::string> errors_of(const std::string& yaml, const std::vector<std::string>& overrides) {
+  auto registry = make_test_registry();
+  try {
+    graph_from_text(*registry, yaml, overrides);
+  } catch (const ConfigError& e) {
+    std::vector<std::string> out;
+    for (const auto& d : e.diagnostics().items()) out.push_back(d.str());
+    return out;
+  }
+  return {};
+}
+
+::testing::AssertionResult has_error(const std::vector<std::string>& errors, const std::string& text) {
+  for (const auto& e : errors)
+    if (e.find(text) != std::string::npos) return ::testing::AssertionSuccess();
+  std::string all;
+  for (const auto& e : errors) all += "\n  " + e;
+  return ::testing::AssertionFailure() << "no error contains '" << text << "'; errors:" << all;
+}
+
 RunReport run_quietly(const Graph& graph, const HostRegistry& registry, const std::filesystem::path& dir, RunOptions options) {
   static std::atomic<int> runs{0};
   options.console = false;

@@ -9,32 +9,9 @@
 #include <gtest/gtest.h>
 
 using namespace pipeline;
+using pipe_test::errors_of;
 using pipe_test::graph_from_text;
-
-namespace {
-
-// The errors building this graph reports, one string each.
-std::vector<std::string> errors_of(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  auto registry = pipe_test::make_test_registry();
-  try {
-    graph_from_text(*registry, yaml, overrides);
-  } catch (const ConfigError& e) {
-    std::vector<std::string> out;
-    for (const auto& d : e.diagnostics().items()) out.push_back(d.str());
-    return out;
-  }
-  return {};
-}
-
-::testing::AssertionResult has_error(const std::vector<std::string>& errors, const std::string& text) {
-  for (const auto& e : errors)
-    if (e.find(text) != std::string::npos) return ::testing::AssertionSuccess();
-  std::string all;
-  for (const auto& e : errors) all += "\n  " + e;
-  return ::testing::AssertionFailure() << "no error contains '" << text << "'; errors:" << all;
-}
-
-}  // namespace
+using pipe_test::has_error;
 
 TEST(Validation, ValidGraphBuildsInTopologicalOrder) {
   auto registry = pipe_test::make_test_registry();
