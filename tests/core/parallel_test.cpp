@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <ctime>
 #include <filesystem>
 #include <mutex>
@@ -145,11 +147,16 @@ TEST(Parallel, AForkedChildGetsAPoolOfItsOwn) {
   if (pid == 0) {
     ::alarm(20);  // a deadlock ends the child with SIGALRM instead of hanging the test
     std::mutex m;
+    std::condition_variable second_thread;
     std::set<std::thread::id> ids;
-    parallel_blocks(40, 1, 4, [&](BlockRange) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      std::lock_guard<std::mutex> lock(m);
+    parallel_blocks(40, 1, 4, [&](BlockRange r) {
+      std::unique_lock<std::mutex> lock(m);
       ids.insert(std::this_thread::get_id());
+      if (ids.size() >= 2) second_thread.notify_all();
+      // The first block waits for another thread to take a block, so the check does not depend
+      // on how soon the scheduler runs the child's workers (a loaded machine, a sanitizer build);
+      // the cap only ends the wait of a child that has no worker, which exits with 2 below.
+      if (r.index == 0) second_thread.wait_for(lock, std::chrono::seconds(5), [&] { return ids.size() >= 2; });
     });
     ::_exit(blocked_sum(x, 4) != expected ? 1 : ids.size() < 2 ? 2 : 0);
   }
