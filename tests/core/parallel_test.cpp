@@ -139,6 +139,13 @@ TEST(Parallel, WorkersStayBetweenCallsAndSleepWhenIdle) {
 // An isolated stage runs in a child forked from a process whose pool is busy or idle: the child
 // has none of its threads and gets a pool of its own, giving the same bits on several threads.
 TEST(Parallel, AForkedChildGetsAPoolOfItsOwn) {
+#ifdef __SANITIZE_ADDRESS__
+  // GCC 12's AddressSanitizer keeps no fork handler for its allocator's locks: a lock the parent
+  // held at the fork stays held in the child, and the threads the child starts block in calloc
+  // (seen with gdb in the sanitizer build, 2 runs in 3). glibc's malloc, in every other build,
+  // takes its locks across fork.
+  GTEST_SKIP() << "the sanitizer's allocator is not fork-safe for threads started in the child";
+#endif
   const std::vector<double> x = awkward_numbers(50000);
   const double expected = blocked_sum(x, 1);
   blocked_sum(x, 4);  // the parent's pool exists
