@@ -112,7 +112,7 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
     }
     std::printf("%s: valid, %zu stages\n", vargs->file.c_str(), graph->nodes.size());
     for (const auto& m : graph->matrices)
-      std::printf("  %s: %zu stage%s, %s\n", m.str().c_str(), m.ids.size(), m.ids.size() == 1 ? "" : "s", m.ids_text().c_str());
+      std::printf("  %s: %s\n", m.str().c_str(), m.elements().c_str());
   });
 }
 

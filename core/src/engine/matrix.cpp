@@ -126,9 +126,15 @@ std::vector<std::string> element_ids(const StageDecl& s) {
   return ids;
 }
 
-std::string MatrixGroup::ids_text() const {
-  return ids.size() > 3 ? fmt::format("{} .. {}", ids.front(), ids.back()) : fmt::format("{}", fmt::join(ids, ", "));
+std::string stage_count_text(size_t n) { return fmt::format("{} stage{}", n, n == 1 ? "" : "s"); }
+
+std::string elements_text(const std::vector<std::string>& ids) {
+  const std::string count = stage_count_text(ids.size());
+  if (ids.empty()) return count;
+  return fmt::format("{}, {}", count, ids.size() > 3 ? fmt::format("{} .. {}", ids.front(), ids.back()) : fmt::format("{}", fmt::join(ids, ", ")));
 }
+
+std::string MatrixGroup::elements() const { return elements_text(ids); }
 
 ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup& spec_of, Diagnostics& d) {
   ExpandedPipeline out;
@@ -285,10 +291,10 @@ ExpandedPipeline expand_matrices(const PipelineDecl& pipeline, const SpecLookup&
           resolved.push_back(InputRef{producer.ids[*element], ref.port, ref.mark});
           continue;
         }
-        d.error(ref.mark, fmt::format("input '{}' of {} takes one value, but '{}' is a matrix of {} stage{} ({}); name one element such "
+        d.error(ref.mark, fmt::format("input '{}' of {} takes one value, but '{}' is a matrix of {} ({}); name one element such "
                                       "as '{}.{}', or give {} the axes {} with the same labels to take the element of its own "
                                       "combination",
-                                      port, consumer, producer.stage, producer.ids.size(), producer.ids.size() == 1 ? "" : "s",
+                                      port, consumer, producer.stage, stage_count_text(producer.ids.size()),
                                       producer.str(),
                                       producer.ids.empty() ? producer.stage : producer.ids.front(), ref.port, consumer,
                                       fmt::join(producer.axes, ", ")));

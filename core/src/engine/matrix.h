@@ -33,9 +33,15 @@ struct MatrixGroup {
   std::vector<std::string> ids;                  // the elements, first axis outermost
   // "td[bottle: 1..5]", or with the labels listed when they are not a run of integers.
   std::string str() const;
-  // "td_1, td_2, td_3", or "td_1 .. td_5" for more than three.
-  std::string ids_text() const;
+  // "5 stages, td_1 .. td_5": how many elements, and which (elements_text).
+  std::string elements() const;
 };
+
+// "1 stage", "5 stages".
+std::string stage_count_text(size_t n);
+// The count, then "td_1, td_2, td_3", or "td_1 .. td_5" for more than three: the one wording of a
+// matrix's elements, for `pipe validate` and the report.
+std::string elements_text(const std::vector<std::string>& ids);
 
 struct ExpandedPipeline {
   PipelineDecl pipeline;  // no stage has a matrix any more

@@ -1,6 +1,7 @@
 #include "report.h"
 
 #include "confined_path.h"
+#include "matrix.h"
 #include "report_graph.h"
 #include "report_html.h"
 
@@ -359,10 +360,8 @@ std::string record_html(const nlohmann::json& record) {
     out += fmt::format("<dt>graph file</dt><dd><code>{}</code></dd>\n", text(file));
   const nlohmann::json matrices = config.value("matrices", nlohmann::json::object());
   for (const auto& [stage, m] : matrices.items()) {
-    const auto ids = m.value("ids", nlohmann::json::array());
-    out += fmt::format("<dt>matrix</dt><dd><code>{}</code>: {} stages, <code>{}</code>{}</dd>\n", text(m.value("summary", stage)),
-                       ids.size(), ids.empty() ? "" : text(ids.front()),
-                       ids.size() > 1 ? fmt::format(" .. <code>{}</code>", text(ids.back())) : "");
+    out += fmt::format("<dt>matrix</dt><dd><code>{}</code>: {}</dd>\n", text(m.value("summary", stage)),
+                       text(elements_text(m.value("ids", std::vector<std::string>{}))));
   }
   out += "</dl>\n<h3>Stages</h3>\n<div class=\"scroll\"><table>\n<thead><tr><th>stage</th><th>type</th><th>status</th>"
          "<th class=\"r\">time (s)</th><th>cache hit</th><th>cache key</th></tr></thead>\n<tbody>\n";
