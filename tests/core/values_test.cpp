@@ -164,6 +164,15 @@ TEST(Values, NpyReaderRejectsMalformedShapesNamingTheFile) {
   EXPECT_NE(error_with_shape("(4294967296, 4294967297)").find("bad.npy: not a readable .npy file: truncated data"),
             std::string::npos)
       << error_with_shape("(4294967296, 4294967297)");
+  EXPECT_NE(error_with_shape("(0, 18446744073709551615)").find("larger than a matrix can index"), std::string::npos);
+  // An empty array with a vast dimension is a valid file, read at once (fuzz_npy found it looping
+  // over 10^12 empty rows when the data was misaligned).
+  std::string empty = npy_file("<f8", false, "", 13);  // data at offset 83: misaligned
+  empty.replace(empty.find("(2, 3), }"), 21, "(1000000000000, 0), }");  // the same header length
+  io::write_file_atomic(dir / "empty.npy", empty);
+  const Eigen::MatrixXd none = io::read_npy(dir / "empty.npy");
+  EXPECT_EQ(none.rows(), 1000000000000);
+  EXPECT_EQ(none.cols(), 0);
   std::string wide = good;
   wide.replace(wide.find("<f8"), 3, "<f99999999999");
   io::write_file_atomic(dir / "wide.npy", wide);

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 #include <string_view>
@@ -80,6 +81,7 @@ class FileBytes {
 template <class T, class M>
 void fill(const char* bytes, bool fortran, M& out) {
   const Eigen::Index rows = out.rows(), cols = out.cols();
+  if (rows == 0 || cols == 0) return;  // else a (10^12, 0) array loops over its empty rows
   if (reinterpret_cast<uintptr_t>(bytes) % alignof(T) == 0) {
     const T* data = reinterpret_cast<const T*>(bytes);
     if (fortran)
@@ -161,6 +163,9 @@ M read_npy_as(const std::filesystem::path& path) {
     shape.push_back(n);
   }
   if (shape.size() > 2) throw fail(fmt::format("{} dimensions; only 1-D and 2-D arrays are supported", shape.size()));
+  for (size_t n : shape)
+    if (n > static_cast<size_t>(std::numeric_limits<Eigen::Index>::max()))
+      throw fail(fmt::format("shape entry {} is larger than a matrix can index", n));
   const size_t rows = shape.empty() ? 1 : shape[0];
   const size_t cols = shape.size() == 2 ? shape[1] : 1;
   const char* data = bytes.data() + offset + header_len;
