@@ -156,3 +156,24 @@ TEST(Cache, KeysHoldTheBuildsOfTheSharedSdkAndVocabulary) {
   EXPECT_NE(libraries.find("libpipe-sdk.so build-id "), std::string::npos) << libraries;
   EXPECT_NE(libraries.find("libpipe-vocab.so build-id "), std::string::npos) << libraries;
 }
+
+// A cache prepares its directories once; one removed while a run stores into it (another
+// process's `pipe cache clear`) is made again, tag included, so the entry is stored and the cache
+// stays one that gc and clear accept.
+TEST(Cache, AStoreIntoACacheRemovedSinceItsFirstStoreMakesItAgain) {
+  auto registry = pipe_test::make_test_registry();
+  pipe_test::TempDir dir;
+  Cache cache(dir / "cache");
+  const StageSpec& spec = registry->stage("test.source")->spec;
+  const std::vector<ValuePtr> values{std::make_shared<const Matrix>(Eigen::MatrixXd::Ones(2, 2))};
+  const CachedOutputs first = cache.store("aa11", {{"n", 1}}, spec, values, *registry, {});
+  EXPECT_TRUE(fs::exists(first.entry / "manifest.json"));
+  fs::remove_all(dir / "cache");
+  const CachedOutputs second = cache.store("bb22", {{"n", 2}}, spec, values, *registry, {});
+  EXPECT_TRUE(fs::exists(second.entry / "manifest.json"));
+  EXPECT_TRUE(fs::exists(dir / "cache" / "CACHEDIR.TAG"));
+  EXPECT_EQ(second.hashes, first.hashes);
+  std::string why;
+  EXPECT_TRUE(cache.load("bb22", spec, *registry, {}, why).has_value()) << why;
+  EXPECT_NO_THROW(cache.gc());
+}

@@ -118,16 +118,27 @@ static std::string now_text() {
   return buffer;
 }
 
-std::vector<std::string> Cache::store(const std::string& key, const nlohmann::json& components, const StageSpec& spec,
-                                      const std::vector<ValuePtr>& values, const HostRegistry& registry, const fs::path& artifacts) {
+void Cache::prepare() {
+  std::call_once(prepared_, [this] {
+    fs::create_directories(scratch());
+    tag();
+  });
+}
+
+CachedOutputs Cache::store(const std::string& key, const nlohmann::json& components, const StageSpec& spec,
+                           const std::vector<ValuePtr>& values, const HostRegistry& registry, const fs::path& artifacts) {
   static std::atomic<uint64_t> counter{0};
-  fs::create_directories(root_);
-  tag();
+  prepare();
   const fs::path tmp = scratch() / fmt::format("{}.{}.{}", key, static_cast<long>(::getpid()), counter.fetch_add(1));
-  fs::create_directories(tmp);
+  if (std::error_code ec; !fs::create_directory(tmp, ec)) {  // the cache was removed during the run
+    fs::create_directories(scratch());
+    tag();
+    fs::create_directories(tmp);
+  }
   try {
     nlohmann::json manifest = {{"key", key}, {"stage", spec.name}, {"created", now_text()}, {"components", components}};
-    std::vector<std::string> hashes;
+    CachedOutputs out;
+    out.values = values;
     for (size_t i = 0; i < spec.outputs.size(); ++i) {
       const ValueType* type = registry.value_type(values[i]->type_name());
       const std::string file = payload_name(spec.outputs[i].name, *type->info.codec);
@@ -135,23 +146,26 @@ std::vector<std::string> Cache::store(const std::string& key, const nlohmann::js
       // so its consumers' keys do not change when it reruns elsewhere.
       const auto rel = inside_artifacts(*values[i], artifacts);
       const Path relative(rel.value_or(""));
-      write_value(rel ? static_cast<const Value&>(relative) : *values[i], *type, tmp / file);
-      hashes.push_back(hash_path(tmp / file));
+      // tmp is this store's alone until it is renamed into place: files go in under their names.
+      write_value_unpublished(rel ? static_cast<const Value&>(relative) : *values[i], *type, tmp / file);
+      out.hashes.push_back(hash_path(tmp / file));
+      out.relocated.push_back(rel.has_value());
       auto& m = manifest["outputs"][spec.outputs[i].name];
-      m = {{"file", file}, {"type", type->info.name}, {"hash", hashes.back()}};
+      m = {{"file", file}, {"type", type->info.name}, {"hash", out.hashes.back()}};
       if (rel) m["artifact"] = *rel;
     }
     if (!artifacts.empty() && fs::exists(artifacts)) {
       clone_tree(artifacts, tmp / "artifacts", scratch());
       manifest["artifacts"] = hash_path(tmp / "artifacts");
     }
-    io::write_json(tmp / "manifest.json", manifest);
-    const fs::path dir = entry_dir(key);
-    fs::create_directories(dir.parent_path());
+    write_unpublished_file(tmp / "manifest.json", manifest.dump(2) + "\n");
+    out.entry = entry_dir(key);
+    out.artifacts = out.entry / "artifacts";
+    fs::create_directories(out.entry.parent_path());
     std::error_code ec;
-    fs::rename(tmp, dir, ec);
+    fs::rename(tmp, out.entry, ec);
     if (ec) fs::remove_all(tmp);  // another run stored the same entry first
-    return hashes;
+    return out;
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);
@@ -163,24 +177,28 @@ static fs::path index_file(const fs::path& root, const std::string& pipeline, co
   return confined_path(root / "index", std::filesystem::path(pipeline) / (stage_id + ".json"));
 }
 
-void Cache::remember(const std::string& pipeline, const std::string& stage_id, const std::string& key, const nlohmann::json& components) {
-  const nlohmann::json entry = {{"key", key}, {"components", components}};
-  // A rerun with nothing changed finds what it would write: reading it is cheaper than
-  // rewriting and renaming it for every stage.
-  if (previous(pipeline, stage_id) == entry) return;
-  fs::create_directories(root_);
-  tag();
-  io::write_json(index_file(root_, pipeline, stage_id), entry);
-}
-
-std::optional<nlohmann::json> Cache::previous(const std::string& pipeline, const std::string& stage_id) const {
-  const fs::path f = index_file(root_, pipeline, stage_id);
-  if (!fs::exists(f)) return std::nullopt;
+// The index entry in `file`, if there is a readable one.
+static std::optional<nlohmann::json> read_index(const fs::path& file) {
+  if (!fs::exists(file)) return std::nullopt;
   try {
-    return io::read_json(f);
+    return io::read_json(file);
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+void Cache::remember(const std::string& pipeline, const std::string& stage_id, const std::string& key, const nlohmann::json& components) {
+  const nlohmann::json entry = {{"key", key}, {"components", components}};
+  const fs::path file = index_file(root_, pipeline, stage_id);
+  // A rerun with nothing changed finds what it would write: reading it is cheaper than
+  // rewriting and renaming it for every stage.
+  if (read_index(file) == entry) return;
+  prepare();
+  io::write_json(file, entry);
+}
+
+std::optional<nlohmann::json> Cache::previous(const std::string& pipeline, const std::string& stage_id) const {
+  return read_index(index_file(root_, pipeline, stage_id));
 }
 
 // Bytes of the regular files under `dir`, not following links; unreadable parts count nothing.

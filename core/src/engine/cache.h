@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,8 +59,9 @@ class Cache {
   std::optional<CachedOutputs> load(const std::string& key, const StageSpec& spec, const HostRegistry& registry,
                                     const std::filesystem::path& artifacts, std::string& why);
 
-  // Stores the outputs and a copy of `artifacts` (if it exists); returns the payload hashes.
-  std::vector<std::string> store(const std::string& key, const nlohmann::json& components, const StageSpec& spec,
+  // Stores the outputs and a copy of `artifacts` (if it exists); returns the entry as a hit on it
+  // would (with `values` as given).
+  CachedOutputs store(const std::string& key, const nlohmann::json& components, const StageSpec& spec,
                                  const std::vector<ValuePtr>& values, const HostRegistry& registry,
                                  const std::filesystem::path& artifacts);
 
@@ -84,6 +86,10 @@ class Cache {
   // Throws pipeline::Error unless root_ is absent or holds the tag this cache writes.
   void require_pipe_cache(const char* verb) const;
   void tag();
+  // Makes the root, its tag and the scratch directory, once per Cache: checking them for every
+  // store was a sixth of storing a small entry.
+  void prepare();
+  std::once_flag prepared_;
   std::filesystem::path entry_dir(const std::string& key) const;
   std::filesystem::path root_;
 };

@@ -207,6 +207,22 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
   const std::string libraries = options.use_cache ? shared_libraries_build() : "";
   const unsigned stage_threads = std::max(1u, jobs);
 
+  // A stage's outputs saved into the run directory from its cache entry: copies of the entry's
+  // files, except a Path the entry stores relative to the artifacts, written anew to name this
+  // run's copy of them.
+  auto save_outputs_of = [&](const CachedOutputs& entry, const StageSpec& spec, const fs::path& outputs_dir) {
+    for (size_t o = 0; o < spec.outputs.size(); ++o) {
+      const auto* t = registry.value_type(entry.values[o]->type_name());
+      const std::string file = payload_name(spec.outputs[o].name, *t->info.codec);
+      if (entry.relocated[o]) {
+        write_value(*entry.values[o], *t, outputs_dir / file, scratch);
+        continue;
+      }
+      clone(entry.entry / file, outputs_dir / file, scratch);
+      clone(entry.entry / (file + ".meta.json"), outputs_dir / (file + ".meta.json"), scratch);
+    }
+  };
+
   // Runs node i on a worker; everything it touches besides its own report slot is read-only
   // until it signals completion under `mutex`.
   auto run_node = [&](size_t i) {
@@ -258,20 +274,10 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
       if (can_cache && !options.rerun.count(node.id)) {
         std::string why;
         if (auto hit = cache.load(r.key, spec, registry, inv.artifacts, why)) {
+          if (fs::exists(hit->artifacts)) clone_tree(hit->artifacts, inv.artifacts, scratch);
+          if (options.save_outputs) save_outputs_of(*hit, spec, outputs_dir);
           report.outputs[i] = std::move(hit->values);
           report.hashes[i] = std::move(hit->hashes);
-          if (fs::exists(hit->artifacts)) clone_tree(hit->artifacts, inv.artifacts, scratch);
-          if (options.save_outputs)
-            for (size_t o = 0; o < spec.outputs.size(); ++o) {
-              const auto* t = registry.value_type(report.outputs[i][o]->type_name());
-              const std::string file = payload_name(spec.outputs[o].name, *t->info.codec);
-              if (hit->relocated[o]) {  // the stored payload names the producing run's artifacts
-                write_value(*report.outputs[i][o], *t, outputs_dir / file, scratch);
-                continue;
-              }
-              clone(hit->entry / file, outputs_dir / file, scratch);
-              clone(hit->entry / (file + ".meta.json"), outputs_dir / (file + ".meta.json"), scratch);
-            }
           r.status = StageStatus::Cached;
           r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
           cache.remember(graph.name, node.id, r.key, components);
@@ -302,19 +308,22 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
       bool writable = true;
       for (const ValuePtr& v : outcome.outputs) writable = writable && registry.can_write(*v);
       if (can_cache && writable) {
-        report.hashes[i] = cache.store(r.key, components, spec, outcome.outputs, registry, inv.artifacts);
+        const CachedOutputs stored = cache.store(r.key, components, spec, outcome.outputs, registry, inv.artifacts);
+        report.hashes[i] = stored.hashes;
         cache.remember(graph.name, node.id, r.key, components);
+        // Copied from the entry rather than encoded a second time.
+        if (options.save_outputs) save_outputs_of(stored, spec, outputs_dir);
       } else {
         // In-memory values are identified by what produced them.
         const std::string recipe = options.use_cache ? r.key : hash_hex(fmt::format("{}#{}", node.id, node.seed));
         for (const auto& out : spec.outputs) report.hashes[i].push_back(hash_hex(recipe + "." + out.name));
+        if (options.save_outputs)
+          for (size_t o = 0; o < spec.outputs.size(); ++o) {
+            if (!registry.can_write(*outcome.outputs[o])) continue;
+            const ValueType* t = registry.value_type(outcome.outputs[o]->type_name());
+            write_value(*outcome.outputs[o], *t, outputs_dir / payload_name(spec.outputs[o].name, *t->info.codec), scratch);
+          }
       }
-      if (options.save_outputs)
-        for (size_t o = 0; o < spec.outputs.size(); ++o) {
-          if (!registry.can_write(*outcome.outputs[o])) continue;
-          const ValueType* t = registry.value_type(outcome.outputs[o]->type_name());
-          write_value(*outcome.outputs[o], *t, outputs_dir / payload_name(spec.outputs[o].name, *t->info.codec), scratch);
-        }
       report.outputs[i] = std::move(outcome.outputs);
       r.status = StageStatus::Ran;
     } catch (const Cancelled&) {

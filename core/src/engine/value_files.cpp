@@ -6,6 +6,9 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <unistd.h>
 
 namespace pipeline {
@@ -19,9 +22,32 @@ std::string payload_name(const std::string& port, const Codec& codec) {
 
 static fs::path sidecar(const fs::path& payload) { return payload.string() + ".meta.json"; }
 
-void write_value(const Value& value, const ValueType& type, const fs::path& payload, const fs::path& scratch) {
+static std::string sidecar_text(const ValueType& type) {
+  const nlohmann::json meta = {{"type", type.info.name}, {"format_version", type.info.codec->version}, {"writer", "pipe " PIPE_VERSION}};
+  return meta.dump(2) + "\n";
+}
+
+static const Codec& codec_of(const ValueType& type) {
   if (!type.info.codec) throw Error(fmt::format("value type '{}' has no codec and cannot be written to a file", type.info.name));
-  const Codec& codec = *type.info.codec;
+  return *type.info.codec;
+}
+
+void write_unpublished_file(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.flush();
+  if (!out) throw Error(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
+}
+
+void write_value_unpublished(const Value& value, const ValueType& type, const fs::path& payload) {
+  const Codec& codec = codec_of(type);
+  if (codec.extension.empty()) fs::create_directory(payload);  // a directory codec fills a fresh directory
+  codec.write(value, payload);
+  write_unpublished_file(sidecar(payload), sidecar_text(type));
+}
+
+void write_value(const Value& value, const ValueType& type, const fs::path& payload, const fs::path& scratch) {
+  const Codec& codec = codec_of(type);
   const fs::path parent = payload.has_parent_path() ? payload.parent_path() : fs::path(".");
   const fs::path aside = scratch.empty() ? parent : scratch;
   fs::create_directories(parent);
@@ -41,8 +67,7 @@ void write_value(const Value& value, const ValueType& type, const fs::path& payl
     fs::remove_all(tmp, ec);
     throw;
   }
-  const nlohmann::json meta = {{"type", type.info.name}, {"format_version", codec.version}, {"writer", "pipe " PIPE_VERSION}};
-  io::write_json(sidecar(payload), meta);
+  io::write_file_atomic(sidecar(payload), sidecar_text(type));
 }
 
 ValuePtr read_value(const fs::path& payload, const std::string& expected, const HostRegistry& registry) {
