@@ -1,20 +1,38 @@
 #!/usr/bin/python3
-"""Solves the clamped-block benchmark with FEniCSx on the meshes bench_fem wrote, and prints both
-solvers' times and reactions side by side.
+"""Referees `pipe run bench/fem/clamped_block.yaml` against FEniCSx as a user meets both: two
+whole processes on the same TetGen mesh files, run interleaved (A B A B ...), medians of at
+least 5, each side's own solve time beside the whole process's wall and CPU time.
 
-Same problem as bench_clamped_block.cpp: compressible Neo-Hookean
-W = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2, E = 1 MPa, nu = 0.35, P1 elements, quadrature
-degree 1, bottom face (z = 0) fixed, top face (z = 0.06 m) moved 6 mm down and held laterally in
-one load step, Newton with a direct solver. The reaction is the z-sum of the residual on the top
-face's dofs.
+    /usr/bin/python3 bench/fem/compare_fenicsx.py build/bin/pipe [OTHER_PIPE ...] --meshes-dir DIR
+        [--meshes block_20k block_80k] [--repeats 5]
 
-Usage: /usr/bin/python3 compare_fenicsx.py [DIR]   (DIR: where bench_fem wrote block_*.node/.ele
-and block_*.json; default ./fem-block, or $PIPE_FEM_BENCH_DIR)
+Several `pipe` binaries (say main's and a branch's) run in the same interleaving, each against
+the same FEniCSx runs.
+
+DIR holds the meshes bench_fem writes (block_5k/20k/80k .node/.ele; `PIPE_FEM_BENCH_DIR=DIR
+build/bench/bench_fem --benchmark_filter=clamped_block`). Same problem both sides, as in
+bench_clamped_block.cpp: compressible Neo-Hookean W = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2,
+E = 1 MPa, nu = 0.35, P1 elements, quadrature degree 1, bottom face (z = 0) fixed, top face
+(z = 0.06 m) moved 6 mm down and held laterally in one load step, Newton with a direct solver
+(CHOLMOD both sides unless FENICSX_SOLVER names another) to a residual of 1e-10 of the force
+scale (pipe) or relative to the first residual (PETSc's rtol; its atol 1e-12). The reaction is
+the z-sum of the residual on the top face's dofs (FEniCSx) and the top region's reaction (pipe).
+The peer runs with the OPENBLAS_* variables of this shell removed; `pipe` with the environment
+as it is. A first FEniCSx run compiles its forms (cached in ~/.cache/fenics), so one untimed run
+of each side comes first. Needs Debian's python3-dolfinx.
 """
+import argparse
+import csv
 import json
 import os
+import re
+import resource
+import statistics
+import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import ufl
@@ -94,21 +112,79 @@ def solve(base, solver_type):
     return {"tets": len(cells), "newton_iterations": int(iterations), "solve_s": seconds, "reaction_top_z_N": reaction}
 
 
+def timed(command, env):
+    """Wall and CPU seconds of one whole process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    done = subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if done.returncode != 0:
+        sys.exit(f"{command[0]} failed with exit status {done.returncode}:\n{done.stderr[-2000:]}")
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def pipe_result(run_dir):
+    """Newton iterations, solve seconds and top reaction of a `pipe run` of clamped_block.yaml (the
+    stage logs its Newton time; outputs hold no times, so that reruns reproduce them)."""
+    newton = re.search(r"Newton: (\d+) iterations, ([0-9.]+) s", (run_dir / "log.txt").read_text())
+    with open(run_dir / "outputs" / "solve" / "reactions.csv") as f:
+        reaction = next(float(row["fz"]) for row in csv.DictReader(f) if row["region"] == "top")
+    return {"newton_iterations": int(newton.group(1)), "solve_s": float(newton.group(2)), "reaction_top_z_N": reaction}
+
+
 def main():
-    directory = sys.argv[1] if len(sys.argv) > 1 else os.environ.get("PIPE_FEM_BENCH_DIR", "fem-block")
-    solver_type = os.environ.get("FENICSX_SOLVER", "cholmod")
-    print(f"{'mesh':10} {'tets':>7} | {'pipe it':>7} {'pipe s':>8} {'pipe reaction N':>18} | "
-          f"{'FEniCSx it':>10} {'FEniCSx s':>9} {'FEniCSx reaction N':>18} | {'rel. diff':>9}")
-    for label in ["block_5k", "block_20k", "block_80k"]:
-        base = os.path.join(directory, label)
-        if not os.path.exists(base + ".ele"):
-            continue
-        ours = json.load(open(base + ".json"))
-        theirs = solve(base, solver_type)
-        diff = abs(ours["reaction_top_z_N"] - theirs["reaction_top_z_N"]) / abs(theirs["reaction_top_z_N"])
-        print(f"{label:10} {theirs['tets']:7d} | {ours['newton_iterations']:7d} {ours['solve_s']:8.3f} "
-              f"{ours['reaction_top_z_N']:18.10f} | {theirs['newton_iterations']:10d} {theirs['solve_s']:9.3f} "
-              f"{theirs['reaction_top_z_N']:18.10f} | {diff:9.2e}", flush=True)
+    if len(sys.argv) == 4 and sys.argv[1] == "--peer":  # one FEniCSx solve, as its own process
+        result = solve(sys.argv[2], os.environ.get("FENICSX_SOLVER", "cholmod"))
+        Path(sys.argv[3]).write_text(json.dumps(result))
+        return
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("pipes", nargs="+", help="path to build/bin/pipe (several: each is timed)")
+    parser.add_argument("--meshes-dir", required=True, help="directory holding the meshes bench_fem wrote")
+    parser.add_argument("--meshes", dest="labels", nargs="*", default=["block_20k", "block_80k"])
+    parser.add_argument("--repeats", type=int, default=5, help="runs of each side (interleaved); at least 5")
+    args = parser.parse_args()
+    if args.repeats < 5:
+        sys.exit("--repeats must be at least 5: a median of fewer runs on a shared machine says little")
+    graph = Path(__file__).resolve().parent / "clamped_block.yaml"
+    peer_env = {k: v for k, v in os.environ.items() if not k.startswith("OPENBLAS_")}
+    removed = sorted(k for k in os.environ if k.startswith("OPENBLAS_"))
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {os.cpu_count()} cores; "
+          f"peer without {', '.join(removed) or 'no OPENBLAS_ variables'}; solver {os.environ.get('FENICSX_SOLVER', 'cholmod')}",
+          flush=True)
+    print(f"{'mesh':<11}{'side':<9}{'wall s':>8}{'cpu s':>8}{'solve s':>9}{'Newton':>7}{'reaction N':>20}")
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        for label in args.labels:
+            base = Path(args.meshes_dir) / label
+            if not (base.with_suffix(".ele")).exists():
+                sys.exit(f"{base}.ele: no such mesh (bench_fem writes it)")
+            sides = [f"pipe{i + 1 if len(args.pipes) > 1 else ''}" for i in range(len(args.pipes))]
+            runs = {side: [] for side in sides + ["FEniCSx"]}
+            for rep in range(args.repeats + 1):  # the first of each side is untimed: FEniCSx's form compilation
+                for side, pipe in zip(sides, args.pipes):
+                    out = tmp / f"{label}-{side}-{rep}"
+                    wall, cpu = timed([pipe, "run", str(graph), "--no-cache", "--set", f"load.path={base}", "--out", str(out)],
+                                      os.environ.copy())
+                    if rep:
+                        runs[side].append({"wall": wall, "cpu": cpu, **pipe_result(out)})
+                out = tmp / f"{label}-peer-{rep}.json"
+                wall, cpu = timed(["/usr/bin/python3", __file__, "--peer", str(base), str(out)], peer_env)
+                if rep:
+                    runs["FEniCSx"].append({"wall": wall, "cpu": cpu, **json.loads(out.read_text())})
+            median = {side: {k: statistics.median(r[k] for r in results) for k in ("wall", "cpu", "solve_s")}
+                      for side, results in runs.items()}
+            for side, results in runs.items():
+                med = median[side]
+                print(f"{label:<11}{side:<9}{med['wall']:>8.2f}{med['cpu']:>8.2f}{med['solve_s']:>9.2f}"
+                      f"{results[0]['newton_iterations']:>7}{results[0]['reaction_top_z_N']:>20.10f}", flush=True)
+            theirs = runs["FEniCSx"][0]["reaction_top_z_N"]
+            for side in sides:
+                ours = runs[side][0]["reaction_top_z_N"]
+                print(f"{label:<11}{side} is {median['FEniCSx']['wall'] / median[side]['wall']:.2f}x faster whole process, "
+                      f"{median['FEniCSx']['solve_s'] / median[side]['solve_s']:.2f}x in the solve (medians of {args.repeats}); "
+                      f"reactions differ by {abs(ours - theirs) / abs(theirs):.2e} relative", flush=True)
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 if __name__ == "__main__":

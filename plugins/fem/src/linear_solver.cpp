@@ -51,4 +51,36 @@ void LinearSolver::factorize(const Eigen::SparseMatrix<double>& lower) {
 
 Eigen::VectorXd LinearSolver::solve(const Eigen::VectorXd& rhs) const { return impl_->llt.solve(rhs); }
 
+bool LinearSolver::has_factor() const { return impl_->analysed && impl_->llt.info() == Eigen::Success; }
+
+bool LinearSolver::preconditioned_cg(const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& rhs, double tolerance,
+                                     int max_iterations, Eigen::VectorXd& x, int& iterations) const {
+  iterations = 0;
+  if (!has_factor() || lower.rows() != impl_->rows || lower.nonZeros() != impl_->nonzeros) return false;
+  const auto matrix = lower.selfadjointView<Eigen::Lower>();
+  const double goal = tolerance * rhs.norm();
+  x = Eigen::VectorXd::Zero(rhs.size());
+  Eigen::VectorXd r = rhs;
+  if (r.norm() <= goal) return true;
+  Eigen::VectorXd z = solve(r);
+  Eigen::VectorXd p = z;
+  double rz = r.dot(z);
+  Eigen::VectorXd q(rhs.size());
+  while (iterations < max_iterations) {
+    ++iterations;
+    q.noalias() = matrix * p;
+    const double curvature = p.dot(q);
+    if (!(curvature > 0)) return false;
+    const double alpha = rz / curvature;
+    x += alpha * p;
+    r -= alpha * q;
+    if (r.norm() <= goal) return true;
+    z = solve(r);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return false;
+}
+
 }  // namespace pipeline::fem

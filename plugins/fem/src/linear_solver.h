@@ -24,6 +24,16 @@ class LinearSolver {
   // Factorises without any shift; false if the matrix is not positive definite.
   bool try_factorize(const Eigen::SparseMatrix<double>& lower);
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
+  bool has_factor() const;
+
+  // Conjugate gradients on the matrix given by its lower triangle (a later Newton matrix of the
+  // same pattern), preconditioned by the last factorisation, from zero until the residual is at
+  // most `tolerance` |rhs|: a few triangular solves instead of a new factorisation while the matrix
+  // has changed little. False, leaving `x` unspecified, when it is not reached within
+  // `max_iterations` or the matrix shows a direction of non-positive curvature; `iterations` says
+  // how many were made either way.
+  bool preconditioned_cg(const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& rhs, double tolerance,
+                         int max_iterations, Eigen::VectorXd& x, int& iterations) const;
   // The diagonal shift the last factorisation needed (0 for a positive definite matrix).
   double shift() const { return shift_; }
 

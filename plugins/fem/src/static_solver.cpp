@@ -17,6 +17,19 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// How accurately conjugate gradients solve this step: Eisenstat and Walker's second choice
+// (0.9 times the square of the last step's residual reduction, at most 0.1), but never beyond a
+// tenth of what the stopping tolerance asks of this residual.
+double forcing_term(const NewtonReport& report, const NewtonIteration& it, const NewtonOptions& options) {
+  double forcing = 0.1;
+  if (!report.iterations.empty() && report.iterations.back().residual > 0) {
+    const double reduction = it.residual / report.iterations.back().residual;
+    forcing = std::min(forcing, 0.9 * reduction * reduction);
+  }
+  if (it.residual > 0) forcing = std::max(forcing, 0.1 * options.relative_tolerance * it.force_scale / it.residual);
+  return std::min(forcing, 0.1);
+}
+
 }  // namespace
 
 std::string NewtonReport::history() const {
@@ -147,6 +160,8 @@ NewtonReport StaticSolver::solve(Eigen::VectorXd& x, const NewtonOptions& option
     // The exact Hessian first: near a stable equilibrium it is positive definite and Newton
     // converges quadratically. Where it is not (the Cholesky factorisation says so), the element
     // tangents are projected to positive semi-definite, which always gives a descent direction.
+    // While the last factorisation still preconditions the new matrix well, conjugate gradients
+    // solve it (a descent direction too, started from zero) and nothing is factorised.
     Eigen::VectorXd step_free;
     for (bool project : {false, true}) {
       auto ta = Clock::now();
@@ -154,18 +169,27 @@ NewtonReport StaticSolver::solve(Eigen::VectorXd& x, const NewtonOptions& option
       for (Eigen::Index t = 0; t < body_.tet_count(); ++t) system_->add_tet(t, body_.element_hessian(x, t, project));
       for (const Potential* p : potentials_) p->add_hessian(x, *system_);
       it.assembly_seconds += seconds_since(ta);
+      const Eigen::VectorXd rhs = -(g_free + system_->coupling());
+      if (!project && options.krylov_iterations > 0) {
+        auto ts = Clock::now();
+        const bool solved = linear_solver_.preconditioned_cg(system_->matrix(), rhs, forcing_term(report, it, options),
+                                                             options.krylov_iterations, step_free, it.cg_iterations);
+        it.solve_seconds += seconds_since(ts);
+        if (solved) break;
+      }
       auto tf = Clock::now();
       const bool factored = project ? (linear_solver_.factorize(system_->matrix()), true)
                                     : linear_solver_.try_factorize(system_->matrix());
       it.factor_seconds += seconds_since(tf);
       if (!factored) continue;
+      it.factorised = true;
       auto ts = Clock::now();
-      step_free = linear_solver_.solve(-(g_free + system_->coupling()));
+      step_free = linear_solver_.solve(rhs);
       it.solve_seconds += seconds_since(ts);
-      if (!step_free.allFinite()) throw Error("the Newton step is not finite (singular system)");
       it.projected = project;
       break;
     }
+    if (!step_free.allFinite()) throw Error("the Newton step is not finite (singular system)");
 
     auto t3 = Clock::now();
     Eigen::VectorXd step = delta_d;

@@ -42,6 +42,11 @@ struct NewtonOptions {
   int max_iterations = 50;
   int max_halvings = 40;
   double armijo = 1e-4;
+  // Conjugate-gradient iterations a Newton step may take on the new matrix, preconditioned by the
+  // last factorisation, before it factorises the new matrix instead (0: factorise every step).
+  // Each solves as accurately as Newton's progress asks (Eisenstat and Walker's forcing term),
+  // so the converged state meets the same tolerance either way.
+  int krylov_iterations = 20;
   std::function<void()> check_cancelled;  // called once per iteration when set
 };
 
@@ -50,6 +55,8 @@ struct NewtonIteration {
   double force_scale = 0;  // N
   double step = 0;         // accepted line-search fraction
   bool projected = false;  // whether the step used PSD-projected element tangents
+  bool factorised = false; // whether the step factorised its matrix (else conjugate gradients solved it)
+  int cg_iterations = 0;   // conjugate-gradient iterations tried, successful or not
   double energy = 0;       // J, at the start of the iteration
   double assembly_seconds = 0, factor_seconds = 0, solve_seconds = 0, line_search_seconds = 0;
 };

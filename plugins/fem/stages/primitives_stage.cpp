@@ -64,6 +64,7 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
   setup.contact.max_lagged_updates = ctx.param(max_lagged_updates);
   setup.contact.newton.relative_tolerance = ctx.param(relative_tolerance);
   setup.contact.newton.max_iterations = ctx.param(max_iterations);
+  setup.contact.newton.krylov_iterations = ctx.param(krylov_iterations);
   setup.contact.newton.check_cancelled = [&ctx] { ctx.check_cancelled(); };
   setup.threads = ctx.threads();
 

@@ -68,6 +68,10 @@ struct SimulatePrimitivesStage : Stage {
   Param<int> steps = param("steps", 2, "Quasi-static steps per primitive.").range(1, 100);
   Param<double> relative_tolerance = param("relative_tolerance", 1e-8, "Newton tolerance relative to the force scale.").range(1e-14, 1e-2);
   Param<int> max_iterations = param("max_iterations", 60, "Newton iteration cap per solve.").range(1, 1000);
+  Param<int> krylov_iterations = param("krylov_iterations", 20,
+                                       "Conjugate-gradient iterations a Newton step may take, preconditioned by the last "
+                                       "factorisation, before it factorises its own matrix (0: factorise every step).")
+                                     .range(0, 1000);
   Param<double> coulomb_tolerance =
       param("coulomb_tolerance", 0.01, "Lagged friction is re-solved until the tangential forces exceed mu times the "
                                        "normal forces by at most this fraction of the friction capacity mu sum f_n.")

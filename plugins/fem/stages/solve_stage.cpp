@@ -22,6 +22,7 @@ void SolveStage::run(Context& ctx) const {
   NewtonOptions options;
   options.relative_tolerance = ctx.param(relative_tolerance);
   options.max_iterations = ctx.param(max_iterations);
+  options.krylov_iterations = ctx.param(krylov_iterations);
   options.check_cancelled = [&ctx] { ctx.check_cancelled(); };
   Eigen::VectorXd x = body.rest_positions();
   const NewtonReport report = solver.solve(x, options);
@@ -51,11 +52,13 @@ void SolveStage::run(Context& ctx) const {
   for (size_t i = 0; i < report.iterations.size(); ++i) {
     const auto& it = report.iterations[i];
     iterations.push_back({{"residual", it.residual}, {"force_scale", it.force_scale}, {"step", it.step}, {"projected", it.projected}});
-    ctx.log().debug("Newton iteration {}: assembly {:.3f} s, factorisation {:.3f} s, solve {:.3f} s", i + 1,
-                    it.assembly_seconds, it.factor_seconds, it.solve_seconds);
+    ctx.log().debug("Newton iteration {}: assembly {:.3f} s, factorisation {:.3f} s{}, solve {:.3f} s ({} CG iterations)", i + 1,
+                    it.assembly_seconds, it.factor_seconds, it.factorised ? "" : " (none)", it.solve_seconds, it.cg_iterations);
   }
-  ctx.log().info("Newton: {} iterations, {:.3f} s; relative residuals {}", report.newton_steps(), report.seconds,
-                 report.history());
+  int factorisations = 0;
+  for (const auto& it : report.iterations) factorisations += it.factorised;
+  ctx.log().info("Newton: {} iterations, {:.3f} s, {} factorisations; relative residuals {}", report.newton_steps(), report.seconds,
+                 factorisations, report.history());
   ctx.set(displacement, Matrix(u));
   ctx.set(reactions, std::move(table));
   ctx.set(stats, Json(nlohmann::json{{"tets", body.tet_count()},

@@ -13,7 +13,8 @@ struct SolveStage : Stage {
       : Stage("fem.solve",
               "Solves one quasi-static load case of a compressible Neo-Hookean solid (mirroring paper, eq. 9-10) on a "
               "tetrahedral mesh: Newton's method with analytic element Hessians (projected to positive "
-              "semi-definite where the exact one is indefinite), CHOLMOD's sparse Cholesky, and a line search "
+              "semi-definite where the exact one is indefinite), CHOLMOD's sparse Cholesky (reused to precondition "
+              "conjugate gradients on later steps while it still does so well), and a line search "
               "that never inverts an element. Boundary regions are chosen by face marker or plane and get a "
               "prescribed displacement or a dead traction (see 'boundary'); gravity acts on the mass. Fails with "
               "the residual history if Newton does not converge within max_iterations.") {}
@@ -33,6 +34,10 @@ struct SolveStage : Stage {
   Param<double> relative_tolerance =
       param("relative_tolerance", 1e-9, "Newton stops when |residual| <= this times the force scale.").range(1e-15, 1e-2);
   Param<int> max_iterations = param("max_iterations", 50, "Newton iteration cap.").range(1, 1000);
+  Param<int> krylov_iterations = param("krylov_iterations", 20,
+                                       "Conjugate-gradient iterations a Newton step may take, preconditioned by the last "
+                                       "factorisation, before it factorises its own matrix (0: factorise every step).")
+                                     .range(0, 1000);
   void run(Context& ctx) const override;
 };
 

@@ -3,6 +3,7 @@
 
 #include "boundary.h"
 #include "elastic_body.h"
+#include "linear_solver.h"
 #include "shapes.h"
 #include "static_solver.h"
 #include "tetgen_mesher.h"
@@ -206,6 +207,73 @@ TEST(FemMechanics, NewtonConvergesQuadratically) {
     ++checked;
   }
   EXPECT_GE(checked, 1) << report.history();
+}
+
+// Conjugate gradients preconditioned by a factorisation of a nearby matrix: a few iterations
+// give the direct solution of the new matrix; an indefinite matrix or no factorisation is a
+// refusal, not a wrong answer.
+TEST(FemLinearSolver, ConjugateGradientsPreconditionedByANearbyFactorSolveTheNewMatrix) {
+  const int n = 200;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i) {
+    entries.emplace_back(i, i, 4.0 + 0.01 * i);
+    if (i > 0) entries.emplace_back(i, i - 1, -1.0);
+  }
+  Eigen::SparseMatrix<double> a(n, n), b(n, n), indefinite(n, n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  for (auto& e : entries) e = Eigen::Triplet<double>(e.row(), e.col(), e.row() == e.col() ? 1.1 * e.value() : e.value());
+  b.setFromTriplets(entries.begin(), entries.end());
+  for (auto& e : entries) e = Eigen::Triplet<double>(e.row(), e.col(), e.row() == e.col() ? (e.row() == 7 ? -5.0 : e.value()) : e.value());
+  indefinite.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(n, -1, 2);
+
+  LinearSolver solver;
+  Eigen::VectorXd x;
+  int iterations = -1;
+  EXPECT_FALSE(solver.preconditioned_cg(b, rhs, 1e-10, 50, x, iterations)) << "no factorisation to precondition with";
+  solver.factorize(a);
+  ASSERT_TRUE(solver.preconditioned_cg(b, rhs, 1e-10, 50, x, iterations));
+  EXPECT_GT(iterations, 1);
+  EXPECT_LE(iterations, 12);  // the preconditioned matrix's eigenvalues lie in [1, 1.1]
+  const Eigen::VectorXd residual = b.selfadjointView<Eigen::Lower>() * x - rhs;
+  EXPECT_LE(residual.norm(), 1e-10 * rhs.norm());
+  EXPECT_FALSE(solver.preconditioned_cg(b, rhs, 1e-10, 2, x, iterations)) << "2 iterations cannot reach 1e-10";
+  EXPECT_EQ(iterations, 2);
+  EXPECT_FALSE(solver.preconditioned_cg(indefinite, rhs, 1e-10, 50, x, iterations)) << "negative curvature";
+}
+
+// Newton with the last factorisation reused through conjugate gradients reaches the same
+// equilibrium as Newton that factorises every step, factorising less.
+TEST(FemMechanics, ReusingTheFactorisationReachesTheSameEquilibriumWithFewerFactorisations) {
+  const NeoHookean mat = NeoHookean::from_young_poisson(1e6, 0.35);
+  TetMesh m = box_mesh({0.02, 0.02, 0.06}, {3, 3, 9});
+  ElasticBody body(m, mat);
+  auto solve = [&](int krylov_iterations, NewtonReport& report) {
+    StaticSolver solver(body);
+    for (int axis = 0; axis < 3; ++axis) roller(solver, m, 5, axis, 0.0);
+    roller(solver, m, 6, 0, 0.0);
+    roller(solver, m, 6, 1, 0.0);
+    roller(solver, m, 6, 2, -0.006);
+    Eigen::VectorXd x = positions(m);
+    NewtonOptions options;
+    options.relative_tolerance = 1e-10;
+    options.krylov_iterations = krylov_iterations;
+    report = solver.solve(x, options);
+    return std::make_pair(x, reaction(solver, m, x, 6, 2));
+  };
+  auto factorisations = [](const NewtonReport& r) {
+    int n = 0;
+    for (const auto& it : r.iterations) n += it.factorised;
+    return n;
+  };
+  NewtonReport direct, reused;
+  const auto [x_direct, f_direct] = solve(0, direct);
+  const auto [x_reused, f_reused] = solve(20, reused);
+  EXPECT_EQ(factorisations(direct), direct.newton_steps()) << direct.history();
+  EXPECT_LT(factorisations(reused), factorisations(direct)) << reused.history();
+  EXPECT_NEAR(f_reused, f_direct, 1e-9 * std::abs(f_direct));
+  EXPECT_LE((x_reused - x_direct).cwiseAbs().maxCoeff(), 1e-9 * 0.06);
+  EXPECT_LE(reused.residual, 1e-10 * reused.force_scale);
 }
 
 TEST(FemMechanics, CantileverTipDeflectionConvergesUnderRefinement) {
