@@ -17,13 +17,14 @@ Debian's python3-sklearn and libopenblas0-pthread (the peer prints the BLAS it l
 import argparse
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from referee import peer_environment, timed  # noqa: E402
 
 import numpy as np
 
@@ -73,18 +74,6 @@ def pipe_labels(out):
     return labels, np.load(out / "centroids.npy")
 
 
-def timed(command, env):
-    """Wall and CPU seconds of one whole process."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
-    done = subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"{command[0]} failed with exit status {done.returncode}:\n{done.stderr[-2000:]}")
-    wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("pipe", help="path to build/bin/pipe")
@@ -101,9 +90,8 @@ def main():
         sys.exit("--repeats must be at least 5: a median of fewer runs on a shared machine says little")
 
     threads = os.cpu_count()
-    peer_env = {k: v for k, v in os.environ.items() if not k.startswith("OPENBLAS_")}
+    peer_env, removed = peer_environment()
     peer_env["OMP_NUM_THREADS"] = peer_env["OPENBLAS_NUM_THREADS"] = str(threads)
-    removed = sorted(k for k in os.environ if k.startswith("OPENBLAS_"))
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {threads} threads each side; "
           f"k {args.clusters}, {args.restarts} restarts, tol {args.tolerance}, max_iter {args.max_iterations}; "
           f"peer without {', '.join(removed) or 'no OPENBLAS_ variables'}", flush=True)

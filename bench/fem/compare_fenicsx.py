@@ -26,13 +26,14 @@ import csv
 import json
 import os
 import re
-import resource
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from referee import peer_environment, timed  # noqa: E402
 
 import numpy as np
 import ufl
@@ -112,18 +113,6 @@ def solve(base, solver_type):
     return {"tets": len(cells), "newton_iterations": int(iterations), "solve_s": seconds, "reaction_top_z_N": reaction}
 
 
-def timed(command, env):
-    """Wall and CPU seconds of one whole process."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
-    done = subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"{command[0]} failed with exit status {done.returncode}:\n{done.stderr[-2000:]}")
-    wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-
-
 def pipe_result(run_dir):
     """Newton iterations, solve seconds and top reaction of a `pipe run` of clamped_block.yaml (the
     stage logs its Newton time; outputs hold no times, so that reruns reproduce them)."""
@@ -147,8 +136,7 @@ def main():
     if args.repeats < 5:
         sys.exit("--repeats must be at least 5: a median of fewer runs on a shared machine says little")
     graph = Path(__file__).resolve().parent / "clamped_block.yaml"
-    peer_env = {k: v for k, v in os.environ.items() if not k.startswith("OPENBLAS_")}
-    removed = sorted(k for k in os.environ if k.startswith("OPENBLAS_"))
+    peer_env, removed = peer_environment()
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {os.cpu_count()} cores; "
           f"peer without {', '.join(removed) or 'no OPENBLAS_ variables'}; solver {os.environ.get('FENICSX_SOLVER', 'cholmod')}",
           flush=True)
