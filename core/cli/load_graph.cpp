@@ -1,20 +1,32 @@
 #include "load_graph.h"
 
+#include "engine/seed_sweep.h"
+
 #include <cstdio>
 
 namespace pipeline {
 inline namespace v0 {
 
 std::optional<Graph> load_graph(Session& session, const std::string& file, const std::vector<std::string>& overrides,
-                                GraphPurpose purpose) {
+                                GraphPurpose purpose, const std::vector<uint64_t>& seeds) {
   Diagnostics diagnostics;
   PipelineDecl decl = load_pipeline(file, diagnostics);
   apply_overrides(decl, overrides, diagnostics);
   HostRegistry& registry = session.registry();
   // Build even after file errors, so that one pass reports every problem.
   try {
-    Graph graph = build_graph(decl, registry, purpose);
-    if (diagnostics.empty()) return graph;
+    if (seeds.empty()) {
+      Graph graph = build_graph(decl, registry, purpose);
+      if (diagnostics.empty()) return graph;
+    } else {
+      // A file in error throws at the first seed, so each error is reported once.
+      std::vector<Graph> copies;
+      for (uint64_t seed : seeds) {
+        decl.seed = seed;
+        copies.push_back(build_graph(decl, registry, purpose));
+      }
+      if (diagnostics.empty()) return sweep_graph(std::move(copies), seeds);
+    }
   } catch (const ConfigError& e) {
     diagnostics.append(e.diagnostics());
   }

@@ -4,6 +4,7 @@
 
 #include "engine/cache.h"
 #include "engine/runner.h"
+#include "engine/seed_sweep.h"
 
 #include <pipe/error.h>
 
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <unistd.h>
 
 namespace pipeline {
@@ -36,7 +38,24 @@ struct RunArgs {
   bool explain = false;
   std::string out;
   std::string cache_dir = ".pipe/cache";
+  std::string seeds;  // "1..10", "1,4,7": a seed sweep (seed_sweep.h)
 };
+
+// The seeds of --seeds, or none without it; prints the error and returns false when the text is wrong.
+bool seeds_of(const RunArgs& args, std::vector<uint64_t>& seeds) {
+  if (args.seeds.empty()) return true;
+  try {
+    seeds = parse_seeds(args.seeds);
+    return true;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "pipe: error: %s\n", e.what());
+    return false;
+  }
+}
+
+constexpr const char* kSeedsHelp =
+    "Run the graph once per graph seed, as one graph (1..10, 1,4,7 or 1..3,10): seed S's stages are seedS/<stage>, "
+    "seeded and cached as in the file with seed: S; tables of the last stages are aggregated over the seeds into seeds/";
 
 }  // namespace
 
@@ -51,18 +70,31 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
   run->add_flag("--explain", args->explain, "Say why each stage was or was not taken from the cache");
   run->add_option("--out", args->out, "Run directory (default: runs/<pipeline>/<timestamp>)");
   run->add_option("--cache-dir", args->cache_dir, "Cache directory")->capture_default_str();
+  run->add_option("--seeds", args->seeds, kSeedsHelp)->type_name("SEEDS");
   run->callback([&session, &exit_code, args] {
-    auto graph = load_graph(session, args->file, args->overrides, GraphPurpose::Run);
+    std::vector<uint64_t> seeds;
+    if (!seeds_of(*args, seeds)) {
+      exit_code = kExitConfig;
+      return;
+    }
+    auto graph = load_graph(session, args->file, args->overrides, GraphPurpose::Run, seeds);
     if (!graph) {
       exit_code = kExitConfig;
       return;
     }
-    for (const auto& id : args->rerun)
-      if (!graph->find(id)) {
+    // In a sweep, --rerun names a stage of every seed (x) or of one (seed7/x).
+    std::set<std::string> rerun;
+    for (const auto& id : args->rerun) {
+      const size_t before = rerun.size();
+      if (graph->find(id)) rerun.insert(id);
+      for (uint64_t seed : seeds)
+        if (graph->find(seed_prefix(seed) + "/" + id)) rerun.insert(seed_prefix(seed) + "/" + id);
+      if (rerun.size() == before) {
         std::fprintf(stderr, "--rerun %s: no such stage in %s\n", id.c_str(), args->file.c_str());
         exit_code = kExitConfig;
         return;
       }
+    }
     if (!args->out.empty()) try {
         require_fresh_run_dir(args->out);
       } catch (const Error& e) {
@@ -73,7 +105,7 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
     RunOptions options;
     options.jobs = args->jobs;
     options.use_cache = !args->no_cache;
-    options.rerun.insert(args->rerun.begin(), args->rerun.end());
+    options.rerun = std::move(rerun);
     options.explain = args->explain;
     options.out_dir = args->out;
     options.cache_dir = args->cache_dir;
@@ -96,6 +128,9 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
       if (s.status == StageStatus::Failed) std::fprintf(stderr, "pipe: stage '%s' failed: %s\n", s.id.c_str(), s.error.c_str());
     if (report.exit_code == 130) std::fprintf(stderr, "pipe: cancelled\n");
     std::printf("run directory: %s\n", report.run_dir.string().c_str());
+    for (const auto& t : report.seed_tables)
+      std::printf("over %zu seeds: %s\n", t.seeds.size(), (report.run_dir / "seeds" / (t.name + ".csv")).string().c_str());
+    for (const auto& e : report.seed_table_errors) std::fprintf(stderr, "pipe: error: %s\n", e.c_str());
     if (!report.report.empty()) std::printf("report: %s\n", report.report.string().c_str());
     exit_code = report.exit_code;
   });
@@ -104,13 +139,23 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
   CLI::App* validate = app.add_subcommand("validate", "Check a graph file without running it; lists every error");
   validate->add_option("file", vargs->file, "The graph file (YAML)")->required()->check(CLI::ExistingFile);
   validate->add_option("--set", vargs->overrides, "Override a parameter: stage.param=value (repeatable)")->type_name("S.P=V");
+  validate->add_option("--seeds", vargs->seeds, kSeedsHelp)->type_name("SEEDS");
   validate->callback([&session, &exit_code, vargs] {
-    auto graph = load_graph(session, vargs->file, vargs->overrides, GraphPurpose::Check);
+    std::vector<uint64_t> seeds;
+    if (!seeds_of(*vargs, seeds)) {
+      exit_code = kExitConfig;
+      return;
+    }
+    auto graph = load_graph(session, vargs->file, vargs->overrides, GraphPurpose::Check, seeds);
     if (!graph) {
       exit_code = kExitConfig;
       return;
     }
-    std::printf("%s: valid, %zu stages\n", vargs->file.c_str(), graph->nodes.size());
+    if (seeds.empty()) std::printf("%s: valid, %zu stages\n", vargs->file.c_str(), graph->nodes.size());
+    else
+      std::printf("%s: valid, %zu stages over %zu seeds (%zu in all)\n", vargs->file.c_str(), graph->nodes.size() / seeds.size(),
+                  seeds.size(), graph->nodes.size());
+    for (const auto& t : graph->seed_tables) std::printf("  aggregated over seeds: %s\n", t.name.c_str());
     for (const auto& m : graph->matrices)
       std::printf("  %s: %s\n", m.str().c_str(), m.elements().c_str());
   });

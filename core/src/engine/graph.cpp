@@ -1,6 +1,7 @@
 #include "graph.h"
 
 #include "isolated_stage.h"
+#include "seed_sweep.h"
 
 #include <fmt/format.h>
 #include <xxhash.h>
@@ -40,6 +41,8 @@ nlohmann::json Graph::resolved() const {
     if (n.graph_seed) stages[n.id]["graph_seed"] = *n.graph_seed;
   }
   nlohmann::json out = {{"pipeline", name}, {"seed", seed}, {"files", files}, {"stages", stages}};
+  // A sweep's copies take their seeds from here; the file's own seed is then unused.
+  if (!seeds.empty()) out.erase("seed"), out["seeds"] = seeds;
   // Which stages a matrix stage became; absent without one, so such a record reads as before.
   for (const auto& m : matrices) {
     nlohmann::json axes = nlohmann::json::object();
@@ -206,6 +209,7 @@ Graph build_graph(const PipelineDecl& declared, const HostRegistry& registry, Gr
         for (auto& port : node.inputs)
           for (auto& e : port) e.node = new_index[e.node];
       for (size_t k : order) g.nodes.push_back(std::move(nodes[k]));
+      g.seed_tables = matrix_seed_tables(g);
     }
   }
   if (!d.empty()) throw ConfigError(std::move(d));

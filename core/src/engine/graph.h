@@ -37,12 +37,23 @@ struct Node {
   StageLimits limits;                      // none unless the graph file gives them
 };
 
+// One output of one stage under several graph seeds, its tables to be aggregated over them
+// (seed_tables.h): the copies of a stage in a seed sweep (seed_sweep.h), or the elements of a
+// matrix over `seed:` that share their other axes' labels.
+struct SeedTableSet {
+  std::string name;            // "table1.table": the stage and port, the stem of its files under seeds/
+  std::vector<uint64_t> seeds;  // in the order of the sweep or the matrix
+  std::vector<Edge> sources;    // per seed, the node and its output port
+};
+
 struct Graph {
   std::string name;
   uint64_t seed = 0;
+  std::vector<uint64_t> seeds;  // a seed sweep's graph seeds (seed_sweep.h); empty for one graph
   std::vector<std::string> files;
   std::vector<Node> nodes;  // topological order; ties keep declaration order
   std::vector<MatrixGroup> matrices;  // the matrix stages the nodes were expanded from
+  std::vector<SeedTableSet> seed_tables;  // the tables aggregated over seeds after the run
 
   const Node* find(const std::string& id) const;
   // The fully resolved configuration, as written into run.json.

@@ -13,10 +13,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <map>
 #include <set>
+#include <variant>
 
 namespace pipeline {
 inline namespace v0 {
@@ -330,6 +332,48 @@ std::string stage_html(const Graph& graph, const RunReport& run, size_t i, const
   return out + artifacts + "</details>\n";
 }
 
+// "0.731 ± 0.0452 [0.692, 0.769]": a cell's mean, its standard deviation over the seeds and
+// their range; "–" for the deviation of a single value, nothing where no seed had a number.
+std::string spread_text(const Table& aggregate, const std::string& column, size_t row) {
+  const double mean = aggregate.numbers(column + "_mean")[row], sd = aggregate.numbers(column + "_sd")[row];
+  if (std::isnan(mean)) return "";
+  const double low = aggregate.numbers(column + "_min")[row], high = aggregate.numbers(column + "_max")[row];
+  return fmt::format("{:.4g} ± {} [{:.4g}, {:.4g}]", mean, std::isnan(sd) ? "–" : fmt::format("{:.3g}", sd), low, high);
+}
+
+// The tables aggregated over seeds: per set, one cell per numeric column with its mean, spread
+// and range, and folded below it every seed's own table (its own intervals among its columns).
+std::string seed_tables_html(const RunReport& run) {
+  std::string out;
+  for (const SeedTables& t : run.seed_tables) {
+    const Table& a = t.aggregate;
+    const size_t keys = a.names.size() - 4 * t.numeric.size();  // the text columns, the occurrence, "seeds"
+    std::vector<std::string> seeds;
+    for (uint64_t s : t.seeds) seeds.push_back(std::to_string(s));
+    out += fmt::format("<h3>{} <span class=\"facts\">over {} seeds ({})</span></h3>\n<div class=\"scroll\"><table>\n<thead><tr>",
+                       html_escape(t.name), t.seeds.size(), html_escape(fmt::format("{}", fmt::join(seeds, ", "))));
+    for (size_t c = 0; c < keys; ++c) out += "<th>" + html_escape(a.names[c]) + "</th>";
+    for (const auto& c : t.numeric) out += "<th>" + html_escape(c) + "</th>";
+    out += "</tr></thead>\n<tbody>\n";
+    for (size_t r = 0; r < a.rows(); ++r) {
+      out += "<tr>";
+      for (size_t c = 0; c < keys; ++c)
+        out += std::holds_alternative<std::vector<double>>(a.columns[c])
+                   ? fmt::format("<td class=\"r\">{}</td>", std::get<std::vector<double>>(a.columns[c])[r])
+                   : "<td>" + html_escape(std::get<std::vector<std::string>>(a.columns[c])[r]) + "</td>";
+      for (const auto& c : t.numeric) out += "<td class=\"r\">" + html_escape(spread_text(a, c, r)) + "</td>";
+      out += "</tr>\n";
+    }
+    out += fmt::format("</tbody>\n</table></div>\n<p class=\"facts\">Each cell: mean ± standard deviation (n − 1) [min, max] over "
+                       "the seeds that have the row (column <code>seeds</code>); <a href=\"seeds/{0}.csv\">seeds/{0}.csv</a>.</p>\n"
+                       "<details><summary>Each seed's table</summary>\n<div class=\"scroll\">{1}</div>\n<p class=\"facts\">"
+                       "<a href=\"seeds/{0}.per-seed.csv\">seeds/{0}.per-seed.csv</a></p></details>\n",
+                       html_escape(url_path(t.name)), table_to_html(t.per_seed));
+  }
+  for (const std::string& e : run.seed_table_errors) out += fmt::format("<div class=\"alert\"><pre>{}</pre></div>\n", html_escape(e));
+  return out.empty() ? "" : "<h3 id=\"seeds\">Across seeds</h3>\n" + out;
+}
+
 // The files stages wrote under their `results/` folder: the tables first (a paper's tables are
 // its headline), then the figures, each in the graph's order under the stage that made it.
 std::string results_html(const RunReport& run, const std::vector<StageArtifacts>& artifacts) {
@@ -340,6 +384,7 @@ std::string results_html(const RunReport& run, const std::vector<StageArtifacts>
         out += fmt::format("<h3>{} <span class=\"facts\">from stage <a href=\"#{}\">{}</a></span></h3>\n{}",
                            html_escape(run.stages[i].id), anchor(i, run.stages[i].id), html_escape(run.stages[i].id),
                            artifacts[i].*part);
+  out = seed_tables_html(run) + out;
   return out.empty() ? "" : "<section id=\"results\">\n<h2>Results</h2>\n" + out + "</section>\n";
 }
 
@@ -352,7 +397,8 @@ std::string record_html(const nlohmann::json& record) {
   out += fmt::format("<dt>command</dt><dd><code>{}</code></dd>\n", text(record.value("command", "")));
   out += fmt::format("<dt>started</dt><dd>{}</dd>\n", text(record.value("started", "")));
   out += fmt::format("<dt>pipe version</dt><dd>{}</dd>\n", text(record.value("pipe_version", "")));
-  out += fmt::format("<dt>seed</dt><dd>{}</dd>\n", text(config.value("seed", nlohmann::json())));
+  if (config.contains("seeds")) out += fmt::format("<dt>seeds</dt><dd>{} (a sweep: the stages of seed S are seedS/...)</dd>\n", text(config["seeds"]));
+  else out += fmt::format("<dt>seed</dt><dd>{}</dd>\n", text(config.value("seed", nlohmann::json())));
   out += fmt::format("<dt>jobs</dt><dd>{}</dd>\n", text(record.value("jobs", nlohmann::json())));
   out += fmt::format("<dt>cache</dt><dd><code>{}</code></dd>\n", text(record.value("cache", "")));
   out += fmt::format("<dt>exit status</dt><dd>{}</dd>\n", text(record.value("exit_status", nlohmann::json())));
@@ -409,7 +455,9 @@ fs::path write_report(const Graph& graph, const RunReport& run, const nlohmann::
   const std::set<std::string> with_artifacts = stages_with_artifacts(run.run_dir);
   std::vector<StageArtifacts> artifacts(graph.nodes.size());
   for (size_t i = 0; i < graph.nodes.size(); ++i)
-    if (with_artifacts.count(run.stages[i].id)) artifacts[i] = artifacts_html(run.run_dir, run.stages[i].id);
+    // A sweep's stage seed7/x leaves artifacts/seed7/x: its first component is listed.
+    if (with_artifacts.count(run.stages[i].id.substr(0, run.stages[i].id.find('/'))))
+      artifacts[i] = artifacts_html(run.run_dir, run.stages[i].id);
   const std::string results = results_html(run, artifacts);
   page += summary_html(graph, run, record, toc_html(run, !results.empty()));
   page += results;

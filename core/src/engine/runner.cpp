@@ -127,6 +127,35 @@ bool cacheable(const StageSpec& spec, const HostRegistry& registry) {
   return true;
 }
 
+// The tables of Graph::seed_tables over the seeds whose stage produced one (a failed or
+// cancelled seed is left out, and the seeds named say so), written under seeds/.
+void aggregate_seed_tables(const Graph& graph, RunReport& report, spdlog::logger& log) {
+  for (const SeedTableSet& set : graph.seed_tables) {
+    std::vector<uint64_t> seeds;
+    std::vector<const Table*> tables;
+    for (size_t k = 0; k < set.sources.size(); ++k) {
+      const auto& outputs = report.outputs[set.sources[k].node];
+      if (set.sources[k].port >= outputs.size() || !outputs[set.sources[k].port]) continue;
+      const auto* table = dynamic_cast<const Table*>(outputs[set.sources[k].port].get());
+      if (!table) continue;
+      seeds.push_back(set.seeds[k]);
+      tables.push_back(table);
+    }
+    if (tables.empty()) continue;
+    try {
+      SeedTables t = aggregate_over_seeds(set.name, seeds, tables);
+      if (t.per_seed.rows() == 0) continue;  // no seed's table has a row (baxter.evaluate's episodes without online learning)
+      io::write_csv(lexically_confined_path(report.run_dir / "seeds", set.name + ".csv"), t.aggregate);
+      io::write_csv(lexically_confined_path(report.run_dir / "seeds", set.name + ".per-seed.csv"), t.per_seed);
+      log.info("{}: aggregated over {} seeds into seeds/{}.csv", set.name, seeds.size(), set.name);
+      report.seed_tables.push_back(std::move(t));
+    } catch (const std::exception& e) {
+      log.error("{}", e.what());
+      report.seed_table_errors.push_back(e.what());
+    }
+  }
+}
+
 }  // namespace
 
 void require_fresh_run_dir(const fs::path& dir) {
@@ -392,7 +421,17 @@ RunReport run_graph(const Graph& graph, const HostRegistry& registry, const RunO
     cancelled |= s.status == StageStatus::Cancelled;
     if (s.status == StageStatus::NotRun && cancelled) s.status = StageStatus::Cancelled;
   }
+  aggregate_seed_tables(graph, report, log);
+  failed |= !report.seed_table_errors.empty();
   report.exit_code = failed ? 1 : cancelled ? 130 : 0;
+  if (!report.seed_tables.empty() || !report.seed_table_errors.empty()) {
+    nlohmann::json sets = nlohmann::json::array();
+    for (const SeedTables& t : report.seed_tables)
+      sets.push_back({{"name", t.name}, {"seeds", t.seeds}, {"aggregate", "seeds/" + t.name + ".csv"},
+                      {"per_seed", "seeds/" + t.name + ".per-seed.csv"}});
+    record["seed_tables"] = std::move(sets);
+    if (!report.seed_table_errors.empty()) record["seed_table_errors"] = report.seed_table_errors;
+  }
   report.seconds = std::chrono::duration<double>(Clock::now() - started).count();
 
   write_record(report.exit_code == 0 ? "completed" : report.exit_code == 130 ? "interrupted" : "failed");

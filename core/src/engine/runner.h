@@ -4,6 +4,7 @@
 
 #include "graph.h"
 #include "host_registry.h"
+#include "seed_tables.h"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/common.h>
@@ -56,6 +57,10 @@ struct RunReport {
   std::vector<std::vector<ValuePtr>> outputs;  // per node, per output port (empty if not produced)
   std::vector<std::vector<std::string>> hashes;
   double seconds = 0;
+  // Graph::seed_tables aggregated, each also written as seeds/<name>.csv and .per-seed.csv; a
+  // set whose tables cannot be matched is an error here and fails the run.
+  std::vector<SeedTables> seed_tables;
+  std::vector<std::string> seed_table_errors;
 };
 
 // Throws pipeline::Error when `dir` exists and is not an empty directory: a run never writes
