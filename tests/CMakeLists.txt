@@ -6,6 +6,7 @@ pipe_add_test(test_core
     core/test_stages.cpp
     core/validation_test.cpp
     core/matrix_test.cpp
+    core/seed_sweep_test.cpp
     core/plugin_loading_test.cpp
     core/registry_cache_test.cpp
     core/cached_specs_test.cpp
@@ -36,7 +37,8 @@ target_compile_definitions(test_core PRIVATE
   PIPE_TEST_CMAKE="${CMAKE_COMMAND}")
 add_dependencies(test_core pipe_cli pipe_plugin_example test_plugin_bad_abi test_plugin_no_symbol test_plugin_bad_build_id
                  test_plugin_dup_a test_plugin_dup_b test_plugin_artifacts test_plugin_null_build_id test_plugin_null_name
-                 test_plugin_empty_version test_plugin_null_register test_plugin_example_changed test_plugin_threads)
+                 test_plugin_empty_version test_plugin_null_register test_plugin_example_changed test_plugin_threads
+                 test_plugin_seed_tables)
 
 # Installs pipe into a temporary prefix, builds docs/example-plugin against it with
 # find_package(pipe), and runs it through PIPE_PLUGIN_PATH.

@@ -19,13 +19,8 @@ std::optional<Graph> load_graph(Session& session, const std::string& file, const
       Graph graph = build_graph(decl, registry, purpose);
       if (diagnostics.empty()) return graph;
     } else {
-      // A file in error throws at the first seed, so each error is reported once.
-      std::vector<Graph> copies;
-      for (uint64_t seed : seeds) {
-        decl.seed = seed;
-        copies.push_back(build_graph(decl, registry, purpose));
-      }
-      if (diagnostics.empty()) return sweep_graph(std::move(copies), seeds);
+      Graph graph = build_sweep(decl, registry, purpose, seeds);
+      if (diagnostics.empty()) return graph;
     }
   } catch (const ConfigError& e) {
     diagnostics.append(e.diagnostics());

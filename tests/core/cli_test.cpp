@@ -178,6 +178,74 @@ TEST(Cli, SetOverridesFromTheCommandLine) {
   EXPECT_EQ(pipeline::io::read_npy(dir / "o/outputs/draw/matrix.npy").rows(), 6);
 }
 
+// `--seeds`: every seed's stages in one run directory, the seed of the file's own run taken from
+// its cache bit for bit, and the tables of the last stage aggregated over the seeds.
+TEST(Cli, SeedSweepRunsEverySeedIntoOneRunDirectory) {
+  pipe_test::TempDir dir;
+  pipeline::io::write_file_atomic(dir / "trials.yaml", R"(pipeline: trials
+seed: 2
+stages:
+  draw: {use: example.random_matrix, with: {rows: 2, cols: 2}}
+  trials: {use: tables.trials, with: {trials: 40}}
+)");
+  const std::string plugins = "--plugin-path '" + (fs::path(PIPE_TEST_PLUGIN_DIR) / "seed_tables").string() + "' ";
+  auto v = run_pipe(plugins + "validate trials.yaml --seeds 1..3", dir.path());
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("trials.yaml: valid, 2 stages over 3 seeds (6 in all)\n  aggregated over seeds: trials.table"),
+            std::string::npos) << v.output;
+  ASSERT_EQ(run_pipe(plugins + "run trials.yaml --out single -q", dir.path()).exit_code, 0);
+  auto r = run_pipe(plugins + "run trials.yaml --seeds 1..3 --out sweep", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("seed2/trials  cached"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("seed3/trials  ran"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("over 3 seeds: sweep/seeds/trials.table.csv"), std::string::npos) << r.output;
+  EXPECT_EQ(pipeline::io::read_file(dir / "single/outputs/trials/table.csv"),
+            pipeline::io::read_file(dir / "sweep/outputs/seed2/trials/table.csv"));
+  EXPECT_EQ(pipeline::io::read_file(dir / "single/outputs/draw/matrix.npy"),
+            pipeline::io::read_file(dir / "sweep/outputs/seed2/draw/matrix.npy"));
+  const pipeline::Table aggregate = pipeline::io::read_csv(dir / "sweep/seeds/trials.table.csv");
+  double sum = 0, low = 1, high = 0;
+  for (const char* seed : {"seed1", "seed2", "seed3"}) {
+    const double rate = pipeline::io::read_csv(dir / "sweep/outputs" / seed / "trials/table.csv").numbers("rate")[0];
+    sum += rate, low = std::min(low, rate), high = std::max(high, rate);
+  }
+  EXPECT_EQ(aggregate.strings("method")[0], "A");
+  EXPECT_EQ(aggregate.numbers("seeds")[0], 3);
+  EXPECT_NEAR(aggregate.numbers("rate_mean")[0], sum / 3, 1e-12);
+  EXPECT_EQ(aggregate.numbers("rate_min")[0], low);
+  EXPECT_EQ(aggregate.numbers("rate_max")[0], high);
+  EXPECT_FALSE(fs::exists(dir / "sweep/seeds/draw.matrix.csv"));  // a matrix is no table
+  const std::string page = pipeline::io::read_file(dir / "sweep/report.html");
+  EXPECT_NE(page.find("trials.table <span class=\"facts\">over 3 seeds (1, 2, 3)</span>"), std::string::npos);
+  // The report shows each seed's artifacts under its stage, as for any stage.
+  EXPECT_NE(page.find("id=\"stage-seed2_trials-"), std::string::npos);
+
+  // --rerun names a stage of every seed, or of one.
+  auto all = run_pipe(plugins + "run trials.yaml --seeds 1,2 --rerun trials --out rerun-all", dir.path());
+  EXPECT_NE(all.output.find("seed1/trials  ran"), std::string::npos) << all.output;
+  EXPECT_NE(all.output.find("seed2/trials  ran"), std::string::npos) << all.output;
+  auto one = run_pipe(plugins + "run trials.yaml --seeds 1,2 --rerun seed2/trials --out rerun-one", dir.path());
+  EXPECT_NE(one.output.find("seed1/trials  cached"), std::string::npos) << one.output;
+  EXPECT_NE(one.output.find("seed2/trials  ran"), std::string::npos) << one.output;
+  auto unknown = run_pipe(plugins + "run trials.yaml --seeds 1,2 --rerun trails", dir.path());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("--rerun trails: no such stage in trials.yaml"), std::string::npos) << unknown.output;
+}
+
+TEST(Cli, WrongSeedsAreAConfigurationErrorQuotingThem) {
+  pipe_test::TempDir dir;
+  for (const auto& [text, error] : std::vector<std::pair<std::string, std::string>>{
+           {"1..x", "pipe: error: --seeds '1..x': 'x' is not a non-negative integer below 2^64 (write seeds as 1..10, 1,4,7 or 1..3,10)"},
+           {"5..2", "pipe: error: --seeds '5..2': the range '5..2' runs backwards (write 2..5)"},
+           {"1,1", "pipe: error: --seeds '1,1': seed 1 is given twice"}}) {
+    auto r = run_pipe("run " + hello() + " --seeds " + text, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << text;
+    EXPECT_NE(r.output.find(error), std::string::npos) << r.output;
+    EXPECT_EQ(run_pipe("validate " + hello() + " --seeds " + text, dir.path()).exit_code, 2) << text;
+  }
+  EXPECT_FALSE(fs::exists(dir / "runs"));  // nothing ran
+}
+
 TEST(Cli, CacheVerbs) {
   pipe_test::TempDir dir;
   ASSERT_EQ(run_pipe("run " + hello() + " -q", dir.path()).exit_code, 0);

@@ -27,6 +27,20 @@ struct Source : Stage {
   }
 };
 
+struct MakeTable : Stage {
+  MakeTable() : Stage("test.table", "Rows a and b, each a value drawn from the stage RNG times `scale`.") {}
+  Input<Table> after = optional_input<Table>("after", "Read only to be after it.");
+  Output<Table> table = output<Table>("table", "name, value.");
+  Param<double> scale = param("scale", 1.0, "Multiplies the values.");
+  void run(Context& ctx) const override {
+    std::uniform_real_distribution<double> u;
+    const double a = u(ctx.rng()), b = u(ctx.rng());
+    Table t;
+    t.add("name", std::vector<std::string>{"a", "b"}).add("value", std::vector<double>{a * ctx.param(scale), b * ctx.param(scale)});
+    ctx.set(table, std::move(t));
+  }
+};
+
 struct Add : Stage {
   Add() : Stage("test.add", "a + b.") {}
   Input<Matrix> a = input<Matrix>("a", "Left.");
@@ -208,6 +222,7 @@ std::unique_ptr<HostRegistry> make_test_registry() {
   r->stage<Allocate>();
   r->stage<Abort>();
   r->stage<Shift>();
+  r->stage<MakeTable>();
   r->value_type<Handle>("A test handle.");
   return r;
 }

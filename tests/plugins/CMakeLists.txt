@@ -30,3 +30,7 @@ set_target_properties(test_plugin_example_changed PROPERTIES LIBRARY_OUTPUT_DIRE
 # A stage reporting ctx.threads(), for `pipe exec --threads`; in a folder of its own.
 test_plugin(test_plugin_threads threads.cpp)
 set_target_properties(test_plugin_threads PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/threads)
+
+# A stage whose table changes with its seed, for `pipe run --seeds`; in a folder of its own.
+test_plugin(test_plugin_seed_tables seed_tables.cpp)
+set_target_properties(test_plugin_seed_tables PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/seed_tables)

@@ -123,6 +123,15 @@ Graph sweep_graph(std::vector<Graph> per_seed, const std::vector<uint64_t>& seed
   return out;
 }
 
+Graph build_sweep(PipelineDecl pipeline, const HostRegistry& registry, GraphPurpose purpose, const std::vector<uint64_t>& seeds) {
+  std::vector<Graph> copies;
+  for (uint64_t seed : seeds) {
+    pipeline.seed = seed;
+    copies.push_back(build_graph(pipeline, registry, purpose));
+  }
+  return sweep_graph(std::move(copies), seeds);
+}
+
 std::vector<SeedTableSet> matrix_seed_tables(const Graph& graph) {
   std::vector<SeedTableSet> out;
   const std::vector<bool> read = read_by_another(graph);

@@ -31,6 +31,11 @@ std::string seed_prefix(uint64_t seed);
 // other stage reads (the evaluation), to be aggregated over the seeds (seed_tables.h).
 Graph sweep_graph(std::vector<Graph> per_seed, const std::vector<uint64_t>& seeds);
 
+// `pipeline` built once per seed in place of its `seed:`, as one graph (sweep_graph): what
+// `pipe run --seeds` runs. Throws ConfigError as build_graph does, at the first seed, so that
+// each error of the file is reported once.
+Graph build_sweep(PipelineDecl pipeline, const HostRegistry& registry, GraphPurpose purpose, const std::vector<uint64_t>& seeds);
+
 // The sets a matrix over `seed:` makes: for every combination of the matrix's other axes, the
 // Table outputs of its elements when no other stage reads them (a tables stage per seed, paired
 // with what it evaluates by the seed axis). A matrix whose elements feed one tables stage pools

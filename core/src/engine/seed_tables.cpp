@@ -59,19 +59,9 @@ Summary summarise(const std::vector<double>& values) {
   return s;
 }
 
-}  // namespace
-
-SeedTables aggregate_over_seeds(const std::string& name, const std::vector<uint64_t>& seeds, const std::vector<const Table*>& tables) {
-  if (seeds.size() != tables.size() || tables.empty())
-    throw Error(fmt::format("tables of '{}' over seeds: {} tables for {} seeds", name, tables.size(), seeds.size()));
+// The aggregate of tables whose columns agree in name and kind.
+SeedTables aggregate_matched(const std::string& name, const std::vector<uint64_t>& seeds, const std::vector<const Table*>& tables) {
   const Table& first = *tables.front();
-  for (size_t k = 1; k < tables.size(); ++k)
-    if (tables[k]->names != first.names ||
-        !std::equal(first.columns.begin(), first.columns.end(), tables[k]->columns.begin(),
-                    [](const Table::Column& a, const Table::Column& b) { return a.index() == b.index(); }))
-      throw Error(fmt::format("the tables of '{}' cannot be aggregated over seeds: seed {}'s has the columns {}, but seed {}'s {}",
-                              name, seeds.front(), columns_text(first), seeds[k], columns_text(*tables[k])));
-
   SeedTables out;
   out.name = name;
   out.seeds = seeds;
@@ -136,6 +126,36 @@ SeedTables aggregate_over_seeds(const std::string& name, const std::vector<uint6
         },
         first.columns[c]);
   return out;
+}
+
+}  // namespace
+
+SeedTables aggregate_over_seeds(const std::string& name, const std::vector<uint64_t>& seeds, const std::vector<const Table*>& tables) {
+  if (seeds.size() != tables.size() || tables.empty())
+    throw Error(fmt::format("tables of '{}' over seeds: {} tables for {} seeds", name, tables.size(), seeds.size()));
+  for (size_t k = 1; k < tables.size(); ++k)
+    if (tables[k]->names != tables.front()->names)
+      throw Error(fmt::format("the tables of '{}' cannot be aggregated over seeds: seed {}'s has the columns {}, but seed {}'s {}",
+                              name, seeds.front(), columns_text(*tables.front()), seeds[k], columns_text(*tables[k])));
+  // A column is text when it is text in any seed's table: a text column of numerals (bottle
+  // "1", "2") comes back from the cache's CSV as numbers, so a cached seed's table and a freshly
+  // computed one differ in kind. The numbers are printed as the CSV writer prints them, so the
+  // cached "1" reads "1" again and the rows match.
+  std::vector<Table> normalised;
+  for (const Table* t : tables) normalised.push_back(*t);
+  for (size_t c = 0; c < normalised.front().names.size(); ++c) {
+    const bool text = std::any_of(normalised.begin(), normalised.end(),
+                                  [&](const Table& t) { return std::holds_alternative<std::vector<std::string>>(t.columns[c]); });
+    for (Table& t : normalised)
+      if (const auto* numbers = std::get_if<std::vector<double>>(&t.columns[c]); text && numbers) {
+        std::vector<std::string> cells;
+        for (double v : *numbers) cells.push_back(fmt::format("{}", v));
+        t.columns[c] = std::move(cells);
+      }
+  }
+  std::vector<const Table*> same;
+  for (const Table& t : normalised) same.push_back(&t);
+  return aggregate_matched(name, seeds, same);
 }
 
 }  // namespace v0

@@ -28,8 +28,10 @@ struct SeedTables {
   std::vector<std::string> numeric;  // the numeric columns aggregated, in the tables' order
 };
 
-// Throws pipeline::Error naming `name` and the seeds when two tables differ in their columns'
-// names or kinds: the rows of different tables cannot be matched.
+// Throws pipeline::Error naming `name`, the seeds and their columns when two tables differ in
+// their columns' names: the rows of different tables cannot be matched. A column that is text in
+// one table and numbers in another is taken as text (a table read back from the cache's CSV
+// has numbers where a computed one had numerals).
 SeedTables aggregate_over_seeds(const std::string& name, const std::vector<uint64_t>& seeds,
                                 const std::vector<const Table*>& tables);
 
