@@ -164,6 +164,11 @@ TEST(SeedTables, NotANumberIsLeftOutAndOneValueHasNoDeviation) {
   EXPECT_DOUBLE_EQ(a.numbers("value_mean")[0], 0.5);
   EXPECT_TRUE(std::isnan(a.numbers("value_sd")[0]));
   EXPECT_DOUBLE_EQ(a.numbers("value_min")[1], 0.25);
+  // 0.692 three times: the mean is 0.692 and the deviation 0, not what the sum's rounding leaves.
+  const Table e1 = table_of({"a"}, {0.692}), e2 = e1, e3 = e1;
+  const Table& equal = aggregate_over_seeds("t.table", {1, 2, 3}, {&e1, &e2, &e3}).aggregate;
+  EXPECT_EQ(equal.numbers("value_mean")[0], 0.692);
+  EXPECT_EQ(equal.numbers("value_sd")[0], 0.0);
   const Table n1 = table_of({"a"}, {nan}), n2 = table_of({"a"}, {nan});
   const Table& none = aggregate_over_seeds("t.table", {1, 2}, {&n1, &n2}).aggregate;
   EXPECT_TRUE(std::isnan(none.numbers("value_mean")[0]));

@@ -56,6 +56,8 @@ Summary summarise(const std::vector<double>& values) {
   }
   s.min = *std::min_element(x.begin(), x.end());
   s.max = *std::max_element(x.begin(), x.end());
+  // Equal values have no spread: not the 1e-16 that summing them and dividing leaves.
+  if (s.min == s.max) s.mean = s.min, s.sd = x.size() > 1 ? 0 : s.sd;
   return s;
 }
 
