@@ -260,3 +260,20 @@ stages:
   EXPECT_EQ(two.nodes[two.seed_tables[1].sources[0].node].id, "t_y_1");
   EXPECT_EQ(two.nodes[two.seed_tables[1].sources[1].node].id, "t_y_2");
 }
+
+// A sweep's stage seed2/x leaves artifacts/seed2/x: the report shows it under the stage, per seed.
+TEST(SeedSweep, TheReportShowsEverySeedsArtifacts) {
+  pipe_test::TempDir dir;
+  auto registry = pipe_test::make_test_registry();
+  const Graph sweep = build_sweep(decl_of("pipeline: notes\nstages:\n  notes: {use: test.link_artifact, with: {target: " +
+                                          (dir / "elsewhere.md").string() + "}}\n"),
+                                  *registry, GraphPurpose::Run, {1, 2});
+  const RunReport run = pipe_test::run_quietly(sweep, *registry, dir.path());
+  ASSERT_EQ(run.exit_code, 0);
+  ASSERT_TRUE(fs::exists(run.run_dir / "artifacts/seed2/notes/notes.md"));
+  const std::string page = io::read_file(run.run_dir / "report.html");
+  size_t shown = 0;
+  for (size_t at = page.find("own notes"); at != std::string::npos; at = page.find("own notes", at + 1)) ++shown;
+  EXPECT_EQ(shown, 2u);
+  EXPECT_NE(page.find("href=\"artifacts/seed2/notes/notes.md\""), std::string::npos);
+}
