@@ -129,7 +129,8 @@ void add_run_commands(CLI::App& app, Session& session, int& exit_code) {
     if (report.exit_code == 130) std::fprintf(stderr, "pipe: cancelled\n");
     std::printf("run directory: %s\n", report.run_dir.string().c_str());
     for (const auto& t : report.seed_tables)
-      std::printf("over %zu seeds: %s\n", t.seeds.size(), (report.run_dir / "seeds" / (t.name + ".csv")).string().c_str());
+      std::printf("over %zu seed%s: %s\n", t.seeds.size(), t.seeds.size() == 1 ? "" : "s",
+                  (report.run_dir / "seeds" / (t.name + ".csv")).string().c_str());
     for (const auto& e : report.seed_table_errors) std::fprintf(stderr, "pipe: error: %s\n", e.c_str());
     if (!report.report.empty()) std::printf("report: %s\n", report.report.string().c_str());
     exit_code = report.exit_code;

@@ -350,8 +350,9 @@ std::string seed_tables_html(const RunReport& run) {
     const size_t keys = a.names.size() - 4 * t.numeric.size();  // the text columns, the occurrence, "seeds"
     std::vector<std::string> seeds;
     for (uint64_t s : t.seeds) seeds.push_back(std::to_string(s));
-    out += fmt::format("<h3>{} <span class=\"facts\">over {} seeds ({})</span></h3>\n<div class=\"scroll\"><table>\n<thead><tr>",
-                       html_escape(t.name), t.seeds.size(), html_escape(fmt::format("{}", fmt::join(seeds, ", "))));
+    out += fmt::format("<h3>{} <span class=\"facts\">over {} seed{} ({})</span></h3>\n<div class=\"scroll\"><table>\n<thead><tr>",
+                       html_escape(t.name), t.seeds.size(), t.seeds.size() == 1 ? "" : "s",
+                       html_escape(fmt::format("{}", fmt::join(seeds, ", "))));
     for (size_t c = 0; c < keys; ++c) out += "<th>" + html_escape(a.names[c]) + "</th>";
     for (const auto& c : t.numeric) out += "<th>" + html_escape(c) + "</th>";
     out += "</tr></thead>\n<tbody>\n";

@@ -37,9 +37,9 @@ Graph sweep_graph(std::vector<Graph> per_seed, const std::vector<uint64_t>& seed
 Graph build_sweep(PipelineDecl pipeline, const HostRegistry& registry, GraphPurpose purpose, const std::vector<uint64_t>& seeds);
 
 // The sets a matrix over `seed:` makes: for every combination of the matrix's other axes, the
-// Table outputs of its elements when no other stage reads them (a tables stage per seed, paired
-// with what it evaluates by the seed axis). A matrix whose elements feed one tables stage pools
-// their trials into one table: there is nothing per seed to aggregate, and no set.
+// Table outputs of its elements when no other stage reads them. A matrix whose elements feed one
+// tables stage (a list input takes them all) pools their trials into one table: there is nothing
+// per seed to aggregate, and no set; a sweep (--seeds) gives an evaluation per seed.
 std::vector<SeedTableSet> matrix_seed_tables(const Graph& graph);
 
 }  // namespace v0
