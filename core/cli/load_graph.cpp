@@ -1,20 +1,27 @@
 #include "load_graph.h"
 
+#include "engine/seed_sweep.h"
+
 #include <cstdio>
 
 namespace pipeline {
 inline namespace v0 {
 
 std::optional<Graph> load_graph(Session& session, const std::string& file, const std::vector<std::string>& overrides,
-                                GraphPurpose purpose) {
+                                GraphPurpose purpose, const std::vector<uint64_t>& seeds) {
   Diagnostics diagnostics;
   PipelineDecl decl = load_pipeline(file, diagnostics);
   apply_overrides(decl, overrides, diagnostics);
   HostRegistry& registry = session.registry();
   // Build even after file errors, so that one pass reports every problem.
   try {
-    Graph graph = build_graph(decl, registry, purpose);
-    if (diagnostics.empty()) return graph;
+    if (seeds.empty()) {
+      Graph graph = build_graph(decl, registry, purpose);
+      if (diagnostics.empty()) return graph;
+    } else {
+      Graph graph = build_sweep(decl, registry, purpose, seeds);
+      if (diagnostics.empty()) return graph;
+    }
   } catch (const ConfigError& e) {
     diagnostics.append(e.diagnostics());
   }
