@@ -1,5 +1,6 @@
 #include "fuzz_input.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <string_view>
@@ -31,8 +32,14 @@ fs::path write_input(const uint8_t* data, size_t size, const std::string& name) 
   return path;
 }
 
+// A relative name of plain characters whose every component the file system can hold (a longer
+// one made the harness itself throw, not the reader under test).
 static bool safe_name(std::string_view name) {
   if (name.empty() || name.front() == '/' || name.find("..") != std::string_view::npos) return false;
+  for (size_t begin = 0, end = 0; begin <= name.size(); begin = end + 1) {
+    end = std::min(name.find('/', begin), name.size());
+    if (end - begin > 255) return false;  // NAME_MAX of Linux file systems
+  }
   for (char c : name) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
                     c == '-' || c == '/';
@@ -62,7 +69,7 @@ fs::path write_bundle(const uint8_t* data, size_t size, const std::string& defau
       std::error_code ec;
       fs::create_directories(path.parent_path(), ec);
       // A name that collides with a directory of another section is skipped, like an unsafe one.
-      if (!ec && !fs::is_directory(path)) write_bytes(path, input.substr(body, body_end > body ? body_end - body : 0));
+      if (!ec && !fs::is_directory(path, ec) && !ec) write_bytes(path, input.substr(body, body_end > body ? body_end - body : 0));
     }
     start = next == std::string_view::npos ? next : next + 1;
   }
