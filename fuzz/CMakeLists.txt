@@ -32,7 +32,7 @@ set(_engine ${PROJECT_SOURCE_DIR}/core/src/engine)
 add_library(pipe_fuzz_engine STATIC
   ${_engine}/pipeline_file.cpp ${_engine}/identifier.cpp ${_engine}/params.cpp ${_engine}/diagnostics.cpp ${_engine}/graph.cpp
   ${_engine}/matrix.cpp   ${_engine}/host_registry.cpp ${_engine}/core_types.cpp ${_engine}/implementation_codec.cpp ${_engine}/value_files.cpp
-  ${_engine}/stage_limits.cpp ${_engine}/data_root.cpp)
+  ${_engine}/stage_limits.cpp ${_engine}/data_root.cpp ${_engine}/seed_sweep.cpp)
 target_include_directories(pipe_fuzz_engine PUBLIC ${_engine})
 target_link_libraries(pipe_fuzz_engine PUBLIC pipe::sdk pipe::vocab yaml-cpp PkgConfig::XXHASH)
 target_compile_definitions(pipe_fuzz_engine PUBLIC PIPE_VERSION="${PROJECT_VERSION}")
