@@ -196,6 +196,33 @@ TEST(Values, CsvRoundTripWithTextAndNumbers) {
   }
 }
 
+// A text column of numerals (a bottle named "1") came back from the cache as numbers, so a
+// cached table's columns differed in kind from the one the stage made (found by the seed
+// sweep's aggregation). Text that reads as a number is now quoted, and the codec reads a quoted
+// column as text; a file of another tool that quotes its numbers still reads them as numbers.
+TEST(Values, TableCodecKeepsTextOfNumeralsTextAndEmptyCellsRows) {
+  HostRegistry registry;
+  pipe_test::TempDir dir;
+  Table t;
+  t.add("bottle", std::vector<std::string>{"1", "2", "1e3"}).add("rate", std::vector<double>{0.5, 1, 0.25});
+  write_value(t, *registry.value_type("Table"), dir / "t.csv");
+  EXPECT_EQ(io::read_file(dir / "t.csv"), "bottle,rate\n\"1\",0.5\n\"2\",1\n\"1e3\",0.25\n");
+  auto back = std::dynamic_pointer_cast<const Table>(read_value(dir / "t.csv", "Table", registry));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->strings("bottle"), t.strings("bottle"));
+  EXPECT_EQ(back->numbers("rate"), t.numbers("rate"));
+
+  Table single;
+  single.add("note", std::vector<std::string>{"", "a", ""});
+  write_value(single, *registry.value_type("Table"), dir / "s.csv");
+  auto single_back = std::dynamic_pointer_cast<const Table>(read_value(dir / "s.csv", "Table", registry));
+  ASSERT_TRUE(single_back);
+  EXPECT_EQ(single_back->strings("note"), single.strings("note"));
+
+  io::write_file_atomic(dir / "other.csv", "\"x\",\"y\"\n\"1\",\"2.5\"\n");
+  EXPECT_EQ(io::read_csv(dir / "other.csv").numbers("y"), std::vector<double>{2.5});
+}
+
 TEST(Values, DistributionIsAPlainJsonObject) {
   HostRegistry registry;
   pipe_test::TempDir dir;

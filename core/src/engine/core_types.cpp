@@ -33,8 +33,12 @@ void register_core_types(Registry& r) {
                                return std::make_shared<const Vector>(Eigen::VectorXd(m.col(0)));
                              }});
   r.value_type<Table>("Named numeric or text columns, stored as CSV with a header row.",
-                      Codec{1, 1, "csv", [](const Value& v, const std::filesystem::path& p) { io::write_csv(p, as<Table>(v)); },
-                            [](const std::filesystem::path& p, int) -> ValuePtr { return std::make_shared<const Table>(io::read_csv(p)); }});
+                      // Version 2 quotes text cells that read as numbers, and reads a quoted column as text
+                      // (version 1 wrote a text column of numerals as bare numbers: it read back numeric).
+                      Codec{2, 1, "csv", [](const Value& v, const std::filesystem::path& p) { io::write_csv(p, as<Table>(v)); },
+                            [](const std::filesystem::path& p, int) -> ValuePtr {
+                              return std::make_shared<const Table>(io::read_csv_keeping_quoted_text(p));
+                            }});
   r.value_type<Text>("Plain text.",
                      Codec{1, 1, "txt", [](const Value& v, const std::filesystem::path& p) { io::write_file_atomic(p, as<Text>(v).text); },
                            [](const std::filesystem::path& p, int) -> ValuePtr { return std::make_shared<const Text>(io::read_file(p)); }});
