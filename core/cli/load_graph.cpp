@@ -15,13 +15,8 @@ std::optional<Graph> load_graph(Session& session, const std::string& file, const
   HostRegistry& registry = session.registry();
   // Build even after file errors, so that one pass reports every problem.
   try {
-    if (seeds.empty()) {
-      Graph graph = build_graph(decl, registry, purpose);
-      if (diagnostics.empty()) return graph;
-    } else {
-      Graph graph = build_sweep(decl, registry, purpose, seeds);
-      if (diagnostics.empty()) return graph;
-    }
+    Graph graph = seeds.empty() ? build_graph(decl, registry, purpose) : build_sweep(decl, registry, purpose, seeds);
+    if (diagnostics.empty()) return graph;
   } catch (const ConfigError& e) {
     diagnostics.append(e.diagnostics());
   }

@@ -118,11 +118,13 @@ static std::string now_text() {
   return buffer;
 }
 
+void Cache::make_root() {
+  fs::create_directories(scratch());
+  tag();
+}
+
 void Cache::prepare() {
-  std::call_once(prepared_, [this] {
-    fs::create_directories(scratch());
-    tag();
-  });
+  std::call_once(prepared_, [this] { make_root(); });
 }
 
 CachedOutputs Cache::store(const std::string& key, const nlohmann::json& components, const StageSpec& spec,
@@ -131,8 +133,7 @@ CachedOutputs Cache::store(const std::string& key, const nlohmann::json& compone
   prepare();
   const fs::path tmp = scratch() / fmt::format("{}.{}.{}", key, static_cast<long>(::getpid()), counter.fetch_add(1));
   if (std::error_code ec; !fs::create_directory(tmp, ec)) {  // the cache was removed during the run
-    fs::create_directories(scratch());
-    tag();
+    make_root();
     fs::create_directories(tmp);
   }
   try {

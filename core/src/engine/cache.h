@@ -86,6 +86,7 @@ class Cache {
   // Throws pipeline::Error unless root_ is absent or holds the tag this cache writes.
   void require_pipe_cache(const char* verb) const;
   void tag();
+  void make_root();  // the scratch directory (and so the root) and the tag
   // Makes the root, its tag and the scratch directory, once per Cache: checking them for every
   // store was a sixth of storing a small entry.
   void prepare();

@@ -139,10 +139,10 @@ SeedTables aggregate_over_seeds(const std::string& name, const std::vector<uint6
     if (tables[k]->names != tables.front()->names)
       throw Error(fmt::format("the tables of '{}' cannot be aggregated over seeds: seed {}'s has the columns {}, but seed {}'s {}",
                               name, seeds.front(), columns_text(*tables.front()), seeds[k], columns_text(*tables[k])));
-  // A column is text when it is text in any seed's table: a text column of numerals (bottle
-  // "1", "2") comes back from the cache's CSV as numbers, so a cached seed's table and a freshly
-  // computed one differ in kind. The numbers are printed as the CSV writer prints them, so the
-  // cached "1" reads "1" again and the rows match.
+  // A column is text when it is text in any seed's table: a Table file of format version 1 (which
+  // the codec still reads) wrote a text column of numerals (bottle "1", "2") bare, so it reads
+  // back as numbers and differs in kind from a fresh table. The numbers are printed as the CSV
+  // writer prints them, so such a "1" reads "1" again and the rows match.
   std::vector<Table> normalised;
   for (const Table* t : tables) normalised.push_back(*t);
   for (size_t c = 0; c < normalised.front().names.size(); ++c) {
