@@ -1,4 +1,9 @@
 cmake_minimum_required(VERSION 3.22)
+# The default build (RelWithDebInfo) keeps line tables only (-g1): backtraces, profilers and
+# sanitizer reports still name every function, file and line, and a translation unit compiles in
+# about two thirds of the time -g takes, into an eighth of the object size. For gdb's local variables,
+# configure with -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG" (or build type Debug).
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "Compiler flags of the RelWithDebInfo build")
 project(pipe VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)

@@ -4,6 +4,8 @@
 
 #include <Eigen/SVD>
 
+#include <cmath>
+
 namespace pipeline::mocap {
 
 std::optional<Eigen::Isometry3d> fit_rigid_motion(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& current,
@@ -12,8 +14,10 @@ std::optional<Eigen::Isometry3d> fit_rigid_motion(const Eigen::Matrix3Xd& refere
   if (reference.cols() < 3) return std::nullopt;
   const Eigen::Vector3d a = reference.rowwise().mean(), b = current.rowwise().mean();
   const Eigen::Matrix3Xd p = reference.colwise() - a, q = current.colwise() - b;
-  const Eigen::JacobiSVD<Eigen::Matrix3Xd> spread(p);
-  if (spread.singularValues()(1) < min_spread) return std::nullopt;
+  // p's singular values are the square roots of those of p p^T: a 3 x 3 SVD, where Eigen's
+  // dynamic-size SVD of p took this file 15 s to compile.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> spread(p * p.transpose());
+  if (std::sqrt(spread.singularValues()(1)) < min_spread) return std::nullopt;
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(q * p.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
   d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
