@@ -23,6 +23,7 @@ add_library(pipe_fem_lib STATIC
   src/contact_points.cpp
   src/contact_simulation.cpp
   src/series_spring.cpp
+  src/lid_mount.cpp
   src/primitives.cpp
   src/load_case.cpp)
 target_include_directories(pipe_fem_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
@@ -40,6 +41,7 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_fem_mechanics SOURCES tests/test_mechanics.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_contact SOURCES tests/test_contact.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_primitives SOURCES tests/test_primitives.cpp LIBRARIES pipe_fem_lib)
+  pipe_add_test(test_fem_lid_mount SOURCES tests/test_lid_mount.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_stages
     SOURCES tests/test_stages.cpp stages/meshing_stages.cpp stages/solve_stage.cpp
     LIBRARIES pipe_fem_lib pipe::testing)

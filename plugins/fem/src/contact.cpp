@@ -1,5 +1,7 @@
 #include "contact.h"
 
+#include "smoothed_friction.h"
+
 #include <pipe/error.h>
 
 #include <fmt/format.h>
@@ -120,9 +122,8 @@ void BarrierContact::normal_forces(const Eigen::VectorXd& x, std::vector<double>
 
 namespace {
 
-// IPC's smoothed friction: f0 (the potential's profile), f1 = f0' and f1(y) / y.
-double f0(double y, double eps) { return y >= eps ? y : -y * y * y / (3 * eps * eps) + y * y / eps + eps / 3; }
-double f1_over_y(double y, double eps) { return y >= eps ? 1 / y : -1 / (eps * eps) * y + 2 / eps; }
+double f0(double y, double eps) { return smoothed_friction_f0(y, eps); }
+double f1_over_y(double y, double eps) { return smoothed_friction_f1_over_y(y, eps); }
 
 }  // namespace
 

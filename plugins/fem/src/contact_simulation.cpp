@@ -25,7 +25,7 @@ RigidPose interpolate(const RigidPose& a, const RigidPose& b, double s) {
 
 ContactSimulation::ContactSimulation(const TetMesh& mesh, StaticSolver& solver,
                                      std::vector<const LevelSet*> obstacles, std::vector<RigidPose> poses,
-                                     const ContactOptions& options)
+                                     const ContactOptions& options, const std::vector<const Potential*>& supports)
     : solver_(solver), level_sets_(std::move(obstacles)), poses_(std::move(poses)), options_(options) {
   if (level_sets_.size() != poses_.size())
     throw Error(fmt::format("{} obstacles but {} poses", level_sets_.size(), poses_.size()));
@@ -42,7 +42,9 @@ ContactSimulation::ContactSimulation(const TetMesh& mesh, StaticSolver& solver,
   barrier_ = std::make_unique<BarrierContact>(std::move(points), options.dhat);
   friction_ = std::make_unique<LaggedFriction>(options.friction, options.slip_threshold);
   barrier_->set_obstacles(obstacles_at(poses_));
-  solver_.set_potentials({barrier_.get(), friction_.get()});
+  std::vector<const Potential*> potentials = {barrier_.get(), friction_.get()};
+  potentials.insert(potentials.end(), supports.begin(), supports.end());
+  solver_.set_potentials(std::move(potentials));
 }
 
 std::vector<Obstacle> ContactSimulation::obstacles_at(const std::vector<RigidPose>& poses) const {

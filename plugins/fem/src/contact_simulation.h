@@ -51,9 +51,12 @@ double coulomb_excess(const Eigen::VectorXd& friction_force, const Eigen::Vector
 class ContactSimulation {
  public:
   // Contact acts on points of the boundary of `mesh` (contact_points.h); `solver` holds the elastic body, loads and
-  // prescribed dofs. Obstacles keep their level sets (not owned) and start at `poses`.
+  // prescribed dofs. Obstacles keep their level sets (not owned) and start at `poses`. `supports` (not owned) are
+  // further potentials of the body's boundary, e.g. the spring a lid rides on (lid_mount.h); they are not contact
+  // forces.
   ContactSimulation(const TetMesh& mesh, StaticSolver& solver, std::vector<const LevelSet*> obstacles,
-                    std::vector<RigidPose> poses, const ContactOptions& options);
+                    std::vector<RigidPose> poses, const ContactOptions& options,
+                    const std::vector<const Potential*>& supports = {});
 
   // Moves the obstacles to `target` poses, marching x to equilibrium.
   StepStats step(Eigen::VectorXd& x, const std::vector<RigidPose>& target);

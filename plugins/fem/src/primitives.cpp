@@ -125,19 +125,37 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   const double height = hi.z() - lo.z();
   const double grip = setup.grip_height > 0 ? setup.grip_height : 0.6 * height;
   if (grip > height) throw Error(fmt::format("grip_height {} m exceeds the object's height {} m", grip, height));
+  const Eigen::VectorXd weight = gravity_load(body, setup.density, setup.gravity);
   std::vector<Eigen::Index> base;
   for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v)
     if (mesh.vertices(v, 2) <= lo.z() + setup.base_band) base.push_back(v);
   if (base.size() < 3)
     throw Error(fmt::format("base_band {} m fixes only {} vertices of '{}'", setup.base_band, base.size(), mesh.name));
+  // On the lid's mechanism the base faces ride its spring; the spring's preload carries the lid's
+  // weight (it rests against the thread's lugs), and the bottle is as rigid as the pads' barrier
+  // makes the gripper (kappa_q = E A_q / dhat).
+  std::optional<LidMount> mount;
+  std::vector<const Potential*> supports;
+  if (setup.lid_mechanism) {
+    LidMountOptions o;
+    for (Eigen::Index v = 0; v < body.vertex_count(); ++v) o.preload -= weight(3 * v + 2);
+    o.preload = std::max(0.0, o.preload);
+    o.stop_stiffness = setup.young_modulus / setup.contact.dhat;
+    o.slip_threshold = setup.contact.slip_threshold;
+    mount.emplace(mesh, faces_on_plane(mesh, Eigen::Vector3d::UnitZ(), lo.z(), setup.base_band),
+                  Eigen::Vector2d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2), *setup.lid_mechanism, o);
+    supports.push_back(&*mount);
+  }
   // One solver per simulation running at a time: a solver holds its factorisation.
   auto make_solver = [&] {
     auto solver = std::make_unique<StaticSolver>(body);
-    solver->set_external_force(gravity_load(body, setup.density, setup.gravity));
-    for (Eigen::Index v : base)
-      for (int a = 0; a < 3; ++a) solver->prescribe(3 * v + a, mesh.vertices(v, a));
+    solver->set_external_force(weight);
+    if (!mount)
+      for (Eigen::Index v : base)
+        for (int a = 0; a < 3; ++a) solver->prescribe(3 * v + a, mesh.vertices(v, a));
     return solver;
   };
+  auto support_at = [&](const Eigen::VectorXd& x) { return mount ? mount->reaction(x) : LidMount::Reaction{}; };
 
   const ParallelGripper& gripper = setup.gripper;
   const double dhat = setup.contact.dhat;
@@ -183,7 +201,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
   };
   {
     const auto solver = make_solver();
-    ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
+    ContactSimulation sim(mesh, *solver, fields, poses, setup.contact, supports);
     sim.settle(grasped);
     for (int k = 1; k <= setup.steps; ++k) {
       GripperState next = state;
@@ -204,7 +222,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     const GripperState closed = state;
     auto imbalance = [&](double lift) {
       grasped = squeezed;
-      ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
+      ContactSimulation sim(mesh, *solver, fields, poses, setup.contact, supports);
       GripperState next = closed;
       next.origin.z() += lift;
       sim.step(grasped, gripper_poses(next, gripper));
@@ -219,6 +237,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     state.origin.z() += grasp_lift;
     poses = gripper_poses(state, gripper);
   }
+  const LidMount::Reaction grasp_support = support_at(grasped);
 
   PrimitiveForces out;
   out.mesh_name = mesh.name;
@@ -244,7 +263,7 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     Eigen::VectorXd x, f;
     auto march = [&](double travel) {
       x = grasped;
-      ContactSimulation sim(mesh, *solver, fields, poses, setup.contact);
+      ContactSimulation sim(mesh, *solver, fields, poses, setup.contact, supports);
       const Eigen::Vector3d translation = command > 0 ? Eigen::Vector3d(motion.translation * (travel / command))
                                                       : Eigen::Vector3d::Zero();
       for (int k = 1; k <= setup.steps && press.norm() > 0; ++k) {
@@ -299,6 +318,8 @@ PrimitiveForces simulate_primitives(const TetMesh& mesh, const Eigen::MatrixX3i&
     total.force_change = p.total_force - grasp_force;
     total.grasp_force = grasp_force;
     total.grasp_lift = grasp_lift;
+    total.support = support_at(x);
+    total.grasp_support = grasp_support;
     p.force = surface_forces(mesh, surface_faces, f);
     p.magnitude = p.force.rowwise().norm();
     p.iterations = total.contact.newton_iterations;

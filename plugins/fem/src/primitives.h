@@ -6,11 +6,13 @@
 
 #include "contact_simulation.h"
 #include "elastic_body.h"
+#include "lid_mount.h"
 
 #include <pipe/vocab/primitive_forces.h>
 #include <pipe/vocab/tet_mesh.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +35,10 @@ struct PrimitiveSetup {
   ParallelGripper gripper;
   double young_modulus = 2e7, poisson_ratio = 0.4, density = 1000;  // Pa, -, kg/m^3
   Eigen::Vector3d gravity{0, 0, -9.81};
-  double base_band = 1e-3;       // m: vertices this close to the object's lowest z are fixed
+  double base_band = 1e-3;       // m: vertices this close to the object's lowest z are its base
+  // The base on the lid's lock mechanism (lid_mount.h: an axial spring that bottoms out, the
+  // thread's lugs above, the neck and the thread's friction torque) instead of fixed; empty: fixed.
+  std::optional<LidMechanism> lid_mechanism;
   double grip_height = 0.0;      // m of the object's side the pads cover from its top; 0: 60% of its height
   double squeeze = 3e-4;         // m each pad moves in past first contact to grasp
   // m, a1..a6: the arm's commanded travel (the original push and its release move the wrist 10 mm,
@@ -73,6 +78,8 @@ struct PrimitiveStats {
   // rise from where it squeezed (m).
   Eigen::Vector3d grasp_force = Eigen::Vector3d::Zero();
   double grasp_lift = 0;
+  // With a lid mechanism: its reaction at the end of the primitive, and at the grasp.
+  LidMount::Reaction support, grasp_support;
 };
 
 struct PrimitiveMotion {
@@ -86,7 +93,7 @@ struct PrimitiveMotion {
 // tool axis), open, close. The commanded motions; a compliant arm shortens a1..a6.
 std::vector<PrimitiveMotion> primitive_dictionary(const PrimitiveSetup& setup);
 
-// Grasps the object (its base fixed) from above and simulates each primitive from that grasp.
+// Grasps the object (its base fixed, or on the lid's mechanism) from above and simulates each primitive from that grasp.
 // `surface_faces` are the triangles of the surface the mesh was made from (needed only when the
 // mesher added surface vertices, see surface_forces; may be empty otherwise). `report`
 // (optional) is called after each primitive with how many are done and the count, one call at a

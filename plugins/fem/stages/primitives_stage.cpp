@@ -47,6 +47,15 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
   setup.grip_height = ctx.param(grip_height);
   setup.squeeze = ctx.param(squeeze);
   setup.base_band = ctx.param(base_band);
+  if (ctx.param(base) == "lid_mechanism") {
+    if (!ctx.has(world))
+      throw Error("base lid_mechanism needs input 'world' (baxter.world), which has the bottle's lid mechanism");
+    const BottleSpec& b = ctx.get(world)->bottle(ctx.param(bottle));
+    if (b.lock != LockType::PushAndTwist)
+      throw Error(fmt::format("base lid_mechanism: bottle '{}' has no push-to-open lid (its lock is {})", b.id(),
+                              lock_type_name(b.lock)));
+    setup.lid_mechanism = LidMechanism{b.lid_stiffness, b.lid_travel, b.thread_torque};
+  }
   setup.translation_step = ctx.param(translation_step);
   setup.rotation_step = ctx.param(rotation_step);
   setup.turns_from_press = ctx.param(turns_from_press);
@@ -95,6 +104,12 @@ void SimulatePrimitivesStage::run(Context& ctx) const {
                                      setup.arm_stiffness)
                        : std::string("displacement-controlled"),
                    p.iterations, s.lagged_solves, s.substeps, s.coulomb_excess, setup.contact.coulomb_tolerance);
+    if (setup.lid_mechanism)
+      ctx.log().info("{}: the lid's mount holds it with ({:.3g}, {:.3g}, {:.3g}) N and {:.3g} N m about its axis, its base "
+                     "{:.3g} mm down (grasp: {:.3g} N, {:.3g} mm)",
+                     p.primitive, stats[i].support.force.x(), stats[i].support.force.y(), stats[i].support.force.z(),
+                     stats[i].support.torque, 1e3 * stats[i].support.drop, stats[i].grasp_support.force.z(),
+                     1e3 * stats[i].grasp_support.drop);
     if (s.unconverged_friction > 0)
       ctx.log().warn("{}: friction did not meet the Coulomb tolerance in {} of {} substeps within {} solves each", p.primitive,
                      s.unconverged_friction, s.substeps, setup.contact.max_lagged_updates);

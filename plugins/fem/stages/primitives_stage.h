@@ -2,6 +2,7 @@
 #pragma once
 
 #include <pipe/sdk.h>
+#include <pipe/vocab/bottle_world.h>
 #include <pipe/vocab/mesh.h>
 #include <pipe/vocab/primitive_forces.h>
 #include <pipe/vocab/tet_mesh.h>
@@ -22,6 +23,9 @@ struct SimulatePrimitivesStage : Stage {
   Input<TetMesh> mesh = input<TetMesh>("mesh", "The object (fem.tetrahedralize of its surface), object frame, z up.");
   Input<TriangleMesh> surface = optional_input<TriangleMesh>(
       "surface", "The surface the mesh was made from; needed only if the mesher added surface vertices.");
+  Input<BottleWorld> world = optional_input<BottleWorld>(
+      "world", "The bottles (baxter.world): with base lid_mechanism, `bottle`'s lid_stiffness, lid_travel and "
+               "thread_torque are the lid's mechanism.");
   Output<PrimitiveForces> forces = output<PrimitiveForces>("forces", "Per primitive, per surface vertex forces.");
   Param<double> young_modulus = param("young_modulus", 2e7, "Young's modulus of the object (set empirically, as in the paper).").min(0).unit("Pa");
   Param<double> poisson_ratio = param("poisson_ratio", 0.4, "Poisson's ratio.").range(-0.999, 0.499);
@@ -39,7 +43,14 @@ struct SimulatePrimitivesStage : Stage {
   Param<bool> palm = param("palm", true, "The gripper's palm rests on the object's top (pressing down pushes on it).");
   Param<double> grip_height = param("grip_height", 0.0, "How far down from the top the pads reach; 0: 60% of the height.").min(0).unit("m");
   Param<double> squeeze = param("squeeze", 3e-4, "How far each pad closes past first contact to grasp.").range(0, 0.01).unit("m");
-  Param<double> base_band = param("base_band", 1e-3, "Vertices this close to the lowest z are fixed (the lid on its bottle).").range(0, 0.1).unit("m");
+  Param<double> base_band = param("base_band", 1e-3, "Vertices this close to the lowest z are the base (the lid on its bottle).").range(0, 0.1).unit("m");
+  Param<std::string> base = param("base", "clamped",
+                                  "clamped: the base is fixed; lid_mechanism: it rides the lock's axial spring, which "
+                                  "bottoms out after lid_travel, under the thread's lugs, held radially by the neck, "
+                                  "and the thread resists turns with thread_torque (input `world`, bottle `bottle`).")
+                                .choices({"clamped", "lid_mechanism"});
+  Param<std::string> bottle = param("bottle", "mirroring/1",
+                                    "The bottle of `world` whose lid this is (base lid_mechanism).");
   Param<double> translation_step =
       param("translation_step", 1e-2, "Commanded travel of a1..a6 (the original push's 10 mm, notes/baxter-actions.md 4).")
           .range(0, 0.05)

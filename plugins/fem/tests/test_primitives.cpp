@@ -8,6 +8,7 @@
 #include "tetgen_mesher.h"
 
 #include <pipe/error.h>
+#include <pipe/vocab/bottle_world.h>
 
 #include <algorithm>
 #include <cmath>
@@ -126,6 +127,44 @@ TEST(FemPrimitives, TurnsFromThePressHoldItWhileTheyTurn) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("turns_from_press"), std::string::npos) << e.what();
   }
+}
+
+TEST(FemPrimitives, OnTheLidMechanismAPressGivesTheSpringsForceAndATurnTheThreadsTorque) {
+  // The lid on its lock (lid_mount.h) instead of clamped: a rigid 1 mm press moves it against its
+  // 2000 N/m spring, so the pads and palm push with about 2 N, not with this lid's axial
+  // stiffness (E A / h, some 7e5 N/m); a turn from that press turns it against the thread's
+  // torque. The force on the lid is what its mount reacts with (the spring's preload carries the
+  // lid's weight). The thread's 0.3 N m is the vocabulary's BottleSpec default, which this small
+  // lid's grip can carry (the mirroring bottles' 1.5 N m would slip its pads).
+  Surface lid = cylinder_surface(0.015, 0.02, 16, 4, 3);
+  TetgenOptions options;
+  options.max_volume = 2e-7;
+  TetMesh mesh = tetrahedralize(lid.vertices, lid.faces, lid.markers, "lid", options).mesh;
+  PrimitiveSetup setup;
+  setup.steps = 1;
+  setup.arm_stiffness = 0;
+  setup.translation_step = 0.001;
+  setup.turns_from_press = true;
+  const BottleSpec spec;
+  const LidMechanism lock{spec.lid_stiffness, spec.lid_travel, spec.thread_torque};
+  setup.lid_mechanism = lock;
+  std::vector<PrimitiveStats> stats;
+  const PrimitiveForces mounted = simulate_primitives(mesh, lid.faces, setup, {}, &stats);
+  ASSERT_EQ(mounted.primitives.size(), 10u);
+  for (size_t m : {5u, 6u, 7u}) {
+    const PrimitiveForce& p = mounted.primitives[m];
+    const LidMount::Reaction& r = stats[m].support;
+    // The spring's change from rest (its preload is the weight) is the press on the lid.
+    EXPECT_NEAR(-p.total_force.z(), lock.stiffness * r.drop, 0.01 * lock.stiffness * r.drop) << p.primitive;
+    // From the grasp the lid follows the gripper nearly whole (the pads' friction carries it down).
+    const double pressed = r.drop - stats[m].grasp_support.drop;
+    EXPECT_GT(pressed, 0.8 * setup.translation_step) << p.primitive;
+    EXPECT_LT(pressed, setup.translation_step) << p.primitive;
+  }
+  EXPECT_NEAR(mounted.primitives[6].total_torque.z(), -lock.thread_torque, 0.03 * lock.thread_torque);
+  EXPECT_NEAR(mounted.primitives[7].total_torque.z(), lock.thread_torque, 0.03 * lock.thread_torque);
+  EXPECT_NEAR(stats[6].support.torque, lock.thread_torque, 0.03 * lock.thread_torque);
+  EXPECT_NEAR(stats[7].support.torque, -lock.thread_torque, 0.03 * lock.thread_torque);
 }
 
 TEST(FemPrimitives, SeriesSpringBalancesAContactThatFirstHasToClose) {
