@@ -91,7 +91,10 @@ stages:
   # pipeline has always used (no source). With the fem plugin's default, the Baxter arm's 450 N/m
   # in series, a translation adds a few newtons to a grasp of about 150 N a pad, every force field
   # looks like the grasp, and eq. 8 picks closing the gripper (a10) for every unit: M opens
-  # 0 / 0 / 96.2 % (issue 16; plugins/fem/README.md). The turns start from the press and hold it,
+  # 0 / 0 / 96.2 % (issue 16; plugins/fem/README.md). The lid on its lock's spring instead of
+  # clamped (base: lid_mechanism, mirroring-lid-mechanism.yaml) gives the recorded few newtons
+  # with this rigid arm too, but the lid then follows the pads' grip, the palm never presses, and
+  # eq. 8 picks a10 for every unit (plugins/fem/README.md). The turns start from the press and hold it,
   # as the original robot's twist follows its push with no neutral between and its wrist's Fz stays
   # at the push's level through the twist (robot/*.csv; plugins/fem/README.md).
   primitive_forces:

@@ -43,7 +43,7 @@ if(PIPE_BUILD_TESTS)
   pipe_add_test(test_fem_primitives SOURCES tests/test_primitives.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_lid_mount SOURCES tests/test_lid_mount.cpp LIBRARIES pipe_fem_lib)
   pipe_add_test(test_fem_stages
-    SOURCES tests/test_stages.cpp stages/meshing_stages.cpp stages/solve_stage.cpp
-    LIBRARIES pipe_fem_lib pipe::testing)
+    SOURCES tests/test_stages.cpp stages/meshing_stages.cpp stages/solve_stage.cpp stages/primitives_stage.cpp
+    LIBRARIES pipe_fem_lib pipe::testing yaml-cpp)
   target_include_directories(test_fem_stages PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/stages)
 endif()

@@ -199,6 +199,7 @@ TEST(Pipelines, MirroringNeedsNothingOutsideTheProject) {
   fs::copy(pipe_test::source_dir() / "data", project / "data", fs::copy_options::recursive);
   ASSERT_FALSE(fs::exists(dir / "shared"));
   for (const char* file : {"mirroring.yaml", "mirroring-baseline.yaml", "mirroring-value-iteration.yaml",
+                           "mirroring-lid-mechanism.yaml",
                            "examples/hoi.yaml", "examples/primitives.yaml", "examples/mirroring-repair.yaml",
                            "examples/demonstrations.yaml", "examples/fem-clamped-block.yaml"}) {
     const auto r = pipe_test::run_pipe("validate " + (project / "pipelines" / file).string());

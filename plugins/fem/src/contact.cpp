@@ -154,18 +154,10 @@ Eigen::VectorXd LaggedFriction::point_forces(const Eigen::VectorXd& x, size_t co
 }
 
 void LaggedFriction::add_hessian(const Eigen::VectorXd& x, SparseSystem& system) const {
-  // IPC's positive semi-definite form: sticking, mu lambda T [(2/eps - y/eps^2) I - u u^T / (eps^2 y)] T^T;
-  // sliding, mu lambda / y T (I - u u^T / y^2) T^T.
+  // IPC's positive semi-definite form, mu lambda T H(u) T^T.
   for (const Contact& c : contacts_) {
     const Eigen::Vector2d u = c.basis.transpose() * (c.point.position(x) - c.anchor);
-    const double y = u.norm();
-    Eigen::Matrix2d H;
-    if (y >= eps_) {
-      H = (Eigen::Matrix2d::Identity() - u * u.transpose() / (y * y)) / y;
-    } else {
-      H = (2 / eps_ - y / (eps_ * eps_)) * Eigen::Matrix2d::Identity();
-      if (y > 0) H -= u * u.transpose() / (eps_ * eps_ * y);
-    }
+    const Eigen::Matrix2d H = smoothed_friction_hessian(u, eps_);
     c.point.scatter_hessian(mu_ * c.normal_force * c.basis * H * c.basis.transpose(), system);
   }
 }

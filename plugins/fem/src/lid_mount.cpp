@@ -88,14 +88,7 @@ Eigen::Vector3d LidMount::force_on(const Support& s, const Eigen::VectorXd& x, E
   const double y = slip.norm();
   g.head<2>() += s.capacity * smoothed_friction_f1_over_y(y, eps) * slip;
   if (hessian) {
-    Eigen::Matrix2d F;
-    if (y >= eps) {
-      F = (Eigen::Matrix2d::Identity() - slip * slip.transpose() / (y * y)) / y;
-    } else {
-      F = (2 / eps - y / (eps * eps)) * Eigen::Matrix2d::Identity();
-      if (y > 0) F -= slip * slip.transpose() / (eps * eps * y);
-    }
-    H += s.capacity * F;
+    H += s.capacity * smoothed_friction_hessian(slip, eps);
     hessian->setZero();
     hessian->topLeftCorner<2, 2>() = H;
     (*hessian)(2, 2) = s.area * (k + (above ? stop : 0.0) + (below ? stop : 0.0));

@@ -17,7 +17,7 @@ struct SimulatePrimitivesStage : Stage {
               "Simulates the robot's ten primitives (mirroring paper, section 3.3: move +-x, +-y, +-z, rotate "
               "clockwise and counter-clockwise about the tool axis, open, close) for a parallel gripper grasping "
               "the object from above, and outputs the force each exerts at every surface vertex (F_m^sim). The "
-              "object is a Neo-Hookean solid (base fixed, gravity), the finger pads OpenVDB level sets with IPC "
+              "object is a Neo-Hookean solid (base fixed or on the lid's lock mechanism, gravity), the finger pads OpenVDB level sets with IPC "
               "barrier contact and lagged smoothed Coulomb friction, each primitive marched quasi-statically "
               "from the same grasp. Writes a per-vertex force plot of each primitive (SVG) to the artifacts.") {}
   Input<TetMesh> mesh = input<TetMesh>("mesh", "The object (fem.tetrahedralize of its surface), object frame, z up.");

@@ -1,6 +1,7 @@
 // The stages through the engine's test harness: the clamped block from parameters, and the
-// errors a bad load case must give.
+// errors a bad load case or a lid mechanism without its bottle must give.
 #include "meshing_stages.h"
+#include "primitives_stage.h"
 #include "solve_stage.h"
 
 #include <pipe/testing.h>
@@ -74,6 +75,27 @@ TEST(FemStages, BadLoadCasesAreErrors) {
   EXPECT_NE(error(nlohmann::json::object()).find("'boundary' is empty"), std::string::npos);
   // Only a traction, no support: the body floats and Newton cannot find an equilibrium.
   EXPECT_NE(error({{"push", {{"plane", {0, 0, 1, 0.06}}, {"traction", {0, 0, -1000}}}}}), "");
+}
+
+TEST(FemStages, ALidMechanismNeedsAPushToOpenBottle) {
+  auto mesh = block();
+  SimulatePrimitivesStage primitives;
+  auto error = [&](const testing::Inputs& inputs) {
+    try {
+      testing::run_stage(primitives, inputs, {{"base", "lid_mechanism"}, {"bottle", "mirroring/3"}});
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error({{"mesh", {mesh}}}).find("base lid_mechanism needs input 'world'"), std::string::npos);
+  auto world = std::make_shared<BottleWorld>();
+  BottleSpec plain;
+  plain.paper = "mirroring";
+  plain.number = 3;
+  world->bottles.push_back(plain);
+  EXPECT_NE(error({{"mesh", {mesh}}, {"world", {world}}}).find("bottle 'mirroring/3' has no push-to-open lid"),
+            std::string::npos);
 }
 
 }  // namespace
