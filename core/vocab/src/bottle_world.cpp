@@ -77,7 +77,7 @@ void write_world(const Value& value, const fs::path& path) {
               {"payload_error", s.payload_error}, {"motion_gain", arr<6>(s.motion_gain)}, {"base_bias", arr<3>(s.base_bias)},
               {"height_gain", arr<6>(s.height_gain)}, {"axial_coupling", arr<2>(s.axial_coupling)},
               {"torque_coupling", arr<3>(s.torque_coupling)}, {"contact_lever", s.contact_lever},
-              {"white_noise", arr<6>(s.white_noise)}, {"bias", arr<6>(s.bias)}, {"bias_travel", s.bias_travel},
+              {"white_noise", arr<6>(s.white_noise)}, {"bias", arr<6>(s.bias)}, {"bias_start_correlation", s.bias_start_correlation},
               {"motion_noise", arr<6>(s.motion_noise)}, {"motion_noise_time", s.motion_noise_time},
               {"gripper_spread", s.gripper_spread}, {"gripper_period", s.gripper_period},
               {"gripper_delay_min", s.gripper_delay_min}, {"gripper_delay_max", s.gripper_delay_max},
@@ -143,7 +143,7 @@ ValuePtr read_world(const fs::path& path, int) {
     w->sensor.contact_lever = s.value("contact_lever", 0.0);
     w->sensor.white_noise = arr<6>(s, "white_noise");
     w->sensor.bias = arr<6>(s, "bias");
-    w->sensor.bias_travel = s.at("bias_travel").get<double>();
+    w->sensor.bias_start_correlation = s.at("bias_start_correlation").get<double>();
     w->sensor.motion_noise = arr<6>(s, "motion_noise");
     w->sensor.motion_noise_time = s.at("motion_noise_time").get<double>();
     w->sensor.gripper_spread = s.value("gripper_spread", 0.0);
@@ -172,9 +172,11 @@ ValuePtr read_world(const fs::path& path, int) {
 void register_world_types(Registry& r) {
   // Version 2: the sensor's time-correlated noise became white noise, a bias that changes with the
   // arm's travel and a disturbance while it moves, and the gripper reading got its rate and delay; version 1 files do not say
-  // what those are.
+  // what those are. Version 3: the bias steps at each start of the joints' motion
+  // (bias_start_correlation) where it drifted with their travel (bias_travel); a version 2 file's
+  // bias_travel does not say what the step is.
   r.value_type<BottleWorld>("Simulated bottles with lock mechanics, physical noise sources and the wrist sensor model",
-                            Codec{2, 2, "json", write_world, read_world});
+                            Codec{3, 3, "json", write_world, read_world});
 }
 
 }  // namespace
@@ -182,7 +184,7 @@ void register_world_types(Registry& r) {
 PIPE_VOCAB_TYPES(register_world_types)
 
 std::shared_ptr<const BottleWorld> read_bottle_world(const std::filesystem::path& path) {
-  return std::static_pointer_cast<const BottleWorld>(read_world(path, 2));
+  return std::static_pointer_cast<const BottleWorld>(read_world(path, 3));
 }
 
 void write_bottle_world(const BottleWorld& world, const std::filesystem::path& path) { write_world(world, path); }

@@ -128,7 +128,11 @@ void SimulatedBottle::run(const JointTrajectory& t) {
 
 void SimulatedBottle::step(const Joints& q, bool close, double force, double dt, const std::string& label) {
   time_ += dt;
-  const double joint_travel = (q - q_).norm();  // rad, moves the sensor bias
+  const double joint_travel = (q - q_).norm();  // rad
+  // The joints break away from stiction: the sensor's bias steps (sense). A trajectory's holds
+  // repeat their joints exactly, so a still arm travels 0.
+  const bool joints_start = joint_travel > 0 && !joints_moving_;
+  joints_moving_ = joint_travel > 0;
   q_ = q;
   const Eigen::Isometry3d tool = arm_.tool(q);
   const Eigen::Vector3d p = tool.translation() - cap_top_;
@@ -328,7 +332,7 @@ void SimulatedBottle::step(const Joints& q, bool close, double force, double dt,
 
   SensorSample s;
   s.time = time_;
-  s.wrench = sense(tool, speed + 0.01 * std::abs(droll) / dt, joint_travel, joint_travel > 0 || fingers_moved, dt, contact);
+  s.wrench = sense(tool, speed + 0.01 * std::abs(droll) / dt, joints_start, joint_travel > 0 || fingers_moved, dt, contact);
   const auto& g = robot_.gripper;
   s.gripper = gripper_reading_.sample(
       time_, std::round(g.reading_open + (g.reading_closed - g.reading_open) * (1 - opening_ / g.stroke)));
@@ -358,7 +362,7 @@ void SimulatedBottle::read_contact(Eigen::Matrix<double, 6, 1>& contact, double 
   contact.head<3>() += sensor_.torque_coupling * contact[5];
 }
 
-Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool, double speed, double travel, bool moving, double dt,
+Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool, double speed, bool joints_start, bool moving, double dt,
                                                    const Eigen::Matrix<double, 6, 1>& contact) {
   Eigen::Matrix<double, 6, 1> r = sensor_.offset + contact;
   // Gravity compensation with a wrong payload: the residual weight seen in the tool frame.
@@ -373,17 +377,18 @@ Eigen::Matrix<double, 6, 1> SimulatedBottle::sense(const Eigen::Isometry3d& tool
   // Unmodelled joint friction while moving appears in the wrench estimate.
   r += sensor_.motion_gain * std::min(speed, 1.0);
   if (rng_) {
-    // Joint stiction holds the estimate's bias while the arm is still; moving the joints changes
-    // it (an AR(1) in the joints' travel, not in time). A moving arm or moving fingers add a
-    // disturbance of their own (an AR(1) in time) that dies away once they stop (the gripper's
-    // actions spread beyond the white noise as much as the approach: ungrasp_right and unpinch
-    // 0.6-0.9 N Fx at lags of 0.5-3 s), and every sample has white noise.
+    // Joint stiction holds the estimate's bias while the arm is still; it steps when the joints
+    // break away and then holds while they move (the recordings' moves change level within 0.5 s
+    // of a 4 s roll: world_config), an AR(1) over the motions' starts. A moving arm or moving
+    // fingers add a disturbance of their own (an AR(1) in time) that dies away once they stop (the
+    // gripper's actions spread beyond the white noise as much as the approach: ungrasp_right and
+    // unpinch 0.6-0.9 N Fx at lags of 0.5-3 s), and every sample has white noise.
     std::normal_distribution<double> n(0, 1);
-    const double rho = std::exp(-travel / sensor_.bias_travel), innovation = std::sqrt(1 - rho * rho);
+    const double rho = sensor_.bias_start_correlation, innovation = std::sqrt(1 - rho * rho);
     const double rho_m = std::exp(-dt / sensor_.motion_noise_time), innovation_m = std::sqrt(1 - rho_m * rho_m);
     for (int i = 0; i < 6; ++i) {
       motion_noise_[i] *= rho_m;
-      if (travel > 0) bias_[i] = rho * bias_[i] + innovation * sensor_.bias[i] * n(*rng_);
+      if (joints_start) bias_[i] = rho * bias_[i] + innovation * sensor_.bias[i] * n(*rng_);
       if (moving) motion_noise_[i] += innovation_m * sensor_.motion_noise[i] * n(*rng_);
       r[i] += bias_[i] + motion_noise_[i] + sensor_.white_noise[i] * n(*rng_);
     }

@@ -86,9 +86,9 @@ class SimulatedBottle final : public Executor {
   void event(const std::string& what);
   // The failed hand-over grasps' time, spent before the left arm's first motion of the trial.
   void hand_over(const std::string& label);
-  // travel: rad the joints moved in this step (the norm over the joints), over dt s; moving: the
-  // joints or the fingers moved.
-  Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, double travel, bool moving, double dt,
+  // joints_start: the joints moved in this step after a step without motion; moving: the joints
+  // or the fingers moved in it (dt s long).
+  Eigen::Matrix<double, 6, 1> sense(const Eigen::Isometry3d& tool, double speed, bool joints_start, bool moving, double dt,
                                     const Eigen::Matrix<double, 6, 1>& contact);
   // Adds to the wrench the arm holds (tool frame) what the wrist reads with it (sensor model);
   // arm_axial: the tool-frame z of the axial force the arm itself exerts on the cap (N).
@@ -131,6 +131,7 @@ class SimulatedBottle final : public Executor {
   Eigen::Matrix<double, 6, 1> released_wrench_ = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> bias_ = Eigen::Matrix<double, 6, 1>::Zero();  // the sensor's stiction-held bias
   Eigen::Matrix<double, 6, 1> motion_noise_ = Eigen::Matrix<double, 6, 1>::Zero();
+  bool joints_moving_ = false;  // the last step moved the joints
   GripperReading gripper_reading_;
   Eigen::Vector3d last_tool_ = Eigen::Vector3d::Zero();
   std::vector<SensorSample> log_;

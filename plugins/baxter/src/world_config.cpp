@@ -138,8 +138,12 @@ BottleWorld default_world() {
   s.bias << 1.47, 0.69, 0.31, 0.23, 0.33, 0.10;
   // ... and the level before a move (the still end of ungrasp_right, unpinch, neutral) and after
   // it (the move's still end: 3 rad of wrist roll in between) correlate by 0.64, the median of Fx..Ty
-  // (0.55-0.73; Tz carries the released wind-up): exp(-3 rad / 6.8 rad) = 0.64.
-  s.bias_travel = 6.8;
+  // (0.55-0.73; Tz carries the released wind-up). The change comes as a step when the roll starts,
+  // not over its travel: in both days' 43 moves the change from the level before, less its mean
+  // per bottle and day, spreads Fx by 0.33 N over the first 0.1 s, 1.04 N at 0.4 s, 1.28 N at 1 s
+  // and 1.36 N at the still end, and at 0.5 s it already correlates with the end's change by 0.85
+  // (Fz 0.71, Tx 0.73, Ty 0.77), while the roll goes on to about 4.4 s.
+  s.bias_start_correlation = 0.64;
   // While the arm moves the readings wander more: on the approach (41, both days, medians) half the
   // variance of differences 3 s apart exceeds the white part by these squared, and the excess at
   // 0.5 s is 0.42-0.60 of it (median 0.52), an AR(1)'s with a 0.7 s correlation time. (It holds
@@ -198,7 +202,8 @@ void validate_world(const BottleWorld& w) {
   if (!(w.failure.handover_attempt_time >= 0))
     throw Error(fmt::format("failure.handover_attempt_time must not be negative, is {}", w.failure.handover_attempt_time));
   if (!(w.sensor.gripper_spread >= 0)) throw Error("sensor.gripper_spread must not be negative");
-  if (!(w.sensor.bias_travel > 0)) throw Error(fmt::format("sensor.bias_travel must be positive, is {}", w.sensor.bias_travel));
+  if (!(w.sensor.bias_start_correlation >= 0 && w.sensor.bias_start_correlation <= 1))
+    throw Error(fmt::format("sensor.bias_start_correlation must lie in [0, 1], is {}", w.sensor.bias_start_correlation));
   if (!(w.sensor.white_noise.minCoeff() >= 0) || !(w.sensor.bias.minCoeff() >= 0) || !(w.sensor.motion_noise.minCoeff() >= 0))
     throw Error("sensor.white_noise, sensor.bias and sensor.motion_noise must not be negative");
   if (!w.sensor.axial_coupling.allFinite() || !w.sensor.torque_coupling.allFinite())

@@ -429,65 +429,69 @@ std::map<std::pair<std::string, std::string>, Cell> cells() {
 const std::set<std::string> kKnownOutside{
     // The approach from the natural pose spreads more than the recordings: the joint-friction term
     // (one gain per channel) and the moving arm's disturbance, whose magnitude was measured on the
-    // approach and so also holds what the friction term explains.
+    // approach and so also holds what the friction term explains. bottle68's Tx and Tz spread less
+    // (0.19 against 0.23-0.33 N m, 0.08 against 0.10-0.16 between the real quartiles), at the
+    // edge: outside at 6 and 1 of the seeds 41-48.
     "bottle64 approach Fx sd", "bottle64 approach Fz sd", "bottle64 approach Ty sd", "bottle68 approach Fx sd",
-    "bottle68 approach Fz sd", "bottle69 approach Fx sd", "bottle69 approach Fz sd", "bottle69 approach Tx sd",
-    "bottle69 approach Ty sd", "bottle69 approach Tz sd",
+    "bottle68 approach Fz sd", "bottle68 approach Tx sd", "bottle68 approach Ty sd", "bottle68 approach Tz sd",
+    "bottle69 approach Fx sd", "bottle69 approach Fz sd", "bottle69 approach Ty sd", "bottle69 approach Tz sd",
     // The approach's Fy since the base-fixed Fy error is gone (world_config: the difference before
     // and after a twist it was read from is the wind-up's, torque_coupling): its mean is higher than
     // the recordings' and bottle68's and bottle69's spread less, so the approach's wrist turn may
     // sweep a smaller base-fixed error that nothing here measures.
     "bottle64 approach Fy mean", "bottle68 approach Fy sd", "bottle69 approach Fy mean", "bottle69 approach Fy sd",
     // The move (wrist roll back with the fingers open): the moving arm's disturbance, measured on the
-    // approach, spreads a wrist-only roll more than the recordings do (Fx..Ty); the real Tz releases
-    // the held wind-up over about 1 s, dips below rest and recovers over 4 s, the model's at once.
-    "bottle64 move Fx sd", "bottle64 move Fz sd", "bottle64 move Tz sd", "bottle68 move Fz sd", "bottle68 move Ty sd",
-    "bottle68 move Tz sd", "bottle69 move Fy sd", "bottle69 move Fz sd", "bottle69 move Ty sd", "bottle69 move Tz sd",
+    // approach, spreads a wrist-only roll more than the recordings do (Fz, Ty; within the real rolls
+    // the readings less their mean profile wander by 0.12 N in Fz, the model's by 0.6); the real Tz
+    // releases the held wind-up over about 1 s, dips below rest and recovers over 4 s, the model's
+    // at once, and bottle68's Fy, which follows Tz through the wind-up (torque_coupling), spreads
+    // less for it (0.39 N against 0.45-0.58 between the real quartiles).
+    "bottle64 move Fz sd", "bottle64 move Ty sd", "bottle64 move Tz sd", "bottle68 move Fy sd", "bottle68 move Fz sd",
+    "bottle68 move Tz sd", "bottle69 move Fz sd", "bottle69 move Tz sd",
     // Tz in a twist: the recordings wind up only 2.9-3.9 s into the twist (README: the roll's end,
     // not a late start), after 0.2-0.4 N m over rest; the simulated twist winds up as the lid turns,
     // and so does the Fy that comes with the wind-up (torque_coupling): a step at the twist's start
     // spreads less within it than the real one near its middle.
-    "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle64 twist Fy sd", "bottle68 twist Fy sd", "bottle69 twist Fy sd",
+    "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle68 twist Fy sd", "bottle69 twist Fy sd",
     // Spreads of the wrench the closing fingers raise too much: the taper's squeeze on the push cap
-    // (bottle64 grasp_right and push Fz), the fingers' disturbance on bottle68's and bottle69's grasps.
-    "bottle64 grasp_right Fz sd", "bottle64 push Fz sd", "bottle68 grasp_right Fy sd", "bottle68 grasp_right Tz sd",
-    "bottle69 grasp_right Fz sd",
+    // (bottle64 grasp_right and push Fz), the fingers' disturbance on bottle68's grasps. The push's
+    // Fx and Fy, which follow its Fz (axial_coupling), spread 2.5 and 1.8 N within a push against
+    // the recordings' 1.6-2.2 and 1.2-1.6 between the quartiles: at the edge, outside at 2 and 1 of
+    // the seeds 41-48.
+    "bottle64 grasp_right Fz sd", "bottle64 push Fx sd", "bottle64 push Fy sd", "bottle64 push Fz sd",
+    "bottle68 grasp_right Fy sd",
     // The twists' sideways load read with the push's lever (contact_lever, 0.197 m), where within the
-    // real twists Tx and Ty follow Fx and Fy by 0.06 m: bottle69's Tx; and bottle64's twists press
-    // the push lid harder than the real ones (Fz 4.0 N against 6.1 and 5.1), which the push's
-    // lateral coupling (axial_coupling) carries into Fx and, by the lever, into Tx and Ty.
-    "bottle64 twist Fx mean", "bottle64 twist Tx mean", "bottle64 twist Ty mean", "bottle64 twist Ty sd",
-    "bottle69 twist Tx mean",
+    // real twists Tx and Ty follow Fx and Fy by 0.06 m; and bottle64's twists press the push lid
+    // harder than the real ones (Fz 4.4 N against 6.1 and 5.1), which the push's lateral coupling
+    // (axial_coupling) carries into Fx and, by the lever, into Ty.
+    "bottle64 twist Fx mean", "bottle64 twist Ty mean",
     // Contact transients the model lacks, so its spreads are too small: the real pull and twist load
     // the wrist in Fz and Tz more than the model's straight pulls and turns (the twist's Fz falls
     // with the wind-up, -0.57 N per N m, which the model leaves out: world_config), and opening the
     // fingers after a twist releases a sideways load that then creeps for about 3 s (bottle69
     // ungrasp_right Fx: a step of up to 8 N, then 2 N more; bottle68's unpinch likewise).
-    "bottle64 grasp_right Tx sd", "bottle64 pull Fy sd", "bottle64 pull Fz sd", "bottle64 pull Tx sd",
-    "bottle64 pull Tz sd", "bottle64 push Tz sd", "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle68 pull Tz sd",
-    "bottle68 twist Fz sd", "bottle68 unpinch Fz sd", "bottle69 pull Fz sd", "bottle69 pull Tx sd",
-    "bottle69 twist Fz sd", "bottle69 twist Tx sd", "bottle69 ungrasp_right Fx sd", "bottle69 ungrasp_right Fz sd",
-    "bottle69 ungrasp_right Tx sd", "bottle69 ungrasp_right Ty sd", "bottle69 ungrasp_right Tz sd",
+    "bottle64 grasp_right Tx sd", "bottle64 pull Fz sd", "bottle64 pull Tx sd", "bottle64 pull Tz sd",
+    "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle68 pull Tz sd", "bottle68 twist Fz sd", "bottle68 unpinch Fz sd",
+    "bottle69 pull Fz sd", "bottle69 pull Tx sd", "bottle69 twist Fz sd", "bottle69 twist Tx sd",
+    "bottle69 ungrasp_right Fx sd", "bottle69 ungrasp_right Fz sd", "bottle69 ungrasp_right Tx sd",
+    "bottle69 ungrasp_right Ty sd", "bottle69 ungrasp_right Tz sd",
     // The closing fingers' own contact transient, which the model lacks: aligned on the fingers' stop,
     // the real grasps of bottle64 raise Fx by 1.1 N, Fy by 1.0 N and Tx by 0.25 N m over the 0.2 s
     // before it (one finger reaching the cap first), and the fingers' disturbance lasts the recorded
     // 0.44 s of closing, so the simulated grasps spread less within an execution (bottle64 Fx 0.34 N
-    // against 0.57-0.99).
-    "bottle64 grasp_right Fx sd", "bottle64 grasp_right Fy sd", "bottle64 grasp_right Ty sd", "bottle69 grasp_right Tx sd",
+    // against 0.57-0.99). bottle68's pinch Fy likewise (0.25 N against 0.29-0.49 between the real
+    // quartiles; at the edge, outside at 1 of the seeds 41-48).
+    "bottle64 grasp_right Fx sd", "bottle64 grasp_right Ty sd", "bottle69 grasp_right Tx sd", "bottle68 pinch Fy sd",
     // Means: bottle64's last grasp_right (after the second twist and neutral) reads Fx -5.2 and -2.9 N
     // on the two days, Tx 0.7 and 0.6 N m (a configuration error the height-linearised model
     // lacks); bottle68 rests higher in Tz than the offset, which is all bottles' moves': 0.39 +- 0.12
-    // N m in its pinch against the model's 0.17, 0.29 +- 0.07 in its grasp against 0.22, 0.43 +- 0.19
-    // on its approach against 0.21, 1.71 +- 0.14 in its unpinch against 1.37; its twist's Fz (7.37
-    // +- 0.89 N) sits at the envelope's edge. bottle69's ungrasp_right Fy: the wind-up's Fy stays
-    // whole after the fingers open (-1.8 N), where the real one returns part of the way and creeps
-    // on (-0.5 and 1.0 N on the two days). bottle69's pull Fx, Fz and Tx: the noise drawn for
-    // robot/bottle69_3 (a squeeze at 0.69 of the command, a thread torque of 2.0 N m) makes its
-    // fingers slip in the first twist, and its simulated pull lifts a closed lid (the only execution
-    // failure of the seed).
-    "bottle64 grasp_right Fx mean", "bottle64 grasp_right Tx mean", "bottle68 approach Tz mean",
-    "bottle68 grasp_right Tz mean", "bottle68 pinch Tz mean", "bottle68 twist Fz mean", "bottle68 unpinch Tz mean",
-    "bottle69 ungrasp_right Fy mean", "bottle69 pull Fz mean", "bottle69 pull Tx mean"};
+    // N m in its pinch against the model's 0.25, 0.29 +- 0.07 in its grasp against 0.21, 1.71 +-
+    // 0.14 in its unpinch against 1.56; its twist's Fz (8.40 N against 7.37 +- 0.89) sits at the envelope's edge.
+    // bottle68's unpinch Fy: the wind-up's Fy stays whole after the fingers open (-1.2 N), where the
+    // real one returns part of the way (-0.3 +- 0.8); its Tx (-0.09 N m against 0.17 +- 0.19) is
+    // at the edge, outside at 6 of the seeds 41-48.
+    "bottle64 grasp_right Fx mean", "bottle64 grasp_right Tx mean", "bottle68 grasp_right Tz mean", "bottle68 pinch Tz mean",
+    "bottle68 twist Fz mean", "bottle68 unpinch Fy mean", "bottle68 unpinch Tx mean", "bottle68 unpinch Tz mean"};
 
 // The q-quantile of v, linear between order statistics.
 double quantile(std::vector<double> v, double q) {

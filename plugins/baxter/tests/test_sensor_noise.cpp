@@ -1,6 +1,6 @@
 // The wrist sensor's noise model on an arm away from the cap (no contact): white noise on a bias
-// that stands while the arm is still and moves with the joints (sensor.white_noise, bias,
-// bias_travel), with the values measured on the recordings (world_config).
+// that stands while the arm is still and steps when the joints start to move (sensor.white_noise,
+// bias, bias_start_correlation), with the values measured on the recordings (world_config).
 #include "bottle_sim.h"
 #include "world_fixture.h"
 
@@ -52,13 +52,17 @@ double variance(const std::vector<double>& x) {
   return v;
 }
 
-TEST(BaxterSensorNoise, WhiteOnAStillArmOnABiasTheArmsTravelMoves) {
+// A twist's 3 rad of wrist roll and a tenth of it keep the same part of the bias: it steps when the
+// joints start, not with their travel (which would keep 0.96 of it over the short turn).
+class BaxterSensorNoise : public ::testing::TestWithParam<double> {};
+
+TEST_P(BaxterSensorNoise, WhiteOnAStillArmOnABiasThatStepsWhenTheJointsStart) {
   const RobotPrimitives& robot = test_robot();
   BottleWorld world = test_world();
   world.failure.handover = false;  // no hand-over time before the arm's first motion
   const SensorModel& sensor = world.sensor;
   const Joints start(robot.arm.natural_pose);
-  const double turn = -3.0;  // a twist's wrist roll
+  const double turn = GetParam();
   const auto trajectory = hold_turn_hold(start, turn);
   std::mt19937_64 rng(5);
   const int trials = 400;
@@ -87,16 +91,18 @@ TEST(BaxterSensorNoise, WhiteOnAStillArmOnABiasTheArmsTravelMoves) {
     // Still: half the variance of differences is the white noise's, 10 ms or 1 s apart alike.
     EXPECT_NEAR(std::sqrt(lag1[c]), sensor.white_noise[c], 0.05 * sensor.white_noise[c]) << c;
     EXPECT_NEAR(std::sqrt(lag100[c]), sensor.white_noise[c], 0.05 * sensor.white_noise[c]) << c;
-    // The still level spreads across trials by the bias, and 3 rad of roll keeps exp(-3/6.8) of it.
+    // The still level spreads across trials by the bias, and the turn keeps bias_start_correlation of it.
     const double sb = std::sqrt(variance(before_means[c])), sa = std::sqrt(variance(after_means[c]));
     EXPECT_NEAR(sb, sensor.bias[c], 0.12 * sensor.bias[c]) << c;
     EXPECT_NEAR(sa, sensor.bias[c], 0.12 * sensor.bias[c]) << c;
     double cov = 0;
     const double mb = mean(before_means[c]), ma = mean(after_means[c]);
     for (int t = 0; t < trials; ++t) cov += (before_means[c][t] - mb) * (after_means[c][t] - ma) / (trials - 1);
-    EXPECT_NEAR(cov / (sb * sa), std::exp(-std::abs(turn) / sensor.bias_travel), 0.1) << c;
+    EXPECT_NEAR(cov / (sb * sa), sensor.bias_start_correlation, 0.1) << c;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Turns, BaxterSensorNoise, ::testing::Values(-3.0, -0.3));
 
 }  // namespace
 }  // namespace pipeline::baxter

@@ -99,7 +99,9 @@ struct SensorModel {
   double contact_lever = 0;                                   // m
   Eigen::Matrix<double, 6, 1> white_noise = Eigen::Matrix<double, 6, 1>::Zero();  // std of each sample's own noise
   Eigen::Matrix<double, 6, 1> bias = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std of the stiction-held bias
-  double bias_travel = 1;           // rad of joint travel (norm over the joints) over which the bias decorrelates by 1/e
+  // The correlation of the bias before and after each start of the joints' motion: it steps when
+  // they break away from stiction and then holds, however far they travel.
+  double bias_start_correlation = 1;
   // A disturbance of the moving arm: an AR(1) in time while the joints or the fingers move, dying
   // away (with the same time) once they stop.
   Eigen::Matrix<double, 6, 1> motion_noise = Eigen::Matrix<double, 6, 1>::Zero();  // stationary std
