@@ -551,6 +551,82 @@ TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
   for (const auto& cell : kKnownOutside) EXPECT_TRUE(outside.count(cell)) << cell << " is back in the envelope: strike it off the list";
 }
 
+// A move's change of level as the recordings show it: per move of both days (after a still
+// ungrasp_right, unpinch or neutral), the change from that action's last 1 s to the move's mean
+// over 0.5-1.0 s from its label ("early") and to its own last 1 s ("end"), each less its mean over
+// the moves of the same bottle and day; Fx, Fz, Tx, Ty (Fy and Tz carry the released wind-up).
+struct MoveLevelChanges {
+  std::vector<Eigen::Vector4d> early, end;
+};
+
+MoveLevelChanges move_level_changes(const std::vector<Execution>& all, bool simulated) {
+  constexpr size_t kSecond = 100;  // samples at the recordings' 100 Hz and the simulation's dt
+  const int channel[4] = {0, 2, 3, 4};
+  std::map<std::pair<std::string, std::string>, std::vector<std::pair<Eigen::Vector4d, Eigen::Vector4d>>> groups;
+  for (const auto& e : all) {
+    const auto& log = simulated ? e.simulated : e.real;
+    const auto level = [&](size_t from, size_t to) {
+      Eigen::Vector4d m = Eigen::Vector4d::Zero();
+      for (size_t k = from; k < to; ++k)
+        for (int c = 0; c < 4; ++c) m[c] += log[k].wrench[channel[c]] / static_cast<double>(to - from);
+      return m;
+    };
+    for (auto [from, last] : label_runs(log, "move")) {
+      if (from < kSecond || last + 1 - from < 4 * kSecond) continue;  // no still second before, or cut short
+      const double t0 = log[from].time;
+      size_t early = from;
+      while (early <= last && log[early].time - t0 < 0.5) ++early;
+      size_t early_end = early;
+      while (early_end <= last && log[early_end].time - t0 < 1.0) ++early_end;
+      const Eigen::Vector4d before = level(from - kSecond, from);
+      groups[{e.recording, e.day}].push_back({level(early, early_end) - before, level(last + 1 - kSecond, last + 1) - before});
+    }
+  }
+  MoveLevelChanges out;
+  for (const auto& [key, moves] : groups) {
+    if (moves.size() < 3) continue;  // too few to take a group's mean from
+    Eigen::Vector4d early_mean = Eigen::Vector4d::Zero(), end_mean = Eigen::Vector4d::Zero();
+    for (const auto& [early, end] : moves) {
+      early_mean += early / static_cast<double>(moves.size());
+      end_mean += end / static_cast<double>(moves.size());
+    }
+    for (const auto& [early, end] : moves) {
+      out.early.push_back(early - early_mean);
+      out.end.push_back(end - end_mean);
+    }
+  }
+  return out;
+}
+
+// Per channel, the correlation of the early change with the end's (both have zero means).
+Eigen::Vector4d early_end_correlation(const MoveLevelChanges& m) {
+  Eigen::Vector4d xy = Eigen::Vector4d::Zero(), xx = xy, yy = xy;
+  for (size_t i = 0; i < m.early.size(); ++i) {
+    xy += m.early[i].cwiseProduct(m.end[i]);
+    xx += m.early[i].cwiseProduct(m.early[i]);
+    yy += m.end[i].cwiseProduct(m.end[i]);
+  }
+  return xy.cwiseQuotient((xx.cwiseProduct(yy)).cwiseSqrt());
+}
+
+// The bias's step (world_config, bias_start_correlation): within 1 s of a 4 s roll the real moves
+// have made most of their change of level, so the early change correlates with the end's (robot/
+// and February, 43 moves: 0.8-0.9 in Fx, Tx, Ty, 0.7 in Fz). The simulated moves of the same
+// sequences must too, within 0.2 of the real correlation per channel; a bias that changes with the
+// joints' travel, spread over the roll, makes the early change a small part of the end's.
+TEST(BaxterSensor, AMovesLevelChangesWhenTheRollStarts) {
+  const MoveLevelChanges real = move_level_changes(both_days(), false), simulated = move_level_changes(both_days(), true);
+  ASSERT_EQ(real.early.size(), 43u);
+  ASSERT_GE(simulated.early.size(), 40u);
+  const Eigen::Vector4d r = early_end_correlation(real), s = early_end_correlation(simulated);
+  const char* names[4] = {"Fx", "Fz", "Tx", "Ty"};
+  for (int c = 0; c < 4; ++c) {
+    std::cout << fmt::format("move {}: the change at 0.5-1.0 s correlates with the end's by {:.2f} real, {:.2f} simulated\n",
+                             names[c], r[c], s[c]);
+    EXPECT_NEAR(s[c], r[c], 0.2) << names[c];
+  }
+}
+
 // The least-squares slope of channel y on channel x over samples [from, to) of a log.
 double slope(const std::vector<SensorSample>& log, size_t from, size_t to, int y, int x) {
   double mx = 0, my = 0;
