@@ -441,11 +441,11 @@ const std::set<std::string> kKnownOutside{
     // sweep a smaller base-fixed error that nothing here measures.
     "bottle64 approach Fy mean", "bottle68 approach Fy sd", "bottle69 approach Fy mean", "bottle69 approach Fy sd",
     // The move (wrist roll back with the fingers open): the moving arm's disturbance, measured on the
-    // approach, spreads a wrist-only roll more than the recordings do (Fz, Ty; within the real rolls
-    // the readings less their mean profile wander by 0.12 N in Fz, the model's by 0.6); the real Tz
-    // releases the held wind-up over about 1 s, dips below rest and recovers over 4 s, the model's
-    // at once, and bottle68's Fy, which follows Tz through the wind-up (torque_coupling), spreads
-    // less for it (0.39 N against 0.45-0.58 between the real quartiles).
+    // approach, spreads a wrist-only roll more than the recordings do (Fz, Ty; 0.5-4.5 s into the
+    // real moves the readings less their mean profile wander by 0.12 N in Fz, the model's by 0.44);
+    // the real Tz releases the held wind-up over about 1 s, dips below rest and recovers over 4 s,
+    // the model's at once, and bottle68's Fy, which follows Tz through the wind-up
+    // (torque_coupling), spreads less for it (0.39 N against 0.45-0.58 between the real quartiles).
     "bottle64 move Fz sd", "bottle64 move Ty sd", "bottle64 move Tz sd", "bottle68 move Fy sd", "bottle68 move Fz sd",
     "bottle68 move Tz sd", "bottle69 move Fz sd", "bottle69 move Tz sd",
     // Tz in a twist: the recordings wind up only 2.9-3.9 s into the twist (README: the roll's end,
