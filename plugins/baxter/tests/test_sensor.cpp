@@ -429,65 +429,69 @@ std::map<std::pair<std::string, std::string>, Cell> cells() {
 const std::set<std::string> kKnownOutside{
     // The approach from the natural pose spreads more than the recordings: the joint-friction term
     // (one gain per channel) and the moving arm's disturbance, whose magnitude was measured on the
-    // approach and so also holds what the friction term explains.
+    // approach and so also holds what the friction term explains. bottle68's Tx and Tz spread less
+    // (0.19 against 0.23-0.33 N m, 0.08 against 0.10-0.16 between the real quartiles), at the
+    // edge: outside at 6 and 1 of the seeds 41-48.
     "bottle64 approach Fx sd", "bottle64 approach Fz sd", "bottle64 approach Ty sd", "bottle68 approach Fx sd",
-    "bottle68 approach Fz sd", "bottle69 approach Fx sd", "bottle69 approach Fz sd", "bottle69 approach Tx sd",
-    "bottle69 approach Ty sd", "bottle69 approach Tz sd",
+    "bottle68 approach Fz sd", "bottle68 approach Tx sd", "bottle68 approach Ty sd", "bottle68 approach Tz sd",
+    "bottle69 approach Fx sd", "bottle69 approach Fz sd", "bottle69 approach Ty sd", "bottle69 approach Tz sd",
     // The approach's Fy since the base-fixed Fy error is gone (world_config: the difference before
     // and after a twist it was read from is the wind-up's, torque_coupling): its mean is higher than
     // the recordings' and bottle68's and bottle69's spread less, so the approach's wrist turn may
     // sweep a smaller base-fixed error that nothing here measures.
     "bottle64 approach Fy mean", "bottle68 approach Fy sd", "bottle69 approach Fy mean", "bottle69 approach Fy sd",
     // The move (wrist roll back with the fingers open): the moving arm's disturbance, measured on the
-    // approach, spreads a wrist-only roll more than the recordings do (Fx..Ty); the real Tz releases
-    // the held wind-up over about 1 s, dips below rest and recovers over 4 s, the model's at once.
-    "bottle64 move Fx sd", "bottle64 move Fz sd", "bottle64 move Tz sd", "bottle68 move Fz sd", "bottle68 move Ty sd",
-    "bottle68 move Tz sd", "bottle69 move Fy sd", "bottle69 move Fz sd", "bottle69 move Ty sd", "bottle69 move Tz sd",
+    // approach, spreads a wrist-only roll more than the recordings do (Fz, Ty; 0.5-4.5 s into the
+    // real moves the readings less their mean profile wander by 0.12 N in Fz, the model's by 0.44);
+    // the real Tz releases the held wind-up over about 1 s, dips below rest and recovers over 4 s,
+    // the model's at once, and bottle68's Fy, which follows Tz through the wind-up
+    // (torque_coupling), spreads less for it (0.39 N against 0.45-0.58 between the real quartiles).
+    "bottle64 move Fz sd", "bottle64 move Ty sd", "bottle64 move Tz sd", "bottle68 move Fy sd", "bottle68 move Fz sd",
+    "bottle68 move Tz sd", "bottle69 move Fz sd", "bottle69 move Tz sd",
     // Tz in a twist: the recordings wind up only 2.9-3.9 s into the twist (README: the roll's end,
     // not a late start), after 0.2-0.4 N m over rest; the simulated twist winds up as the lid turns,
     // and so does the Fy that comes with the wind-up (torque_coupling): a step at the twist's start
     // spreads less within it than the real one near its middle.
-    "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle64 twist Fy sd", "bottle68 twist Fy sd", "bottle69 twist Fy sd",
+    "bottle68 twist Tz sd", "bottle69 twist Tz sd", "bottle68 twist Fy sd", "bottle69 twist Fy sd",
     // Spreads of the wrench the closing fingers raise too much: the taper's squeeze on the push cap
-    // (bottle64 grasp_right and push Fz), the fingers' disturbance on bottle68's and bottle69's grasps.
-    "bottle64 grasp_right Fz sd", "bottle64 push Fz sd", "bottle68 grasp_right Fy sd", "bottle68 grasp_right Tz sd",
-    "bottle69 grasp_right Fz sd",
+    // (bottle64 grasp_right and push Fz), the fingers' disturbance on bottle68's grasps. The push's
+    // Fx and Fy, which follow its Fz (axial_coupling), spread 2.5 and 1.8 N within a push against
+    // the recordings' 1.6-2.2 and 1.2-1.6 between the quartiles: at the edge, outside at 2 and 1 of
+    // the seeds 41-48.
+    "bottle64 grasp_right Fz sd", "bottle64 push Fx sd", "bottle64 push Fy sd", "bottle64 push Fz sd",
+    "bottle68 grasp_right Fy sd",
     // The twists' sideways load read with the push's lever (contact_lever, 0.197 m), where within the
-    // real twists Tx and Ty follow Fx and Fy by 0.06 m: bottle69's Tx; and bottle64's twists press
-    // the push lid harder than the real ones (Fz 4.0 N against 6.1 and 5.1), which the push's
-    // lateral coupling (axial_coupling) carries into Fx and, by the lever, into Tx and Ty.
-    "bottle64 twist Fx mean", "bottle64 twist Tx mean", "bottle64 twist Ty mean", "bottle64 twist Ty sd",
-    "bottle69 twist Tx mean",
+    // real twists Tx and Ty follow Fx and Fy by 0.06 m; and bottle64's twists press the push lid
+    // harder than the real ones (Fz 4.4 N against 6.1 and 5.1), which the push's lateral coupling
+    // (axial_coupling) carries into Fx and, by the lever, into Ty.
+    "bottle64 twist Fx mean", "bottle64 twist Ty mean",
     // Contact transients the model lacks, so its spreads are too small: the real pull and twist load
     // the wrist in Fz and Tz more than the model's straight pulls and turns (the twist's Fz falls
     // with the wind-up, -0.57 N per N m, which the model leaves out: world_config), and opening the
     // fingers after a twist releases a sideways load that then creeps for about 3 s (bottle69
     // ungrasp_right Fx: a step of up to 8 N, then 2 N more; bottle68's unpinch likewise).
-    "bottle64 grasp_right Tx sd", "bottle64 pull Fy sd", "bottle64 pull Fz sd", "bottle64 pull Tx sd",
-    "bottle64 pull Tz sd", "bottle64 push Tz sd", "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle68 pull Tz sd",
-    "bottle68 twist Fz sd", "bottle68 unpinch Fz sd", "bottle69 pull Fz sd", "bottle69 pull Tx sd",
-    "bottle69 twist Fz sd", "bottle69 twist Tx sd", "bottle69 ungrasp_right Fx sd", "bottle69 ungrasp_right Fz sd",
-    "bottle69 ungrasp_right Tx sd", "bottle69 ungrasp_right Ty sd", "bottle69 ungrasp_right Tz sd",
+    "bottle64 grasp_right Tx sd", "bottle64 pull Fz sd", "bottle64 pull Tx sd", "bottle64 pull Tz sd",
+    "bottle68 pull Fz sd", "bottle68 pull Tx sd", "bottle68 pull Tz sd", "bottle68 twist Fz sd", "bottle68 unpinch Fz sd",
+    "bottle69 pull Fz sd", "bottle69 pull Tx sd", "bottle69 twist Fz sd", "bottle69 twist Tx sd",
+    "bottle69 ungrasp_right Fx sd", "bottle69 ungrasp_right Fz sd", "bottle69 ungrasp_right Tx sd",
+    "bottle69 ungrasp_right Ty sd", "bottle69 ungrasp_right Tz sd",
     // The closing fingers' own contact transient, which the model lacks: aligned on the fingers' stop,
     // the real grasps of bottle64 raise Fx by 1.1 N, Fy by 1.0 N and Tx by 0.25 N m over the 0.2 s
     // before it (one finger reaching the cap first), and the fingers' disturbance lasts the recorded
     // 0.44 s of closing, so the simulated grasps spread less within an execution (bottle64 Fx 0.34 N
-    // against 0.57-0.99).
-    "bottle64 grasp_right Fx sd", "bottle64 grasp_right Fy sd", "bottle64 grasp_right Ty sd", "bottle69 grasp_right Tx sd",
+    // against 0.57-0.99). bottle68's pinch Fy likewise (0.25 N against 0.29-0.49 between the real
+    // quartiles; at the edge, outside at 1 of the seeds 41-48).
+    "bottle64 grasp_right Fx sd", "bottle64 grasp_right Ty sd", "bottle69 grasp_right Tx sd", "bottle68 pinch Fy sd",
     // Means: bottle64's last grasp_right (after the second twist and neutral) reads Fx -5.2 and -2.9 N
     // on the two days, Tx 0.7 and 0.6 N m (a configuration error the height-linearised model
     // lacks); bottle68 rests higher in Tz than the offset, which is all bottles' moves': 0.39 +- 0.12
-    // N m in its pinch against the model's 0.17, 0.29 +- 0.07 in its grasp against 0.22, 0.43 +- 0.19
-    // on its approach against 0.21, 1.71 +- 0.14 in its unpinch against 1.37; its twist's Fz (7.37
-    // +- 0.89 N) sits at the envelope's edge. bottle69's ungrasp_right Fy: the wind-up's Fy stays
-    // whole after the fingers open (-1.8 N), where the real one returns part of the way and creeps
-    // on (-0.5 and 1.0 N on the two days). bottle69's pull Fx, Fz and Tx: the noise drawn for
-    // robot/bottle69_3 (a squeeze at 0.69 of the command, a thread torque of 2.0 N m) makes its
-    // fingers slip in the first twist, and its simulated pull lifts a closed lid (the only execution
-    // failure of the seed).
-    "bottle64 grasp_right Fx mean", "bottle64 grasp_right Tx mean", "bottle68 approach Tz mean",
-    "bottle68 grasp_right Tz mean", "bottle68 pinch Tz mean", "bottle68 twist Fz mean", "bottle68 unpinch Tz mean",
-    "bottle69 ungrasp_right Fy mean", "bottle69 pull Fz mean", "bottle69 pull Tx mean"};
+    // N m in its pinch against the model's 0.25, 0.29 +- 0.07 in its grasp against 0.21, 1.71 +-
+    // 0.14 in its unpinch against 1.56; its twist's Fz (8.40 N against 7.37 +- 0.89) sits at the envelope's edge.
+    // bottle68's unpinch Fy: the wind-up's Fy stays whole after the fingers open (-1.2 N), where the
+    // real one returns part of the way (-0.3 +- 0.8); its Tx (-0.09 N m against 0.17 +- 0.19) is
+    // at the edge, outside at 6 of the seeds 41-48.
+    "bottle64 grasp_right Fx mean", "bottle64 grasp_right Tx mean", "bottle68 grasp_right Tz mean", "bottle68 pinch Tz mean",
+    "bottle68 twist Fz mean", "bottle68 unpinch Fy mean", "bottle68 unpinch Tx mean", "bottle68 unpinch Tz mean"};
 
 // The q-quantile of v, linear between order statistics.
 double quantile(std::vector<double> v, double q) {
@@ -545,6 +549,82 @@ TEST(BaxterSensor, PerActionStatisticsLieInTheEnvelopeOfBothDays) {
   EXPECT_EQ(judged, 7 * 20);  // 21 (bottle, action) cells, bottle64's pinch not judged
   for (const auto& cell : outside) EXPECT_TRUE(kKnownOutside.count(cell)) << cell << " left the envelope of the recordings";
   for (const auto& cell : kKnownOutside) EXPECT_TRUE(outside.count(cell)) << cell << " is back in the envelope: strike it off the list";
+}
+
+// A move's change of level as the recordings show it: per move of both days (after a still
+// ungrasp_right, unpinch or neutral), the change from that action's last 1 s to the move's mean
+// over 0.5-1.0 s from its label ("early") and to its own last 1 s ("end"), each less its mean over
+// the moves of the same bottle and day; Fx, Fz, Tx, Ty (Fy and Tz carry the released wind-up).
+struct MoveLevelChanges {
+  std::vector<Eigen::Vector4d> early, end;
+};
+
+MoveLevelChanges move_level_changes(const std::vector<Execution>& all, bool simulated) {
+  constexpr size_t kSecond = 100;  // samples at the recordings' 100 Hz and the simulation's dt
+  const int channel[4] = {0, 2, 3, 4};
+  std::map<std::pair<std::string, std::string>, std::vector<std::pair<Eigen::Vector4d, Eigen::Vector4d>>> groups;
+  for (const auto& e : all) {
+    const auto& log = simulated ? e.simulated : e.real;
+    const auto level = [&](size_t from, size_t to) {
+      Eigen::Vector4d m = Eigen::Vector4d::Zero();
+      for (size_t k = from; k < to; ++k)
+        for (int c = 0; c < 4; ++c) m[c] += log[k].wrench[channel[c]] / static_cast<double>(to - from);
+      return m;
+    };
+    for (auto [from, last] : label_runs(log, "move")) {
+      if (from < kSecond || last + 1 - from < 4 * kSecond) continue;  // no still second before, or cut short
+      const double t0 = log[from].time;
+      size_t early = from;
+      while (early <= last && log[early].time - t0 < 0.5) ++early;
+      size_t early_end = early;
+      while (early_end <= last && log[early_end].time - t0 < 1.0) ++early_end;
+      const Eigen::Vector4d before = level(from - kSecond, from);
+      groups[{e.recording, e.day}].push_back({level(early, early_end) - before, level(last + 1 - kSecond, last + 1) - before});
+    }
+  }
+  MoveLevelChanges out;
+  for (const auto& [key, moves] : groups) {
+    if (moves.size() < 3) continue;  // too few to take a group's mean from
+    Eigen::Vector4d early_mean = Eigen::Vector4d::Zero(), end_mean = Eigen::Vector4d::Zero();
+    for (const auto& [early, end] : moves) {
+      early_mean += early / static_cast<double>(moves.size());
+      end_mean += end / static_cast<double>(moves.size());
+    }
+    for (const auto& [early, end] : moves) {
+      out.early.push_back(early - early_mean);
+      out.end.push_back(end - end_mean);
+    }
+  }
+  return out;
+}
+
+// Per channel, the correlation of the early change with the end's (both have zero means).
+Eigen::Vector4d early_end_correlation(const MoveLevelChanges& m) {
+  Eigen::Vector4d xy = Eigen::Vector4d::Zero(), xx = xy, yy = xy;
+  for (size_t i = 0; i < m.early.size(); ++i) {
+    xy += m.early[i].cwiseProduct(m.end[i]);
+    xx += m.early[i].cwiseProduct(m.early[i]);
+    yy += m.end[i].cwiseProduct(m.end[i]);
+  }
+  return xy.cwiseQuotient((xx.cwiseProduct(yy)).cwiseSqrt());
+}
+
+// The bias's step (world_config, bias_start_correlation): within 1 s of a 4 s roll the real moves
+// have made most of their change of level, so the early change correlates with the end's (robot/
+// and February, 43 moves: 0.8-0.9 in Fx, Tx, Ty, 0.7 in Fz). The simulated moves of the same
+// sequences must too, within 0.2 of the real correlation per channel; a bias that changes with the
+// joints' travel, spread over the roll, makes the early change a small part of the end's.
+TEST(BaxterSensor, AMovesLevelChangesWhenTheRollStarts) {
+  const MoveLevelChanges real = move_level_changes(both_days(), false), simulated = move_level_changes(both_days(), true);
+  ASSERT_EQ(real.early.size(), 43u);
+  ASSERT_GE(simulated.early.size(), 40u);
+  const Eigen::Vector4d r = early_end_correlation(real), s = early_end_correlation(simulated);
+  const char* names[4] = {"Fx", "Fz", "Tx", "Ty"};
+  for (int c = 0; c < 4; ++c) {
+    std::cout << fmt::format("move {}: the change at 0.5-1.0 s correlates with the end's by {:.2f} real, {:.2f} simulated\n",
+                             names[c], r[c], s[c]);
+    EXPECT_NEAR(s[c], r[c], 0.2) << names[c];
+  }
 }
 
 // The least-squares slope of channel y on channel x over samples [from, to) of a log.
