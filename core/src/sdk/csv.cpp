@@ -1,9 +1,11 @@
 #include <pipe/error.h>
 #include <pipe/io.h>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <charconv>
+#include <iterator>
 #include <sstream>
 
 namespace pipeline {
@@ -90,7 +92,9 @@ void write_csv(const std::filesystem::path& path, const Table& table) {
     for (size_t c = 0; c < table.columns.size(); ++c) {
       if (c) out += ',';
       if (auto* numbers = std::get_if<std::vector<double>>(&table.columns[c])) {
-        out += fmt::format("{}", (*numbers)[r]);  // shortest form that reads back exactly
+        // The shortest form that reads back exactly, formatted in place: a temporary string per
+        // cell made writing a table of 10 million numbers take most of a run.
+        fmt::format_to(std::back_inserter(out), FMT_COMPILE("{}"), (*numbers)[r]);
       } else {
         const std::string& cell = std::get<std::vector<std::string>>(table.columns[c])[r];
         // An empty cell alone on its line would be a blank line, which readers skip.

@@ -15,6 +15,7 @@ PIPE_PLUGIN("grammar", "0.1.0", [](pipeline::Registry& r) {
   r.stage<g::EvaluateStage>();
   r.stage<g::SampleStage>();
   r.stage<g::PredictNextStage>();
+  r.stage<g::PredictCorpusStage>();
   r.stage<g::TopDownStage>();
   r.stage<g::UpdateStage>();
   r.stage<g::OnlineStage>();

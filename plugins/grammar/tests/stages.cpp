@@ -90,6 +90,46 @@ TEST(GrammarStages, PredictNextGivesANormalisedDistributionWithEnd) {
   EXPECT_NE(zero.find("probability zero"), std::string::npos) << zero;
 }
 
+// Every row of the corpus table is grammar.predict_next on that row's prefix, bit for bit, and the
+// rows walk each sentence to its end; a word the grammar cannot follow ends its sentence's rows.
+TEST(GrammarStages, PredictCorpusIsPredictNextAfterEveryPrefix) {
+  const auto grammar = earley_grammar();
+  const auto corpus = shared_corpus();
+  pg::PredictCorpusStage predict_corpus;
+  const auto table = pipeline::testing::run_stage(predict_corpus, {{"grammar", {grammar}}, {"corpus", {corpus}}})
+                         .get<pipeline::Table>("predictions");
+  size_t rows = 0;
+  for (size_t s = 0; s < corpus->sentences.size(); ++s) rows += corpus->sentences[s].size() + 1;
+  ASSERT_EQ(table->rows(), rows);
+  pg::PredictNextStage predict_next;
+  std::string prefix;
+  for (size_t r = 0; r < 40; ++r) {  // the first sentences, their prefixes one by one
+    if (table->numbers("length")[r] == 0) prefix.clear();
+    const auto next = pipeline::testing::run_stage(predict_next, {{"grammar", {grammar}}}, json{{"prefix", prefix}})
+                          .get<pipeline::Distribution>("next");
+    std::string best;
+    for (const auto& [word, p] : next->probabilities) {
+      EXPECT_EQ(table->numbers("p(" + word + ")")[r], p) << "row " << r << ", after '" << prefix << "'";
+      if (best.empty() || p > next->probabilities.at(best)) best = word;
+    }
+    const std::string& actual = table->strings("actual")[r];
+    EXPECT_EQ(table->numbers("p_actual")[r], next->probabilities.at(actual));
+    EXPECT_EQ(next->probabilities.at(table->strings("predicted")[r]), next->probabilities.at(best));  // ties either way
+    prefix += (prefix.empty() ? "" : " ") + actual;
+  }
+
+  const pipe_test::TempDir dir;
+  std::ofstream(dir / "text.txt") << "approach fly twist\napproach grasp_right\n";
+  pg::ReadCorpusStage read;
+  const auto text = pipeline::testing::run_stage(read, {}, json{{"path", (dir / "text.txt").string()}, {"format", "text"}})
+                        .get<pipeline::Corpus>("corpus");
+  const auto cut = pipeline::testing::run_stage(predict_corpus, {{"grammar", {grammar}}, {"corpus", {text}}})
+                       .get<pipeline::Table>("predictions");
+  EXPECT_EQ(cut->strings("actual"), (std::vector<std::string>{"approach", "fly", "approach", "grasp_right", "end"}));
+  EXPECT_EQ(cut->numbers("p_actual")[1], 0.0);
+  EXPECT_GT(cut->numbers("p_actual")[3], 0.0);
+}
+
 TEST(GrammarStages, TopDownTermMatchesPredictNext) {
   pg::TopDownStage top;
   auto term = pipeline::testing::run_stage(top, {{"grammar", {earley_grammar()}}}).get<pipeline::TopDownTerm>("term");

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <numeric>
 
 namespace pipeline::grammar {
@@ -368,6 +369,70 @@ void PredictNextStage::run(Context& ctx) const {
   for (const auto& [p, a] : ranked) line += fmt::format("{}{} {:.4f}", line.empty() ? "" : ", ", a, -p);
   ctx.log().info("after '{}': {}", ctx.param(prefix), line);
   ctx.set(next, std::move(d));
+}
+
+PredictCorpusStage::PredictCorpusStage()
+    : Stage("grammar.predict_corpus",
+            "The next-action distribution after every prefix of every sentence of a corpus, from one incremental pass "
+            "of Stolcke's Earley parser per sentence: how well a grammar predicts held-out demonstrations action by action "
+            "(the top-down term's accuracy), and the workload of bench/grammar/compare_stolcke.py.") {}
+
+void PredictCorpusStage::run(Context& ctx) const {
+  const auto g = ctx.get(grammar);
+  const auto c = ctx.get(corpus);
+  const auto parser = std::make_shared<EarleyParser>(std::make_shared<GrammarRules>(*g));
+  const std::vector<std::string>& terminals = parser->rules().terminal_names();
+  std::map<std::string, int> terminal_of;
+  for (size_t t = 0; t < terminals.size(); ++t) terminal_of.emplace(terminals[t], static_cast<int>(t));
+
+  std::vector<double> sentence_col, length_col, p_actual;
+  std::vector<std::string> actual_col, predicted_col;
+  std::vector<std::vector<double>> p(terminals.size() + 1);  // the terminals', then end's
+  EarleyChart chart(parser);
+  std::vector<double> next;
+  double end = 0, log_actual = 0;
+  size_t hits = 0, stopped = 0, scored = 0;
+  for (size_t s = 0; s < c->sentences.size(); ++s) {
+    const std::vector<std::string> words = c->words(s);
+    chart.reset();
+    for (size_t k = 0;; ++k) {
+      chart.next(next, end);
+      const bool at_end = k == words.size();
+      const auto known = at_end ? terminal_of.end() : terminal_of.find(words[k]);
+      const double pa = at_end ? end : known == terminal_of.end() ? 0.0 : next[static_cast<size_t>(known->second)];
+      size_t best = terminals.size();  // end, unless a terminal is more probable
+      for (size_t t = 0; t < terminals.size(); ++t)
+        if (next[t] > (best == terminals.size() ? end : next[best])) best = t;
+      sentence_col.push_back(static_cast<double>(s));
+      length_col.push_back(static_cast<double>(k));
+      actual_col.push_back(at_end ? "end" : words[k]);
+      p_actual.push_back(pa);
+      predicted_col.push_back(best == terminals.size() ? "end" : terminals[best]);
+      for (size_t t = 0; t < terminals.size(); ++t) p[t].push_back(next[t]);
+      p.back().push_back(end);
+      if (predicted_col.back() == actual_col.back()) ++hits;
+      if (pa == 0) {
+        if (!at_end) ++stopped;
+        break;
+      }
+      log_actual += std::log(pa);
+      ++scored;
+      if (at_end) break;
+      chart.scan(known->second);
+    }
+    ctx.progress(static_cast<double>(s + 1) / static_cast<double>(c->sentences.size()));
+  }
+  const size_t rows = sentence_col.size();
+  Table out;
+  out.add("sentence", std::move(sentence_col)).add("length", std::move(length_col)).add("actual", std::move(actual_col));
+  out.add("p_actual", std::move(p_actual)).add("predicted", std::move(predicted_col));
+  for (size_t t = 0; t < terminals.size(); ++t) out.add("p(" + terminals[t] + ")", std::move(p[t]));
+  out.add("p(end)", std::move(p.back()));
+  ctx.log().info("{} prefixes of {} sentences: the most probable next word follows in {:.1f} %, mean log p(actual) {:.4f}; "
+                 "{} sentences leave the grammar",
+                 rows, c->sentences.size(), rows ? 100.0 * static_cast<double>(hits) / static_cast<double>(rows) : 0.0,
+                 scored ? log_actual / static_cast<double>(scored) : 0.0, stopped);
+  ctx.set(predictions, std::move(out));
 }
 
 TopDownStage::TopDownStage()

@@ -151,6 +151,18 @@ struct PredictNextStage : Stage {
   void run(Context& ctx) const override;
 };
 
+struct PredictCorpusStage : Stage {
+  PredictCorpusStage();
+  Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar.");
+  Input<Corpus> corpus = input<Corpus>("corpus", "The sentences whose every prefix is predicted.");
+  Output<Table> predictions = output<Table>(
+      "predictions",
+      "One row per prefix of every sentence (the empty one included): `sentence`, `length` of the prefix, `actual` (the "
+      "word that follows, or 'end'), `p_actual`, `predicted` (the most probable next word), and `p(w)` for every "
+      "terminal w and `p(end)`. A sentence whose next word the grammar gives probability 0 stops at that prefix.");
+  void run(Context& ctx) const override;
+};
+
 struct TopDownStage : Stage {
   TopDownStage();
   Input<AndOrGrammar> grammar = input<AndOrGrammar>("grammar", "The grammar.");
