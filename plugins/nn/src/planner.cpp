@@ -27,14 +27,25 @@ void check_samples(const PlannerSamples& s, const char* which) {
                               action_count() - 1));
 }
 
+// The one-hot current action standardised like the codes, on the training rows. Left as 0/1 beside
+// standardised codes, an action's column would have the spread of its frequency (0.2 for an action
+// of 5 % of the windows), so early stopping and any L2 penalty would shrink the weight that says
+// "this action comes next after that one" several times more than a code's weight of the same
+// effect; the current action is the strongest single predictor (its prior alone scores 0.66).
+Normalisation fit_current_normalisation(const std::vector<int>& current) {
+  return Normalisation::fit(to_eigen(one_hot(current, action_count())));
+}
+
 TorchScriptNetwork export_planner(const Mlp& next_head, const Mlp& current_head, const Normalisation& normalisation,
-                                  const PlannerOptions& options, const LossCurve& curve) {
+                                  const Normalisation& current_normalisation, const PlannerOptions& options,
+                                  const LossCurve& curve) {
   torch::jit::Module module("__torch__.pipe.NextActionPlanner");
   normalisation.register_buffers(module, "code");
+  current_normalisation.register_buffers(module, "current");
   const std::string next_body = script_mlp(module, next_head, "next", "x");
   std::string source = fmt::format(R"(
 def forward(self, code, current):
-    x = torch.cat([(code - self.code_mean) / self.code_std, current], 1)
+    x = torch.cat([(code - self.code_mean) / self.code_std, (current - self.current_mean) / self.current_std], 1)
 {}    return x
 
 def probabilities(self, code, current):
@@ -59,6 +70,7 @@ def current_action(self, code):
       {"activation", options.activation},
       {"predict_current", static_cast<bool>(current_head)},
       {"normalisation", normalisation.to_json()},
+      {"current_normalisation", current_normalisation.to_json()},
       {"training",
        {{"seed", options.seed},
         {"epochs", curve.train.size()},
@@ -105,8 +117,11 @@ PlannerResult train_planner(const PlannerSamples& train, const PlannerSamples& v
   }
 
   const Normalisation normalisation = Normalisation::fit(train.codes);
+  const Normalisation current_normalisation = fit_current_normalisation(train.current);
   const auto inputs = [&](const PlannerSamples& s) {
-    return torch::cat({to_tensor(normalisation.apply(s.codes)), one_hot(s.current, actions)}, 1);
+    return torch::cat({to_tensor(normalisation.apply(s.codes)),
+                       to_tensor(current_normalisation.apply(to_eigen(one_hot(s.current, actions))))},
+                      1);
   };
   const torch::Tensor x_train = inputs(train), x_validation = inputs(validation);
   const torch::Tensor next_train = labels_tensor(train.next), next_validation = labels_tensor(validation.next);
@@ -132,7 +147,7 @@ PlannerResult train_planner(const PlannerSamples& train, const PlannerSamples& v
   result.curve = fit(*all, x_train.size(0), batch_loss, validation_loss, options.training, generator, on_epoch);
 
   result.network = export_planner(next_head, options.predict_current ? current_head : Mlp(nullptr), normalisation,
-                                  options, result.curve);
+                                  current_normalisation, options, result.curve);
   return result;
 }
 
@@ -170,7 +185,11 @@ JointPlannerResult train_planner_jointly(const TorchScriptNetwork& autoencoder, 
     code_normalisation = Normalisation::fit(to_eigen(ae.encoder->forward(x_train)));
   }
   const torch::Tensor code_mean = to_tensor(code_normalisation.mean), code_std = to_tensor(code_normalisation.std);
-  const torch::Tensor onehot_train = one_hot(train.current, actions), onehot_validation = one_hot(validation.current, actions);
+  const Normalisation current_normalisation = fit_current_normalisation(train.current);
+  const auto current_inputs = [&](const std::vector<int>& current) {
+    return to_tensor(current_normalisation.apply(to_eigen(one_hot(current, actions))));
+  };
+  const torch::Tensor onehot_train = current_inputs(train.current), onehot_validation = current_inputs(validation.current);
   const torch::Tensor next_train = labels_tensor(train.next), next_validation = labels_tensor(validation.next);
   const torch::Tensor current_train = labels_tensor(train.current), current_validation = labels_tensor(validation.current);
 
@@ -198,7 +217,7 @@ JointPlannerResult train_planner_jointly(const TorchScriptNetwork& autoencoder, 
   JointPlannerResult result;
   result.planner.curve = fit(*all, x_train.size(0), batch_loss, validation_loss, options.training, generator, on_epoch);
   result.planner.network = export_planner(next_head, options.predict_current ? current_head : Mlp(nullptr),
-                                          code_normalisation, options, result.planner.curve);
+                                          code_normalisation, current_normalisation, options, result.planner.curve);
   result.planner.network.description["training"]["joint_with_autoencoder"] = true;
   result.planner.network.description["training"]["reconstruction_weight"] = reconstruction_weight;
   ae.description["training"]["fine_tuned_with_planner"] = {{"reconstruction_weight", reconstruction_weight},

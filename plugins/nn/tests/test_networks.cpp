@@ -19,6 +19,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -226,6 +227,35 @@ TEST_F(NnNetworks, PlannerLearnsTheLabelsAndItsProbabilitiesSumToOne) {
   for (size_t i = 0; i < predicted.size(); ++i) right += predicted[i] == val.next[i];
   EXPECT_GT(right, 40);  // of 50
   EXPECT_EQ(p.current_probabilities(val.codes).cols(), 13);
+}
+
+TEST_F(NnNetworks, PlannerStandardisesTheCurrentActionLikeTheCodes) {
+  // The one-hot current action enters the classifier with its training rows' mean and sd, as the
+  // codes do, and the archive carries both so that callers pass a plain one-hot.
+  const Toy t = toy(200, 3);
+  const Autoencoder ae(toy_autoencoder(1).network);
+  PlannerSamples train{ae.encode(t.x.topRows(150)), {t.current.begin(), t.current.begin() + 150}, {t.next.begin(), t.next.begin() + 150}};
+  train.current[0] = 5;  // one window of a rare action: 1 of 150
+  PlannerSamples val{ae.encode(t.x.bottomRows(50)), {t.current.begin() + 150, t.current.end()}, {t.next.begin() + 150, t.next.end()}};
+  PlannerOptions o;
+  o.training = quick(5);
+  const PlannerResult r = train_planner(train, val, o);
+  const auto& stored = r.network.description.at("current_normalisation");
+  std::istringstream in(r.network.torchscript);
+  const auto module = torch::jit::load(in);
+  const auto mean = module.attr("current_mean").toTensor(), sd = module.attr("current_std").toTensor();
+  ASSERT_EQ(mean.numel(), 13);
+  for (int a = 0; a < 13; ++a) {
+    const double p = static_cast<double>(std::count(train.current.begin(), train.current.end(), a)) / 150.0;
+    const double expected_sd = p > 0 ? std::sqrt(p * (1 - p)) : 1.0;  // an unseen action passes through
+    EXPECT_NEAR(stored["mean"][static_cast<size_t>(a)].get<double>(), p, 1e-12) << a;
+    EXPECT_NEAR(stored["std"][static_cast<size_t>(a)].get<double>(), expected_sd, 1e-12) << a;
+    EXPECT_NEAR(mean[a].item<double>(), p, 1e-6) << a;
+    EXPECT_NEAR(sd[a].item<double>(), expected_sd, 1e-6) << a;
+  }
+  // The archive takes the plain one-hot, also of an action it never saw as current.
+  const Eigen::MatrixXd prob = Planner(r.network).probabilities(val.codes.topRows(1), {9});
+  EXPECT_NEAR(prob.sum(), 1.0, 1e-5);
 }
 
 TEST_F(NnNetworks, EmbodimentBeatsAConstantPredictorAndFeedsTheBottomUpTerm) {
