@@ -121,6 +121,9 @@ void TrainPlanner::run(Context& ctx) const {
   // Evaluate on the held-out windows, or on the validation windows when nothing is held out.
   const auto& evaluated = split.test.empty() ? split.validation : split.test;
   m["evaluated_on"] = split.test.empty() ? "validation" : "test";
+  // Which windows (0-based rows of input 'windows') were scored, so that another classifier can be
+  // compared on exactly these folds (bench/nn/same_folds_sklearn.py).
+  m["evaluated_windows"] = evaluated;
   const PlannerSamples test = planner_samples(encoder, human, evaluated);
   const std::vector<int> predicted = trained.predict(test.codes, test.current);
   m["accuracy"] = accuracy(test.next, predicted);
