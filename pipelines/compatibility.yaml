@@ -37,22 +37,24 @@ stages:
     use: nn.train_autoencoder
     in: {windows: windows.windows}
     with: {embedding: 8, hidden: [64, 32], split_seed: 0}
+  # joint: the autoencoder fine-tuned together with the planner, as the thesis (section 5.1) and
+  # the original code train them; embodiment and bottom_up read the tuned one (planner.embedding).
   planner:
     use: nn.train_planner
     in: {windows: windows.windows, autoencoder: autoencoder.autoencoder}
-    with: {split_seed: 0}
+    with: {split_seed: 0, joint: true}
   # The planner's held-out accuracy over all five folds of demonstrations (fold 0 is the one above,
   # whose networks the robot uses), beside logistic regression and the current-action baseline.
   # Written out pair by pair rather than as two matrices, which would list every autoencoder
   # before the planners: the run record and report keep the order they have always had.
   autoencoder_fold1: {use: nn.train_autoencoder, in: {windows: windows.windows}, with: {embedding: 8, hidden: [64, 32], split_seed: 0, test_fold: 1}}
-  planner_fold1: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold1.autoencoder}, with: {split_seed: 0, test_fold: 1}}
+  planner_fold1: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold1.autoencoder}, with: {split_seed: 0, test_fold: 1, joint: true}}
   autoencoder_fold2: {use: nn.train_autoencoder, in: {windows: windows.windows}, with: {embedding: 8, hidden: [64, 32], split_seed: 0, test_fold: 2}}
-  planner_fold2: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold2.autoencoder}, with: {split_seed: 0, test_fold: 2}}
+  planner_fold2: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold2.autoencoder}, with: {split_seed: 0, test_fold: 2, joint: true}}
   autoencoder_fold3: {use: nn.train_autoencoder, in: {windows: windows.windows}, with: {embedding: 8, hidden: [64, 32], split_seed: 0, test_fold: 3}}
-  planner_fold3: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold3.autoencoder}, with: {split_seed: 0, test_fold: 3}}
+  planner_fold3: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold3.autoencoder}, with: {split_seed: 0, test_fold: 3, joint: true}}
   autoencoder_fold4: {use: nn.train_autoencoder, in: {windows: windows.windows}, with: {embedding: 8, hidden: [64, 32], split_seed: 0, test_fold: 4}}
-  planner_fold4: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold4.autoencoder}, with: {split_seed: 0, test_fold: 4}}
+  planner_fold4: {use: nn.train_planner, in: {windows: windows.windows, autoencoder: autoencoder_fold4.autoencoder}, with: {split_seed: 0, test_fold: 4, joint: true}}
   planner_folds:
     use: nn.fold_report
     in: {folds: [planner.metrics, planner_fold1.metrics, planner_fold2.metrics, planner_fold3.metrics, planner_fold4.metrics]}

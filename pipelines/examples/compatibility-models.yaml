@@ -24,10 +24,12 @@ stages:
     use: nn.train_autoencoder
     in: {windows: windows.windows}
     with: {embedding: 8, hidden: [64, 32], split_seed: 0}
+  # joint: the autoencoder fine-tuned together with the planner, as the thesis (section 5.1) and
+  # the original code train them; embodiment and bottom_up read the tuned one (planner.embedding).
   planner:
     use: nn.train_planner
     in: {windows: windows.windows, autoencoder: autoencoder.autoencoder}
-    with: {split_seed: 0}
+    with: {split_seed: 0, joint: true}
   embodiment:
     use: nn.train_embodiment
     in: {windows: windows.windows, autoencoder: planner.embedding, planner: planner.planner, robot: robot.samples}

@@ -79,6 +79,14 @@ void TrainPlanner::run(Context& ctx) const {
     return again;
   };
   auto tuned = std::make_shared<TactileAutoencoder>();
+  // The validation fold's accuracy of the network early stopping kept (before any refit, which
+  // learns from the validation fold): what a choice between settings may look at, unlike the test fold.
+  double validation_accuracy = 0;
+  const auto accuracy_on = [&](const TorchScriptNetwork& ae, const TorchScriptNetwork& planner_network,
+                               const std::vector<int64_t>& rows) {
+    const PlannerSamples s = planner_samples(Autoencoder(ae), human, rows);
+    return accuracy(s.next, Planner(planner_network).predict(s.codes, s.current));
+  };
   if (ctx.param(joint)) {
     const auto joint_samples = [&](const std::vector<int64_t>& rows) {
       return JointSamples{select_rows(human.post, rows), select(human.current, rows), select(human.next, rows)};
@@ -90,6 +98,7 @@ void TrainPlanner::run(Context& ctx) const {
     };
     JointPlannerResult r = train_jointly(split.train, options, "planner");
     early_stopping = r.planner.curve;
+    validation_accuracy = accuracy_on(r.autoencoder, r.planner.network, split.validation);
     if (refitted) r = train_jointly(training_and_validation(split), refit_planner_options(), "planner refit");
     result = std::move(r.planner);
     tuned->network = std::move(r.autoencoder);
@@ -98,6 +107,7 @@ void TrainPlanner::run(Context& ctx) const {
     result = train_planner(planner_samples(initial, human, split.train), validation, options,
                            epoch_reporter(ctx, options.training.max_epochs, "planner"));
     early_stopping = result.curve;
+    validation_accuracy = accuracy_on(input_autoencoder, result.network, split.validation);
     if (refitted)
       result = train_planner(planner_samples(initial, human, training_and_validation(split)), validation,
                              refit_planner_options(), epoch_reporter(ctx, early_stopping.best_epoch + 1, "planner refit"));
@@ -117,7 +127,8 @@ void TrainPlanner::run(Context& ctx) const {
                       {"stopped_early", early_stopping.stopped_early},
                       {"refit", refitted},
                       {"training_threads", result.curve.threads},
-                      {"validation_loss", early_stopping.best_validation()}};
+                      {"validation_loss", early_stopping.best_validation()},
+                      {"validation_accuracy", validation_accuracy}};
   // Evaluate on the held-out windows, or on the validation windows when nothing is held out.
   const auto& evaluated = split.test.empty() ? split.validation : split.test;
   m["evaluated_on"] = split.test.empty() ? "validation" : "test";
