@@ -25,7 +25,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <map>
 #include <numeric>
 
 namespace pipeline::grammar {
@@ -381,9 +380,8 @@ void PredictCorpusStage::run(Context& ctx) const {
   const auto g = ctx.get(grammar);
   const auto c = ctx.get(corpus);
   const auto parser = std::make_shared<EarleyParser>(std::make_shared<GrammarRules>(*g));
-  const std::vector<std::string>& terminals = parser->rules().terminal_names();
-  std::map<std::string, int> terminal_of;
-  for (size_t t = 0; t < terminals.size(); ++t) terminal_of.emplace(terminals[t], static_cast<int>(t));
+  const GrammarRules& rules = parser->rules();
+  const std::vector<std::string>& terminals = rules.terminal_names();
 
   std::vector<double> sentence_col, length_col, p_actual;
   std::vector<std::string> actual_col, predicted_col;
@@ -398,8 +396,8 @@ void PredictCorpusStage::run(Context& ctx) const {
     for (size_t k = 0;; ++k) {
       chart.next(next, end);
       const bool at_end = k == words.size();
-      const auto known = at_end ? terminal_of.end() : terminal_of.find(words[k]);
-      const double pa = at_end ? end : known == terminal_of.end() ? 0.0 : next[static_cast<size_t>(known->second)];
+      const int word = at_end ? -1 : rules.terminal_index(words[k]);
+      const double pa = at_end ? end : word < 0 ? 0.0 : next[static_cast<size_t>(word)];
       size_t best = terminals.size();  // end, unless a terminal is more probable
       for (size_t t = 0; t < terminals.size(); ++t)
         if (next[t] > (best == terminals.size() ? end : next[best])) best = t;
@@ -418,7 +416,7 @@ void PredictCorpusStage::run(Context& ctx) const {
       log_actual += std::log(pa);
       ++scored;
       if (at_end) break;
-      chart.scan(known->second);
+      chart.scan(word);
     }
     ctx.progress(static_cast<double>(s + 1) / static_cast<double>(c->sentences.size()));
   }
